@@ -1,0 +1,217 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Command-line front end of ``./swarm-route``: ``simulate`` and the other subcommands.
+
+Exit status: 0 complete, 1 not complete (``max_iterations`` ran out, or the run failed),
+2 bad input (one line on stderr naming the problem, never a traceback).
+"""
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+from typing import Callable, List, Optional
+
+from swarm_route_world.scenario import load_scenario, resolve, Scenario, ScenarioError
+from swarm_route_world.signals import interrupt_on_sigterm
+
+EXIT_COMPLETE = 0
+EXIT_NOT_COMPLETE = 1
+EXIT_BAD_INPUT = 2
+
+
+class UsageError(Exception):
+    """Bad command-line input: reported in one line, exit status 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line and exit with status 2."""
+
+    def error(self, message):
+        """Print ``prog: error: message`` alone and exit 2."""
+        sys.stderr.write(f'{self.prog}: error: {message}\n')
+        sys.exit(EXIT_BAD_INPUT)
+
+
+def _ranged(kind: Callable, low: float, high: float = math.inf, open_ends: bool = False,
+            what: str = 'a number') -> Callable[[str], float]:
+    """Return an argparse type accepting ``kind`` values in ``[low, high]`` (or open)."""
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f'must be {what} (got {text!r})') from None
+        inside = low < value < high if open_ends else low <= value <= high
+        if not (inside and math.isfinite(value)):
+            bounds = f'in ({low:g}, {high:g})' if open_ends else f'>= {low:g}'
+            raise argparse.ArgumentTypeError(f'must be {what} {bounds} (got {text!r})')
+        return value
+    return parse
+
+
+def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options shared by every command that runs a scenario."""
+    parser.add_argument('--scenario', metavar='FILE',
+                        help="scenario YAML file (default: the paper's setup)")
+    parser.add_argument('--robots', metavar='N', type=_ranged(int, 1, what='an integer'),
+                        help='number of robots (overrides the scenario)')
+    parser.add_argument('--seed', metavar='S', type=_ranged(int, 0, what='an integer'),
+                        help='scenario seed: obstacles, starts and every robot stream')
+    drift = parser.add_mutually_exclusive_group()
+    drift.add_argument('--drift-angle', metavar='DEG',
+                       type=_ranged(float, 0.0, 180.0, open_ends=True, what='an angle'),
+                       help='circular drift angle in degrees (the paper uses 60 and 90)')
+    drift.add_argument('--no-drift', action='store_true',
+                       help="turn the circular drift off (the paper's Fig. 3)")
+    parser.add_argument('--max-iterations', metavar='K',
+                        type=_ranged(int, 1, what='an integer'),
+                        help='give up after K iterations')
+    parser.add_argument('--json', metavar='FILE', help='write the JSON result to FILE')
+    parser.add_argument('--plot', metavar='FILE', help='draw the routes into a PNG file')
+
+
+def add_ros_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of the commands that start the ROS 2 nodes."""
+    parser.add_argument('--single-process', action='store_true',
+                        help='all nodes on one executor in this process')
+    parser.add_argument('--startup-timeout', metavar='SEC', default=60.0,
+                        type=_ranged(float, 0.1, what='a number of seconds'),
+                        help='FAILED if the swarm has not gathered by then (default 60)')
+    parser.add_argument('--step-deadline', metavar='SEC', default=5.0,
+                        type=_ranged(float, 0.01, what='a number of seconds'),
+                        help='drop a robot whose step takes longer (default 5)')
+
+
+def scenario_from_arguments(args: argparse.Namespace) -> Scenario:
+    """Load the scenario file (or the paper's defaults) and apply the options."""
+    scenario = load_scenario(args.scenario) if args.scenario else Scenario()
+    return scenario.with_overrides(
+        robots=args.robots, seed=args.seed, max_iterations=args.max_iterations,
+        drift_enabled=False if args.no_drift else (True if args.drift_angle else None),
+        drift_angle_deg=args.drift_angle)
+
+
+def write_json(path: str, result: dict) -> None:
+    """Write ``result`` to ``path``, creating its folder; OSError becomes a UsageError."""
+    _make_folder(path)
+    try:
+        with open(path, 'w', encoding='utf-8') as stream:
+            json.dump(result, stream, indent=1, allow_nan=False)
+            stream.write('\n')
+    except OSError as error:
+        raise UsageError(f'cannot write {path}: {error.strerror}') from None
+
+
+def report(record, json_path: Optional[str], plot_path: Optional[str]) -> int:
+    """Print the summary, write the JSON and the plot; return the exit status."""
+    from .result import result_dict, summary_text
+    result = result_dict(record)
+    print(summary_text(result))
+    if json_path:
+        write_json(json_path, result)
+    if plot_path:
+        from .plots import plot_routes
+        _make_folder(plot_path)
+        plot_routes(result, plot_path)
+    return EXIT_COMPLETE if record.complete else EXIT_NOT_COMPLETE
+
+
+def simulate_command(args: argparse.Namespace) -> int:
+    """Run the headless simulator and report."""
+    from .simulator import simulate
+    return report(simulate(resolve(scenario_from_arguments(args))), args.json, args.plot)
+
+
+def run_command(args: argparse.Namespace) -> int:
+    """Run the swarm through the real ROS 2 nodes and report."""
+    from swarm_route_world.parameters import ParameterError
+    from .launcher import Deadlines, LaunchError, run_swarm
+    resolved = resolve(scenario_from_arguments(args))
+    log_dir = os.path.join('log', 'run', time.strftime('%Y%m%d-%H%M%S'))
+    mode = 'one process' if args.single_process else f'{resolved.scenario.robots + 2} processes'
+    print(f'starting world, coordinator and {resolved.scenario.robots} robots ({mode})'
+          + ('' if args.single_process else f', node logs in {log_dir}'), flush=True)
+    try:
+        record = run_swarm(resolved, args.scenario, args.single_process, log_dir,
+                           Deadlines(args.startup_timeout, args.step_deadline))
+    except ParameterError as error:
+        raise UsageError(str(error)) from None
+    except LaunchError as error:
+        sys.stderr.write(f'swarm-route {args.command}: FAILED: {error}\n')
+        return EXIT_NOT_COMPLETE
+    return report(record, args.json, args.plot)
+
+
+def demo_command(args: argparse.Namespace) -> int:
+    """Run the paper's setup through the real nodes; write the picture and the JSON."""
+    args.json = os.path.join(args.out, 'result.json')
+    args.plot = os.path.join(args.out, 'routes.png')
+    status = run_command(args)
+    if os.path.exists(args.plot):
+        print(f'wrote {args.plot} and {args.json}')
+    return status
+
+
+def _make_folder(path: str) -> None:
+    folder = os.path.dirname(path)
+    if folder:
+        try:
+            os.makedirs(folder, exist_ok=True)
+        except OSError as error:
+            raise UsageError(f'cannot create {folder}: {error.strerror}') from None
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the parser of every subcommand."""
+    parser = _Parser(prog='swarm-route', description=__doc__.splitlines()[0])
+    commands = parser.add_subparsers(dest='command', metavar='COMMAND', parser_class=_Parser)
+    commands.required = True
+    simulate = commands.add_parser(
+        'simulate', help='run the paper\'s method headless (no ROS), print a summary')
+    add_scenario_arguments(simulate)
+    simulate.set_defaults(handler=simulate_command)
+    run = commands.add_parser(
+        'run', help='run the swarm through the real ROS 2 nodes (world, coordinator, robots)')
+    add_scenario_arguments(run)
+    add_ros_arguments(run)
+    run.set_defaults(handler=run_command)
+    demo = commands.add_parser(
+        'demo', help="the paper's setup (9 robots, 60 deg drift) through the real nodes")
+    add_scenario_arguments(demo)
+    add_ros_arguments(demo)
+    demo.add_argument('--out', metavar='DIR', default='demo',
+                      help='folder for routes.png and result.json (default: demo)')
+    demo.set_defaults(handler=demo_command)
+    return parser
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    """Parse ``argv`` and run the subcommand; return the exit status."""
+    interrupt_on_sigterm()
+    args = build_parser().parse_args(argv)
+    try:
+        return args.handler(args)
+    except (ScenarioError, UsageError) as error:
+        sys.stderr.write(f'swarm-route {args.command}: error: {error}\n')
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        sys.stderr.write(f'swarm-route {args.command}: interrupted\n')
+        return 130
+
+
+if __name__ == '__main__':
+    sys.exit(main())

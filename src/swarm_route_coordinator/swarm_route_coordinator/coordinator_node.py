@@ -1,0 +1,176 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The coordinator node: runs the lock-step, tracks the global best, declares the outcome.
+
+It waits (WAITING) until every expected robot has broadcast its initial state, then
+publishes ``/swarm/status`` iteration 1 RUNNING with the global best. Each time it holds the
+iteration ``k`` states of every active robot it checks the paper's completion criterion and
+publishes iteration ``k + 1``, COMPLETE or FAILED. A robot that misses the step deadline is
+dropped from the active set with the reason in the status and the log.
+"""
+
+import sys
+from typing import Dict, List
+
+from rclpy.node import Node
+from std_msgs.msg import Header
+from swarm_route_msgs.msg import RobotState, SwarmStatus
+from swarm_route_robot.conversions import msg_to_state
+from swarm_route_robot.particle import ParticleState
+from swarm_route_world.conversions import point_to_msg
+from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDINATOR_NODE,
+                                          FRAME_ID, LATCHED_QOS, STATUS_TOPIC)
+from swarm_route_world.node_main import run_node
+from swarm_route_world.parameters import declare
+
+from .simulator import completion_reason
+from .swarm import global_best, has_reached, is_complete
+
+EXIT_FAILED = 1
+
+
+class CoordinatorNode(Node):
+    """Drives the swarm's iterations and publishes the latched status."""
+
+    def __init__(self, **kwargs):
+        """Declare parameters, publish WAITING and listen to the swarm."""
+        super().__init__(COORDINATOR_NODE, **kwargs)
+        self.robot_count = declare(self, 'robot_count', 9, 'robots to wait for [robots]', 1)
+        self.completion_radius = declare(
+            self, 'completion_radius', 1.0,
+            'a robot has arrived within this distance of the target; the paper uses half '
+            'the sensor range [units]', 1e-9)
+        self.max_iterations = declare(self, 'max_iterations', 500,
+                                      'FAILED after this many steps [iterations]', 1)
+        self.startup_timeout = declare(self, 'startup_timeout_s', 60.0,
+                                       'FAILED if a robot sent no initial state by then [s]', 0.1)
+        self.step_deadline = declare(self, 'step_deadline_s', 5.0,
+                                     'drop a robot whose step takes longer [s]', 0.01)
+
+        self.finished = False
+        self.exit_code = 0
+        self.phase = SwarmStatus.PHASE_WAITING
+        self.iteration = 0
+        self.active: List[int] = list(range(self.robot_count))
+        self.states: Dict[int, ParticleState] = {}     # the last full iteration's states
+        self._pending: Dict[int, ParticleState] = {}   # states of the iteration in progress
+        self._warned: set = set()
+        self._began = self._phase_began = self.get_clock().now()
+        self._status_pub = self.create_publisher(SwarmStatus, STATUS_TOPIC, LATCHED_QOS)
+        self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
+                                 BROADCAST_QOS)
+        self.create_timer(0.1, self.deadline_callback)
+        self._publish('waiting for the initial states')
+        self.get_logger().info(
+            f'coordinator ready: waiting for {self.robot_count} robots, at most '
+            f'{self.max_iterations} iterations, step deadline {self.step_deadline:g} s')
+
+    # ------------------------------------------------------------ input
+
+    def broadcast_callback(self, msg: RobotState):
+        """Collect the states of the iteration in progress."""
+        if self.finished:
+            return
+        if msg.robot_id >= self.robot_count:
+            self._warn_once(('unknown', msg.robot_id),
+                            f'ignoring robot {msg.robot_id}: only robots '
+                            f'0..{self.robot_count - 1} take part')
+            return
+        if msg.robot_id not in self.active or msg.iteration != self.iteration:
+            return
+        self._pending[msg.robot_id] = msg_to_state(msg)
+        if len(self._pending) == len(self.active):
+            self._advance()
+
+    def deadline_callback(self):
+        """Fail a swarm that never gathers; drop robots that miss the step deadline."""
+        if self.finished:
+            return
+        waited = (self.get_clock().now() - self._phase_began).nanoseconds * 1e-9
+        if self.phase == SwarmStatus.PHASE_WAITING:
+            if waited > self.startup_timeout:
+                missing = [r for r in self.active if r not in self._pending]
+                self._finish(SwarmStatus.PHASE_FAILED,
+                             f'startup timeout: robots {missing} sent no initial state '
+                             f'within {self.startup_timeout:g} s')
+        elif waited > self.step_deadline:
+            missing = [r for r in self.active if r not in self._pending]
+            self.active = [r for r in self.active if r in self._pending]
+            reason = (f'robots {missing} dropped at iteration {self.iteration}: no broadcast '
+                      f'within the {self.step_deadline:g} s step deadline')
+            self.get_logger().warning(reason)
+            if not self.active:
+                self._finish(SwarmStatus.PHASE_FAILED, f'every robot was lost: {reason}')
+            else:
+                self._advance(reason)
+
+    # ------------------------------------------------------------ lock-step
+
+    def _advance(self, note: str = ''):
+        """Close iteration ``k``: complete, fail, or start ``k + 1``."""
+        self.states = dict(self._pending)
+        self._pending = {}
+        states = [self.states[r] for r in self.active]
+        prefix = f'{note}; ' if note else ''
+        if is_complete(states, self.completion_radius):
+            self._finish(SwarmStatus.PHASE_COMPLETE, prefix + completion_reason(
+                True, self.iteration, self.max_iterations))
+        elif self.iteration >= self.max_iterations:
+            self._finish(SwarmStatus.PHASE_FAILED, prefix + completion_reason(
+                False, self.iteration, self.max_iterations))
+        else:
+            self.phase = SwarmStatus.PHASE_RUNNING
+            self.iteration += 1
+            self._publish(note)
+
+    def _finish(self, phase: int, reason: str):
+        self.phase = phase
+        self._publish(reason)
+        log = self.get_logger().info if phase == SwarmStatus.PHASE_COMPLETE else \
+            self.get_logger().error
+        log(f'{"COMPLETE" if phase == SwarmStatus.PHASE_COMPLETE else "FAILED"} at iteration '
+            f'{self.iteration}: {reason}')
+        self.finished = True
+        self.exit_code = 0 if phase == SwarmStatus.PHASE_COMPLETE else EXIT_FAILED
+
+    def _publish(self, reason: str):
+        status = SwarmStatus(
+            header=Header(stamp=self.get_clock().now().to_msg(), frame_id=FRAME_ID),
+            iteration=self.iteration, phase=self.phase, active_robots=self.active,
+            reason=reason)
+        states = [self.states[r] for r in self.active if r in self.states]
+        if states:
+            position, fitness, robot = global_best(states)
+            status.global_best = point_to_msg(position)
+            status.global_best_fitness = float(fitness)
+            status.global_best_robot = robot
+            status.robots_reached = sum(has_reached(s, self.completion_radius)
+                                        for s in states)
+        self._phase_began = self.get_clock().now()
+        self._status_pub.publish(status)
+
+    def _warn_once(self, key, text: str):
+        if key not in self._warned:
+            self._warned.add(key)
+            self.get_logger().warning(text)
+
+
+def main(args=None):
+    """Run the coordinator until the swarm's run is over."""
+    return run_node(CoordinatorNode, COORDINATOR_NODE, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

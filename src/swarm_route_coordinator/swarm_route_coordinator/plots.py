@@ -1,0 +1,72 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Route pictures drawn like the paper's Figs. 3-4, from a JSON result."""
+
+from typing import Any, Dict
+
+import matplotlib
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.patches import Circle, Rectangle  # noqa: E402
+
+
+def plot_routes(result: Dict[str, Any], path: str) -> None:
+    """Write a PNG of the obstacles, start region, target and every robot's route."""
+    scenario = result['scenario']
+    width, height = scenario['world']['width'], scenario['world']['height']
+    figure, axes = plt.subplots(figsize=(7, 7), dpi=110)
+    region = scenario['start_region']
+    axes.add_patch(Rectangle(region['min'], region['max'][0] - region['min'][0],
+                             region['max'][1] - region['min'][1], fill=False,
+                             linestyle='--', edgecolor='tab:green', label='start region'))
+    for obstacle in result['obstacles']:
+        (x0, y0), (x1, y1) = obstacle['min'], obstacle['max']
+        axes.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, facecolor='dimgray',
+                                 edgecolor='black', alpha=0.8))
+        axes.annotate(str(obstacle['id']), ((x0 + x1) / 2, (y0 + y1) / 2), color='white',
+                      ha='center', va='center', fontsize=8)
+    target = result['target']
+    axes.add_patch(Circle(target, 0.5 * scenario['sensor_range'], fill=False,
+                          edgecolor='tab:red', linestyle=':', label='completion disk'))
+    axes.plot(*target, marker='*', markersize=16, color='tab:red', linestyle='none',
+              label='target')
+    colours = plt.get_cmap('tab10')
+    drift_label = 'drift'
+    for robot in result['robots']:
+        route = robot['route']
+        if not route:
+            continue
+        xs, ys = zip(*route)
+        colour = colours(robot['id'] % 10)
+        axes.plot(xs, ys, '-', color=colour, linewidth=1.0, marker='.', markersize=3)
+        axes.plot(xs[0], ys[0], 'o', color=colour, markersize=5)
+        for k in robot['drift_steps']:
+            axes.plot(*route[k], 'x', color='black', markersize=6, label=drift_label)
+            drift_label = None
+    drift = scenario['drift']
+    method = f"circular drift {drift['angle_deg']:g}°" if drift['enabled'] else 'no drift'
+    outcome = 'complete' if result['complete'] else 'not complete'
+    axes.set_title(f"{len(result['robots'])} robots, {method}, seed {result['seed']}: "
+                   f"{outcome} after {result['iterations']} iterations")
+    axes.set_xlim(0, width)
+    axes.set_ylim(0, height)
+    axes.set_aspect('equal')
+    axes.set_xlabel('x [units]')
+    axes.set_ylabel('y [units]')
+    axes.grid(alpha=0.3)
+    axes.legend(loc='lower right', fontsize=8)
+    figure.tight_layout()
+    figure.savefig(path)
+    plt.close(figure)

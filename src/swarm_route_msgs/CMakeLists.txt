@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.8)
+project(swarm_route_msgs)
+
+if(CMAKE_COMPILER_IS_GNUCXX OR CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  add_compile_options(-Wall -Wextra -Wpedantic)
+endif()
+
+find_package(ament_cmake REQUIRED)
+find_package(geometry_msgs REQUIRED)
+find_package(rosidl_default_generators REQUIRED)
+find_package(std_msgs REQUIRED)
+
+set(msg_files
+  "msg/Obstacle.msg"
+  "msg/ObstacleArray.msg"
+  "msg/RobotState.msg"
+  "msg/SwarmStatus.msg"
+)
+
+set(srv_files
+  "srv/Sense.srv"
+)
+
+rosidl_generate_interfaces(${PROJECT_NAME}
+  ${msg_files}
+  ${srv_files}
+  DEPENDENCIES geometry_msgs std_msgs
+)
+
+ament_export_dependencies(rosidl_default_runtime)
+
+ament_package()

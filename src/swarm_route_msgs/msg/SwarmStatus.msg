@@ -1,0 +1,36 @@
+# The coordinator's lock-step status, published latched on /swarm/status.
+#
+# A robot that sees iteration k computes its step k with the global best given here, once it
+# holds the iteration k-1 broadcasts of all active robots.
+
+# Stamp of the status and frame of global_best (the world frame).
+std_msgs/Header header
+
+# The step the robots compute next [iterations]; 0 while waiting for the initial states.
+uint32 iteration
+
+# Phase of the run [enum, one of PHASE_*].
+uint8 phase
+uint8 PHASE_WAITING=0   # waiting for every expected robot's initial state
+uint8 PHASE_RUNNING=1   # robots compute step `iteration`
+uint8 PHASE_COMPLETE=2  # every active robot reached the target; the run is over
+uint8 PHASE_FAILED=3    # the run ended without completion; see reason
+
+# Best personal best over the active swarm [units]; z is always 0 [units].
+geometry_msgs/Point global_best
+
+# Fitness of global_best: Euclidean distance to the target [units]; lower is better.
+float64 global_best_fitness
+
+# Identifier of the robot whose personal best is global_best [-].
+uint32 global_best_robot
+
+# Identifiers of the robots still taking part in the run [-].
+uint32[] active_robots
+
+# Number of active robots whose fitness is within the completion radius [robots].
+uint32 robots_reached
+
+# Human-readable explanation of the phase, e.g. why a robot was dropped or the run failed [-];
+# empty when there is nothing to explain.
+string reason

@@ -1,0 +1,53 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Adapters between a robot's ``ParticleState`` and the ``RobotState`` broadcast."""
+
+from typing import Iterable, List
+
+from geometry_msgs.msg import Vector3
+from std_msgs.msg import Header
+from swarm_route_msgs.msg import RobotState
+from swarm_route_world.conversions import (msg_to_point, msg_to_rectangle, point_to_msg,
+                                           rectangles_to_msgs)
+from swarm_route_world.geometry import Rectangle
+
+from .particle import Avoidance, ParticleState
+
+
+def state_to_msg(state: ParticleState, header: Header, discovered: Iterable[Rectangle],
+                 reached: bool) -> RobotState:
+    """Return the broadcast of ``state`` with the obstacles it newly discovered."""
+    return RobotState(
+        header=header, robot_id=state.robot_id, iteration=state.iteration,
+        position=point_to_msg(state.position),
+        velocity=Vector3(x=float(state.velocity[0]), y=float(state.velocity[1]), z=0.0),
+        personal_best=point_to_msg(state.personal_best),
+        personal_best_fitness=float(state.personal_best_fitness),
+        fitness=float(state.fitness), avoidance=int(state.avoidance),
+        discovered_obstacles=rectangles_to_msgs(discovered), reached=bool(reached))
+
+
+def msg_to_state(msg: RobotState) -> ParticleState:
+    """Return the ParticleState a broadcast describes."""
+    return ParticleState(
+        robot_id=msg.robot_id, iteration=msg.iteration, position=msg_to_point(msg.position),
+        velocity=msg_to_point(msg.velocity), personal_best=msg_to_point(msg.personal_best),
+        personal_best_fitness=msg.personal_best_fitness, fitness=msg.fitness,
+        avoidance=Avoidance(msg.avoidance))
+
+
+def msg_to_discovered(msg: RobotState) -> List[Rectangle]:
+    """Return the obstacles a broadcast carries (ValueError if one is not a rectangle)."""
+    return [msg_to_rectangle(obstacle) for obstacle in msg.discovered_obstacles]

@@ -1,0 +1,231 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The robot node: one PSO particle of the swarm, in namespace ``robot_<id>``.
+
+It starts knowing no obstacle. It senses through ``/world/sense`` (asynchronously, never
+blocking a callback), learns what the others discovered from ``/swarm/broadcast``, and
+computes step ``k`` when ``/swarm/status`` says ``k`` and it holds the iteration ``k - 1``
+broadcasts of every active robot: the inputs of the step are then exactly the headless
+simulator's, so the route is too.
+"""
+
+import sys
+from typing import Dict, List, Optional
+
+from rclpy.node import Node
+from std_msgs.msg import Header
+from swarm_route_msgs.msg import RobotState, SwarmStatus
+from swarm_route_msgs.srv import Sense
+from swarm_route_world.conversions import msg_to_point, msg_to_rectangle, point_to_msg
+from swarm_route_world.geometry import Rectangle, World
+from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FRAME_ID,
+                                          LATCHED_QOS, ROBOT_NODE, robot_namespace,
+                                          SENSE_SERVICE, STATUS_TOPIC)
+from swarm_route_world.node_main import run_node
+from swarm_route_world.parameters import declare, require
+
+from .conversions import msg_to_discovered, state_to_msg
+from .obstacle_map import ObstacleMap
+from .particle import initial_state, MethodParameters, ParticleState, robot_generator, step
+from .pso import CLAMP_COMPONENT, CLAMP_NORM
+
+EXIT_FAILED = 1
+
+
+def declare_method(node: Node) -> MethodParameters:
+    """Declare the method's parameters (the paper's defaults) and return them."""
+    target = declare(node, 'target', [18.0, 18.0], 'target point [units]')
+    world = declare(node, 'world_size', [20.0, 20.0], 'world width and height [units]')
+    sensor_range = declare(node, 'sensor_range', 2.0,
+                           'sensing radius [units]; v_max is half of it', 1e-6)
+    inertia = declare(node, 'inertia', 1.0, 'PSO inertia weight w [-]', -10.0, 10.0)
+    correction = declare(node, 'correction_factor', 2.0, 'PSO correction factor cf [-]',
+                         0.0, 100.0)
+    clamp = declare(node, 'velocity_clamp', CLAMP_NORM,
+                    f'speed limit: {CLAMP_NORM} (vector length) or {CLAMP_COMPONENT} [-]')
+    drift = declare(node, 'drift_enabled', True, 'circular drift around obstacles [-]')
+    angle = declare(node, 'drift_angle_deg', 60.0, 'circular drift angle, in (0, 180) [deg]',
+                    0.0, 180.0)
+    require(len(target) == 2, 'target', 'must be [x, y]', list(target))
+    require(len(world) == 2 and min(world) > 0, 'world_size', 'must be [width, height] > 0',
+            list(world))
+    world = World(float(world[0]), float(world[1]))
+    require(world.contains(tuple(target)), 'target', 'must lie inside the world',
+            list(target))
+    require(clamp in (CLAMP_NORM, CLAMP_COMPONENT), 'velocity_clamp',
+            f'must be {CLAMP_NORM} or {CLAMP_COMPONENT}', clamp)
+    require(0.0 < angle < 180.0, 'drift_angle_deg', 'must lie strictly between 0 and 180',
+            angle)
+    return MethodParameters(target=(float(target[0]), float(target[1])), world=world,
+                            v_max=0.5 * sensor_range, inertia=inertia,
+                            correction_factor=correction, velocity_clamp=clamp,
+                            drift_enabled=drift, drift_angle_deg=angle)
+
+
+class RobotNode(Node):
+    """One robot: senses, listens, steps in lock-step with the swarm, broadcasts."""
+
+    def __init__(self, **kwargs):
+        """Declare parameters, set up the initial state, then sense at the start."""
+        super().__init__(ROBOT_NODE, **kwargs)
+        self.robot_id = declare(self, 'robot_id', 0, 'this robot\'s id [-]', 0)
+        start = declare(self, 'start', [1.0, 1.0], 'start position [units]')
+        seed = declare(self, 'seed', 1, 'scenario seed; the robot draws from [seed, id] [-]',
+                       0)
+        self.startup_timeout = declare(self, 'startup_timeout_s', 60.0,
+                                       'give up if /world/sense is not there by then [s]',
+                                       0.1)
+        self.sense_timeout = declare(self, 'sense_timeout_s', 5.0,
+                                     'give up on a /world/sense call after this [s]', 0.01)
+        self.params = declare_method(self)
+        require(len(start) == 2 and self.params.world.contains(tuple(start)), 'start',
+                'must be [x, y] inside the world', list(start))
+        namespace = self.get_namespace()
+        require(namespace in ('/', '/' + robot_namespace(self.robot_id)), 'robot_id',
+                f'does not match the namespace {namespace}; start robot {self.robot_id} '
+                f'with -r __ns:=/{robot_namespace(self.robot_id)}', self.robot_id)
+
+        self.finished = False
+        self.exit_code = 0
+        self._rng = robot_generator(seed, self.robot_id)
+        self.state: ParticleState = initial_state(self.robot_id, tuple(start), self.params,
+                                                  self._rng)
+        self.known = ObstacleMap()
+        self._heard: Dict[int, List[Rectangle]] = {}   # iteration -> obstacles broadcast then
+        self._latest: Dict[int, int] = {}              # robot id -> latest iteration heard
+        self._sent: Dict[int, RobotState] = {}         # iteration -> our own broadcast
+        self._status: Optional[SwarmStatus] = None
+        self._sense_future = None
+        self._sense_started = None
+        self._began = self.get_clock().now()
+
+        self._broadcast_pub = self.create_publisher(RobotState, BROADCAST_TOPIC, BROADCAST_QOS)
+        self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
+                                 BROADCAST_QOS)
+        self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback, LATCHED_QOS)
+        self._sense_client = self.create_client(Sense, SENSE_SERVICE)
+        self._timer = self.create_timer(0.1, self.watchdog_callback)
+        self.get_logger().info(
+            f'robot {self.robot_id} ready at ({start[0]:.3f}, {start[1]:.3f}), '
+            f'drift {"%g deg" % self.params.drift_angle_deg if self.params.drift_enabled else "off"}'
+            f', v_max {self.params.v_max:g}')
+
+    # ------------------------------------------------------------ sensing
+
+    def _seconds_since(self, time) -> float:
+        return (self.get_clock().now() - time).nanoseconds * 1e-9
+
+    def watchdog_callback(self):
+        """Sense at the start once the world is there; enforce the sensing deadlines."""
+        if self.finished:
+            return
+        if self._sense_future is not None:
+            if self._seconds_since(self._sense_started) > self.sense_timeout:
+                self._sense_client.remove_pending_request(self._sense_future)
+                self._fail(f'/world/sense did not answer within {self.sense_timeout:g} s '
+                           f'at iteration {self.state.iteration}')
+            return
+        if self.state.iteration == 0 and 0 not in self._sent:
+            if self._sense_client.service_is_ready():
+                self._sense()
+            elif self._seconds_since(self._began) > self.startup_timeout:
+                self._fail(f'{SENSE_SERVICE} not available after {self.startup_timeout:g} s')
+
+    def _sense(self):
+        position = self.state.position
+        request = Sense.Request(robot_id=self.robot_id, iteration=self.state.iteration,
+                                position=point_to_msg(position))
+        self._sense_started = self.get_clock().now()
+        self._sense_future = self._sense_client.call_async(request)
+        self._sense_future.add_done_callback(self.sensed_callback)
+
+    def sensed_callback(self, future):
+        """Learn what the world reported here and broadcast this iteration's state."""
+        if future is not self._sense_future or self.finished:
+            return
+        self._sense_future = None
+        response = future.result()
+        if response is None or response.error_code != Sense.Response.ERROR_NONE:
+            reason = 'no response' if response is None else response.error_msg
+            self._fail(f'sensing failed at iteration {self.state.iteration}: {reason}')
+            return
+        discovered = self.known.add(msg_to_rectangle(m) for m in response.obstacles)
+        header = Header(stamp=self.get_clock().now().to_msg(), frame_id=FRAME_ID)
+        msg = state_to_msg(self.state, header, discovered,
+                           self.state.fitness <= self.params.completion_radius)
+        self._sent[self.state.iteration] = msg
+        self._broadcast_pub.publish(msg)
+        self._try_step()
+
+    # ------------------------------------------------------------ the swarm
+
+    def broadcast_callback(self, msg: RobotState):
+        """Remember what another robot discovered, by the iteration it was broadcast."""
+        if msg.robot_id == self.robot_id:
+            if self._sent.get(msg.iteration) != msg:
+                self._fail(f'another robot broadcasts with id {self.robot_id} '
+                           f'(iteration {msg.iteration}): robot ids must be unique')
+            return
+        try:
+            discovered = msg_to_discovered(msg)
+        except ValueError as error:
+            self.get_logger().warning(f'ignored broadcast of robot {msg.robot_id}: {error}')
+            return
+        self._heard.setdefault(msg.iteration, []).extend(discovered)
+        self._latest[msg.robot_id] = max(self._latest.get(msg.robot_id, -1), msg.iteration)
+        self._try_step()
+
+    def status_callback(self, msg: SwarmStatus):
+        """Follow the coordinator: step when it says so, stop when the run is over."""
+        self._status = msg
+        if msg.phase in (SwarmStatus.PHASE_COMPLETE, SwarmStatus.PHASE_FAILED):
+            outcome = 'COMPLETE' if msg.phase == SwarmStatus.PHASE_COMPLETE else 'FAILED'
+            self.get_logger().info(f'run {outcome} at iteration {msg.iteration}: {msg.reason}')
+            self.finished = True
+            return
+        if msg.phase == SwarmStatus.PHASE_RUNNING and self.robot_id not in msg.active_robots:
+            self._fail(f'dropped from the swarm at iteration {msg.iteration}: {msg.reason}')
+            return
+        self._try_step()
+
+    def _try_step(self):
+        status = self._status
+        if (self.finished or status is None or status.phase != SwarmStatus.PHASE_RUNNING
+                or status.iteration != self.state.iteration + 1
+                or self.state.iteration not in self._sent or self._sense_future is not None):
+            return
+        previous = status.iteration - 1
+        if any(self._latest.get(r, -1) < previous for r in status.active_robots
+               if r != self.robot_id):
+            return
+        for iteration in [i for i in self._heard if i <= previous]:
+            self.known.add(self._heard.pop(iteration))
+        self.state, _ = step(self.state, msg_to_point(status.global_best), self.known.known,
+                             self.params, self._rng)
+        self._sense()
+
+    def _fail(self, reason: str):
+        self.get_logger().error(f'robot {self.robot_id}: {reason}')
+        self.finished = True
+        self.exit_code = EXIT_FAILED
+
+
+def main(args=None):
+    """Run one robot until the swarm's run is over."""
+    return run_node(RobotNode, ROBOT_NODE, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

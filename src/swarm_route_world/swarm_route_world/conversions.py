@@ -1,0 +1,55 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Adapters between the world's pure records and ``swarm_route_msgs`` / geometry messages."""
+
+from typing import Iterable, List
+
+from geometry_msgs.msg import Point as PointMsg
+from swarm_route_msgs.msg import Obstacle
+
+from .geometry import Point, Rectangle
+
+
+def point_to_msg(point: Point) -> PointMsg:
+    """Return a ``geometry_msgs/Point`` at ``point`` (z = 0)."""
+    return PointMsg(x=float(point[0]), y=float(point[1]), z=0.0)
+
+
+def msg_to_point(msg) -> Point:
+    """Return the ``(x, y)`` of a Point or Vector3 message."""
+    return (msg.x, msg.y)
+
+
+def rectangle_to_msg(rect: Rectangle) -> Obstacle:
+    """Return the Obstacle message of ``rect``: its id and four corners."""
+    return Obstacle(id=rect.id, corners=[point_to_msg(c) for c in rect.corners])
+
+
+def msg_to_rectangle(msg: Obstacle) -> Rectangle:
+    """Return the rectangle of an Obstacle message.
+
+    Raises ValueError if the corners are not those of an axis-aligned rectangle in the
+    message's order (lower-left, lower-right, upper-right, upper-left).
+    """
+    (x0, y0), (x1, y1), (x2, y2), (x3, y3) = (msg_to_point(c) for c in msg.corners)
+    if not (y0 == y1 and x1 == x2 and y2 == y3 and x3 == x0):
+        raise ValueError(f'obstacle {msg.id}: corners {[(x0, y0), (x1, y1), (x2, y2), (x3, y3)]}'
+                         ' are not an axis-aligned rectangle in counter-clockwise order')
+    return Rectangle(msg.id, x0, y0, x2, y2)
+
+
+def rectangles_to_msgs(rects: Iterable[Rectangle]) -> List[Obstacle]:
+    """Return the Obstacle messages of ``rects``."""
+    return [rectangle_to_msg(rect) for rect in rects]

@@ -1,0 +1,53 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The swarm's ROS 2 names and QoS profiles, defined once for every node and tool.
+
+Swarm-wide channels are absolute names; per-robot topics are relative to the robot's
+namespace ``robot_<id>``. Publisher and subscriber of a channel use the same profile.
+"""
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+BROADCAST_TOPIC = '/swarm/broadcast'
+STATUS_TOPIC = '/swarm/status'
+OBSTACLES_TOPIC = '/world/obstacles'
+MARKERS_TOPIC = '/world/markers'
+SENSE_SERVICE = '/world/sense'
+PATH_TOPIC = 'path'
+FRAME_ID = 'world'
+
+WORLD_NODE = 'world'
+ROBOT_NODE = 'robot'
+COORDINATOR_NODE = 'coordinator'
+
+
+def robot_namespace(robot_id: int) -> str:
+    """Return the namespace of robot ``robot_id``: ``robot_<id>``."""
+    return f'robot_{robot_id}'
+
+
+# Latched: the last message reaches late subscribers (status, ground truth, markers).
+LATCHED_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+# Per-iteration broadcasts. Reliable, and transient-local so that a subscriber matched late
+# (discovery is not instantaneous) still gets every state it needs: in lock-step no robot
+# runs more than one iteration ahead of another, so a few states per writer are enough.
+# The depth also holds a full iteration of a large swarm on the reading side.
+BROADCAST_DEPTH = 1000
+BROADCAST_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=BROADCAST_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)

@@ -1,0 +1,405 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Scenarios: the world, target, start region, obstacles and method parameters of a run.
+
+Pure module: standard library, numpy and PyYAML. A :class:`Scenario` is what a YAML file (or
+the paper's defaults) describes; :func:`resolve` turns it and a seed into concrete obstacles
+and start positions with the paper's random placement rules. Every problem raises
+:class:`ScenarioError` naming the source, the key and the bad value.
+"""
+
+from dataclasses import asdict, dataclass, field, replace
+import hashlib
+import json
+import math
+from typing import Any, Dict, Mapping, Optional, Tuple
+
+import numpy as np
+import yaml
+
+from .geometry import Point, Rectangle, World
+
+# Independent random streams of one scenario seed. Robot ``i`` uses ``[seed, i]``; these sit
+# far above any robot id so the streams never collide.
+OBSTACLE_STREAM = 1_000_000
+START_STREAM = 1_000_001
+# Bound on rejection sampling, per obstacle and per robot: impossible layouts fail, never hang.
+PLACEMENT_TRIES = 1000
+VELOCITY_CLAMPS = ('norm', 'component')
+
+
+class ScenarioError(ValueError):
+    """A scenario that cannot be loaded or cannot be realised."""
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """Everything that defines a run, with the paper's setup as the defaults.
+
+    Lengths are in world units, angles in degrees, ``max_iterations`` in PSO steps.
+    ``random_obstacles`` is ``(count, width, height)``.
+    """
+
+    width: float = 20.0
+    height: float = 20.0
+    target: Point = (18.0, 18.0)
+    start_min: Point = (0.0, 0.0)
+    start_max: Point = (2.0, 2.0)
+    robots: int = 9
+    sensor_range: float = 2.0
+    obstacles: Tuple[Rectangle, ...] = ()
+    random_obstacles: Tuple[int, float, float] = (4, 2.0, 2.0)
+    inertia: float = 1.0
+    correction_factor: float = 2.0
+    velocity_clamp: str = 'norm'
+    drift_enabled: bool = True
+    drift_angle_deg: float = 60.0
+    max_iterations: int = 500
+    seed: int = 1
+    source: str = field(default='<paper defaults>', compare=False)
+
+    def __post_init__(self):
+        """Check every value and the geometry; raise ScenarioError on the first problem."""
+        _validate(self)
+
+    @property
+    def world(self) -> World:
+        """Return the world rectangle."""
+        return World(self.width, self.height)
+
+    @property
+    def v_max(self) -> float:
+        """Return the maximum speed [units/iteration], half the sensor range (eq. 4)."""
+        return 0.5 * self.sensor_range
+
+    @property
+    def completion_radius(self) -> float:
+        """Return the paper's completion distance to the target [units]."""
+        return 0.5 * self.sensor_range
+
+    def with_overrides(self, **changes: Any) -> 'Scenario':
+        """Return a copy with the given fields replaced (None values are ignored)."""
+        changes = {key: value for key, value in changes.items() if value is not None}
+        return replace(self, **changes) if changes else self
+
+
+@dataclass(frozen=True)
+class ResolvedScenario:
+    """A scenario made concrete for one seed: every obstacle and start position fixed."""
+
+    scenario: Scenario
+    obstacles: Tuple[Rectangle, ...]
+    starts: Tuple[Point, ...]
+
+    def to_dict(self) -> Dict[str, Any]:
+        """Return the resolved scenario in the YAML format, with explicit obstacles."""
+        s = self.scenario
+        return {
+            'world': {'width': s.width, 'height': s.height},
+            'target': list(s.target),
+            'start_region': {'min': list(s.start_min), 'max': list(s.start_max)},
+            'robots': s.robots,
+            'sensor_range': s.sensor_range,
+            'obstacles': [{'min': [r.min_x, r.min_y], 'max': [r.max_x, r.max_y]}
+                          for r in self.obstacles],
+            'random_obstacles': {'count': 0, 'size': list(s.random_obstacles[1:])},
+            'pso': {'inertia': s.inertia, 'correction_factor': s.correction_factor,
+                    'velocity_clamp': s.velocity_clamp},
+            'drift': {'enabled': s.drift_enabled, 'angle_deg': s.drift_angle_deg},
+            'max_iterations': s.max_iterations,
+            'seed': s.seed,
+            'starts': [list(p) for p in self.starts],
+        }
+
+    def digest(self) -> str:
+        """Return a short hash of the resolved scenario, equal on every host."""
+        text = json.dumps(self.to_dict(), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+# ---------------------------------------------------------------- validation
+
+def _fail(scenario: Scenario, key: str, problem: str, value: Any) -> None:
+    raise ScenarioError(f'{scenario.source}: {key}: {problem} (got {value!r})')
+
+
+def _validate(s: Scenario) -> None:
+    for key, value in (('world.width', s.width), ('world.height', s.height),
+                       ('sensor_range', s.sensor_range)):
+        if not (math.isfinite(value) and value > 0):
+            _fail(s, key, 'must be a positive number', value)
+    world = World(s.width, s.height)
+    for key, point in (('target', s.target), ('start_region.min', s.start_min),
+                       ('start_region.max', s.start_max)):
+        if not all(math.isfinite(v) for v in point) or not world.contains(point):
+            _fail(s, key, f'must lie inside the world [0, {s.width}] x [0, {s.height}]',
+                  list(point))
+    if not (s.start_min[0] <= s.start_max[0] and s.start_min[1] <= s.start_max[1]):
+        _fail(s, 'start_region', 'min must not exceed max',
+              {'min': list(s.start_min), 'max': list(s.start_max)})
+    if s.robots < 1:
+        _fail(s, 'robots', 'must be at least 1', s.robots)
+    count, size_x, size_y = s.random_obstacles
+    if count < 0:
+        _fail(s, 'random_obstacles.count', 'must be 0 or more', count)
+    if not (size_x > 0 and size_y > 0 and math.isfinite(size_x) and math.isfinite(size_y)):
+        _fail(s, 'random_obstacles.size', 'must be two positive numbers', [size_x, size_y])
+    if count and (size_x > s.width or size_y > s.height):
+        _fail(s, 'random_obstacles.size', 'does not fit in the world', [size_x, size_y])
+    if not math.isfinite(s.inertia):
+        _fail(s, 'pso.inertia', 'must be a finite number', s.inertia)
+    if not (math.isfinite(s.correction_factor) and s.correction_factor >= 0):
+        _fail(s, 'pso.correction_factor', 'must be a number >= 0', s.correction_factor)
+    if s.velocity_clamp not in VELOCITY_CLAMPS:
+        _fail(s, 'pso.velocity_clamp', f'must be one of {", ".join(VELOCITY_CLAMPS)}',
+              s.velocity_clamp)
+    if not (0.0 < s.drift_angle_deg < 180.0):
+        _fail(s, 'drift.angle_deg', 'must lie strictly between 0 and 180 degrees',
+              s.drift_angle_deg)
+    if s.max_iterations < 1:
+        _fail(s, 'max_iterations', 'must be at least 1', s.max_iterations)
+    if s.seed < 0:
+        _fail(s, 'seed', 'must be 0 or more', s.seed)
+    start_region = (s.start_min, s.start_max)
+    for rect in s.obstacles:
+        key = f'obstacles[{rect.id}]'
+        if not world.contains_rectangle(rect):
+            _fail(s, key, 'lies (partly) outside the world', _rect_dict(rect))
+        if rect.contains(s.target):
+            _fail(s, 'target', f'lies inside obstacle {rect.id}', list(s.target))
+        if _covers(rect, start_region):
+            _fail(s, 'start_region', f'lies entirely inside obstacle {rect.id}, no robot fits',
+                  {'min': list(s.start_min), 'max': list(s.start_max)})
+
+
+def _covers(rect: Rectangle, region: Tuple[Point, Point]) -> bool:
+    (x0, y0), (x1, y1) = region
+    return rect.min_x < x0 and x1 < rect.max_x and rect.min_y < y0 and y1 < rect.max_y
+
+
+def _rect_dict(rect: Rectangle) -> Dict[str, list]:
+    return {'min': [rect.min_x, rect.min_y], 'max': [rect.max_x, rect.max_y]}
+
+
+# ---------------------------------------------------------------- resolution
+
+def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
+    """Place the random obstacles and the robots for ``seed`` (default: the scenario's).
+
+    Random obstacles are uniform inside the world, overlapping neither each other, the
+    explicit obstacles, the start region, nor the completion disk around the target. Start
+    positions are uniform in the start region and never strictly inside an obstacle.
+    """
+    if seed is not None and seed != scenario.seed:
+        scenario = replace(scenario, seed=seed)
+    seed = scenario.seed
+    obstacles = list(scenario.obstacles)
+    rng = np.random.default_rng([seed, OBSTACLE_STREAM])
+    count, size_x, size_y = scenario.random_obstacles
+    start_zone = Rectangle(-1, scenario.start_min[0], scenario.start_min[1],
+                           max(scenario.start_max[0], scenario.start_min[0] + 1e-9),
+                           max(scenario.start_max[1], scenario.start_min[1] + 1e-9))
+    for _ in range(count):
+        for _ in range(PLACEMENT_TRIES):
+            x = rng.uniform(0.0, scenario.width - size_x)
+            y = rng.uniform(0.0, scenario.height - size_y)
+            rect = Rectangle(len(obstacles), float(x), float(y),
+                             float(x + size_x), float(y + size_y))
+            if (not rect.overlaps(start_zone)
+                    and rect.distance_to(scenario.target) > scenario.completion_radius
+                    and not any(rect.overlaps(other) for other in obstacles)):
+                obstacles.append(rect)
+                break
+        else:
+            raise ScenarioError(
+                f'{scenario.source}: random_obstacles: could not place obstacle '
+                f'{len(obstacles) - len(scenario.obstacles) + 1} of {count} '
+                f'({size_x} x {size_y}) in {PLACEMENT_TRIES} tries with seed {seed}; '
+                f'use fewer or smaller obstacles (got {count})')
+    rng = np.random.default_rng([seed, START_STREAM])
+    starts = []
+    for robot in range(scenario.robots):
+        for _ in range(PLACEMENT_TRIES):
+            point = (float(rng.uniform(scenario.start_min[0], scenario.start_max[0])),
+                     float(rng.uniform(scenario.start_min[1], scenario.start_max[1])))
+            if not any(rect.contains(point) for rect in obstacles):
+                starts.append(point)
+                break
+        else:
+            raise ScenarioError(
+                f'{scenario.source}: start_region: no free start position for robot {robot} '
+                f'in {PLACEMENT_TRIES} tries (got min {list(scenario.start_min)}, '
+                f'max {list(scenario.start_max)})')
+    return ResolvedScenario(scenario, tuple(obstacles), tuple(starts))
+
+
+# ---------------------------------------------------------------- YAML
+
+_TOP_KEYS = ('world', 'target', 'start_region', 'robots', 'sensor_range', 'obstacles',
+             'random_obstacles', 'pso', 'drift', 'max_iterations', 'seed')
+_SUB_KEYS = {
+    'world': ('width', 'height'),
+    'start_region': ('min', 'max'),
+    'random_obstacles': ('count', 'size'),
+    'pso': ('inertia', 'correction_factor', 'velocity_clamp'),
+    'drift': ('enabled', 'angle_deg'),
+}
+
+
+def load_scenario(path: str) -> Scenario:
+    """Read and validate a scenario YAML file."""
+    try:
+        with open(path, encoding='utf-8') as stream:
+            text = stream.read()
+    except OSError as error:
+        raise ScenarioError(f'{path}: cannot read scenario file: {error.strerror}') from None
+    return parse_scenario(text, source=path)
+
+
+def parse_scenario(text: str, source: str = '<string>') -> Scenario:
+    """Parse and validate scenario YAML text; ``source`` names it in error messages."""
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as error:
+        mark = getattr(error, 'problem_mark', None)
+        where = f':{mark.line + 1}' if mark is not None else ''
+        problem = getattr(error, 'problem', None) or str(error).splitlines()[0]
+        raise ScenarioError(f'{source}{where}: malformed YAML: {problem}') from None
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ScenarioError(f'{source}: a scenario must be a mapping of keys '
+                            f'(got {type(data).__name__})')
+    return scenario_from_dict(data, source)
+
+
+def scenario_from_dict(data: Mapping[str, Any], source: str = '<dict>') -> Scenario:
+    """Build a Scenario from the YAML structure; missing keys take the paper's defaults."""
+    reader = _Reader(source)
+    reader.check_keys('', data, _TOP_KEYS)
+    for key, allowed in _SUB_KEYS.items():
+        if key in data:
+            reader.check_keys(key, reader.mapping(key, data[key]), allowed)
+    values: Dict[str, Any] = {'source': source}
+    world = data.get('world', {})
+    for name in ('width', 'height'):
+        if name in world:
+            values[name] = reader.number(f'world.{name}', world[name])
+    if 'target' in data:
+        values['target'] = reader.point('target', data['target'])
+    region = data.get('start_region', {})
+    if 'min' in region:
+        values['start_min'] = reader.point('start_region.min', region['min'])
+    if 'max' in region:
+        values['start_max'] = reader.point('start_region.max', region['max'])
+    for name in ('robots', 'max_iterations', 'seed'):
+        if name in data:
+            values[name] = reader.integer(name, data[name])
+    if 'sensor_range' in data:
+        values['sensor_range'] = reader.number('sensor_range', data['sensor_range'])
+    if 'obstacles' in data:
+        values['obstacles'] = reader.obstacles(data['obstacles'])
+    if 'random_obstacles' in data:
+        spec = data['random_obstacles']
+        count = reader.integer('random_obstacles.count', spec.get('count', 4))
+        size = reader.point('random_obstacles.size', spec.get('size', [2.0, 2.0]))
+        values['random_obstacles'] = (count, size[0], size[1])
+    elif 'obstacles' in data:
+        # Explicit obstacles alone mean exactly those; the paper's 4 random ones are the
+        # default only of a scenario that names no obstacles at all.
+        values['random_obstacles'] = (0, 2.0, 2.0)
+    pso = data.get('pso', {})
+    for name in ('inertia', 'correction_factor'):
+        if name in pso:
+            values[name] = reader.number(f'pso.{name}', pso[name])
+    if 'velocity_clamp' in pso:
+        values['velocity_clamp'] = reader.string('pso.velocity_clamp', pso['velocity_clamp'])
+    drift = data.get('drift', {})
+    if 'enabled' in drift:
+        values['drift_enabled'] = reader.boolean('drift.enabled', drift['enabled'])
+    if 'angle_deg' in drift:
+        values['drift_angle_deg'] = reader.number('drift.angle_deg', drift['angle_deg'])
+    return Scenario(**values)
+
+
+class _Reader:
+    """Type checks for YAML values, raising ScenarioError that names source and key."""
+
+    def __init__(self, source: str):
+        self.source = source
+
+    def fail(self, key: str, problem: str, value: Any):
+        raise ScenarioError(f'{self.source}: {key}: {problem} (got {value!r})')
+
+    def check_keys(self, prefix: str, data: Mapping[str, Any], allowed: Tuple[str, ...]):
+        for key in data:
+            if key not in allowed:
+                where = f'{prefix}.{key}' if prefix else str(key)
+                self.fail(where, f'unknown key; allowed: {", ".join(allowed)}', key)
+
+    def mapping(self, key: str, value: Any) -> Mapping[str, Any]:
+        if not isinstance(value, dict):
+            self.fail(key, 'must be a mapping', value)
+        return value
+
+    def number(self, key: str, value: Any) -> float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            self.fail(key, 'must be a number', value)
+        if not math.isfinite(value):
+            self.fail(key, 'must be a finite number', value)
+        return float(value)
+
+    def integer(self, key: str, value: Any) -> int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            self.fail(key, 'must be an integer', value)
+        return int(value)
+
+    def boolean(self, key: str, value: Any) -> bool:
+        if not isinstance(value, bool):
+            self.fail(key, 'must be true or false', value)
+        return value
+
+    def string(self, key: str, value: Any) -> str:
+        if not isinstance(value, str):
+            self.fail(key, 'must be a string', value)
+        return value
+
+    def point(self, key: str, value: Any) -> Point:
+        if not isinstance(value, (list, tuple)) or len(value) != 2:
+            self.fail(key, 'must be a list of two numbers [x, y]', value)
+        return (self.number(key, value[0]), self.number(key, value[1]))
+
+    def obstacles(self, value: Any) -> Tuple[Rectangle, ...]:
+        if not isinstance(value, list):
+            self.fail('obstacles', 'must be a list of {min: [x, y], max: [x, y]}', value)
+        rects = []
+        for index, item in enumerate(value):
+            key = f'obstacles[{index}]'
+            self.check_keys(key, self.mapping(key, item), ('min', 'max'))
+            if 'min' not in item or 'max' not in item:
+                self.fail(key, 'needs both min and max', item)
+            low = self.point(f'{key}.min', item['min'])
+            high = self.point(f'{key}.max', item['max'])
+            if not (high[0] > low[0] and high[1] > low[1]):
+                self.fail(key, 'max must exceed min in both axes (positive size)', item)
+            rects.append(Rectangle(index, low[0], low[1], high[0], high[1]))
+        return tuple(rects)
+
+
+def scenario_summary(scenario: Scenario) -> Dict[str, Any]:
+    """Return the scenario's fields as plain data (for logs and JSON)."""
+    data = asdict(scenario)
+    data['obstacles'] = [_rect_dict(rect) for rect in scenario.obstacles]
+    return data

@@ -1,0 +1,55 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Workspace-wide pytest fixtures: an isolated ROS 2 domain for every test that asks."""
+
+import itertools
+import os
+
+import pytest
+
+# Domain ids handed out to tests, one per test and never reused within a session, so no two
+# tests (nor a lingering participant of an earlier test) ever share a DDS domain. Ids 0..101
+# are the ones valid on every host; set SWARM_ROUTE_TEST_DOMAIN_BASE to shift the range when
+# two test sessions run on one machine at once.
+_DOMAIN_BASE = int(os.environ.get('SWARM_ROUTE_TEST_DOMAIN_BASE', '30'))
+_DOMAIN_LIMIT = 101
+_domain_ids = itertools.count(_DOMAIN_BASE)
+
+
+@pytest.fixture
+def ros_domain_id(monkeypatch):
+    """Return a domain id no other test uses; discovery stays on this host."""
+    domain_id = next(_domain_ids)
+    if domain_id > _DOMAIN_LIMIT:
+        pytest.fail(f'ran out of ROS domain ids (>{_DOMAIN_LIMIT}); lower '
+                    f'SWARM_ROUTE_TEST_DOMAIN_BASE={_DOMAIN_BASE}')
+    # Subprocesses inherit both; the parent passes domain_id to rclpy.init explicitly.
+    monkeypatch.setenv('ROS_DOMAIN_ID', str(domain_id))
+    monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    return domain_id
+
+
+@pytest.fixture
+def ros_context(ros_domain_id):
+    """Return a fresh, initialised rclpy Context on the test's own domain; shut down after."""
+    import rclpy
+    from rclpy.context import Context
+
+    context = Context()
+    rclpy.init(context=context, domain_id=ros_domain_id)
+    try:
+        yield context
+    finally:
+        context.try_shutdown()

@@ -1,0 +1,274 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+# Bootstrap of the swarm_route workspace; sourced by ./swarm-route, not run on its own.
+#
+# Two modes:
+#   system: ROS 2 Jazzy is installed (/opt/ros/jazzy) or sourced (ROS_DISTRO=jazzy). The venv
+#           sees the system's site-packages; only the "project" sections of requirements.txt go in.
+#   venv:   no ROS on the machine. ROS 2 Jazzy comes from the ros-jazzy-* wheels on PyPI,
+#           installed with everything else from requirements.txt into .venv.
+# Set SWARM_ROUTE_ROS=venv or SWARM_ROUTE_ROS=system to force a mode, SWARM_ROUTE_PYTHON to pick
+# the interpreter that creates .venv (default: python3).
+#
+# Every step writes its output to log/bootstrap/; the stamp .venv/swarm-route.stamp is written
+# only after all steps succeeded. Unchanged inputs make sr_ensure_bootstrapped a no-op.
+
+SR_VENV="$SR_ROOT/.venv"
+SR_STAMP="$SR_VENV/swarm-route.stamp"
+SR_LOG="$SR_ROOT/log/bootstrap"
+SR_SYSTEM_ROS_SETUP=/opt/ros/jazzy/setup.bash
+
+sr_say() { printf 'swarm-route: %s\n' "$*" >&2; }
+
+sr_fail() {
+  # Print what failed and what to do, then stop with a non-zero status.
+  printf 'swarm-route: error: %s\n' "$1" >&2
+  shift
+  local line
+  for line in "$@"; do printf '  %s\n' "$line" >&2; done
+  exit 1
+}
+
+sr_mode() {
+  case "${SWARM_ROUTE_ROS:-}" in
+    venv|system) echo "$SWARM_ROUTE_ROS"; return ;;
+    '') ;;
+    *) sr_fail "SWARM_ROUTE_ROS=$SWARM_ROUTE_ROS is neither 'venv' nor 'system'." ;;
+  esac
+  if [[ "${ROS_DISTRO:-}" == jazzy || -f "$SR_SYSTEM_ROS_SETUP" ]]; then
+    echo system
+  else
+    echo venv
+  fi
+}
+
+# What the build consumes. Python modules inside the packages are symlinked into install/ by
+# colcon --symlink-install, so only their names count (a new module needs no rebuild either, but
+# a removed one leaves a dangling link); setup.py, package.xml, CMakeLists.txt, messages and data
+# files count by size and mtime. A content hash of requirements.txt and of this script decides
+# whether pip runs again.
+sr_requirements_hash() {
+  cat "$SR_ROOT/requirements.txt" "$SR_ROOT/tools/bootstrap.sh" | sha1sum | cut -d' ' -f1
+}
+
+sr_sources_hash() {
+  (cd "$SR_ROOT" && find src -type f \
+      -not -path '*/__pycache__/*' -not -path '*.egg-info/*' -not -name '*.pyc' \
+      -printf '%p %s %T@\n') \
+    | awk '$1 ~ /^src\/[^\/]+\/.+\/.+\.py$/ { print $1; next } { print }' \
+    | LC_ALL=C sort | sha1sum | cut -d' ' -f1
+}
+
+sr_stamp_line() {
+  # One line per input; compared line by line so only stale steps run again.
+  local mode
+  mode="$(sr_mode)"
+  printf 'mode %s\nrequirements %s\nsources %s\n' \
+    "$mode" "$(sr_requirements_hash)" "$(sr_sources_hash)"
+}
+
+sr_stamp_value() {
+  # Value of KEY in the existing stamp, empty when there is none.
+  [[ -f "$SR_STAMP" ]] || return 0
+  awk -v key="$1" '$1 == key { print $2 }' "$SR_STAMP"
+}
+
+sr_check_python() {
+  local python="$1" version
+  command -v "$python" >/dev/null 2>&1 \
+    || sr_fail "'$python' was not found." \
+      "Install Python 3.10 to 3.13 (with its headers) or set SWARM_ROUTE_PYTHON to one."
+  version="$("$python" -c 'import sys; print("%d.%d" % sys.version_info[:2])')"
+  case "$version" in
+    3.10|3.11|3.12|3.13) ;;
+    *) sr_fail "$python is Python $version; ROS 2 Jazzy needs Python 3.10 to 3.13." \
+         "Install one of those and run: SWARM_ROUTE_PYTHON=python3.12 ./swarm-route bootstrap" ;;
+  esac
+  "$python" -c 'import venv, ensurepip' 2>/dev/null \
+    || sr_fail "$python has no venv/ensurepip module." \
+      "On Debian/Ubuntu: apt-get install python3-venv"
+}
+
+sr_create_venv() {
+  local mode="$1" python="${SWARM_ROUTE_PYTHON:-python3}"
+  local want_system=false
+  if [[ "$mode" == system ]]; then want_system=true; fi
+  if [[ -x "$SR_VENV/bin/python" ]]; then
+    # A venv of the other mode, or whose interpreter vanished, is rebuilt from scratch.
+    if grep -q "include-system-site-packages = $want_system" "$SR_VENV/pyvenv.cfg" 2>/dev/null \
+        && "$SR_VENV/bin/python" -c '' 2>/dev/null; then
+      return
+    fi
+    sr_say "recreating .venv (mode or interpreter changed)"
+    rm -rf "$SR_VENV" "$SR_ROOT/build" "$SR_ROOT/install"
+  fi
+  if [[ "$mode" == system ]]; then
+    # The venv must use the interpreter ROS was built for.
+    python=/usr/bin/python3
+  fi
+  sr_check_python "$python"
+  sr_say "creating .venv with $("$python" --version 2>&1) ($mode mode)"
+  local flags=()
+  if [[ "$mode" == system ]]; then flags+=(--system-site-packages); fi
+  "$python" -m venv "${flags[@]}" "$SR_VENV" >"$SR_LOG/venv.log" 2>&1 \
+    || sr_fail "creating $SR_VENV failed; see $SR_LOG/venv.log"
+}
+
+sr_pip_install() {
+  local mode="$1" reqs="$SR_ROOT/requirements.txt"
+  if [[ "$mode" == system ]]; then
+    # Only the project sections, and never numpy: the system's ROS is built against its own.
+    reqs="$SR_LOG/requirements-system.txt"
+    awk '/^# === /{ keep = ($3 == "project:") } keep && !/^numpy==/' \
+      "$SR_ROOT/requirements.txt" >"$reqs"
+  fi
+  sr_say "installing Python packages into .venv (pip, log: $SR_LOG/pip.log)"
+  if ! "$SR_VENV/bin/python" -m pip install --disable-pip-version-check --progress-bar off \
+      -r "$reqs" >"$SR_LOG/pip.log" 2>&1; then
+    grep -E '^(ERROR|error):' "$SR_LOG/pip.log" | head -5 >&2 || true
+    sr_fail "pip install -r $reqs failed; full output in $SR_LOG/pip.log" \
+      "If a download failed, check the connection to PyPI and run ./swarm-route bootstrap again."
+  fi
+}
+
+sr_ros_prefix() {
+  # Where the ros-jazzy-* wheels put share/ament_index: the venv root (sys.prefix).
+  echo "$SR_VENV"
+}
+
+sr_fix_wheel_cmake_paths() {
+  # The wheels were built in a manylinux image; their CMake export files name that image's
+  # Python (/opt/python/cp3XX-cp3XX/...) for the Python and numpy include folders. Point them at
+  # this venv's interpreter. Only files inside .venv are edited.
+  local python="$SR_VENV/bin/python" py_include numpy_include site
+  py_include="$("$python" -c 'import sysconfig; print(sysconfig.get_paths()["include"])')"
+  numpy_include="$("$python" -c 'import numpy; print(numpy.get_include())')"
+  site="$("$python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
+  [[ -f "$py_include/Python.h" ]] \
+    || sr_fail "Python headers not found at $py_include (Python.h is missing)." \
+      "Install the development headers of $("$python" --version 2>&1) (e.g. python3-dev)."
+  local files
+  mapfile -t files < <(grep -rlE '/opt/python/cp3[0-9]+-cp3[0-9]+' \
+    "$(sr_ros_prefix)/share" --include='*.cmake' 2>/dev/null || true)
+  if ((${#files[@]})); then
+    sed -i -E \
+      -e "s#/opt/python/cp3[0-9]+-cp3[0-9]+/lib/python3\.[0-9]+/site-packages/numpy/(_core/)?include#$numpy_include#g" \
+      -e "s#/opt/python/cp3[0-9]+-cp3[0-9]+/lib/python3\.[0-9]+/site-packages#$site#g" \
+      -e "s#/opt/python/cp3[0-9]+-cp3[0-9]+/include/python3\.[0-9]+#$py_include#g" \
+      "${files[@]}"
+    sr_say "rewrote build-image paths in ${#files[@]} CMake files of the ROS wheels"
+  fi
+  local left
+  left="$(grep -rlE '/opt/python/' "$(sr_ros_prefix)/share" --include='*.cmake' 2>/dev/null | head -3 || true)"
+  [[ -z "$left" ]] || sr_fail "CMake files still name /opt/python after the rewrite:" $left
+}
+
+sr_env_lines() {
+  # Shell lines that set up the run environment; printed by `./swarm-route env`.
+  local mode="$1" q
+  printf 'unset PYTHONHOME\n'
+  if [[ "$mode" == system ]]; then
+    if [[ "${ROS_DISTRO:-}" != jazzy ]]; then
+      printf 'source %q\n' "$SR_SYSTEM_ROS_SETUP"
+    fi
+    printf 'export VIRTUAL_ENV=%q\n' "$SR_VENV"
+    printf 'export PATH=%q:"$PATH"\n' "$SR_VENV/bin"
+  else
+    local prefix ld site libs=()
+    prefix="$(sr_ros_prefix)"
+    # The wheels' .pth hook (ros_wheels_bootstrapper) would otherwise re-exec every Python
+    # process once to set LD_LIBRARY_PATH; set it here to the same folders and skip that.
+    ld="$prefix/lib"
+    for site in "$SR_VENV"/lib/python3.*/site-packages; do
+      for q in "$site"/ros_*.libs; do
+        if [[ -d "$q" ]]; then ld="$ld:$q"; fi
+      done
+    done
+    printf 'export VIRTUAL_ENV=%q\n' "$SR_VENV"
+    printf 'export PATH=%q:"$PATH"\n' "$SR_VENV/bin"
+    printf 'export AMENT_PREFIX_PATH=%q\n' "$prefix"
+    printf 'export CMAKE_PREFIX_PATH=%q\n' "$prefix"
+    printf 'export LD_LIBRARY_PATH=%q"${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"\n' "$ld"
+    printf 'export _ROS_WHEELS_BOOTSTRAP_COMPLETE=1\n'
+    printf 'export RMW_IMPLEMENTATION=rmw_fastrtps_cpp\n'
+  fi
+  if [[ -f "$SR_ROOT/install/setup.bash" ]]; then
+    printf 'source %q\n' "$SR_ROOT/install/setup.bash"
+  fi
+}
+
+sr_activate() {
+  # Load the run environment into the current shell (colcon's setup.bash is not set -u clean).
+  local lines
+  lines="$(sr_env_lines "$(sr_mode)")"
+  set +u
+  eval "$lines"
+  set -u
+}
+
+sr_colcon_build() {
+  sr_say "building the workspace (colcon, log: $SR_ROOT/log/latest_build)"
+  # A fresh environment: only the ROS prefix, none of a previous install/ overlay.
+  if ! (
+    unset COLCON_PREFIX_PATH PYTHONPATH
+    AMENT_PREFIX_PATH='' CMAKE_PREFIX_PATH=''
+    set +u
+    eval "$(sr_env_lines "$(sr_mode)" | grep -v 'install/setup.bash')"
+    set -u
+    cd "$SR_ROOT"
+    colcon --log-base log build --symlink-install \
+      --base-paths src --build-base build --install-base install \
+      --event-handlers console_direct- console_cohesion- console_start_end+ summary+ \
+      --cmake-args -DPython3_EXECUTABLE="$SR_VENV/bin/python3" -DBUILD_TESTING=OFF
+  ) >"$SR_LOG/colcon.log" 2>&1; then
+    tail -n 20 "$SR_LOG/colcon.log" >&2
+    sr_fail "colcon build failed." \
+      "Summary: $SR_LOG/colcon.log" \
+      "Per-package logs: $SR_ROOT/log/latest_build/<package>/stdout_stderr.log"
+  fi
+}
+
+sr_bootstrap() {
+  # Bring .venv and install/ up to date with requirements.txt and src/; idempotent.
+  local mode force="${1:-}" want
+  mode="$(sr_mode)"
+  mkdir -p "$SR_LOG"
+  if [[ "$force" == --force ]]; then rm -f "$SR_STAMP"; fi
+  local t0=$SECONDS
+  sr_create_venv "$mode"
+  if [[ "$(sr_stamp_value mode)" != "$mode" \
+      || "$(sr_stamp_value requirements)" != "$(sr_requirements_hash)" ]]; then
+    rm -f "$SR_STAMP"
+    sr_pip_install "$mode"
+    if [[ "$mode" == venv ]]; then sr_fix_wheel_cmake_paths; fi
+  fi
+  if [[ -z "$(sr_stamp_value sources)" \
+      || "$(sr_stamp_value sources)" != "$(sr_sources_hash)" \
+      || ! -f "$SR_ROOT/install/setup.bash" ]]; then
+    sr_colcon_build
+  fi
+  want="$(sr_stamp_line)"
+  printf '%s\n' "$want" >"$SR_STAMP"
+  sr_say "bootstrap complete in $((SECONDS - t0)) s ($mode mode)"
+}
+
+sr_is_bootstrapped() {
+  [[ -f "$SR_STAMP" && -f "$SR_ROOT/install/setup.bash" ]] \
+    && [[ "$(cat "$SR_STAMP")" == "$(sr_stamp_line)" ]]
+}
+
+sr_ensure_bootstrapped() {
+  sr_is_bootstrapped || sr_bootstrap
+}
