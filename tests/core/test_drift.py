@@ -16,12 +16,12 @@
 
 import math
 
+import numpy as np
 import pytest
 from swarm_route_robot.drift import circular_drift, drift_points
 from swarm_route_robot.particle import (Avoidance, initial_state, MethodParameters,
                                         ParticleState, step)
 from swarm_route_world.geometry import Rectangle, World
-import numpy as np
 
 WORLD = World(20.0, 20.0)
 # The obstacle [2, 4] x [2, 4]; the robot at P = (1, 2) sits 1 unit left of its lower-left
@@ -91,8 +91,8 @@ def test_drift_chord_is_2_r_sin_half_angle(angle_deg):
 
 
 def _params(**changes):
-    base = dict(target=(18.0, 18.0), world=WORLD, v_max=1.0, inertia=1.0,
-                correction_factor=0.0, drift_angle_deg=90.0)
+    base = {'target': (18.0, 18.0), 'world': WORLD, 'v_max': 1.0, 'inertia': 1.0,
+            'correction_factor': 0.0, 'drift_angle_deg': 90.0}
     base.update(changes)
     return MethodParameters(**base)
 

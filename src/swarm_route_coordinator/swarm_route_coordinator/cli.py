@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Command-line front end of ``./swarm-route``: ``simulate`` and the other subcommands.
+"""
+Command-line front end of ``./swarm-route``: ``simulate`` and the other subcommands.
 
 Exit status: 0 complete, 1 not complete (``max_iterations`` ran out, or the run failed),
 2 bad input (one line on stderr naming the problem, never a traceback).
@@ -177,11 +178,11 @@ def _make_folder(path: str) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     """Return the parser of every subcommand."""
-    parser = _Parser(prog='swarm-route', description=__doc__.splitlines()[0])
+    parser = _Parser(prog='swarm-route', description=__doc__.strip().splitlines()[0])
     commands = parser.add_subparsers(dest='command', metavar='COMMAND', parser_class=_Parser)
     commands.required = True
     simulate = commands.add_parser(
-        'simulate', help='run the paper\'s method headless (no ROS), print a summary')
+        'simulate', help="run the paper's method headless (no ROS), print a summary")
     add_scenario_arguments(simulate)
     simulate.set_defaults(handler=simulate_command)
     run = commands.add_parser(

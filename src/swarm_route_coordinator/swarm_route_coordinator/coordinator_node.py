@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The coordinator node: runs the lock-step, tracks the global best, declares the outcome.
+"""
+The coordinator node: runs the lock-step, tracks the global best, declares the outcome.
 
 It waits (WAITING) until every expected robot has broadcast its initial state, then
 publishes ``/swarm/status`` iteration 1 RUNNING with the global best. Each time it holds the

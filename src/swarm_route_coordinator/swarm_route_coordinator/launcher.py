@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Starting the swarm: world, coordinator and N robots, as processes or in one process.
+"""
+Starting the swarm: world, coordinator and N robots, as processes or in one process.
 
 :func:`swarm_nodes` says which nodes a scenario needs and with which parameters; the same
 description starts them as ``ros2 run``-style processes or as nodes on one executor.
@@ -186,7 +187,8 @@ def _in_process_nodes(nodes: List[NodeSpec], context) -> list:
 def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bool,
               log_dir: str, deadlines: Optional[Deadlines] = None,
               domain_id: Optional[int] = None) -> RunRecord:
-    """Run the swarm until COMPLETE or FAILED and return what the monitor recorded.
+    """
+    Run the swarm until COMPLETE or FAILED and return what the monitor recorded.
 
     Raises LaunchError if an essential node (world, coordinator) exits before the end,
     ParameterError if a node refuses its parameters.

@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Metrics of a run: path lengths, ground-truth violations, and optimal-route bounds.
+"""
+Metrics of a run: path lengths, ground-truth violations, and optimal-route bounds.
 
 Pure module: standard library only. Violations are measured against the real obstacles,
 which the robots never see directly.
@@ -47,7 +48,8 @@ def count_crossings(routes: Sequence[Sequence[Point]], obstacles: Sequence[Recta
 
 
 def min_robot_distance(routes: Sequence[Sequence[Point]]) -> float:
-    """Return the smallest distance between two robots at the same iteration [units].
+    """
+    Return the smallest distance between two robots at the same iteration [units].
 
     Routes may differ in length (a robot dropped midway); each iteration compares the robots
     that have a position then. Infinity for a single robot.
@@ -70,7 +72,8 @@ def lower_bound_iterations(starts: Sequence[Point], target: Point, completion_ra
 
 def shortest_route_length(start: Point, target: Point,
                           obstacles: Sequence[Rectangle]) -> float:
-    """Return the length of the shortest obstacle-free route from ``start`` to ``target``.
+    """
+    Return the length of the shortest obstacle-free route from ``start`` to ``target``.
 
     Dijkstra over the visibility graph of the start, the target and the obstacles' corners
     (corners inside another obstacle are left out); a segment is free if it crosses no

@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The run monitor node: listens to the swarm and rebuilds the run from its messages.
+"""
+The run monitor node: listens to the swarm and rebuilds the run from its messages.
 
 It reads only ``/swarm/broadcast`` and ``/swarm/status``, exactly what ``ros2 topic echo``
 or a bag would show, and turns them into the same :class:`RunRecord` as the headless

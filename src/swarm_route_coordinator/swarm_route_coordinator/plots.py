@@ -17,13 +17,13 @@
 from typing import Any, Dict
 
 import matplotlib
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.patches import Circle, Rectangle  # noqa: E402
+from matplotlib.patches import Circle, Rectangle
 
 
 def plot_routes(result: Dict[str, Any], path: str) -> None:
     """Write a PNG of the obstacles, start region, target and every robot's route."""
+    matplotlib.use('Agg')   # files only: no display needed
+    import matplotlib.pyplot as plt
     scenario = result['scenario']
     width, height = scenario['world']['width'], scenario['world']['height']
     figure, axes = plt.subplots(figsize=(7, 7), dpi=110)

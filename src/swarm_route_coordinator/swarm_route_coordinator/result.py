@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""A finished run as one record, and its JSON result and text summary.
+"""
+A finished run as one record, and its JSON result and text summary.
 
 Pure module: standard library only. The headless simulator and the ROS 2 run both fill a
 :class:`RunRecord`, so both write the very same JSON.
@@ -32,7 +33,8 @@ from .metrics import (count_crossings, count_inside, longest_step, lower_bound_i
 
 @dataclass
 class RunRecord:
-    """What happened in a run.
+    """
+    What happened in a run.
 
     ``routes[i]`` is robot ``i``'s positions from iteration 0; ``avoidance[i][k]`` is what
     its step ``k + 1`` did; ``lost`` maps a dropped robot to ``(iteration, reason)``.

@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The headless simulator: the lock-step iteration in one loop over the pure functions.
+"""
+The headless simulator: the lock-step iteration in one loop over the pure functions.
 
 Pure module: standard library and numpy. What a robot knows at step ``k`` is what was
 sensed or broadcast up to step ``k - 1``, exactly as in the distributed system.

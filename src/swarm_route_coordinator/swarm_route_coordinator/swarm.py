@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Swarm bookkeeping: the global best and the completion criterion.
+"""
+Swarm bookkeeping: the global best and the completion criterion.
 
 Pure module: standard library only. Works on the robot package's ``ParticleState`` records,
 whether they come from the headless simulator or from decoded broadcasts.

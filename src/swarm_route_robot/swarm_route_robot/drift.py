@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The paper's circular drift (section III): sidestep an obstacle around its nearest corner.
+"""
+The paper's circular drift (section III): sidestep an obstacle around its nearest corner.
 
 Pure module: standard library only (plus the world package's pure geometry).
 """
@@ -26,7 +27,8 @@ from swarm_route_world.geometry import distance, Point, Rectangle, World
 
 @dataclass(frozen=True)
 class DriftChoice:
-    """The outcome of one circular drift.
+    """
+    The outcome of one circular drift.
 
     ``point`` is where the robot goes, or None when both points on the circle are blocked
     (the robot stays put). ``corner`` is the circle's centre, ``candidates`` the two points
@@ -41,7 +43,8 @@ class DriftChoice:
 
 
 def drift_points(position: Point, corner: Point, angle_rad: float) -> Tuple[Point, Point]:
-    """Return the two points on the circle about ``corner`` through ``position``.
+    """
+    Return the two points on the circle about ``corner`` through ``position``.
 
     They lie at ``+angle_rad`` (counter-clockwise) and ``-angle_rad`` from the robot's angle
     about the corner; each is a chord of length ``2 r sin(angle / 2)`` away from the robot.
@@ -57,7 +60,8 @@ def drift_points(position: Point, corner: Point, angle_rad: float) -> Tuple[Poin
 
 def circular_drift(position: Point, obstacle: Rectangle, known_obstacles: Sequence[Rectangle],
                    angle_rad: float, world: World) -> DriftChoice:
-    """Drift around ``obstacle``'s corner nearest to ``position`` by ``angle_rad`` (eq. 5).
+    """
+    Drift around ``obstacle``'s corner nearest to ``position`` by ``angle_rad`` (eq. 5).
 
     Of the two points on the circle, prefer the one whose summed distance to the obstacle's
     other three corners is larger (ties go to the counter-clockwise one); if it lies strictly

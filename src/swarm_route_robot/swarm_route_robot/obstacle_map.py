@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""What a robot knows of the unknown space: the obstacles it sensed or heard of.
+"""
+What a robot knows of the unknown space: the obstacles it sensed or heard of.
 
 Pure module: standard library only.
 """

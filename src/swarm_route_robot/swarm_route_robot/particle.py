@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""One robot as a PSO particle: its state, its initial state, and one lock-step move.
+"""
+One robot as a PSO particle: its state, its initial state, and one lock-step move.
 
 Pure module: standard library and numpy. A step takes everything it depends on as
 arguments (state, global best, known obstacles, parameters, generator) and returns new
@@ -28,7 +29,7 @@ import numpy as np
 from swarm_route_world.geometry import first_containing, Point, Rectangle, World
 
 from .drift import circular_drift
-from .pso import clamp_velocity, CLAMP_NORM, fitness, initial_velocity, update_velocity
+from .pso import CLAMP_NORM, clamp_velocity, fitness, initial_velocity, update_velocity
 
 
 class Avoidance(enum.IntEnum):
@@ -106,7 +107,8 @@ def initial_state(robot_id: int, start: Point, params: MethodParameters,
 def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rectangle],
          params: MethodParameters,
          rng: np.random.Generator) -> Tuple[ParticleState, StepOutcome]:
-    """Move one robot by one PSO step, drifting if the candidate is in a known obstacle.
+    """
+    Move one robot by one PSO step, drifting if the candidate is in a known obstacle.
 
     The velocity after the step is the move actually made: the clamped PSO velocity for a
     free move, the chord for a drift (it may exceed ``v_max``, as in the paper), the clipped

@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The paper's PSO: fitness (eq. 1), velocity update (eqs. 2-3) and the speed clamp (eq. 4).
+"""
+The paper's PSO: fitness (eq. 1), velocity update (eqs. 2-3) and the speed clamp (eq. 4).
 
 Pure module: standard library and numpy. Points and velocities are ``(x, y)`` tuples in world
 units and units/iteration.
@@ -30,7 +31,8 @@ CLAMP_COMPONENT = 'component'
 
 
 def fitness(position: Vector, target: Vector) -> float:
-    """Return the Euclidean distance [units] from ``position`` to ``target`` (eq. 1).
+    """
+    Return the Euclidean distance [units] from ``position`` to ``target`` (eq. 1).
 
     Lower is better: the paper's text and eq. 1 agree on that; its step (iii) says
     "greater", which contradicts both.
@@ -39,7 +41,8 @@ def fitness(position: Vector, target: Vector) -> float:
 
 
 def clamp_velocity(velocity: Vector, v_max: float, mode: str = CLAMP_NORM) -> Vector:
-    """Limit ``velocity`` [units/iteration] to ``v_max``.
+    """
+    Limit ``velocity`` [units/iteration] to ``v_max``.
 
     ``norm`` (the paper's reason for eq. 4: no step longer than half the sensor range) scales
     the vector down to length ``v_max``; ``component`` clips each component to
@@ -67,7 +70,8 @@ def initial_velocity(v_max: float, mode: str, rng: np.random.Generator) -> Vecto
 def update_velocity(velocity: Vector, position: Vector, personal_best: Vector,
                     global_best: Vector, inertia: float, correction_factor: float,
                     rng: np.random.Generator) -> Vector:
-    """Return eq. 2's next velocity, unclamped.
+    """
+    Return eq. 2's next velocity, unclamped.
 
     ``v' = w v + cf r1 (pbest - P) + cf r2 (gbest - P)`` with ``r1, r2 ~ U(0, 1)`` drawn
     in that order from ``rng``, one scalar each (the paper's ``rand()``).

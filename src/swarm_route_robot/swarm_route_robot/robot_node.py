@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The robot node: one PSO particle of the swarm, in namespace ``robot_<id>``.
+"""
+The robot node: one PSO particle of the swarm, in namespace ``robot_<id>``.
 
 It starts knowing no obstacle. It senses through ``/world/sense`` (asynchronously, never
 blocking a callback), learns what the others discovered from ``/swarm/broadcast``, and
@@ -31,7 +32,7 @@ from swarm_route_msgs.srv import Sense
 from swarm_route_world.conversions import msg_to_point, msg_to_rectangle, point_to_msg
 from swarm_route_world.geometry import Rectangle, World
 from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FRAME_ID,
-                                          LATCHED_QOS, ROBOT_NODE, robot_namespace,
+                                          LATCHED_QOS, robot_namespace, ROBOT_NODE,
                                           SENSE_SERVICE, STATUS_TOPIC)
 from swarm_route_world.node_main import run_node
 from swarm_route_world.parameters import declare, require
@@ -80,7 +81,7 @@ class RobotNode(Node):
     def __init__(self, **kwargs):
         """Declare parameters, set up the initial state, then sense at the start."""
         super().__init__(ROBOT_NODE, **kwargs)
-        self.robot_id = declare(self, 'robot_id', 0, 'this robot\'s id [-]', 0)
+        self.robot_id = declare(self, 'robot_id', 0, "this robot's id [-]", 0)
         start = declare(self, 'start', [1.0, 1.0], 'start position [units]')
         seed = declare(self, 'seed', 1, 'scenario seed; the robot draws from [seed, id] [-]',
                        0)
@@ -117,10 +118,10 @@ class RobotNode(Node):
         self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback, LATCHED_QOS)
         self._sense_client = self.create_client(Sense, SENSE_SERVICE)
         self._timer = self.create_timer(0.1, self.watchdog_callback)
+        drift = f'{self.params.drift_angle_deg:g} deg' if self.params.drift_enabled else 'off'
         self.get_logger().info(
-            f'robot {self.robot_id} ready at ({start[0]:.3f}, {start[1]:.3f}), '
-            f'drift {"%g deg" % self.params.drift_angle_deg if self.params.drift_enabled else "off"}'
-            f', v_max {self.params.v_max:g}')
+            f'robot {self.robot_id} ready at ({start[0]:.3f}, {start[1]:.3f}), drift {drift}, '
+            f'v_max {self.params.v_max:g}')
 
     # ------------------------------------------------------------ sensing
 

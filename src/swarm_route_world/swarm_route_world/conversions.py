@@ -38,7 +38,8 @@ def rectangle_to_msg(rect: Rectangle) -> Obstacle:
 
 
 def msg_to_rectangle(msg: Obstacle) -> Rectangle:
-    """Return the rectangle of an Obstacle message.
+    """
+    Return the rectangle of an Obstacle message.
 
     Raises ValueError if the corners are not those of an axis-aligned rectangle in the
     message's order (lower-left, lower-right, upper-right, upper-left).

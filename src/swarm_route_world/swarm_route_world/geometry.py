@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Planar geometry of the swarm's world: points, axis-aligned rectangles, sensing.
+"""
+Planar geometry of the swarm's world: points, axis-aligned rectangles, sensing.
 
 Pure module: standard library only. Points are ``(x, y)`` tuples in world units.
 An obstacle's *interior* is the open rectangle; its boundary is free space, so a robot may
@@ -30,7 +31,7 @@ Point = Tuple[float, float]
 class Rectangle:
     """An axis-aligned obstacle ``[min_x, max_x] x [min_y, max_y]`` [units] with an id."""
 
-    id: int
+    id: int  # noqa: A003, the paper and the messages call it id
     min_x: float
     min_y: float
     max_x: float
@@ -70,7 +71,8 @@ class Rectangle:
                 and self.min_y < other.max_y and other.min_y < self.max_y)
 
     def crossed_by(self, start: Point, end: Point) -> bool:
-        """Return True if the segment ``start``-``end`` passes through the interior.
+        """
+        Return True if the segment ``start``-``end`` passes through the interior.
 
         Liang-Barsky clipping against the closed rectangle, then a check that the clipped
         piece is not just a touch of the boundary (its midpoint must be strictly inside).

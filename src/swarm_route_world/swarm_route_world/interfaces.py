@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The swarm's ROS 2 names and QoS profiles, defined once for every node and tool.
+"""
+The swarm's ROS 2 names and QoS profiles, defined once for every node and tool.
 
 Swarm-wide channels are absolute names; per-robot topics are relative to the robot's
 namespace ``robot_<id>``. Publisher and subscriber of a channel use the same profile.

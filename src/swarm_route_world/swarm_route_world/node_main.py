@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The ``main()`` shared by the swarm's node executables.
+"""
+The ``main()`` shared by the swarm's node executables.
 
 Spins a node until it reports ``finished`` (robots and the coordinator end with the run; the
 world runs until shutdown), turns bad parameters into one error line and exit status 2,

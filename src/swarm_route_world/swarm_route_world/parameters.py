@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Declaring node parameters the same way in every node: described, ranged, read-only.
+"""
+Declaring node parameters the same way in every node: described, ranged, read-only.
 
 The swarm's parameters fix a run (its scenario, a robot's start, the method's knobs), so
 they are read-only: a change at runtime is refused with a reason instead of silently
@@ -34,7 +35,8 @@ class ParameterError(ValueError):
 
 def declare(node: Node, name: str, default: Any, description: str,
             low: Optional[float] = None, high: Optional[float] = None) -> Any:
-    """Declare a read-only parameter with ``description`` (unit in brackets) and a range.
+    """
+    Declare a read-only parameter with ``description`` (unit in brackets) and a range.
 
     ``low``/``high`` become the descriptor's inclusive range (integer or floating point
     after the type of ``default``). Return the value; raise ParameterError if it is out of

@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Scenarios: the world, target, start region, obstacles and method parameters of a run.
+"""
+Scenarios: the world, target, start region, obstacles and method parameters of a run.
 
 Pure module: standard library, numpy and PyYAML. A :class:`Scenario` is what a YAML file (or
 the paper's defaults) describes; :func:`resolve` turns it and a seed into concrete obstacles
@@ -46,7 +47,8 @@ class ScenarioError(ValueError):
 
 @dataclass(frozen=True)
 class Scenario:
-    """Everything that defines a run, with the paper's setup as the defaults.
+    """
+    Everything that defines a run, with the paper's setup as the defaults.
 
     Lengths are in world units, angles in degrees, ``max_iterations`` in PSO steps.
     ``random_obstacles`` is ``(count, width, height)``.
@@ -196,7 +198,8 @@ def _rect_dict(rect: Rectangle) -> Dict[str, list]:
 # ---------------------------------------------------------------- resolution
 
 def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
-    """Place the random obstacles and the robots for ``seed`` (default: the scenario's).
+    """
+    Place the random obstacles and the robots for ``seed`` (default: the scenario's).
 
     Random obstacles are uniform inside the world, overlapping neither each other, the
     explicit obstacles, the start region, nor the completion disk around the target. Start

@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""SIGTERM handled like Ctrl-C, so that ``finally`` blocks run on both.
+"""
+SIGTERM handled like Ctrl-C, so that ``finally`` blocks run on both.
 
 Pure module: standard library only.
 """

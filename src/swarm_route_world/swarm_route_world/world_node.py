@@ -12,7 +12,8 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The world simulator node: ground truth, obstacle sensing, violation accounting.
+"""
+The world simulator node: ground truth, obstacle sensing, violation accounting.
 
 Serves ``/world/sense`` (robots learn obstacles only through it and each other), publishes
 the ground-truth obstacles latched on ``/world/obstacles`` (for visualisation and checking,
