@@ -171,7 +171,8 @@ def stop_processes(children: List[Child]) -> None:
                 pass
 
 
-def _in_process_nodes(nodes: List[NodeSpec], context) -> list:
+def create_nodes(nodes: List[NodeSpec], context) -> list:
+    """Create every node in this process, bound to ``context``."""
     from swarm_route_coordinator.coordinator_node import CoordinatorNode
     from swarm_route_robot.robot_node import RobotNode
     from swarm_route_world.world_node import WorldNode
@@ -208,7 +209,7 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
         monitor = RunMonitor(resolved.scenario.robots, context=context)
         executor.add_node(monitor)
         if single_process:
-            created = _in_process_nodes(nodes, context)
+            created = create_nodes(nodes, context)
             for node in created:
                 executor.add_node(node)
         else:

@@ -100,6 +100,7 @@ class RobotNode(Node):
 
         self.finished = False
         self.exit_code = 0
+        self.failure: Optional[str] = None
         self._rng = robot_generator(seed, self.robot_id)
         self.state: ParticleState = initial_state(self.robot_id, tuple(start), self.params,
                                                   self._rng)
@@ -219,6 +220,7 @@ class RobotNode(Node):
 
     def _fail(self, reason: str):
         self.get_logger().error(f'robot {self.robot_id}: {reason}')
+        self.failure = reason
         self.finished = True
         self.exit_code = EXIT_FAILED
 
