@@ -212,6 +212,10 @@ def main(argv: Optional[List[str]] = None) -> int:
     except KeyboardInterrupt:
         sys.stderr.write(f'swarm-route {args.command}: interrupted\n')
         return 130
+    except BrokenPipeError:
+        # The reader (say `| head`) went away: not an error of ours.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return EXIT_COMPLETE
 
 
 if __name__ == '__main__':

@@ -59,6 +59,10 @@ class CoordinatorNode(Node):
                                        'FAILED if a robot sent no initial state by then [s]', 0.1)
         self.step_deadline = declare(self, 'step_deadline_s', 5.0,
                                      'drop a robot whose step takes longer [s]', 0.01)
+        self.observers = declare(
+            self, 'observers', 0,
+            'subscribers of /swarm/status besides the robots (monitors, recorders) to wait '
+            'for before the first step, so they miss nothing [-]', 0)
 
         self.finished = False
         self.exit_code = 0
@@ -92,8 +96,16 @@ class CoordinatorNode(Node):
         if msg.robot_id not in self.active or msg.iteration != self.iteration:
             return
         self._pending[msg.robot_id] = msg_to_state(msg)
-        if len(self._pending) == len(self.active):
-            self._advance()
+        self._advance_if_ready()
+
+    def _advance_if_ready(self):
+        if len(self._pending) < len(self.active):
+            return
+        if (self.phase == SwarmStatus.PHASE_WAITING
+                and self._status_pub.get_subscription_count()
+                < self.robot_count + self.observers):
+            return   # the deadline timer checks again
+        self._advance()
 
     def deadline_callback(self):
         """Fail a swarm that never gathers; drop robots that miss the step deadline."""
@@ -103,9 +115,14 @@ class CoordinatorNode(Node):
         if self.phase == SwarmStatus.PHASE_WAITING:
             if waited > self.startup_timeout:
                 missing = [r for r in self.active if r not in self._pending]
-                self._finish(SwarmStatus.PHASE_FAILED,
-                             f'startup timeout: robots {missing} sent no initial state '
-                             f'within {self.startup_timeout:g} s')
+                subscribers = self._status_pub.get_subscription_count()
+                self._finish(SwarmStatus.PHASE_FAILED, (
+                    f'startup timeout: robots {missing} sent no initial state' if missing
+                    else f'startup timeout: {subscribers} of {self.robot_count} robots and '
+                         f'{self.observers} observers subscribed to {STATUS_TOPIC}')
+                    + f' within {self.startup_timeout:g} s')
+            else:
+                self._advance_if_ready()
         elif waited > self.step_deadline:
             missing = [r for r in self.active if r not in self._pending]
             self.active = [r for r in self.active if r in self._pending]

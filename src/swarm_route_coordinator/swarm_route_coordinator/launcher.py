@@ -93,10 +93,18 @@ class Deadlines:
     startup_s: float = 60.0
     step_s: float = 5.0
 
+    def __post_init__(self):
+        """Store seconds as floats: the nodes declare them as double parameters."""
+        self.startup_s, self.step_s = float(self.startup_s), float(self.step_s)
+
 
 def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
-                deadlines: Optional[Deadlines] = None) -> List[NodeSpec]:
-    """Return the world, the coordinator and every robot configured for ``resolved``."""
+                deadlines: Optional[Deadlines] = None, observers: int = 0) -> List[NodeSpec]:
+    """
+    Return the world, the coordinator and every robot configured for ``resolved``.
+
+    ``observers`` is the number of monitors the coordinator waits for before the first step.
+    """
     s = resolved.scenario
     deadlines = deadlines or Deadlines()
     nodes = [
@@ -106,7 +114,7 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
         NodeSpec('swarm_route_coordinator', 'coordinator', 'coordinator', {
             'robot_count': s.robots, 'completion_radius': s.completion_radius,
             'max_iterations': s.max_iterations, 'startup_timeout_s': deadlines.startup_s,
-            'step_deadline_s': deadlines.step_s}),
+            'step_deadline_s': deadlines.step_s, 'observers': observers}),
     ]
     for robot, start in enumerate(resolved.starts):
         nodes.append(NodeSpec('swarm_route_robot', 'robot', f'robot_{robot}', {
@@ -195,7 +203,7 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     ParameterError if a node refuses its parameters.
     """
     deadlines = deadlines or Deadlines()
-    nodes = swarm_nodes(resolved, scenario_file, deadlines)
+    nodes = swarm_nodes(resolved, scenario_file, deadlines, observers=1)
     began = time.monotonic()
     context = rclpy.Context()
     # Ctrl-C stays a KeyboardInterrupt here, so the finally below stops the children.
@@ -224,7 +232,7 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
             if now > limit:
                 raise LaunchError(f'the run did not end within {limit - began:.0f} s')
             if monitor.final is None:
-                _check_children(children)
+                _check_children(children, executor, monitor)
         record = monitor.record(resolved, time.monotonic() - began)
         record.timing = _timing(monitor, began)
         return record
@@ -237,10 +245,17 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
         rclpy.try_shutdown(context=context)
 
 
-def _check_children(children: List[Child]) -> None:
+def _check_children(children: List[Child], executor, monitor: RunMonitor) -> None:
     for child in children:
         code = child.process.poll()
         if code is not None and child.spec.essential:
+            # The coordinator ends itself after the outcome; give its last status the time
+            # to arrive before calling the exit a crash.
+            deadline = time.monotonic() + FINAL_GRACE_S
+            while monitor.final is None and time.monotonic() < deadline:
+                executor.spin_once(timeout_sec=0.05)
+            if monitor.final is not None:
+                return
             raise LaunchError(f'{child.spec.label} exited with status {code} before the run '
                               f'ended; see {child.log_path}')
         if code == 2:

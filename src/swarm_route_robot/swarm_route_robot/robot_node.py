@@ -33,7 +33,7 @@ from swarm_route_world.conversions import msg_to_point, msg_to_rectangle, point_
 from swarm_route_world.geometry import Rectangle, World
 from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FRAME_ID,
                                           LATCHED_QOS, robot_namespace, ROBOT_NODE,
-                                          SENSE_SERVICE, STATUS_TOPIC)
+                                          SENSE_QOS, SENSE_SERVICE, STATUS_TOPIC)
 from swarm_route_world.node_main import run_node
 from swarm_route_world.parameters import declare, require
 
@@ -43,6 +43,7 @@ from .particle import initial_state, MethodParameters, ParticleState, robot_gene
 from .pso import CLAMP_COMPONENT, CLAMP_NORM
 
 EXIT_FAILED = 1
+SENSE_RETRIES = 2   # a lost answer is asked for again this many times
 
 
 def declare_method(node: Node) -> MethodParameters:
@@ -111,13 +112,14 @@ class RobotNode(Node):
         self._status: Optional[SwarmStatus] = None
         self._sense_future = None
         self._sense_started = None
+        self._sense_attempts = 0
         self._began = self.get_clock().now()
 
         self._broadcast_pub = self.create_publisher(RobotState, BROADCAST_TOPIC, BROADCAST_QOS)
         self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
                                  BROADCAST_QOS)
         self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback, LATCHED_QOS)
-        self._sense_client = self.create_client(Sense, SENSE_SERVICE)
+        self._sense_client = self.create_client(Sense, SENSE_SERVICE, qos_profile=SENSE_QOS)
         self._timer = self.create_timer(0.1, self.watchdog_callback)
         drift = f'{self.params.drift_angle_deg:g} deg' if self.params.drift_enabled else 'off'
         self.get_logger().info(
@@ -136,8 +138,16 @@ class RobotNode(Node):
         if self._sense_future is not None:
             if self._seconds_since(self._sense_started) > self.sense_timeout:
                 self._sense_client.remove_pending_request(self._sense_future)
-                self._fail(f'/world/sense did not answer within {self.sense_timeout:g} s '
-                           f'at iteration {self.state.iteration}')
+                self._sense_future = None
+                if self._sense_attempts > SENSE_RETRIES:
+                    self._fail(f'{SENSE_SERVICE} did not answer {self._sense_attempts} '
+                               f'requests within {self.sense_timeout:g} s each at iteration '
+                               f'{self.state.iteration}')
+                    return
+                self.get_logger().warning(
+                    f'{SENSE_SERVICE} did not answer within {self.sense_timeout:g} s at '
+                    f'iteration {self.state.iteration}; asking again')
+                self._sense(retry=True)
             return
         if self.state.iteration == 0 and 0 not in self._sent:
             if self._sense_client.service_is_ready():
@@ -145,7 +155,9 @@ class RobotNode(Node):
             elif self._seconds_since(self._began) > self.startup_timeout:
                 self._fail(f'{SENSE_SERVICE} not available after {self.startup_timeout:g} s')
 
-    def _sense(self):
+    def _sense(self, retry: bool = False):
+        # The world's answer depends only on the position, so asking again is harmless.
+        self._sense_attempts = self._sense_attempts + 1 if retry else 1
         position = self.state.position
         request = Sense.Request(robot_id=self.robot_id, iteration=self.state.iteration,
                                 position=point_to_msg(position))

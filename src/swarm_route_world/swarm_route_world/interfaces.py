@@ -52,3 +52,10 @@ BROADCAST_DEPTH = 1000
 BROADCAST_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=BROADCAST_DEPTH,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+# /world/sense. All clients of a service share one response topic, so the world's response
+# writer must keep a whole iteration's answers: with the default depth of 10, a burst of
+# more than 10 robots' requests lets the writer overwrite answers not yet delivered.
+SENSE_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=BROADCAST_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)

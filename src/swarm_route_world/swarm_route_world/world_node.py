@@ -32,7 +32,7 @@ from swarm_route_msgs.srv import Sense
 from .conversions import msg_to_point, rectangles_to_msgs
 from .geometry import Point, sense
 from .interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FRAME_ID, LATCHED_QOS,
-                         OBSTACLES_TOPIC, SENSE_SERVICE, WORLD_NODE)
+                         OBSTACLES_TOPIC, SENSE_QOS, SENSE_SERVICE, WORLD_NODE)
 from .node_main import run_node
 from .parameters import declare, ParameterError
 from .scenario import load_scenario, resolve, ResolvedScenario, Scenario, ScenarioError
@@ -67,7 +67,7 @@ class WorldNode(Node):
                                                     LATCHED_QOS)
         self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
                                  BROADCAST_QOS)
-        self.create_service(Sense, SENSE_SERVICE, self.sense_callback)
+        self.create_service(Sense, SENSE_SERVICE, self.sense_callback, qos_profile=SENSE_QOS)
         self._obstacles_pub.publish(ObstacleArray(
             header=self._header(), obstacles=rectangles_to_msgs(self.resolved.obstacles)))
         self.get_logger().info(
