@@ -29,7 +29,7 @@ import subprocess
 import time
 from typing import Any, Dict, List, Optional
 
-from ament_index_python.packages import get_package_prefix
+from ament_index_python.packages import get_package_prefix, get_package_share_directory
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
@@ -193,6 +193,24 @@ def create_nodes(nodes: List[NodeSpec], context) -> list:
     return created
 
 
+PROFILES_VARIABLES = ('FASTRTPS_DEFAULT_PROFILES_FILE', 'FASTDDS_DEFAULT_PROFILES_FILE')
+
+
+def use_discovery_profile() -> None:
+    """
+    Point Fast DDS at the swarm's discovery profile unless the user chose a profile.
+
+    Set in this process's environment before its first participant, so that both this
+    process and every node process it starts announce themselves quickly.
+    """
+    if any(os.environ.get(name) for name in PROFILES_VARIABLES):
+        return
+    path = os.path.join(get_package_share_directory('swarm_route_world'), 'config',
+                        'fastdds_discovery.xml')
+    for name in PROFILES_VARIABLES:
+        os.environ[name] = path
+
+
 def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bool,
               log_dir: str, deadlines: Optional[Deadlines] = None,
               domain_id: Optional[int] = None) -> RunRecord:
@@ -204,6 +222,7 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     """
     deadlines = deadlines or Deadlines()
     nodes = swarm_nodes(resolved, scenario_file, deadlines, observers=1)
+    use_discovery_profile()
     began = time.monotonic()
     context = rclpy.Context()
     # Ctrl-C stays a KeyboardInterrupt here, so the finally below stops the children.
