@@ -30,6 +30,8 @@ from typing import Callable, List, Optional
 from swarm_route_world.scenario import load_scenario, resolve, Scenario, ScenarioError
 from swarm_route_world.signals import interrupt_on_sigterm
 
+from .experiments import add_experiments_parser
+
 EXIT_COMPLETE = 0
 EXIT_NOT_COMPLETE = 1
 EXIT_BAD_INPUT = 2
@@ -197,6 +199,7 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument('--out', metavar='DIR', default='demo',
                       help='folder for routes.png and result.json (default: demo)')
     demo.set_defaults(handler=demo_command)
+    add_experiments_parser(commands)
     return parser
 
 

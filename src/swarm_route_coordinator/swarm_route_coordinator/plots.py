@@ -14,14 +14,21 @@
 
 """Route pictures drawn like the paper's Figs. 3-4, from a JSON result."""
 
-from typing import Any, Dict
+from typing import Any, Callable, Dict, Optional, Tuple
 
 import matplotlib
 from matplotlib.patches import Circle, Rectangle
 
 
-def plot_routes(result: Dict[str, Any], path: str) -> None:
-    """Write a PNG of the obstacles, start region, target and every robot's route."""
+def plot_routes(result: Dict[str, Any], path: str, title: Optional[str] = None,
+                limits: Optional[Tuple[Tuple[float, float], Tuple[float, float]]] = None,
+                decorate: Optional[Callable[[Any], None]] = None) -> None:
+    """
+    Write a PNG of the obstacles, start region, target and every robot's route.
+
+    ``title`` replaces the default title; ``limits`` is ``((x0, x1), (y0, y1))`` to zoom
+    [units]; ``decorate(axes)`` draws more before the legend is made.
+    """
     matplotlib.use('Agg')   # files only: no display needed
     import matplotlib.pyplot as plt
     scenario = result['scenario']
@@ -58,14 +65,17 @@ def plot_routes(result: Dict[str, Any], path: str) -> None:
     drift = scenario['drift']
     method = f"circular drift {drift['angle_deg']:g}°" if drift['enabled'] else 'no drift'
     outcome = 'complete' if result['complete'] else 'not complete'
-    axes.set_title(f"{len(result['robots'])} robots, {method}, seed {result['seed']}: "
+    axes.set_title(title or f"{len(result['robots'])} robots, {method}, seed {result['seed']}: "
                    f"{outcome} after {result['iterations']} iterations")
-    axes.set_xlim(0, width)
-    axes.set_ylim(0, height)
+    (x0, x1), (y0, y1) = limits or ((0, width), (0, height))
+    axes.set_xlim(x0, x1)
+    axes.set_ylim(y0, y1)
     axes.set_aspect('equal')
     axes.set_xlabel('x [units]')
     axes.set_ylabel('y [units]')
     axes.grid(alpha=0.3)
+    if decorate is not None:
+        decorate(axes)
     axes.legend(loc='lower right', fontsize=8)
     figure.tight_layout()
     figure.savefig(path)
