@@ -25,6 +25,7 @@ setup(
             ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', ['config/fastdds_discovery.xml']),
+        ('share/' + package_name + '/rviz', ['rviz/swarm_route.rviz']),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

@@ -74,3 +74,24 @@ def test_bad_scenario_file_is_one_line_and_exit_2(tmp_path):
     assert done.returncode == 2
     assert done.stderr.strip() == (f'swarm-route simulate: error: {path}: drift.angel_deg: '
                                    "unknown key; allowed: enabled, angle_deg (got 'angel_deg')")
+
+
+@pytest.mark.parametrize('text, message', [
+    ('robots: 9\nseed: 1\n  bad: indentation\n', ':3: malformed YAML'),
+    ('robots: nine\n', "robots: must be an integer (got 'nine')"),
+    ('robtos: 9\n', 'robtos: unknown key'),
+    ('target: [6, 6]\nobstacles: [{min: [5, 5], max: [7, 7]}]\n',
+     'target: lies inside obstacle 0'),
+    ('random_obstacles: {count: 60, size: [3, 3]}\n', 'could not place obstacle'),
+])
+@pytest.mark.parametrize('command', ['simulate', 'run', 'experiments'])
+def test_every_class_of_bad_scenario_is_one_line_and_exit_2(tmp_path, command, text, message):
+    path = tmp_path / 'bad.yaml'
+    path.write_text(text)
+    done = subprocess.run([sys.executable, '-m', 'swarm_route_coordinator.cli', command,
+                           '--scenario', str(path)], capture_output=True, text=True,
+                          timeout=120, cwd=tmp_path)
+    assert done.returncode == 2, done.stdout + done.stderr
+    lines = done.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0] and str(path) in lines[0], done.stderr
+    assert not (tmp_path / 'log').exists()   # nothing was started

@@ -90,21 +90,30 @@ def test_failed_run_exits_1_and_leaves_no_process(ros_domain_id, tmp_path):
     assert swarm_processes(ros_domain_id) == []
 
 
-def test_interrupted_run_stops_every_process(ros_domain_id, tmp_path):
+def test_interrupted_run_stops_every_process_and_keeps_a_partial_result(ros_domain_id,
+                                                                        tmp_path):
     # Seed 4 does not complete within 500 iterations: the run is still going when we stop it.
-    process = subprocess.Popen(CLI + ['run', '--robots', '3', '--seed', '4'], cwd=tmp_path,
+    partial = tmp_path / 'partial.json'
+    process = subprocess.Popen(CLI + ['run', '--robots', '3', '--seed', '4', '--json',
+                                      str(partial)], cwd=tmp_path,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
         wait_until(lambda: len(swarm_processes(ros_domain_id)) == 5, 60.0,
                    'world, coordinator and 3 robots to start')
+        stopped = time.monotonic()
         process.send_signal(signal.SIGINT)
         out, err = process.communicate(timeout=30.0)
+        took = time.monotonic() - stopped
     finally:
         if process.poll() is None:
             process.kill()
     assert process.returncode == 130, out + err
-    assert 'interrupted' in err
-    wait_until(lambda: swarm_processes(ros_domain_id) == [], 5.0, 'no process left')
+    assert 'interrupted; every node is stopped' in err and took < 5.0
+    assert swarm_processes(ros_domain_id) == []
+    result = json.loads(partial.read_text())
+    assert result['interrupted'] and not result['complete']
+    assert 'interrupted' in result['reason']
+    assert out.count('INTERRUPTED after') == 1
 
 
 def test_sigterm_stops_every_process(ros_domain_id, tmp_path):

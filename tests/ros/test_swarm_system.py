@@ -165,14 +165,18 @@ def run_robot_one(ros_context, tmp_path, peer_obstacles):
                                BROADCAST_QOS)
     peer = driver.create_publisher(RobotState, BROADCAST_TOPIC, BROADCAST_QOS)
     status = driver.create_publisher(SwarmStatus, STATUS_TOPIC, LATCHED_QOS)
+    status.publish(SwarmStatus(phase=SwarmStatus.PHASE_WAITING))   # as a coordinator would
     executor = SingleThreadedExecutor(context=ros_context)
     try:
         for node in (world, robot, driver):
             executor.add_node(node)
         spin_until(executor, lambda: (1, 0) in states, what="robot 1's initial state")
         sensed = {o.id for o in states[(1, 0)].discovered_obstacles}
+        # A credible peer (robots check every broadcast): fitness is its distance to target.
+        fitness = math.dist((15.0, 1.0), (18.0, 18.0))
         peer.publish(RobotState(robot_id=0, iteration=0, position=point(15.0, 1.0),
-                                personal_best=point(15.0, 1.0),
+                                personal_best=point(15.0, 1.0), fitness=fitness,
+                                personal_best_fitness=fitness,
                                 discovered_obstacles=peer_obstacles))
         status.publish(SwarmStatus(iteration=1, phase=SwarmStatus.PHASE_RUNNING,
                                    global_best=point(*GLOBAL_BEST), active_robots=[0, 1]))

@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Command-line front end of ``./swarm-route``: ``simulate`` and the other subcommands.
+Command-line front end of ``./swarm-route``: ``simulate``, ``run``, ``inspect`` and the rest.
 
 Exit status: 0 complete, 1 not complete (``max_iterations`` ran out, or the run failed),
 2 bad input (one line on stderr naming the problem, never a traceback).
@@ -23,6 +23,7 @@ import argparse
 import json
 import math
 import os
+import shutil
 import sys
 import time
 from typing import Callable, List, Optional
@@ -30,11 +31,13 @@ from typing import Callable, List, Optional
 from swarm_route_world.scenario import load_scenario, resolve, Scenario, ScenarioError
 from swarm_route_world.signals import interrupt_on_sigterm
 
+from .bench import add_bench_parser
 from .experiments import add_experiments_parser
 
 EXIT_COMPLETE = 0
 EXIT_NOT_COMPLETE = 1
 EXIT_BAD_INPUT = 2
+EXIT_INTERRUPTED = 130
 
 
 class UsageError(Exception):
@@ -99,6 +102,27 @@ def add_ros_arguments(parser: argparse.ArgumentParser) -> None:
                         help='drop a robot whose step takes longer (default 5)')
 
 
+def _check_new_bag(path: str) -> str:
+    """Return ``path`` if a bag can be created there; rosbag2 never overwrites one."""
+    if os.path.exists(path):
+        raise UsageError(f'{path} exists already; a bag is never overwritten')
+    return path
+
+
+# What a bag folder written by our recorder holds; demo replaces such a folder only.
+_BAG_FILES = ('metadata.yaml', '.mcap')
+
+
+def _replace_old_bag(path: str) -> None:
+    """Remove the bag of an earlier demo at ``path``, refusing a folder that is not one."""
+    if not os.path.exists(path):
+        return
+    names = os.listdir(path) if os.path.isdir(path) else None
+    if names is None or not all(n.endswith(_BAG_FILES) for n in names):
+        raise UsageError(f'{path} exists and is not a bag; move it away or pass --no-record')
+    shutil.rmtree(path)
+
+
 def scenario_from_arguments(args: argparse.Namespace) -> Scenario:
     """Load the scenario file (or the paper's defaults) and apply the options."""
     scenario = load_scenario(args.scenario) if args.scenario else Scenario()
@@ -142,31 +166,65 @@ def simulate_command(args: argparse.Namespace) -> int:
 def run_command(args: argparse.Namespace) -> int:
     """Run the swarm through the real ROS 2 nodes and report."""
     from swarm_route_world.parameters import ParameterError
-    from .launcher import Deadlines, LaunchError, run_swarm
+    from .launcher import Deadlines, LaunchError, run_swarm, RunInterrupted
     resolved = resolve(scenario_from_arguments(args))
+    if args.record:
+        _check_new_bag(args.record)
     log_dir = os.path.join('log', 'run', time.strftime('%Y%m%d-%H%M%S'))
     mode = 'one process' if args.single_process else f'{resolved.scenario.robots + 2} processes'
     print(f'starting world, coordinator and {resolved.scenario.robots} robots ({mode})'
           + ('' if args.single_process else f', node logs in {log_dir}'), flush=True)
     try:
         record = run_swarm(resolved, args.scenario, args.single_process, log_dir,
-                           Deadlines(args.startup_timeout, args.step_deadline))
+                           Deadlines(args.startup_timeout, args.step_deadline),
+                           record_dir=args.record)
     except ParameterError as error:
         raise UsageError(str(error)) from None
     except LaunchError as error:
         sys.stderr.write(f'swarm-route {args.command}: FAILED: {error}\n')
         return EXIT_NOT_COMPLETE
+    except RunInterrupted as stop:
+        sys.stderr.write(f'swarm-route {args.command}: interrupted; every node is stopped\n')
+        if stop.record is not None:
+            report(stop.record, args.json, args.plot)   # the partial result, so marked
+        return EXIT_INTERRUPTED
+    finally:
+        if args.record and os.path.exists(os.path.join(args.record, 'metadata.yaml')):
+            print(f'recorded the run into {args.record}', flush=True)
     return report(record, args.json, args.plot)
 
 
 def demo_command(args: argparse.Namespace) -> int:
-    """Run the paper's setup through the real nodes; write the picture and the JSON."""
+    """Run the paper's setup through the real nodes; write the picture, JSON and bag."""
     args.json = os.path.join(args.out, 'result.json')
     args.plot = os.path.join(args.out, 'routes.png')
+    args.record = None if args.no_record else os.path.join(args.out, 'bag')
+    if args.record:
+        _replace_old_bag(args.record)
     status = run_command(args)
     if os.path.exists(args.plot):
         print(f'wrote {args.plot} and {args.json}')
     return status
+
+
+def inspect_command(args: argparse.Namespace) -> int:
+    """Rebuild a recorded run from its bag and report it like ``run``."""
+    from .replay import BagError, read_run
+
+    def scenario_for(robot_count: int):
+        if args.robots is None:
+            args.robots = robot_count
+        return resolve(scenario_from_arguments(args))
+
+    if not os.path.isdir(args.bag):
+        raise UsageError(f'{args.bag}: no such bag folder')
+    try:
+        run = read_run(args.bag, scenario_for)
+    except BagError as error:
+        raise UsageError(str(error)) from None
+    counts = ', '.join(f'{n} on {topic}' for topic, n in sorted(run.message_counts.items()))
+    print(f'{args.bag}: {counts}; scenario from {run.scenario_source}')
+    return report(run.record, args.json, args.plot)
 
 
 def _make_folder(path: str) -> None:
@@ -191,15 +249,28 @@ def build_parser() -> argparse.ArgumentParser:
         'run', help='run the swarm through the real ROS 2 nodes (world, coordinator, robots)')
     add_scenario_arguments(run)
     add_ros_arguments(run)
+    run.add_argument('--record', metavar='DIR',
+                     help='record every swarm topic into a new rosbag2 bag (MCAP) in DIR')
     run.set_defaults(handler=run_command)
     demo = commands.add_parser(
         'demo', help="the paper's setup (9 robots, 60 deg drift) through the real nodes")
     add_scenario_arguments(demo)
     add_ros_arguments(demo)
     demo.add_argument('--out', metavar='DIR', default='demo',
-                      help='folder for routes.png and result.json (default: demo)')
+                      help='folder for routes.png, result.json and the bag (default: demo)')
+    demo.add_argument('--no-record', action='store_true',
+                      help='do not record the bag DIR/bag (replaced on every demo)')
     demo.set_defaults(handler=demo_command)
+    inspect = commands.add_parser(
+        'inspect', help='rebuild a recorded run from its bag: summary, JSON, plot',
+        description='Rebuild a recorded run from its bag. The scenario options matter only '
+                    'for a bag without swarm_route metadata (say one of ros2 bag record): '
+                    "give those of the recorded run; the bag's obstacles and starts must match.")
+    inspect.add_argument('bag', metavar='DIR', help='the bag folder (ours or ros2 bag record)')
+    add_scenario_arguments(inspect)
+    inspect.set_defaults(handler=inspect_command)
     add_experiments_parser(commands)
+    add_bench_parser(commands)
     return parser
 
 
@@ -214,7 +285,7 @@ def main(argv: Optional[List[str]] = None) -> int:
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:
         sys.stderr.write(f'swarm-route {args.command}: interrupted\n')
-        return 130
+        return EXIT_INTERRUPTED
     except BrokenPipeError:
         # The reader (say `| head`) went away: not an error of ours.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

@@ -18,7 +18,8 @@ The coordinator node: runs the lock-step, tracks the global best, declares the o
 It waits (WAITING) until every expected robot has broadcast its initial state, then
 publishes ``/swarm/status`` iteration 1 RUNNING with the global best. Each time it holds the
 iteration ``k`` states of every active robot it checks the paper's completion criterion and
-publishes iteration ``k + 1``, COMPLETE or FAILED. A robot that misses the step deadline is
+publishes iteration ``k + 1``, COMPLETE or FAILED. Every broadcast is checked before it is
+believed. A robot that misses the step deadline, or reports a fault on ``/swarm/faults``, is
 dropped from the active set with the reason in the status and the log.
 """
 
@@ -27,12 +28,14 @@ from typing import Dict, List
 
 from rclpy.node import Node
 from std_msgs.msg import Header
-from swarm_route_msgs.msg import RobotState, SwarmStatus
-from swarm_route_robot.conversions import msg_to_state
+from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
+from swarm_route_robot.broadcast_judge import BroadcastJudge
+from swarm_route_robot.node_parameters import declare_method, declare_swarm_check
 from swarm_route_robot.particle import ParticleState
 from swarm_route_world.conversions import point_to_msg
 from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDINATOR_NODE,
-                                          FRAME_ID, LATCHED_QOS, STATUS_TOPIC)
+                                          FAULT_QOS, FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
+                                          STATUS_TOPIC)
 from swarm_route_world.node_main import run_node
 from swarm_route_world.parameters import declare
 
@@ -48,11 +51,12 @@ class CoordinatorNode(Node):
     def __init__(self, **kwargs):
         """Declare parameters, publish WAITING and listen to the swarm."""
         super().__init__(COORDINATOR_NODE, **kwargs)
-        self.robot_count = declare(self, 'robot_count', 9, 'robots to wait for [robots]', 1)
-        self.completion_radius = declare(
-            self, 'completion_radius', 1.0,
-            'a robot has arrived within this distance of the target; the paper uses half '
-            'the sensor range [units]', 1e-9)
+        self.params = declare_method(self)
+        self.judge = BroadcastJudge(self, declare_swarm_check(self, self.params))
+        self.check = self.judge.check
+        self.refused = self.judge.refused
+        self.robot_count = self.check.robot_count
+        self.completion_radius = self.params.completion_radius
         self.max_iterations = declare(self, 'max_iterations', 500,
                                       'FAILED after this many steps [iterations]', 1)
         self.startup_timeout = declare(self, 'startup_timeout_s', 60.0,
@@ -71,11 +75,13 @@ class CoordinatorNode(Node):
         self.active: List[int] = list(range(self.robot_count))
         self.states: Dict[int, ParticleState] = {}     # the last full iteration's states
         self._pending: Dict[int, ParticleState] = {}   # states of the iteration in progress
-        self._warned: set = set()
+        self._faults: Dict[int, str] = {}              # robot id -> the fault it reported
+        self._notes: List[str] = []                    # drops to report with the next status
         self._began = self._phase_began = self.get_clock().now()
         self._status_pub = self.create_publisher(SwarmStatus, STATUS_TOPIC, LATCHED_QOS)
         self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
                                  BROADCAST_QOS)
+        self.create_subscription(Fault, FAULT_TOPIC, self.fault_callback, FAULT_QOS)
         self.create_timer(0.1, self.deadline_callback)
         self._publish('waiting for the initial states')
         self.get_logger().info(
@@ -85,27 +91,25 @@ class CoordinatorNode(Node):
     # ------------------------------------------------------------ input
 
     def broadcast_callback(self, msg: RobotState):
-        """Collect the states of the iteration in progress."""
+        """Check a broadcast; collect the states of the iteration in progress."""
         if self.finished:
             return
-        if msg.robot_id >= self.robot_count:
-            self._warn_once(('unknown', msg.robot_id),
-                            f'ignoring robot {msg.robot_id}: only robots '
-                            f'0..{self.robot_count - 1} take part')
+        if self.judge.credible(msg) is None:
             return
         if msg.robot_id not in self.active or msg.iteration != self.iteration:
             return
-        self._pending[msg.robot_id] = msg_to_state(msg)
+        self._pending[msg.robot_id] = self.check.last_state(msg.robot_id)
         self._advance_if_ready()
 
-    def _advance_if_ready(self):
-        if len(self._pending) < len(self.active):
+    def fault_callback(self, msg: Fault):
+        """Drop a robot that gave up, at once, with the reason it gave."""
+        if self.finished or msg.robot_id not in self.active:
             return
-        if (self.phase == SwarmStatus.PHASE_WAITING
-                and self._status_pub.get_subscription_count()
-                < self.robot_count + self.observers):
-            return   # the deadline timer checks again
-        self._advance()
+        self._faults[msg.robot_id] = msg.reason
+        self.get_logger().warning(f'robot {msg.robot_id} reported a fault: {msg.reason}')
+        if self.phase == SwarmStatus.PHASE_RUNNING:
+            self._drop([msg.robot_id], f'robot {msg.robot_id} gave up at iteration '
+                                       f'{msg.iteration}: {msg.reason}')
 
     def deadline_callback(self):
         """Fail a swarm that never gathers; drop robots that miss the step deadline."""
@@ -120,28 +124,47 @@ class CoordinatorNode(Node):
                     f'startup timeout: robots {missing} sent no initial state' if missing
                     else f'startup timeout: {subscribers} of {self.robot_count} robots and '
                          f'{self.observers} observers subscribed to {STATUS_TOPIC}')
-                    + f' within {self.startup_timeout:g} s')
+                    + f' within {self.startup_timeout:g} s'
+                    + ''.join(f'; robot {r}: {self._faults[r]}' for r in missing
+                              if r in self._faults))
             else:
                 self._advance_if_ready()
         elif waited > self.step_deadline:
             missing = [r for r in self.active if r not in self._pending]
-            self.active = [r for r in self.active if r in self._pending]
-            reason = (f'robots {missing} dropped at iteration {self.iteration}: no broadcast '
-                      f'within the {self.step_deadline:g} s step deadline')
-            self.get_logger().warning(reason)
-            if not self.active:
-                self._finish(SwarmStatus.PHASE_FAILED, f'every robot was lost: {reason}')
-            else:
-                self._advance(reason)
+            self._drop(missing, f'robots {missing} dropped at iteration {self.iteration}: no '
+                                f'broadcast within the {self.step_deadline:g} s step deadline')
 
     # ------------------------------------------------------------ lock-step
 
+    def _drop(self, robots: List[int], reason: str):
+        self.active = [r for r in self.active if r not in robots]
+        for robot in robots:
+            self._pending.pop(robot, None)
+        self.get_logger().warning(reason)
+        if not self.active:
+            self._finish(SwarmStatus.PHASE_FAILED, f'every robot was lost: {reason}')
+        elif len(self._pending) == len(self.active):
+            self._advance(reason)
+        else:
+            self._notes.append(reason)
+
+    def _advance_if_ready(self):
+        if len(self._pending) < len(self.active):
+            return
+        if (self.phase == SwarmStatus.PHASE_WAITING
+                and self._status_pub.get_subscription_count()
+                < self.robot_count + self.observers):
+            return   # the deadline timer checks again
+        self._advance()
+
     def _advance(self, note: str = ''):
         """Close iteration ``k``: complete, fail, or start ``k + 1``."""
+        notes = self._notes + ([note] if note and note not in self._notes else [])
+        self._notes = []
         self.states = dict(self._pending)
         self._pending = {}
         states = [self.states[r] for r in self.active]
-        prefix = f'{note}; ' if note else ''
+        prefix = ''.join(f'{n}; ' for n in notes)
         if is_complete(states, self.completion_radius):
             self._finish(SwarmStatus.PHASE_COMPLETE, prefix + completion_reason(
                 True, self.iteration, self.max_iterations))
@@ -151,17 +174,18 @@ class CoordinatorNode(Node):
         else:
             self.phase = SwarmStatus.PHASE_RUNNING
             self.iteration += 1
-            self._publish(note)
+            self._publish('; '.join(notes))
 
     def _finish(self, phase: int, reason: str):
         self.phase = phase
         self._publish(reason)
-        log = self.get_logger().info if phase == SwarmStatus.PHASE_COMPLETE else \
-            self.get_logger().error
-        log(f'{"COMPLETE" if phase == SwarmStatus.PHASE_COMPLETE else "FAILED"} at iteration '
-            f'{self.iteration}: {reason}')
+        complete = phase == SwarmStatus.PHASE_COMPLETE
+        log = self.get_logger().info if complete else self.get_logger().error
+        log(f'{"COMPLETE" if complete else "FAILED"} at iteration {self.iteration}: {reason}')
+        if sum(self.refused.counts.values()):
+            self.get_logger().warning(f'refused broadcasts by reason: {self.refused.counts}')
         self.finished = True
-        self.exit_code = 0 if phase == SwarmStatus.PHASE_COMPLETE else EXIT_FAILED
+        self.exit_code = 0 if complete else EXIT_FAILED
 
     def _publish(self, reason: str):
         status = SwarmStatus(
@@ -178,11 +202,6 @@ class CoordinatorNode(Node):
                                         for s in states)
         self._phase_began = self.get_clock().now()
         self._status_pub.publish(status)
-
-    def _warn_once(self, key, text: str):
-        if key not in self._warned:
-            self._warned.add(key)
-            self.get_logger().warning(text)
 
 
 def main(args=None):

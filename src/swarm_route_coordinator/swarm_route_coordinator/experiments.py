@@ -502,6 +502,9 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
         raise ExperimentError('--single-process needs --ros')
     base = load_scenario(args.scenario) if args.scenario else Scenario()
     base = base.with_overrides(max_iterations=args.max_iterations)
+    # A layout that cannot be realised is bad input: say so before any run starts (the
+    # largest swarm of the first seed; other seeds may still fail, and are reported then).
+    resolve(base.with_overrides(robots=max(args.robots), seed=1))
     angles = tuple(args.angles) + ((NO_DRIFT,) if args.no_drift_baseline else ())
     command = ['./swarm-route experiments', '--robots', ','.join(map(str, args.robots)),
                '--angles', ','.join(f'{a:g}' for a in sorted(args.angles)),

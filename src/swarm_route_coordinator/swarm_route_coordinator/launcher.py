@@ -34,21 +34,34 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
+from swarm_route_robot.robot_node import SENSE_RETRIES
 from swarm_route_world.interfaces import robot_namespace
+from swarm_route_world.node_main import create_executor
 from swarm_route_world.parameters import ParameterError
 from swarm_route_world.scenario import ResolvedScenario
+from swarm_route_world.signals import DeferredInterrupt
 
 from .monitor import RunMonitor
 from .result import RunRecord
+from .run_log import broadcast_check_for
 
 # After the outcome, how long the monitor may wait for the last broadcasts [s].
 FINAL_GRACE_S = 2.0
 # Ctrl-C, then SIGTERM, then SIGKILL: each gets this long to end a child [s].
-STOP_GRACE_S = 3.0
+STOP_GRACE_S = 2.0
 
 
 class LaunchError(RuntimeError):
     """The swarm could not be started or lost an essential node."""
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """Ctrl-C or SIGTERM during a run; ``record`` holds what was gathered until then."""
+
+    def __init__(self, record: Optional[RunRecord]):
+        """Carry the partial record (None if the run had not started)."""
+        super().__init__('interrupted')
+        self.record = record
 
 
 @dataclass
@@ -107,23 +120,32 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
     """
     s = resolved.scenario
     deadlines = deadlines or Deadlines()
+    # The rules every judge of a broadcast (coordinator and robots) must share.
+    rules = {
+        'target': list(s.target), 'world_size': [s.width, s.height],
+        'sensor_range': s.sensor_range, 'inertia': s.inertia,
+        'correction_factor': s.correction_factor, 'velocity_clamp': s.velocity_clamp,
+        'drift_enabled': s.drift_enabled, 'drift_angle_deg': s.drift_angle_deg,
+        'robot_count': s.robots,
+        'robot_starts': [float(v) for start in resolved.starts for v in start]}
     nodes = [
         NodeSpec('swarm_route_world', 'world', 'world', {
             'scenario_file': os.path.abspath(scenario_file) if scenario_file else '',
             'seed': s.seed, 'robots': s.robots}),
         NodeSpec('swarm_route_coordinator', 'coordinator', 'coordinator', {
-            'robot_count': s.robots, 'completion_radius': s.completion_radius,
-            'max_iterations': s.max_iterations, 'startup_timeout_s': deadlines.startup_s,
-            'step_deadline_s': deadlines.step_s, 'observers': observers}),
+            **rules, 'max_iterations': s.max_iterations,
+            'startup_timeout_s': deadlines.startup_s, 'step_deadline_s': deadlines.step_s,
+            'observers': observers}),
     ]
     for robot, start in enumerate(resolved.starts):
         nodes.append(NodeSpec('swarm_route_robot', 'robot', f'robot_{robot}', {
-            'robot_id': robot, 'start': list(start), 'target': list(s.target),
-            'world_size': [s.width, s.height], 'sensor_range': s.sensor_range,
-            'inertia': s.inertia, 'correction_factor': s.correction_factor,
-            'velocity_clamp': s.velocity_clamp, 'drift_enabled': s.drift_enabled,
-            'drift_angle_deg': s.drift_angle_deg, 'seed': s.seed,
-            'startup_timeout_s': deadlines.startup_s}, robot_namespace(robot), essential=False))
+            **rules, 'robot_id': robot, 'start': list(start), 'seed': s.seed,
+            'startup_timeout_s': deadlines.startup_s,
+            # A robot that cannot sense gives up (and says why) before its step is late.
+            'sense_timeout_s': deadlines.step_s / (SENSE_RETRIES + 2),
+            # The coordinator may wait a whole step deadline before its next status.
+            'coordinator_timeout_s': 2.0 * deadlines.step_s + 1.0},
+            robot_namespace(robot), essential=False))
     return nodes
 
 
@@ -213,28 +235,43 @@ def use_discovery_profile() -> None:
 
 def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bool,
               log_dir: str, deadlines: Optional[Deadlines] = None,
-              domain_id: Optional[int] = None) -> RunRecord:
+              domain_id: Optional[int] = None, record_dir: Optional[str] = None) -> RunRecord:
     """
     Run the swarm until COMPLETE or FAILED and return what the monitor recorded.
 
-    Raises LaunchError if an essential node (world, coordinator) exits before the end,
-    ParameterError if a node refuses its parameters.
+    With ``record_dir``, a :class:`BagRecorder` in this process writes every swarm topic
+    into a new bag there; it is closed on every way out, so the bag is readable after an
+    interruption too. Raises LaunchError if an essential node (world, coordinator) exits
+    before the end, ParameterError if a node refuses its parameters.
     """
     deadlines = deadlines or Deadlines()
-    nodes = swarm_nodes(resolved, scenario_file, deadlines, observers=1)
+    # The coordinator waits for these /swarm/status subscribers: the monitor (and recorder).
+    observers = 1 + (record_dir is not None)
+    nodes = swarm_nodes(resolved, scenario_file, deadlines, observers=observers)
     use_discovery_profile()
     began = time.monotonic()
     context = rclpy.Context()
-    # Ctrl-C stays a KeyboardInterrupt here, so the finally below stops the children.
+    # No rclpy signal handlers: Ctrl-C and SIGTERM are deferred to the loop below, which
+    # turns them into a KeyboardInterrupt at a safe point, so the finally stops the children.
     rclpy.init(context=context, domain_id=domain_id,
                signal_handler_options=SignalHandlerOptions.NO)
-    executor = SingleThreadedExecutor(context=context)
+    interrupt = DeferredInterrupt().arm()
+    # rclpy's EventsExecutor fails on the recorder's raw subscriptions ("SystemError: null
+    # argument to internal routine" from spin_once), so a recording run uses the classic one.
+    executor = create_executor(context) if record_dir is None else \
+        SingleThreadedExecutor(context=context)
     children: List[Child] = []
     created = []
     monitor = None
+    recorder = None
     try:
-        monitor = RunMonitor(resolved.scenario.robots, context=context)
+        monitor = RunMonitor(resolved.scenario.robots, gate=True,
+                             check=broadcast_check_for(resolved), context=context)
         executor.add_node(monitor)
+        if record_dir is not None:
+            from .recorder import BagRecorder
+            recorder = BagRecorder(record_dir, resolved, context=context)
+            executor.add_node(recorder)
         if single_process:
             created = create_nodes(nodes, context)
             for node in created:
@@ -245,6 +282,7 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
             resolved.scenario.max_iterations + 2)
         while not monitor.finished:
             executor.spin_once(timeout_sec=0.05)
+            interrupt.check()
             now = time.monotonic()
             if monitor.final_since is not None and now - monitor.final_since > FINAL_GRACE_S:
                 break
@@ -253,15 +291,43 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
             if monitor.final is None:
                 _check_children(children, executor, monitor)
         record = monitor.record(resolved, time.monotonic() - began)
-        record.timing = _timing(monitor, began)
+        record.timing = monitor.timing(began)
+        if recorder is not None:
+            _await_final_drawing(executor, recorder, record, monitor.final_active_robots)
+        interrupt.check()
         return record
+    except KeyboardInterrupt:
+        # Keep what was gathered: the caller writes it as a partial result.
+        partial = None
+        if monitor is not None:
+            partial = monitor.record(resolved, time.monotonic() - began)
+            partial.interrupted = True
+        raise RunInterrupted(partial) from None
     finally:
-        stop_processes(children)
-        for node in created + ([monitor] if monitor else []):
-            executor.remove_node(node)
-            node.destroy_node()
-        executor.shutdown()
-        rclpy.try_shutdown(context=context)
+        try:
+            stop_processes(children)
+            for node in created + ([monitor] if monitor else []):
+                executor.remove_node(node)
+                node.destroy_node()
+            if recorder is not None:
+                # Take what the stopped nodes sent before they went, then finish the file.
+                executor.remove_node(recorder)
+                recorder.drain()
+        finally:
+            if recorder is not None:
+                recorder.close()
+                recorder.destroy_node()
+            executor.shutdown()
+            rclpy.try_shutdown(context=context)
+            interrupt.disarm()
+
+
+def _await_final_drawing(executor, recorder, record: RunRecord, active: List[int]) -> None:
+    """Spin until the recorder holds the world's drawing of the final routes (bounded)."""
+    routes = {r: record.routes[r] for r in active if r < len(record.routes)}
+    deadline = time.monotonic() + FINAL_GRACE_S
+    while not recorder.holds_final_drawing(routes) and time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.05)
 
 
 def _check_children(children: List[Child], executor, monitor: RunMonitor) -> None:
@@ -280,12 +346,3 @@ def _check_children(children: List[Child], executor, monitor: RunMonitor) -> Non
         if code == 2:
             raise ParameterError(f'{child.spec.label} refused its parameters; see '
                                  f'{child.log_path}')
-
-
-def _timing(monitor: RunMonitor, began: float) -> Dict[str, float]:
-    if monitor.running_since is None or monitor.final_since is None:
-        return {}
-    iterations = max(monitor.final.iteration, 1)
-    loop = monitor.final_since - monitor.running_since
-    return {'startup_s': monitor.running_since - began, 'iterations_s': loop,
-            'per_iteration_s': loop / iterations}

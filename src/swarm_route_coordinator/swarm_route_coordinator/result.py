@@ -49,6 +49,7 @@ class RunRecord:
     lost: Dict[int, Any] = field(default_factory=dict)
     wall_time_s: float = 0.0
     timing: Dict[str, float] = field(default_factory=dict)
+    interrupted: bool = False
 
 
 def result_dict(record: RunRecord) -> Dict[str, Any]:
@@ -75,6 +76,7 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
     min_distance = min_robot_distance(record.routes)
     return {
         'complete': record.complete,
+        'interrupted': record.interrupted,
         'iterations': record.iterations,
         'reason': record.reason,
         'seed': scenario.seed,
@@ -104,7 +106,8 @@ def summary_text(result: Dict[str, Any]) -> str:
     robots = result['robots']
     drift = scenario['drift']
     method = f"drift {drift['angle_deg']:g} deg" if drift['enabled'] else 'no drift'
-    outcome = 'COMPLETE' if result['complete'] else 'NOT COMPLETE'
+    outcome = 'COMPLETE' if result['complete'] else (
+        'INTERRUPTED' if result.get('interrupted') else 'NOT COMPLETE')
     lines = [
         f"{outcome} after {result['iterations']} iterations: {result['reason']}",
         f"  {len(robots)} robots, {len(result['obstacles'])} obstacles, {method}, "

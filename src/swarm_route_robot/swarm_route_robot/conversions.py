@@ -14,16 +14,15 @@
 
 """Adapters between a robot's ``ParticleState`` and the ``RobotState`` broadcast."""
 
-from typing import Iterable, List
+from typing import Iterable
 
 from geometry_msgs.msg import Vector3
 from std_msgs.msg import Header
 from swarm_route_msgs.msg import RobotState
-from swarm_route_world.conversions import (msg_to_point, msg_to_rectangle, point_to_msg,
-                                           rectangles_to_msgs)
+from swarm_route_world.conversions import point_to_msg, rectangles_to_msgs
 from swarm_route_world.geometry import Rectangle
 
-from .particle import Avoidance, ParticleState
+from .particle import ParticleState
 
 
 def state_to_msg(state: ParticleState, header: Header, discovered: Iterable[Rectangle],
@@ -37,17 +36,3 @@ def state_to_msg(state: ParticleState, header: Header, discovered: Iterable[Rect
         personal_best_fitness=float(state.personal_best_fitness),
         fitness=float(state.fitness), avoidance=int(state.avoidance),
         discovered_obstacles=rectangles_to_msgs(discovered), reached=bool(reached))
-
-
-def msg_to_state(msg: RobotState) -> ParticleState:
-    """Return the ParticleState a broadcast describes."""
-    return ParticleState(
-        robot_id=msg.robot_id, iteration=msg.iteration, position=msg_to_point(msg.position),
-        velocity=msg_to_point(msg.velocity), personal_best=msg_to_point(msg.personal_best),
-        personal_best_fitness=msg.personal_best_fitness, fitness=msg.fitness,
-        avoidance=Avoidance(msg.avoidance))
-
-
-def msg_to_discovered(msg: RobotState) -> List[Rectangle]:
-    """Return the obstacles a broadcast carries (ValueError if one is not a rectangle)."""
-    return [msg_to_rectangle(obstacle) for obstacle in msg.discovered_obstacles]

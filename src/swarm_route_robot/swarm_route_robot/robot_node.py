@@ -16,64 +16,41 @@
 The robot node: one PSO particle of the swarm, in namespace ``robot_<id>``.
 
 It starts knowing no obstacle. It senses through ``/world/sense`` (asynchronously, never
-blocking a callback), learns what the others discovered from ``/swarm/broadcast``, and
-computes step ``k`` when ``/swarm/status`` says ``k`` and it holds the iteration ``k - 1``
-broadcasts of every active robot: the inputs of the step are then exactly the headless
-simulator's, so the route is too.
+blocking a callback), learns what the others discovered from ``/swarm/broadcast`` (each
+broadcast checked before it is believed), and computes step ``k`` when ``/swarm/status``
+says ``k`` and it holds the iteration ``k - 1`` broadcasts of every active robot: the inputs
+of the step are then exactly the headless simulator's, so the route is too. When it cannot
+go on it says why on ``/swarm/faults`` and stops.
 """
 
 import sys
 from typing import Dict, List, Optional
 
+import numpy as np
 from rclpy.node import Node
 from std_msgs.msg import Header
-from swarm_route_msgs.msg import RobotState, SwarmStatus
+from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_msgs.srv import Sense
 from swarm_route_world.conversions import msg_to_point, msg_to_rectangle, point_to_msg
-from swarm_route_world.geometry import Rectangle, World
-from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FRAME_ID,
-                                          LATCHED_QOS, robot_namespace, ROBOT_NODE,
-                                          SENSE_QOS, SENSE_SERVICE, STATUS_TOPIC)
+from swarm_route_world.geometry import Rectangle
+from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_QOS,
+                                          FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
+                                          robot_namespace, ROBOT_NODE, SENSE_QOS,
+                                          SENSE_SERVICE, STATUS_TOPIC)
 from swarm_route_world.node_main import run_node
 from swarm_route_world.parameters import declare, require
 
-from .conversions import msg_to_discovered, state_to_msg
+from .broadcast_judge import BroadcastJudge
+from .conversions import state_to_msg
+from .node_parameters import declare_method, declare_swarm_check
 from .obstacle_map import ObstacleMap
-from .particle import initial_state, MethodParameters, ParticleState, robot_generator, step
-from .pso import CLAMP_COMPONENT, CLAMP_NORM
+from .particle import initial_state, ParticleState, robot_generator, step
 
 EXIT_FAILED = 1
-SENSE_RETRIES = 2   # a lost answer is asked for again this many times
-
-
-def declare_method(node: Node) -> MethodParameters:
-    """Declare the method's parameters (the paper's defaults) and return them."""
-    target = declare(node, 'target', [18.0, 18.0], 'target point [units]')
-    world = declare(node, 'world_size', [20.0, 20.0], 'world width and height [units]')
-    sensor_range = declare(node, 'sensor_range', 2.0,
-                           'sensing radius [units]; v_max is half of it', 1e-6)
-    inertia = declare(node, 'inertia', 1.0, 'PSO inertia weight w [-]', -10.0, 10.0)
-    correction = declare(node, 'correction_factor', 2.0, 'PSO correction factor cf [-]',
-                         0.0, 100.0)
-    clamp = declare(node, 'velocity_clamp', CLAMP_NORM,
-                    f'speed limit: {CLAMP_NORM} (vector length) or {CLAMP_COMPONENT} [-]')
-    drift = declare(node, 'drift_enabled', True, 'circular drift around obstacles [-]')
-    angle = declare(node, 'drift_angle_deg', 60.0, 'circular drift angle, in (0, 180) [deg]',
-                    0.0, 180.0)
-    require(len(target) == 2, 'target', 'must be [x, y]', list(target))
-    require(len(world) == 2 and min(world) > 0, 'world_size', 'must be [width, height] > 0',
-            list(world))
-    world = World(float(world[0]), float(world[1]))
-    require(world.contains(tuple(target)), 'target', 'must lie inside the world',
-            list(target))
-    require(clamp in (CLAMP_NORM, CLAMP_COMPONENT), 'velocity_clamp',
-            f'must be {CLAMP_NORM} or {CLAMP_COMPONENT}', clamp)
-    require(0.0 < angle < 180.0, 'drift_angle_deg', 'must lie strictly between 0 and 180',
-            angle)
-    return MethodParameters(target=(float(target[0]), float(target[1])), world=world,
-                            v_max=0.5 * sensor_range, inertia=inertia,
-                            correction_factor=correction, velocity_clamp=clamp,
-                            drift_enabled=drift, drift_angle_deg=angle)
+SENSE_RETRIES = 2           # a lost answer is asked for again this many times
+LOSS_STREAM = 2_000_000     # the fault injection's own random stream, apart from the PSO's
+PHASE_NAMES = {SwarmStatus.PHASE_WAITING: 'WAITING', SwarmStatus.PHASE_RUNNING: 'RUNNING',
+               SwarmStatus.PHASE_COMPLETE: 'COMPLETE', SwarmStatus.PHASE_FAILED: 'FAILED'}
 
 
 class RobotNode(Node):
@@ -86,14 +63,25 @@ class RobotNode(Node):
         start = declare(self, 'start', [1.0, 1.0], 'start position [units]')
         seed = declare(self, 'seed', 1, 'scenario seed; the robot draws from [seed, id] [-]',
                        0)
-        self.startup_timeout = declare(self, 'startup_timeout_s', 60.0,
-                                       'give up if /world/sense is not there by then [s]',
-                                       0.1)
-        self.sense_timeout = declare(self, 'sense_timeout_s', 5.0,
-                                     'give up on a /world/sense call after this [s]', 0.01)
+        self.startup_timeout = declare(
+            self, 'startup_timeout_s', 60.0,
+            'give up if /world/sense is not there, or no run started, by then [s]', 0.1)
+        self.sense_timeout = declare(self, 'sense_timeout_s', 1.0,
+                                     'ask /world/sense again after this, twice [s]', 0.01)
+        self.coordinator_timeout = declare(
+            self, 'coordinator_timeout_s', 15.0,
+            'give up when a running swarm hears no new status for this long [s]', 0.1)
+        loss = declare(self, 'fault_broadcast_loss', 0.0,
+                       'fault injection for tests: share of own broadcasts not sent [-]',
+                       0.0, 1.0)
         self.params = declare_method(self)
+        self.judge = BroadcastJudge(self, declare_swarm_check(self, self.params))
+        self.check = self.judge.check
+        self.refused = self.judge.refused
         require(len(start) == 2 and self.params.world.contains(tuple(start)), 'start',
                 'must be [x, y] inside the world', list(start))
+        require(self.robot_id < self.check.robot_count, 'robot_id',
+                f'must be below robot_count {self.check.robot_count}', self.robot_id)
         namespace = self.get_namespace()
         require(namespace in ('/', '/' + robot_namespace(self.robot_id)), 'robot_id',
                 f'does not match the namespace {namespace}; start robot {self.robot_id} '
@@ -103,6 +91,8 @@ class RobotNode(Node):
         self.exit_code = 0
         self.failure: Optional[str] = None
         self._rng = robot_generator(seed, self.robot_id)
+        self._loss = loss
+        self._loss_rng = np.random.default_rng([seed, self.robot_id, LOSS_STREAM])
         self.state: ParticleState = initial_state(self.robot_id, tuple(start), self.params,
                                                   self._rng)
         self.known = ObstacleMap()
@@ -113,9 +103,10 @@ class RobotNode(Node):
         self._sense_future = None
         self._sense_started = None
         self._sense_attempts = 0
-        self._began = self.get_clock().now()
+        self._began = self._status_since = self.get_clock().now()
 
         self._broadcast_pub = self.create_publisher(RobotState, BROADCAST_TOPIC, BROADCAST_QOS)
+        self._fault_pub = self.create_publisher(Fault, FAULT_TOPIC, FAULT_QOS)
         self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
                                  BROADCAST_QOS)
         self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback, LATCHED_QOS)
@@ -132,16 +123,29 @@ class RobotNode(Node):
         return (self.get_clock().now() - time).nanoseconds * 1e-9
 
     def watchdog_callback(self):
-        """Sense at the start once the world is there; enforce the sensing deadlines."""
+        """Sense at the start once the world is there; enforce every deadline."""
         if self.finished:
+            return
+        status = self._status
+        if (status is not None and status.phase == SwarmStatus.PHASE_RUNNING
+                and self._seconds_since(self._status_since) > self.coordinator_timeout):
+            self._fail(f'no new status from the coordinator for {self.coordinator_timeout:g} s '
+                       f'(last: iteration {status.iteration})')
+            return
+        if ((status is None or status.phase == SwarmStatus.PHASE_WAITING)
+                and self._seconds_since(self._began) > self.startup_timeout):
+            self._fail(f'refused: no swarm to join, the coordinator did not start a run within '
+                       f'{self.startup_timeout:g} s '
+                       f'({"no status" if status is None else "still WAITING"})')
             return
         if self._sense_future is not None:
             if self._seconds_since(self._sense_started) > self.sense_timeout:
                 self._sense_client.remove_pending_request(self._sense_future)
                 self._sense_future = None
                 if self._sense_attempts > SENSE_RETRIES:
-                    self._fail(f'{SENSE_SERVICE} did not answer {self._sense_attempts} '
-                               f'requests within {self.sense_timeout:g} s each at iteration '
+                    self._fail(f'sensing failed: {SENSE_SERVICE} did not answer '
+                               f'{self._sense_attempts} requests within '
+                               f'{self.sense_timeout:g} s each at iteration '
                                f'{self.state.iteration}')
                     return
                 self.get_logger().warning(
@@ -176,37 +180,59 @@ class RobotNode(Node):
             self._fail(f'sensing failed at iteration {self.state.iteration}: {reason}')
             return
         discovered = self.known.add(msg_to_rectangle(m) for m in response.obstacles)
+        self.check.learn(discovered)
         header = Header(stamp=self.get_clock().now().to_msg(), frame_id=FRAME_ID)
         msg = state_to_msg(self.state, header, discovered,
                            self.state.fitness <= self.params.completion_radius)
         self._sent[self.state.iteration] = msg
-        self._broadcast_pub.publish(msg)
+        if self._loss and self._loss_rng.random() < self._loss:
+            self.get_logger().warning(f'fault injection: broadcast of iteration '
+                                      f'{self.state.iteration} not sent')
+        else:
+            self._broadcast_pub.publish(msg)
         self._try_step()
 
     # ------------------------------------------------------------ the swarm
 
     def broadcast_callback(self, msg: RobotState):
-        """Remember what another robot discovered, by the iteration it was broadcast."""
+        """Check a broadcast, then remember what another robot discovered, by iteration."""
+        if self.finished:
+            return
+        # Forgeries under this robot's own id are refused like any other.
+        discovered = self.judge.credible(msg)
+        if discovered is None:
+            return
         if msg.robot_id == self.robot_id:
+            # Our own broadcast comes back; a credible one we did not send is a twin.
             if self._sent.get(msg.iteration) != msg:
                 self._fail(f'another robot broadcasts with id {self.robot_id} '
                            f'(iteration {msg.iteration}): robot ids must be unique')
             return
-        try:
-            discovered = msg_to_discovered(msg)
-        except ValueError as error:
-            self.get_logger().warning(f'ignored broadcast of robot {msg.robot_id}: {error}')
-            return
         self._heard.setdefault(msg.iteration, []).extend(discovered)
-        self._latest[msg.robot_id] = max(self._latest.get(msg.robot_id, -1), msg.iteration)
+        self._latest[msg.robot_id] = msg.iteration
         self._try_step()
 
     def status_callback(self, msg: SwarmStatus):
         """Follow the coordinator: step when it says so, stop when the run is over."""
+        if self.finished:
+            return
+        if (self._status is None or msg.iteration != self._status.iteration
+                or msg.phase != self._status.phase):
+            self._status_since = self.get_clock().now()
         self._status = msg
+        # In lock-step a member is never more than one step behind the status (a latched
+        # status seen late may skip WAITING, but not a step): one that is came too late.
+        behind = msg.iteration > self.state.iteration + (
+            1 if msg.phase == SwarmStatus.PHASE_RUNNING else 0)
+        if behind:
+            what = ('refused: the swarm was already past its start' if self.state.iteration == 0
+                    else 'fell behind the swarm')
+            self._fail(f'{what} ({PHASE_NAMES[msg.phase]} at iteration {msg.iteration}, '
+                       f'robot {self.robot_id} at {self.state.iteration})')
+            return
         if msg.phase in (SwarmStatus.PHASE_COMPLETE, SwarmStatus.PHASE_FAILED):
-            outcome = 'COMPLETE' if msg.phase == SwarmStatus.PHASE_COMPLETE else 'FAILED'
-            self.get_logger().info(f'run {outcome} at iteration {msg.iteration}: {msg.reason}')
+            self.get_logger().info(
+                f'run {PHASE_NAMES[msg.phase]} at iteration {msg.iteration}: {msg.reason}')
             self.finished = True
             return
         if msg.phase == SwarmStatus.PHASE_RUNNING and self.robot_id not in msg.active_robots:
@@ -232,6 +258,9 @@ class RobotNode(Node):
 
     def _fail(self, reason: str):
         self.get_logger().error(f'robot {self.robot_id}: {reason}')
+        self._fault_pub.publish(Fault(
+            header=Header(stamp=self.get_clock().now().to_msg(), frame_id=FRAME_ID),
+            robot_id=self.robot_id, iteration=self.state.iteration, reason=reason))
         self.failure = reason
         self.finished = True
         self.exit_code = EXIT_FAILED

@@ -20,6 +20,7 @@ from geometry_msgs.msg import Point as PointMsg
 from swarm_route_msgs.msg import Obstacle
 
 from .geometry import Point, Rectangle
+from .rectangles import rectangle_from_corners
 
 
 def point_to_msg(point: Point) -> PointMsg:
@@ -38,17 +39,8 @@ def rectangle_to_msg(rect: Rectangle) -> Obstacle:
 
 
 def msg_to_rectangle(msg: Obstacle) -> Rectangle:
-    """
-    Return the rectangle of an Obstacle message.
-
-    Raises ValueError if the corners are not those of an axis-aligned rectangle in the
-    message's order (lower-left, lower-right, upper-right, upper-left).
-    """
-    (x0, y0), (x1, y1), (x2, y2), (x3, y3) = (msg_to_point(c) for c in msg.corners)
-    if not (y0 == y1 and x1 == x2 and y2 == y3 and x3 == x0):
-        raise ValueError(f'obstacle {msg.id}: corners {[(x0, y0), (x1, y1), (x2, y2), (x3, y3)]}'
-                         ' are not an axis-aligned rectangle in counter-clockwise order')
-    return Rectangle(msg.id, x0, y0, x2, y2)
+    """Return the rectangle of an Obstacle message (ValueError if it is not one)."""
+    return rectangle_from_corners(msg.id, [msg_to_point(c) for c in msg.corners])
 
 
 def rectangles_to_msgs(rects: Iterable[Rectangle]) -> List[Obstacle]:

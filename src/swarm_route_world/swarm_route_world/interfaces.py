@@ -23,6 +23,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 BROADCAST_TOPIC = '/swarm/broadcast'
 STATUS_TOPIC = '/swarm/status'
+FAULT_TOPIC = '/swarm/faults'
 OBSTACLES_TOPIC = '/world/obstacles'
 MARKERS_TOPIC = '/world/markers'
 SENSE_SERVICE = '/world/sense'
@@ -37,6 +38,11 @@ COORDINATOR_NODE = 'coordinator'
 def robot_namespace(robot_id: int) -> str:
     """Return the namespace of robot ``robot_id``: ``robot_<id>``."""
     return f'robot_{robot_id}'
+
+
+def robot_path_topic(robot_id: int) -> str:
+    """Return the absolute name of robot ``robot_id``'s path: ``/robot_<id>/path``."""
+    return f'/{robot_namespace(robot_id)}/{PATH_TOPIC}'
 
 
 # Latched: the last message reaches late subscribers (status, ground truth, markers).
@@ -59,3 +65,8 @@ BROADCAST_QOS = QoSProfile(
 SENSE_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=BROADCAST_DEPTH,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+
+# A robot giving up: reliable, and kept for a subscriber matched late.
+FAULT_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=BROADCAST_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)

@@ -19,6 +19,7 @@ Pure module: standard library only.
 """
 
 import signal
+from typing import Optional
 
 
 def _raise_keyboard_interrupt(signum, frame):
@@ -28,3 +29,47 @@ def _raise_keyboard_interrupt(signum, frame):
 def interrupt_on_sigterm() -> None:
     """Make SIGTERM raise KeyboardInterrupt in the main thread."""
     signal.signal(signal.SIGTERM, _raise_keyboard_interrupt)
+
+
+class DeferredInterrupt:
+    """
+    Within ``with``: Ctrl-C and SIGTERM only set a flag; :meth:`check` raises at safe points.
+
+    A KeyboardInterrupt raised by the signal handler lands wherever Python happens to be,
+    also inside rclpy's C++ calls, where it surfaces as an unrelated RuntimeError. Deferred,
+    it is raised between two ``spin_once`` calls instead, and a second signal during the
+    clean-up after it cannot cut that short.
+    """
+
+    def __init__(self):
+        """Not yet armed; nothing requested."""
+        self.signal: Optional[int] = None
+        self._previous = {}
+
+    def _handler(self, signum, frame):
+        self.signal = signum
+
+    def arm(self) -> 'DeferredInterrupt':
+        """Route SIGINT and SIGTERM to the flag; return self."""
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            self._previous[sig] = signal.signal(sig, self._handler)
+        return self
+
+    def disarm(self) -> None:
+        """Restore the handlers there were before."""
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+        self._previous = {}
+
+    def __enter__(self) -> 'DeferredInterrupt':
+        """Arm."""
+        return self.arm()
+
+    def __exit__(self, *exc_info) -> None:
+        """Disarm."""
+        self.disarm()
+
+    def check(self) -> None:
+        """Raise KeyboardInterrupt if a signal came."""
+        if self.signal is not None:
+            raise KeyboardInterrupt

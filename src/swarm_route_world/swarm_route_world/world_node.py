@@ -17,25 +17,36 @@ The world simulator node: ground truth, obstacle sensing, violation accounting.
 
 Serves ``/world/sense`` (robots learn obstacles only through it and each other), publishes
 the ground-truth obstacles latched on ``/world/obstacles`` (for visualisation and checking,
-never read by robots) and watches ``/swarm/broadcast`` to count ground-truth violations.
+never read by robots) and watches ``/swarm/broadcast`` to count ground-truth violations and
+to draw the run: the scene on ``/world/markers`` and each robot's route on
+``/robot_<id>/path``, both latched, republished at most every :data:`DRAW_PERIOD_S` while
+broadcasts come in (so the last state is out within that period of the last broadcast).
 """
 
 import math
 import sys
-from typing import Dict, Optional
+from typing import Dict, List, Optional, Set
 
+from nav_msgs.msg import Path
 from rclpy.node import Node
 from std_msgs.msg import Header
 from swarm_route_msgs.msg import ObstacleArray, RobotState
 from swarm_route_msgs.srv import Sense
+from visualization_msgs.msg import MarkerArray
 
 from .conversions import msg_to_point, rectangles_to_msgs
 from .geometry import Point, sense
 from .interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FRAME_ID, LATCHED_QOS,
-                         OBSTACLES_TOPIC, SENSE_QOS, SENSE_SERVICE, WORLD_NODE)
+                         MARKERS_TOPIC, OBSTACLES_TOPIC, robot_path_topic, SENSE_QOS,
+                         SENSE_SERVICE, WORLD_NODE)
+from .markers import route_path, route_pose, scene_markers
 from .node_main import run_node
 from .parameters import declare, ParameterError
 from .scenario import load_scenario, resolve, ResolvedScenario, Scenario, ScenarioError
+
+# Markers and paths are redrawn at most this often while broadcasts arrive [s]: a redraw per
+# broadcast would cost O(robots x iterations) per message for the paths alone.
+DRAW_PERIOD_S = 0.1
 
 
 def declare_scenario(node: Node) -> ResolvedScenario:
@@ -63,13 +74,24 @@ class WorldNode(Node):
         self.scenario = self.resolved.scenario
         self.violations = {'inside_obstacle': 0, 'segment_crossings': 0}
         self._last_position: Dict[int, Point] = {}
+        self._discovered: Set[int] = set()
+        # Per robot: poses by iteration as they arrive, and the contiguous route from 0.
+        self._poses: Dict[int, dict] = {r: {} for r in range(self.scenario.robots)}
+        self._routes: Dict[int, List] = {r: [] for r in range(self.scenario.robots)}
+        self._changed_routes: Set[int] = set(self._routes)
+        self._scene_changed = True
         self._obstacles_pub = self.create_publisher(ObstacleArray, OBSTACLES_TOPIC,
                                                     LATCHED_QOS)
+        self._markers_pub = self.create_publisher(MarkerArray, MARKERS_TOPIC, LATCHED_QOS)
+        self._path_pubs = {r: self.create_publisher(Path, robot_path_topic(r), LATCHED_QOS)
+                           for r in range(self.scenario.robots)}
         self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
                                  BROADCAST_QOS)
         self.create_service(Sense, SENSE_SERVICE, self.sense_callback, qos_profile=SENSE_QOS)
         self._obstacles_pub.publish(ObstacleArray(
             header=self._header(), obstacles=rectangles_to_msgs(self.resolved.obstacles)))
+        self.draw_callback()
+        self.create_timer(DRAW_PERIOD_S, self.draw_callback)
         self.get_logger().info(
             f'world ready: {self.scenario.source}, seed {self.scenario.seed}, '
             f'{len(self.resolved.obstacles)} obstacles, {self.scenario.robots} robots, '
@@ -106,8 +128,9 @@ class WorldNode(Node):
         return None
 
     def broadcast_callback(self, msg: RobotState):
-        """Count ground-truth violations of the broadcast positions and moves."""
+        """Count ground-truth violations of the broadcast positions and moves; draw them."""
         position = msg_to_point(msg.position)
+        self._note_for_drawing(msg, position)
         obstacles = self.resolved.obstacles
         inside = [r.id for r in obstacles if r.contains(position)]
         if inside:
@@ -124,6 +147,30 @@ class WorldNode(Node):
                     f'robot {msg.robot_id} crossed obstacle {crossed[0]} in step '
                     f'{msg.iteration}')
         self._last_position[msg.robot_id] = position
+
+    def _note_for_drawing(self, msg: RobotState, position: Point) -> None:
+        new = {o.id for o in msg.discovered_obstacles} - self._discovered
+        self._discovered |= new
+        self._scene_changed = True
+        poses = self._poses.get(msg.robot_id)
+        if poses is None:
+            return   # not a robot of this scenario: no path topic
+        poses[msg.iteration] = route_pose(position, msg.header.stamp)
+        route = self._routes[msg.robot_id]
+        while len(route) in poses:
+            route.append(poses[len(route)])
+            self._changed_routes.add(msg.robot_id)
+
+    def draw_callback(self):
+        """Publish the scene and every route that changed since the last call."""
+        stamp = self.get_clock().now().to_msg()
+        for robot in sorted(self._changed_routes):
+            self._path_pubs[robot].publish(route_path(self._routes[robot], stamp))
+        self._changed_routes.clear()
+        if self._scene_changed:
+            self._markers_pub.publish(scene_markers(
+                self.resolved, self._discovered, self._last_position, stamp))
+            self._scene_changed = False
 
 
 def main(args=None):

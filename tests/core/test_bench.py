@@ -1,0 +1,61 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+
+"""The bench's command line, its growth estimate and its table (no measurement run)."""
+
+import argparse
+import math
+
+from swarm_route_coordinator.bench import add_bench_parser, growth_exponent, table
+
+
+def test_bench_parser_defaults_and_quick():
+    parser = argparse.ArgumentParser()
+    add_bench_parser(parser.add_subparsers(dest='command'))
+    args = parser.parse_args(['bench'])
+    assert (args.quick, args.out) == (False, 'bench.json')
+    args = parser.parse_args(['bench', '--quick', '--out', 'b.json'])
+    assert (args.quick, args.out) == (True, 'b.json')
+    assert callable(args.handler)
+
+
+def test_growth_exponent_of_n_squared_plus_5n():
+    rows = [{'robots': n, 'per_iteration': n * n + 5 * n} for n in (6, 12, 24, 48)]
+    assert math.isclose(growth_exponent(rows, 'per_iteration'),
+                        math.log(2544 / 696) / math.log(2))
+    assert growth_exponent(rows[:1], 'per_iteration') is None
+
+
+def test_table_shows_every_mode_and_the_floor():
+    row = {'robots': 12, 'per_iteration_s': 0.004, 'floor_s': 0.0002, 'ratio_to_floor': 20.0,
+           'startup_s': 1.5, 'memory_per_robot_kib': 51200, 'memory_total_kib': 716800,
+           'routes_equal_headless': True}
+    result = {
+        'executor': 'events',
+        'headless': {'seeds': '1..20', 'median_run_s': 0.004, 'median_iterations': 500,
+                     'pso_steps_per_s': 900000.0},
+        'floor': {'one_process': {'rtt_s': 1e-4}, 'processes': {'rtt_s': 5e-4}},
+        'critical_path': {'hops': 4, 'path': ['a', 'b', 'c', 'd']},
+        'one_process': [row], 'processes': [dict(row, routes_equal_headless=None)],
+        'deliveries': {'rows': [{'robots': 12, 'per_iteration': 204.0}],
+                       'growth_exponent': None, 'time_growth_exponent_one_process': None},
+        'failures': ['run --robots 48: exit 1: boom']}
+    text = table(result)
+    assert 'median 4.00 ms (500 iterations), 900,000 PSO steps/s' in text
+    assert 'one process 100 us, across processes 500 us' in text
+    assert '| one process | 12 | 4.00 | 0.200 | 20.0 | 1.50 | 50.0 | 700 | yes |' in text
+    assert '| processes | 12 | 4.00 | 0.200 | 20.0 | 1.50 | 50.0 | 700 | - |' in text
+    assert '| 12 | 204 | 1.42 | 4.00 | 20 |' in text
+    assert 'failed: run --robots 48: exit 1: boom' in text

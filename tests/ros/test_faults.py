@@ -1,0 +1,109 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Faults with real processes and real signals: each ends clearly, and nothing is left."""
+
+import pytest
+from swarm_harness import SwarmProcesses
+from swarm_route_coordinator.launcher import Deadlines
+from swarm_route_msgs.msg import SwarmStatus
+from swarm_route_world.scenario import resolve, Scenario
+
+pytestmark = pytest.mark.ros
+
+# Seed 4 does not complete within 500 iterations: a run that is still going when we strike.
+LONG = Scenario(robots=3, seed=4)
+
+
+@pytest.fixture
+def swarm(ros_context, tmp_path):
+    made = []
+
+    def make(scenario=LONG, **kwargs):
+        made.append(SwarmProcesses(ros_context, resolve(scenario), tmp_path, **kwargs))
+        return made[-1]
+    yield make
+    for swarm in made:
+        swarm.close()
+        assert all(c.process.poll() is not None for c in swarm.children.values())
+
+
+def test_killed_robot_is_dropped_and_the_rest_finish(swarm):
+    s = swarm(Scenario(robots=4, seed=1, max_iterations=150))
+    s.start_and_kill('robot_3', at_iteration=5)
+    s.spin_until(lambda: s.monitor.finished, 60.0, 'the end of the run')
+    lost_at, reason = s.monitor.lost[3]
+    assert lost_at >= 5 and 'robots [3] dropped' in reason
+    assert s.monitor.final.active_robots.tolist() == [0, 1, 2]
+    s.wait_exit(['coordinator', 'robot_0', 'robot_1', 'robot_2'], 10.0)
+
+
+def test_killed_world_fails_the_run_with_the_sensing_error(swarm):
+    s = swarm()
+    s.start_and_kill('world', at_iteration=3)
+    s.spin_until(lambda: s.monitor.final is not None, 30.0, 'the outcome')
+    final = s.monitor.final
+    assert final.phase == SwarmStatus.PHASE_FAILED
+    assert 'every robot was lost' in final.reason and 'sensing failed' in final.reason
+    s.wait_exit(['coordinator', 'robot_0', 'robot_1', 'robot_2'], 10.0)
+
+
+def test_killed_coordinator_makes_robots_give_up_cleanly(swarm):
+    s = swarm()
+    s.start_and_kill('coordinator', at_iteration=3)
+    # Robots give up after coordinator_timeout_s = 2 x step deadline + 1 = 3 s.
+    s.wait_exit(['robot_0', 'robot_1', 'robot_2'], 15.0)
+    for robot in ('robot_0', 'robot_1', 'robot_2'):
+        assert s.children[robot].process.returncode == 1
+        assert 'no new status from the coordinator for 3 s' in s.log(robot)
+        assert 'Traceback' not in s.log(robot)
+
+
+def test_late_robot_joins_within_the_startup_deadline(swarm):
+    s = swarm(Scenario(robots=3, seed=1, max_iterations=150))
+    s.start('world', 'coordinator', 'robot_0', 'robot_1')
+    s.spin_until(lambda: len(s.monitor.broadcasts) >= 2, 30.0, 'two initial states')
+    assert s.monitor.final is None and s.iteration() == 0   # still waiting for robot 2
+    s.start('robot_2')
+    s.spin_until(lambda: s.monitor.finished, 60.0, 'the end of the run')
+    assert s.monitor.final.active_robots.tolist() == [0, 1, 2] and not s.monitor.lost
+
+
+def test_robot_after_the_startup_deadline_is_refused(swarm):
+    s = swarm(Scenario(robots=3, seed=1), deadlines=Deadlines(startup_s=2.0, step_s=1.0))
+    s.start('world', 'coordinator', 'robot_0', 'robot_1')
+    # The coordinator gives up after 2 s and exits (its log says why: the monitor may not
+    # have discovered it in so short a life).
+    s.wait_exit(['coordinator'], 30.0)
+    assert 'startup timeout: robots [2] sent no initial state' in s.log('coordinator')
+    # The coordinator has given up and gone; the late robot waits its own startup
+    # deadline for a run to join, then stops with the reason.
+    s.start('robot_2')
+    s.wait_exit(['robot_2'], 20.0)
+    assert s.children['robot_2'].process.returncode == 1
+    assert 'refused: no swarm to join' in s.log('robot_2')
+
+
+def test_lost_broadcasts_end_the_run_with_what_was_lost(swarm):
+    s = swarm(Scenario(robots=4, seed=1, max_iterations=60),
+              robot_parameters={'fault_broadcast_loss': 0.05})
+    s.start()
+    s.spin_until(lambda: s.monitor.finished, 90.0, 'the end of the run')
+    final = s.monitor.final
+    assert final.phase in (SwarmStatus.PHASE_COMPLETE, SwarmStatus.PHASE_FAILED)
+    assert final.reason
+    assert s.monitor.lost, 'a 5 % loss over 60 iterations of 4 robots lost nothing'
+    for robot, (iteration, reason) in s.monitor.lost.items():
+        assert f'robots [{robot}]' in reason or f'robot {robot} ' in reason
+        assert 'fault injection' in s.log(f'robot_{robot}')

@@ -1,0 +1,74 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""A soak: 50 runs back to back, headless and through the nodes, leak no process, fd or memory."""
+
+import os
+from pathlib import Path
+import resource
+
+import pytest
+from swarm_route_coordinator.launcher import run_swarm
+from swarm_route_coordinator.simulator import simulate
+from swarm_route_world.scenario import resolve, Scenario
+
+pytestmark = pytest.mark.ros
+
+RUNS = 50
+# Bounds, stated: after a warm-up run, 49 more may leave at most this many extra open files
+# and grow the peak resident memory by at most this much.
+FD_SLACK = 4
+RSS_GROWTH_KIB = 60 * 1024
+
+
+def open_fds():
+    return len(os.listdir('/proc/self/fd'))
+
+
+def child_processes():
+    me = str(os.getpid())
+    children = []
+    for entry in Path('/proc').iterdir():
+        if entry.name.isdigit():
+            try:
+                stat = (entry / 'stat').read_text()
+            except OSError:
+                continue
+            if stat.rsplit(')', 1)[1].split()[1] == me:
+                children.append(int(entry.name))
+    return children
+
+
+def test_fifty_runs_leak_nothing(ros_domain_id, tmp_path):
+    sizes = [3, 6, 4, 9, 5]
+    fds_after_warmup = rss_after_warmup = None
+    outcomes = []
+    for run in range(RUNS):
+        robots = sizes[run % len(sizes)]
+        resolved = resolve(Scenario(robots=robots, seed=1 + run % 7, max_iterations=40))
+        if run % 2:
+            record = simulate(resolved)
+        else:
+            record = run_swarm(resolved, '', single_process=run % 10 != 4,
+                               log_dir=str(tmp_path / f'run{run}'), domain_id=ros_domain_id)
+            assert record.routes == simulate(resolved).routes
+        outcomes.append(record.iterations)
+        assert child_processes() == [], f'run {run} left processes behind'
+        if run == 0:
+            fds_after_warmup = open_fds()
+            rss_after_warmup = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    assert len(outcomes) == RUNS
+    assert open_fds() <= fds_after_warmup + FD_SLACK
+    growth = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss_after_warmup
+    assert growth <= RSS_GROWTH_KIB, f'peak memory grew by {growth} KiB over {RUNS} runs'
