@@ -167,6 +167,10 @@ class Child:
 def start_processes(nodes: List[NodeSpec], log_dir: str) -> List[Child]:
     """Start every node as its own process, its output in ``log_dir/<label>.log``."""
     os.makedirs(log_dir, exist_ok=True)
+    # Without -O, every field assignment of a generated message runs an import and a type
+    # check: deserialising one RobotState costs 76 us, 23 us with it (./swarm-route bench).
+    # The nodes have no asserts; the tests run them in-process without -O.
+    environment = dict(os.environ, PYTHONOPTIMIZE='1')
     children = []
     try:
         for spec in nodes:
@@ -174,7 +178,7 @@ def start_processes(nodes: List[NodeSpec], log_dir: str) -> List[Child]:
             with open(log_path, 'wb') as log:
                 process = subprocess.Popen(
                     _die_with_parent(spec.command()), stdin=subprocess.DEVNULL, stdout=log,
-                    stderr=subprocess.STDOUT, start_new_session=True)
+                    stderr=subprocess.STDOUT, start_new_session=True, env=environment)
             children.append(Child(spec, process, log_path))
     except BaseException:
         stop_processes(children)

@@ -24,7 +24,7 @@ go on it says why on ``/swarm/faults`` and stops.
 """
 
 import sys
-from typing import Dict, List, Optional
+from typing import Dict, List, Optional, Set
 
 import numpy as np
 from rclpy.node import Node
@@ -97,7 +97,7 @@ class RobotNode(Node):
                                                   self._rng)
         self.known = ObstacleMap()
         self._heard: Dict[int, List[Rectangle]] = {}   # iteration -> obstacles broadcast then
-        self._latest: Dict[int, int] = {}              # robot id -> latest iteration heard
+        self._heard_from: Dict[int, Set[int]] = {}     # iteration -> robots heard then
         self._sent: Dict[int, RobotState] = {}         # iteration -> our own broadcast
         self._status: Optional[SwarmStatus] = None
         self._sense_future = None
@@ -209,7 +209,7 @@ class RobotNode(Node):
                            f'(iteration {msg.iteration}): robot ids must be unique')
             return
         self._heard.setdefault(msg.iteration, []).extend(discovered)
-        self._latest[msg.robot_id] = msg.iteration
+        self._heard_from.setdefault(msg.iteration, set()).add(msg.robot_id)
         self._try_step()
 
     def status_callback(self, msg: SwarmStatus):
@@ -247,9 +247,14 @@ class RobotNode(Node):
                 or self.state.iteration not in self._sent or self._sense_future is not None):
             return
         previous = status.iteration - 1
-        if any(self._latest.get(r, -1) < previous for r in status.active_robots
-               if r != self.robot_id):
+        # Checked broadcasts come in sequence per robot, so one heard at k - 1 is one that
+        # has been heard up to k - 1. The size test first keeps this O(1) per broadcast.
+        heard = self._heard_from.get(previous, set())
+        others = len(status.active_robots) - (self.robot_id in status.active_robots)
+        if len(heard) < others or not heard.issuperset(
+                r for r in status.active_robots if r != self.robot_id):
             return
+        self._heard_from.pop(previous - 1, None)
         for iteration in [i for i in self._heard if i <= previous]:
             self.known.add(self._heard.pop(iteration))
         self.state, _ = step(self.state, msg_to_point(status.global_best), self.known.known,
