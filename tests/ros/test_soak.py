@@ -52,6 +52,7 @@ def child_processes():
 
 def test_fifty_runs_leak_nothing(ros_domain_id, tmp_path):
     sizes = [3, 6, 4, 9, 5]
+    before = set(child_processes())   # earlier tests' children are not this test's leak
     fds_after_warmup = rss_after_warmup = None
     outcomes = []
     for run in range(RUNS):
@@ -64,7 +65,8 @@ def test_fifty_runs_leak_nothing(ros_domain_id, tmp_path):
                                log_dir=str(tmp_path / f'run{run}'), domain_id=ros_domain_id)
             assert record.routes == simulate(resolved).routes
         outcomes.append(record.iterations)
-        assert child_processes() == [], f'run {run} left processes behind'
+        left = set(child_processes()) - before
+        assert not left, f'run {run} left processes behind: {sorted(left)}'
         if run == 0:
             fds_after_warmup = open_fds()
             rss_after_warmup = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
