@@ -252,6 +252,23 @@ def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
 
 _TOP_KEYS = ('world', 'target', 'start_region', 'robots', 'sensor_range', 'obstacles',
              'random_obstacles', 'pso', 'drift', 'max_iterations', 'seed')
+# The plain values: (YAML section or None for the top level, key, Scenario field, kind).
+_FIELDS = (
+    ('world', 'width', 'width', 'number'),
+    ('world', 'height', 'height', 'number'),
+    (None, 'target', 'target', 'point'),
+    ('start_region', 'min', 'start_min', 'point'),
+    ('start_region', 'max', 'start_max', 'point'),
+    (None, 'robots', 'robots', 'integer'),
+    (None, 'sensor_range', 'sensor_range', 'number'),
+    ('pso', 'inertia', 'inertia', 'number'),
+    ('pso', 'correction_factor', 'correction_factor', 'number'),
+    ('pso', 'velocity_clamp', 'velocity_clamp', 'string'),
+    ('drift', 'enabled', 'drift_enabled', 'boolean'),
+    ('drift', 'angle_deg', 'drift_angle_deg', 'number'),
+    (None, 'max_iterations', 'max_iterations', 'integer'),
+    (None, 'seed', 'seed', 'integer'),
+)
 _SUB_KEYS = {
     'world': ('width', 'height'),
     'start_region': ('min', 'max'),
@@ -296,22 +313,11 @@ def scenario_from_dict(data: Mapping[str, Any], source: str = '<dict>') -> Scena
         if key in data:
             reader.check_keys(key, reader.mapping(key, data[key]), allowed)
     values: Dict[str, Any] = {'source': source}
-    world = data.get('world', {})
-    for name in ('width', 'height'):
-        if name in world:
-            values[name] = reader.number(f'world.{name}', world[name])
-    if 'target' in data:
-        values['target'] = reader.point('target', data['target'])
-    region = data.get('start_region', {})
-    if 'min' in region:
-        values['start_min'] = reader.point('start_region.min', region['min'])
-    if 'max' in region:
-        values['start_max'] = reader.point('start_region.max', region['max'])
-    for name in ('robots', 'max_iterations', 'seed'):
-        if name in data:
-            values[name] = reader.integer(name, data[name])
-    if 'sensor_range' in data:
-        values['sensor_range'] = reader.number('sensor_range', data['sensor_range'])
+    for section, key, name, kind in _FIELDS:
+        mapping = data.get(section, {}) if section else data
+        if key in mapping:
+            where = f'{section}.{key}' if section else key
+            values[name] = getattr(reader, kind)(where, mapping[key])
     if 'obstacles' in data:
         values['obstacles'] = reader.obstacles(data['obstacles'])
     if 'random_obstacles' in data:
@@ -323,17 +329,6 @@ def scenario_from_dict(data: Mapping[str, Any], source: str = '<dict>') -> Scena
         # Explicit obstacles alone mean exactly those; the paper's 4 random ones are the
         # default only of a scenario that names no obstacles at all.
         values['random_obstacles'] = (0, 2.0, 2.0)
-    pso = data.get('pso', {})
-    for name in ('inertia', 'correction_factor'):
-        if name in pso:
-            values[name] = reader.number(f'pso.{name}', pso[name])
-    if 'velocity_clamp' in pso:
-        values['velocity_clamp'] = reader.string('pso.velocity_clamp', pso['velocity_clamp'])
-    drift = data.get('drift', {})
-    if 'enabled' in drift:
-        values['drift_enabled'] = reader.boolean('drift.enabled', drift['enabled'])
-    if 'angle_deg' in drift:
-        values['drift_angle_deg'] = reader.number('drift.angle_deg', drift['angle_deg'])
     return Scenario(**values)
 
 
