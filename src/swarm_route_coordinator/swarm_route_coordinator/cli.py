@@ -33,6 +33,7 @@ from swarm_route_world.signals import interrupt_on_sigterm
 
 from .bench import add_bench_parser
 from .experiments import add_experiments_parser
+from .hosts import add_host_parsers
 
 EXIT_COMPLETE = 0
 EXIT_NOT_COMPLETE = 1
@@ -271,6 +272,7 @@ def build_parser() -> argparse.ArgumentParser:
     inspect.set_defaults(handler=inspect_command)
     add_experiments_parser(commands)
     add_bench_parser(commands)
+    add_host_parsers(commands)
     return parser
 
 
