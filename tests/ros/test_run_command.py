@@ -43,7 +43,8 @@ def swarm_processes(domain_id):
             environ = (entry / 'environ').read_bytes().split(b'\0')
         except OSError:
             continue
-        ours = any(b'/lib/swarm_route_' in part for part in command)
+        ours = any(b'/lib/swarm_route_' in part or b'fast-discovery-server' in part
+                   for part in command)
         if ours and f'ROS_DOMAIN_ID={domain_id}'.encode() in environ:
             found.append(int(entry.name))
     return found
@@ -175,3 +176,18 @@ def test_node_with_bad_parameters_exits_2_with_one_reason(ros_domain_id):
                           capture_output=True, text=True, timeout=30)
     assert done.returncode == 2
     assert 'parameter drift_angle_deg' in done.stderr and 'Traceback' not in done.stderr
+
+
+def test_run_with_a_discovery_server_equals_headless(ros_domain_id, tmp_path):
+    ros_json, headless_json = tmp_path / 'a.json', tmp_path / 'b.json'
+    done = run('--robots', '4', '--seed', '2', '--discovery-server', '--json', str(ros_json),
+               cwd=tmp_path)
+    assert done.returncode in (0, 1), done.stdout + done.stderr
+    subprocess.run(CLI + ['simulate', '--robots', '4', '--seed', '2', '--json',
+                          str(headless_json)], capture_output=True, timeout=60)
+    a, b = json.loads(ros_json.read_text()), json.loads(headless_json.read_text())
+    assert a['iterations'] == b['iterations']
+    assert [r['route'] for r in a['robots']] == [r['route'] for r in b['robots']]
+    logs = list((tmp_path / 'log' / 'run').glob('*/discovery_server.log'))
+    assert len(logs) == 1 and logs[0].stat().st_size > 0
+    assert swarm_processes(ros_domain_id) == []   # the server is stopped too

@@ -178,7 +178,8 @@ def run_command(args: argparse.Namespace) -> int:
     try:
         record = run_swarm(resolved, args.scenario, args.single_process, log_dir,
                            Deadlines(args.startup_timeout, args.step_deadline),
-                           record_dir=args.record)
+                           record_dir=args.record,
+                           discovery_server=getattr(args, 'discovery_server', False))
     except ParameterError as error:
         raise UsageError(str(error)) from None
     except LaunchError as error:
@@ -252,6 +253,9 @@ def build_parser() -> argparse.ArgumentParser:
     add_ros_arguments(run)
     run.add_argument('--record', metavar='DIR',
                      help='record every swarm topic into a new rosbag2 bag (MCAP) in DIR')
+    run.add_argument('--discovery-server', action='store_true',
+                     help='start a Fast DDS discovery server and point every node at it '
+                          '(ROS_DISCOVERY_SERVER) instead of multicast discovery')
     run.set_defaults(handler=run_command)
     demo = commands.add_parser(
         'demo', help="the paper's setup (9 robots, 60 deg drift) through the real nodes")

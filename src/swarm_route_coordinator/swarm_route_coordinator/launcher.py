@@ -237,9 +237,30 @@ def use_discovery_profile() -> None:
         os.environ[name] = path
 
 
+def start_discovery_server(log_dir: str) -> Child:
+    """
+    Start a Fast DDS discovery server on a free local port; point this process at it.
+
+    Sets ``ROS_DISCOVERY_SERVER`` in this process's environment, so that the monitor and
+    every node process started afterwards are its clients.
+    """
+    from .discovery import free_udp_port, server_command, server_variable
+    os.makedirs(log_dir or '.', exist_ok=True)
+    port = free_udp_port()
+    log_path = os.path.join(log_dir, 'discovery_server.log')
+    with open(log_path, 'wb') as log:
+        process = subprocess.Popen(
+            _die_with_parent(server_command('127.0.0.1', port)), stdin=subprocess.DEVNULL,
+            stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    os.environ['ROS_DISCOVERY_SERVER'] = server_variable('127.0.0.1', port)
+    return Child(NodeSpec('fastdds', 'fast-discovery-server', 'discovery_server', {}),
+                 process, log_path)
+
+
 def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bool,
               log_dir: str, deadlines: Optional[Deadlines] = None,
-              domain_id: Optional[int] = None, record_dir: Optional[str] = None) -> RunRecord:
+              domain_id: Optional[int] = None, record_dir: Optional[str] = None,
+              discovery_server: bool = False) -> RunRecord:
     """
     Run the swarm until COMPLETE or FAILED and return what the monitor recorded.
 
@@ -253,6 +274,7 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     observers = 1 + (record_dir is not None)
     nodes = swarm_nodes(resolved, scenario_file, deadlines, observers=observers)
     use_discovery_profile()
+    server = start_discovery_server(log_dir) if discovery_server else None
     began = time.monotonic()
     context = rclpy.Context()
     # No rclpy signal handlers: Ctrl-C and SIGTERM are deferred to the loop below, which
@@ -282,6 +304,8 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
                 executor.add_node(node)
         else:
             children = start_processes(nodes, log_dir)
+        if server is not None:
+            children.append(server)   # essential: without it no node finds another
         limit = began + deadlines.startup_s + deadlines.step_s * (
             resolved.scenario.max_iterations + 2)
         while not monitor.finished:
@@ -309,7 +333,9 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
         raise RunInterrupted(partial) from None
     finally:
         try:
-            stop_processes(children)
+            stop_processes(children + ([server] if server and server not in children else []))
+            if server is not None:
+                os.environ.pop('ROS_DISCOVERY_SERVER', None)
             for node in created + ([monitor] if monitor else []):
                 executor.remove_node(node)
                 node.destroy_node()
