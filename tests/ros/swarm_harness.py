@@ -24,6 +24,10 @@ from swarm_route_coordinator.launcher import (Deadlines, start_processes, stop_p
                                               swarm_nodes, use_discovery_profile)
 from swarm_route_coordinator.monitor import RunMonitor
 
+# Long enough that a loaded 2-core machine drops no healthy robot; short enough for quick
+# fault tests.
+STEP_DEADLINE_S = 3.0
+
 
 class SwarmProcesses:
     """World, coordinator and robots as processes, watched from the test's own node."""
@@ -32,7 +36,7 @@ class SwarmProcesses:
         self.resolved = resolved
         self.log_dir = str(log_dir)
         self.specs = {spec.label: spec for spec in swarm_nodes(
-            resolved, '', deadlines or Deadlines(startup_s=30.0, step_s=1.0), observers=1)}
+            resolved, '', deadlines or Deadlines(startup_s=30.0, step_s=STEP_DEADLINE_S), observers=1)}
         for spec in self.specs.values():
             if spec.executable == 'robot':
                 spec.parameters.update(robot_parameters or {})

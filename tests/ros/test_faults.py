@@ -62,11 +62,11 @@ def test_killed_world_fails_the_run_with_the_sensing_error(swarm):
 def test_killed_coordinator_makes_robots_give_up_cleanly(swarm):
     s = swarm()
     s.start_and_kill('coordinator', at_iteration=3)
-    # Robots give up after coordinator_timeout_s = 2 x step deadline + 1 = 3 s.
-    s.wait_exit(['robot_0', 'robot_1', 'robot_2'], 15.0)
+    # Robots give up after coordinator_timeout_s = 2 x step deadline + 1 = 7 s.
+    s.wait_exit(['robot_0', 'robot_1', 'robot_2'], 25.0)
     for robot in ('robot_0', 'robot_1', 'robot_2'):
         assert s.children[robot].process.returncode == 1
-        assert 'no new status from the coordinator for 3 s' in s.log(robot)
+        assert 'no new status from the coordinator for 7 s' in s.log(robot)
         assert 'Traceback' not in s.log(robot)
 
 
@@ -81,7 +81,7 @@ def test_late_robot_joins_within_the_startup_deadline(swarm):
 
 
 def test_robot_after_the_startup_deadline_is_refused(swarm):
-    s = swarm(Scenario(robots=3, seed=1), deadlines=Deadlines(startup_s=2.0, step_s=1.0))
+    s = swarm(Scenario(robots=3, seed=1), deadlines=Deadlines(startup_s=2.0, step_s=3.0))
     s.start('world', 'coordinator', 'robot_0', 'robot_1')
     # The coordinator gives up after 2 s and exits (its log says why: the monitor may not
     # have discovered it in so short a life).

@@ -118,7 +118,12 @@ def test_a_robot_of_another_seed_is_refused_with_the_reason(hosts):
     assert hosts.wait('coordinator', 60.0) != 0
     log = hosts.log('coordinator')
     assert 'FAILED' in log and 'startup timeout: robots [0] sent no initial state' in log, log
-    assert 'initial state not at its start position' in log, log
+    # The robot sees that its scenario is not the coordinator's, says so on /swarm/faults
+    # and stops; the coordinator's reason names it. (If its initial state went out first,
+    # the coordinator refused it: not at robot 0's start.)
+    assert hosts.wait('robot_0', 30.0) == 1
+    assert 'refused: scenario digest' in hosts.log('robot_0')
+    assert 'robot 0: refused: scenario digest' in log and 'differs from the' in log, log
 
 
 def test_the_discovery_server_command_names_the_variable_to_set():

@@ -30,7 +30,8 @@ from rclpy.node import Node
 from std_msgs.msg import Header
 from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_robot.broadcast_judge import BroadcastJudge
-from swarm_route_robot.node_parameters import declare_method, declare_swarm_check
+from swarm_route_robot.node_parameters import (declare_method, declare_scenario_digest,
+                                               declare_swarm_check)
 from swarm_route_robot.particle import ParticleState
 from swarm_route_world.conversions import point_to_msg
 from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDINATOR_NODE,
@@ -55,6 +56,7 @@ class CoordinatorNode(Node):
         self.judge = BroadcastJudge(self, declare_swarm_check(self, self.params))
         self.check = self.judge.check
         self.refused = self.judge.refused
+        self.scenario_digest = declare_scenario_digest(self)
         self.robot_count = self.check.robot_count
         self.completion_radius = self.params.completion_radius
         self.max_iterations = declare(self, 'max_iterations', 500,
@@ -191,7 +193,7 @@ class CoordinatorNode(Node):
         status = SwarmStatus(
             header=Header(stamp=self.get_clock().now().to_msg(), frame_id=FRAME_ID),
             iteration=self.iteration, phase=self.phase, active_robots=self.active,
-            reason=reason)
+            reason=reason, scenario_digest=self.scenario_digest)
         states = [self.states[r] for r in self.active if r in self.states]
         if states:
             position, fitness, robot = global_best(states)

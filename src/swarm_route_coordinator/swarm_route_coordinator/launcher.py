@@ -127,7 +127,8 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
         'correction_factor': s.correction_factor, 'velocity_clamp': s.velocity_clamp,
         'drift_enabled': s.drift_enabled, 'drift_angle_deg': s.drift_angle_deg,
         'robot_count': s.robots,
-        'robot_starts': [float(v) for start in resolved.starts for v in start]}
+        'robot_starts': [float(v) for start in resolved.starts for v in start],
+        'scenario_digest': resolved.digest()}
     nodes = [
         NodeSpec('swarm_route_world', 'world', 'world', {
             'scenario_file': os.path.abspath(scenario_file) if scenario_file else '',

@@ -34,3 +34,7 @@ uint32 robots_reached
 # Human-readable explanation of the phase, e.g. why a robot was dropped or the run failed [-];
 # empty when there is nothing to explain.
 string reason
+
+# Digest of the coordinator's resolved scenario (file, seed, robot count, method options) [-];
+# a robot started with another scenario refuses to take part. Empty when unknown.
+string scenario_digest

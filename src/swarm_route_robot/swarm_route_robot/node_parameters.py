@@ -60,6 +60,13 @@ def declare_method(node: Node) -> MethodParameters:
                             drift_enabled=drift, drift_angle_deg=angle)
 
 
+def declare_scenario_digest(node: Node) -> str:
+    """Declare ``scenario_digest``: the resolved scenario's hash, '' when unknown."""
+    return declare(node, 'scenario_digest', '',
+                   'hash of the resolved scenario (ResolvedScenario.digest()); robots and '
+                   "the coordinator must agree on it; '' skips the check [-]")
+
+
 def declare_swarm_check(node: Node, params: MethodParameters) -> BroadcastCheck:
     """Declare ``robot_count`` and ``robot_starts``; return the check of broadcasts."""
     robot_count = declare(node, 'robot_count', 9, 'robots in the swarm; ids 0..count-1 [-]', 1)

@@ -42,7 +42,7 @@ from swarm_route_world.parameters import declare, require
 
 from .broadcast_judge import BroadcastJudge
 from .conversions import state_to_msg
-from .node_parameters import declare_method, declare_swarm_check
+from .node_parameters import declare_method, declare_scenario_digest, declare_swarm_check
 from .obstacle_map import ObstacleMap
 from .particle import initial_state, ParticleState, robot_generator, step
 
@@ -78,6 +78,7 @@ class RobotNode(Node):
         self.judge = BroadcastJudge(self, declare_swarm_check(self, self.params))
         self.check = self.judge.check
         self.refused = self.judge.refused
+        self.scenario_digest = declare_scenario_digest(self)
         require(len(start) == 2 and self.params.world.contains(tuple(start)), 'start',
                 'must be [x, y] inside the world', list(start))
         require(self.robot_id < self.check.robot_count, 'robot_id',
@@ -220,6 +221,12 @@ class RobotNode(Node):
                 or msg.phase != self._status.phase):
             self._status_since = self.get_clock().now()
         self._status = msg
+        if (self.scenario_digest and msg.scenario_digest
+                and msg.scenario_digest != self.scenario_digest):
+            self._fail(f'refused: scenario digest {self.scenario_digest} differs from the '
+                       f"coordinator's {msg.scenario_digest} (another scenario file, seed, "
+                       'robot count or method option)')
+            return
         # In lock-step a member is never more than one step behind the status (a latched
         # status seen late may skip WAITING, but not a step): one that is came too late.
         behind = msg.iteration > self.state.iteration + (
