@@ -35,8 +35,9 @@ class SwarmProcesses:
     def __init__(self, context, resolved, log_dir, deadlines=None, robot_parameters=None):
         self.resolved = resolved
         self.log_dir = str(log_dir)
+        deadlines = deadlines or Deadlines(startup_s=30.0, step_s=STEP_DEADLINE_S)
         self.specs = {spec.label: spec for spec in swarm_nodes(
-            resolved, '', deadlines or Deadlines(startup_s=30.0, step_s=STEP_DEADLINE_S), observers=1)}
+            resolved, '', deadlines, observers=1)}
         for spec in self.specs.values():
             if spec.executable == 'robot':
                 spec.parameters.update(robot_parameters or {})
