@@ -71,7 +71,14 @@ def _ranged(kind: Callable, low: float, high: float = math.inf, open_ends: bool 
 
 
 def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add the options shared by every command that runs a scenario."""
+    """Add the options shared by every command that runs a scenario, and its outputs."""
+    add_scenario_options(parser)
+    parser.add_argument('--json', metavar='FILE', help='write the JSON result to FILE')
+    parser.add_argument('--plot', metavar='FILE', help='draw the routes into a PNG file')
+
+
+def add_scenario_options(parser: argparse.ArgumentParser) -> None:
+    """Add the options that pick and change the scenario (the same on every host)."""
     parser.add_argument('--scenario', metavar='FILE',
                         help="scenario YAML file (default: the paper's setup)")
     parser.add_argument('--robots', metavar='N', type=_ranged(int, 1, what='an integer'),
@@ -87,14 +94,17 @@ def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--max-iterations', metavar='K',
                         type=_ranged(int, 1, what='an integer'),
                         help='give up after K iterations')
-    parser.add_argument('--json', metavar='FILE', help='write the JSON result to FILE')
-    parser.add_argument('--plot', metavar='FILE', help='draw the routes into a PNG file')
 
 
 def add_ros_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of the commands that start the ROS 2 nodes."""
     parser.add_argument('--single-process', action='store_true',
                         help='all nodes on one executor in this process')
+    add_deadline_options(parser)
+
+
+def add_deadline_options(parser: argparse.ArgumentParser) -> None:
+    """Add the swarm's deadlines (the same on every host)."""
     parser.add_argument('--startup-timeout', metavar='SEC', default=60.0,
                         type=_ranged(float, 0.1, what='a number of seconds'),
                         help='FAILED if the swarm has not gathered by then (default 60)')

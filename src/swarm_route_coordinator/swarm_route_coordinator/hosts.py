@@ -35,30 +35,12 @@ EXIT_BAD_INPUT = 2
 
 def add_host_parsers(commands) -> None:
     """Add ``robot``, ``world`` and ``coordinator`` to the subcommands ``commands``."""
-    from .cli import _ranged   # cli imports this module: import back once it is complete
+    # cli imports this module: import back once it is complete.
+    from .cli import _ranged, add_deadline_options, add_scenario_options
 
     def common(parser: argparse.ArgumentParser) -> None:
-        parser.add_argument('--scenario', metavar='FILE',
-                            help="scenario YAML file (default: the paper's setup); the same "
-                                 'file on every host')
-        parser.add_argument('--robots', metavar='N', type=_ranged(int, 1, what='an integer'),
-                            help='number of robots (overrides the scenario)')
-        parser.add_argument('--seed', metavar='S', type=_ranged(int, 0, what='an integer'),
-                            help='scenario seed: obstacles, starts and every robot stream')
-        drift = parser.add_mutually_exclusive_group()
-        drift.add_argument('--drift-angle', metavar='DEG',
-                           type=_ranged(float, 0.0, 180.0, open_ends=True, what='an angle'),
-                           help='circular drift angle in degrees')
-        drift.add_argument('--no-drift', action='store_true', help='circular drift off')
-        parser.add_argument('--max-iterations', metavar='K',
-                            type=_ranged(int, 1, what='an integer'),
-                            help='give up after K iterations')
-        parser.add_argument('--startup-timeout', metavar='SEC', default=60.0,
-                            type=_ranged(float, 0.1, what='a number of seconds'),
-                            help='FAILED if the swarm has not gathered by then (default 60)')
-        parser.add_argument('--step-deadline', metavar='SEC', default=5.0,
-                            type=_ranged(float, 0.01, what='a number of seconds'),
-                            help='drop a robot whose step takes longer (default 5)')
+        add_scenario_options(parser)
+        add_deadline_options(parser)
         parser.add_argument('--dry-run', action='store_true',
                             help='print the ros2 run command line and exit')
 
