@@ -43,7 +43,9 @@ class SwarmProcesses:
                 spec.parameters.update(robot_parameters or {})
         self.children = {}
         use_discovery_profile()
-        self.monitor = RunMonitor(resolved.scenario.robots, context=context)
+        # Gated: it subscribes to the status only once every robot's broadcast has matched,
+        # and the coordinator waits for it, so a short run cannot end before it sees it all.
+        self.monitor = RunMonitor(resolved.scenario.robots, gate=True, context=context)
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.monitor)
 

@@ -144,6 +144,8 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
             'startup_timeout_s': deadlines.startup_s,
             # A robot that cannot sense gives up (and says why) before its step is late.
             'sense_timeout_s': deadlines.step_s / (SENSE_RETRIES + 2),
+            # A peer that died mid-broadcast must not stall the others past the deadline.
+            'peer_wait_s': deadlines.step_s / 2.0,
             # The coordinator may wait a whole step deadline before its next status.
             'coordinator_timeout_s': 2.0 * deadlines.step_s + 1.0},
             robot_namespace(robot), essential=False))

@@ -68,6 +68,10 @@ class RobotNode(Node):
             'give up if /world/sense is not there, or no run started, by then [s]', 0.1)
         self.sense_timeout = declare(self, 'sense_timeout_s', 1.0,
                                      'ask /world/sense again after this, twice [s]', 0.01)
+        self.peer_wait = declare(
+            self, 'peer_wait_s', 2.5,
+            "step without a peer's previous state after waiting this long: a peer that died "
+            'mid-broadcast must not stall the others (only faults make it matter) [s]', 0.01)
         self.coordinator_timeout = declare(
             self, 'coordinator_timeout_s', 15.0,
             'give up when a running swarm hears no new status for this long [s]', 0.1)
@@ -139,6 +143,9 @@ class RobotNode(Node):
                        f'{self.startup_timeout:g} s '
                        f'({"no status" if status is None else "still WAITING"})')
             return
+        if (status is not None and status.phase == SwarmStatus.PHASE_RUNNING
+                and self._seconds_since(self._status_since) > self.peer_wait):
+            self._try_step(without_missing_peers=True)
         if self._sense_future is not None:
             if self._seconds_since(self._sense_started) > self.sense_timeout:
                 self._sense_client.remove_pending_request(self._sense_future)
@@ -247,7 +254,7 @@ class RobotNode(Node):
             return
         self._try_step()
 
-    def _try_step(self):
+    def _try_step(self, without_missing_peers: bool = False):
         status = self._status
         if (self.finished or status is None or status.phase != SwarmStatus.PHASE_RUNNING
                 or status.iteration != self.state.iteration + 1
@@ -260,7 +267,12 @@ class RobotNode(Node):
         others = len(status.active_robots) - (self.robot_id in status.active_robots)
         if len(heard) < others or not heard.issuperset(
                 r for r in status.active_robots if r != self.robot_id):
-            return
+            if not without_missing_peers:
+                return
+            missing = sorted(set(status.active_robots) - heard - {self.robot_id})
+            self.get_logger().warning(
+                f'step {status.iteration} without the iteration {previous} states of robots '
+                f'{missing}, waited {self.peer_wait:g} s (what they discovered then is missed)')
         self._heard_from.pop(previous - 1, None)
         for iteration in [i for i in self._heard if i <= previous]:
             self.known.add(self._heard.pop(iteration))
