@@ -34,7 +34,7 @@ import os
 import signal
 import sys
 import time
-from typing import Any, Dict, Iterable, List, Optional, Sequence, TextIO, Tuple
+from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, TextIO, Tuple
 
 from swarm_route_world.scenario import (load_scenario, resolve, Scenario, scenario_summary,
                                         ScenarioError)
@@ -426,32 +426,27 @@ def write_outputs(plan: ExperimentPlan, rows: List[Dict[str, Any]], duration_s: 
 
 # ---------------------------------------------------------------- command line
 
-def _int_list(text: str) -> Tuple[int, ...]:
-    values = []
-    for part in text.split(','):
-        try:
-            value = int(part)
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f'must be a comma-separated list of integers (got {text!r})') from None
-        if value < 1:
-            raise argparse.ArgumentTypeError(f'robot counts must be >= 1 (got {part!r})')
-        values.append(value)
-    return tuple(sorted(set(values)))
+def _comma_list(kind: Callable, what: str, allowed: Callable[[Any], bool], rule: str,
+                descending: bool = False) -> Callable[[str], tuple]:
+    """Return an argparse type for a comma-separated list of ``kind`` values, sorted."""
+    def parse(text: str) -> tuple:
+        values = []
+        for part in text.split(','):
+            try:
+                value = kind(part)
+            except ValueError:
+                raise argparse.ArgumentTypeError(
+                    f'must be a comma-separated list of {what} (got {text!r})') from None
+            if not allowed(value):
+                raise argparse.ArgumentTypeError(f'{rule} (got {part!r})')
+            values.append(value)
+        return tuple(sorted(set(values), reverse=descending))
+    return parse
 
 
-def _angle_list(text: str) -> Tuple[float, ...]:
-    values = []
-    for part in text.split(','):
-        try:
-            value = float(part)
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f'must be a comma-separated list of angles in degrees (got {text!r})') from None
-        if not 0.0 < value < 180.0:
-            raise argparse.ArgumentTypeError(f'angles must lie in (0, 180) (got {part!r})')
-        values.append(value)
-    return tuple(sorted(set(values), reverse=True))
+_int_list = _comma_list(int, 'integers', lambda v: v >= 1, 'robot counts must be >= 1')
+_angle_list = _comma_list(float, 'angles in degrees', lambda v: 0.0 < v < 180.0,
+                          'angles must lie in (0, 180)', descending=True)
 
 
 def _positive_int(text: str) -> int:
