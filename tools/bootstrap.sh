@@ -270,5 +270,14 @@ sr_is_bootstrapped() {
 }
 
 sr_ensure_bootstrapped() {
+  sr_is_bootstrapped && return 0
+  # Two commands started at once (two shells, a test run and a demo) must not build
+  # together: the second waits for the first's build, then finds nothing left to do.
+  mkdir -p "$SR_LOG"
+  exec {sr_lock_fd}>"$SR_LOG/bootstrap.lock"
+  if command -v flock >/dev/null; then
+    flock "$sr_lock_fd"
+  fi
   sr_is_bootstrapped || sr_bootstrap
+  exec {sr_lock_fd}>&-
 }

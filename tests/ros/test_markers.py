@@ -19,10 +19,10 @@ import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
-from ros_support import point, spin_until, square_obstacle
-from swarm_route_msgs.msg import RobotState
-from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, LATCHED_QOS,
-                                          robot_path_topic)
+from ros_support import point, spin_until
+from swarm_route_msgs.srv import Sense
+from swarm_route_world.geometry import sense
+from swarm_route_world.interfaces import LATCHED_QOS, robot_path_topic, SENSE_SERVICE
 from swarm_route_world.markers import DISCOVERED_COLOUR, UNKNOWN_COLOUR
 from swarm_route_world.world_node import WorldNode
 from visualization_msgs.msg import MarkerArray
@@ -65,11 +65,27 @@ class Viewer:
             and robots.get(r) == route[-1] for r, route in routes.items())
 
 
-def test_markers_and_paths_show_the_broadcast_routes(ros_context):
+def sense_along(executor, client, routes):
+    """Sense at every position of ``routes``, robot by robot, as the robots would."""
+    for robot, route in routes.items():
+        for iteration, position in enumerate(route):
+            future = client.call_async(Sense.Request(robot_id=robot, iteration=iteration,
+                                                     position=point(*position)))
+            spin_until(executor, future.done, what='a Sense answer')
+            assert future.result().error_code == Sense.Response.ERROR_NONE
+
+
+def test_markers_and_paths_show_the_sensed_routes(ros_context):
     world = WorldNode(context=ros_context, parameter_overrides=[
         Parameter('robots', value=2), Parameter('seed', value=1)])
+    discovered = world.resolved.obstacles[2]
+    # Robot 1 ends beside obstacle 2, within sensor range of it.
+    routes = {**ROUTES, 1: ROUTES[1] + [(discovered.min_x - 0.5, discovered.min_y - 0.5)]}
+    sensed = {rect.id for route in routes.values() for p in route
+              for rect in sense(p, world.resolved.obstacles, world.scenario.sensor_range)}
+    assert discovered.id in sensed
     robots = rclpy.create_node('fake_robots', context=ros_context)
-    publisher = robots.create_publisher(RobotState, BROADCAST_TOPIC, BROADCAST_QOS)
+    client = robots.create_client(Sense, SENSE_SERVICE)
     early = Viewer('early_viewer', ros_context)
     executor = SingleThreadedExecutor(context=ros_context)
     nodes = [world, robots, early.node]
@@ -77,23 +93,15 @@ def test_markers_and_paths_show_the_broadcast_routes(ros_context):
     try:
         for node in nodes:
             executor.add_node(node)
-        discovered = world.resolved.obstacles[2]
-        for robot, route in ROUTES.items():
-            for iteration, position in enumerate(route):
-                state = RobotState(robot_id=robot, iteration=iteration,
-                                   position=point(*position))
-                state.header.frame_id = 'world'
-                if robot == 1 and iteration == 1:
-                    state.discovered_obstacles = [square_obstacle(
-                        discovered.id, discovered.min_x, discovered.min_y, 2.0)]
-                publisher.publish(state)
-        spin_until(executor, lambda: early.shows(ROUTES), what='the routes drawn')
+        spin_until(executor, client.service_is_ready, what='the Sense service')
+        sense_along(executor, client, routes)
+        spin_until(executor, lambda: early.shows(routes), what='the routes drawn')
 
         # A viewer that comes later still gets the last drawing (latched).
         late = Viewer('late_viewer', ros_context)
         executor.add_node(late.node)
         nodes.append(late.node)
-        spin_until(executor, lambda: late.shows(ROUTES), what='the latched drawing')
+        spin_until(executor, lambda: late.shows(routes), what='the latched drawing')
     finally:
         executor.shutdown()
         for node in nodes:
@@ -113,7 +121,7 @@ def test_markers_and_paths_show_the_broadcast_routes(ros_context):
     for rect in world.resolved.obstacles:
         box = obstacles[rect.id]
         assert (box.scale.x, box.scale.y) == (rect.max_x - rect.min_x, rect.max_y - rect.min_y)
-        colour = DISCOVERED_COLOUR if rect.id == discovered.id else UNKNOWN_COLOUR
+        colour = DISCOVERED_COLOUR if rect.id in sensed else UNKNOWN_COLOUR
         assert rgba(box.color) == pytest.approx(rgba(colour))   # float32 on the wire
     assert {i: m.text for i, m in by_ns['robot_ids'].items()} == {0: '0', 1: '1'}
     scenario = world.scenario

@@ -117,7 +117,8 @@ def test_a_dropped_robot_is_named_and_the_run_goes_on(ros_context):
     assert monitor.final.phase in (SwarmStatus.PHASE_COMPLETE, SwarmStatus.PHASE_FAILED)
 
 
-# A robot learns obstacles only by sensing and from broadcasts. Robot 1 stands at P beside
+# A robot learns obstacles only by sensing and from the status, which relays what the others
+# broadcast. Robot 1 stands at P beside
 # the tall obstacle X; its PSO candidate lands inside X, so it drifts 90 degrees around X's
 # lower-left corner. One drift point lies outside the world; the other is inside obstacle Y,
 # which is more than a sensor range from P: robot 1 cannot sense Y, only hear of it.
@@ -149,8 +150,8 @@ def test_learning_fixture_is_what_it_claims():
     assert Y.contains(choice.point)
 
 
-def run_robot_one(ros_context, tmp_path, peer_obstacles):
-    """Run robot 1 for one step with a hand-driven status and peer; return its broadcast."""
+def run_robot_one(ros_context, tmp_path, relayed_obstacles):
+    """Run robot 1 for one step with a hand-driven status; return its broadcast."""
     scenario_file = tmp_path / 'learning.yaml'
     scenario_file.write_text(LEARNING_SCENARIO)
     world = WorldNode(context=ros_context, parameter_overrides=[
@@ -163,7 +164,6 @@ def run_robot_one(ros_context, tmp_path, peer_obstacles):
     driver.create_subscription(RobotState, BROADCAST_TOPIC,
                                lambda m: states.setdefault((m.robot_id, m.iteration), m),
                                BROADCAST_QOS)
-    peer = driver.create_publisher(RobotState, BROADCAST_TOPIC, BROADCAST_QOS)
     status = driver.create_publisher(SwarmStatus, STATUS_TOPIC, LATCHED_QOS)
     status.publish(SwarmStatus(phase=SwarmStatus.PHASE_WAITING))   # as a coordinator would
     executor = SingleThreadedExecutor(context=ros_context)
@@ -172,14 +172,11 @@ def run_robot_one(ros_context, tmp_path, peer_obstacles):
             executor.add_node(node)
         spin_until(executor, lambda: (1, 0) in states, what="robot 1's initial state")
         sensed = {o.id for o in states[(1, 0)].discovered_obstacles}
-        # A credible peer (robots check every broadcast): fitness is its distance to target.
-        fitness = math.dist((15.0, 1.0), (18.0, 18.0))
-        peer.publish(RobotState(robot_id=0, iteration=0, position=point(15.0, 1.0),
-                                personal_best=point(15.0, 1.0), fitness=fitness,
-                                personal_best_fitness=fitness,
-                                discovered_obstacles=peer_obstacles))
+        # As the coordinator would: robot 0 (elsewhere) discovered what is relayed.
         status.publish(SwarmStatus(iteration=1, phase=SwarmStatus.PHASE_RUNNING,
-                                   global_best=point(*GLOBAL_BEST), active_robots=[0, 1]))
+                                   global_best=point(*GLOBAL_BEST), active_robots=[0, 1],
+                                   positions_x=[15.0, P[0]], positions_y=[1.0, P[1]],
+                                   discovered_obstacles=relayed_obstacles))
         spin_until(executor, lambda: (1, 1) in states, what="robot 1's step 1")
         return sensed, states[(1, 1)]
     finally:
@@ -195,7 +192,7 @@ def test_robot_avoids_an_obstacle_it_only_heard_of(ros_context, tmp_path):
     assert (moved.position.x, moved.position.y) == P
 
 
-def test_robot_without_the_broadcast_drifts_into_it(ros_context, tmp_path):
+def test_robot_without_the_relay_drifts_into_it(ros_context, tmp_path):
     sensed, moved = run_robot_one(ros_context, tmp_path, [])
     assert sensed == {X.id}
     assert moved.avoidance == Avoidance.DRIFT
@@ -233,14 +230,14 @@ def test_robot_id_clash_is_detected(ros_context):
     twins = [RobotNode(context=ros_context, namespace=namespace, parameter_overrides=[
         Parameter('robot_id', value=3), Parameter('start', value=start)])
         for namespace, start in (('robot_3', [1.0, 1.0]), ('/', [1.5, 0.5]))]
-    # The twin that hears the other's broadcast first refuses to go on; the other, which
-    # then hears no stranger with its id, carries on as robot 3.
+    # The world refuses the twin that senses second under id 3 at another start; it gives
+    # up, and the other carries on as robot 3.
     spin_nodes(ros_context, [world] + twins, lambda: any(t.finished for t in twins),
                what='a robot 3 to notice the other')
     refused = [twin for twin in twins if twin.finished]
     assert len(refused) == 1
     assert refused[0].exit_code == EXIT_FAILED
-    assert 'another robot broadcasts with id 3' in refused[0].failure
+    assert 'another robot uses id 3' in refused[0].failure
     assert 'robot ids must be unique' in refused[0].failure
 
 

@@ -18,9 +18,12 @@ The coordinator node: runs the lock-step, tracks the global best, declares the o
 It waits (WAITING) until every expected robot has broadcast its initial state, then
 publishes ``/swarm/status`` iteration 1 RUNNING with the global best. Each time it holds the
 iteration ``k`` states of every active robot it checks the paper's completion criterion and
-publishes iteration ``k + 1``, COMPLETE or FAILED. Every broadcast is checked before it is
-believed. A robot that misses the step deadline, or reports a fault on ``/swarm/faults``, is
-dropped from the active set with the reason in the status and the log.
+publishes iteration ``k + 1``, COMPLETE or FAILED, relaying in it the obstacles the robots
+discovered at ``k`` and their positions: the status is all a robot hears of the swarm, so each
+robot receives one message an iteration rather than one per peer. Every broadcast is checked
+before it is believed (robots trust the coordinator, which does the checking for them). A
+robot that misses the step deadline, or reports a fault on ``/swarm/faults``, is dropped from
+the active set with the reason in the status and the log.
 """
 
 import sys
@@ -32,8 +35,10 @@ from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_robot.broadcast_judge import BroadcastJudge
 from swarm_route_robot.node_parameters import (declare_method, declare_scenario_digest,
                                                declare_swarm_check)
+from swarm_route_robot.obstacle_map import ObstacleMap
 from swarm_route_robot.particle import ParticleState
-from swarm_route_world.conversions import point_to_msg
+from swarm_route_world.conversions import point_to_msg, rectangles_to_msgs
+from swarm_route_world.geometry import Rectangle
 from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDINATOR_NODE,
                                           FAULT_QOS, FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
                                           STATUS_TOPIC)
@@ -79,6 +84,8 @@ class CoordinatorNode(Node):
         self._pending: Dict[int, ParticleState] = {}   # states of the iteration in progress
         self._faults: Dict[int, str] = {}              # robot id -> the fault it reported
         self._notes: List[str] = []                    # drops to report with the next status
+        self.known = ObstacleMap()                     # every obstacle the swarm discovered
+        self._relay: List[Rectangle] = []              # discovered at k, sent in status k + 1
         self._began = self._phase_began = self.get_clock().now()
         self._status_pub = self.create_publisher(SwarmStatus, STATUS_TOPIC, LATCHED_QOS)
         self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
@@ -96,11 +103,13 @@ class CoordinatorNode(Node):
         """Check a broadcast; collect the states of the iteration in progress."""
         if self.finished:
             return
-        if self.judge.credible(msg) is None:
+        discovered = self.judge.credible(msg)
+        if discovered is None:
             return
         if msg.robot_id not in self.active or msg.iteration != self.iteration:
             return
         self._pending[msg.robot_id] = self.check.last_state(msg.robot_id)
+        self._relay += self.known.add(discovered)
         self._advance_if_ready()
 
     def fault_callback(self, msg: Fault):
@@ -195,6 +204,11 @@ class CoordinatorNode(Node):
             iteration=self.iteration, phase=self.phase, active_robots=self.active,
             reason=reason, scenario_digest=self.scenario_digest)
         states = [self.states[r] for r in self.active if r in self.states]
+        if self.phase == SwarmStatus.PHASE_RUNNING:
+            status.positions_x = [s.position[0] for s in states]
+            status.positions_y = [s.position[1] for s in states]
+            status.discovered_obstacles = rectangles_to_msgs(self._relay)
+            self._relay = []
         if states:
             position, fitness, robot = global_best(states)
             status.global_best = point_to_msg(position)

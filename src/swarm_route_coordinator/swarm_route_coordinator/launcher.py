@@ -120,21 +120,20 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
     """
     s = resolved.scenario
     deadlines = deadlines or Deadlines()
-    # The rules every judge of a broadcast (coordinator and robots) must share.
+    # The method the robots run and the coordinator judges their broadcasts by.
     rules = {
         'target': list(s.target), 'world_size': [s.width, s.height],
         'sensor_range': s.sensor_range, 'inertia': s.inertia,
         'correction_factor': s.correction_factor, 'velocity_clamp': s.velocity_clamp,
         'drift_enabled': s.drift_enabled, 'drift_angle_deg': s.drift_angle_deg,
-        'robot_count': s.robots,
-        'robot_starts': [float(v) for start in resolved.starts for v in start],
-        'scenario_digest': resolved.digest()}
+        'robot_count': s.robots, 'scenario_digest': resolved.digest()}
     nodes = [
         NodeSpec('swarm_route_world', 'world', 'world', {
             'scenario_file': os.path.abspath(scenario_file) if scenario_file else '',
             'seed': s.seed, 'robots': s.robots}),
         NodeSpec('swarm_route_coordinator', 'coordinator', 'coordinator', {
             **rules, 'max_iterations': s.max_iterations,
+            'robot_starts': [float(v) for start in resolved.starts for v in start],
             'startup_timeout_s': deadlines.startup_s, 'step_deadline_s': deadlines.step_s,
             'observers': observers}),
     ]
@@ -144,8 +143,6 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
             'startup_timeout_s': deadlines.startup_s,
             # A robot that cannot sense gives up (and says why) before its step is late.
             'sense_timeout_s': deadlines.step_s / (SENSE_RETRIES + 2),
-            # A peer that died mid-broadcast must not stall the others past the deadline.
-            'peer_wait_s': deadlines.step_s / 2.0,
             # The coordinator may wait a whole step deadline before its next status.
             'coordinator_timeout_s': 2.0 * deadlines.step_s + 1.0},
             robot_namespace(robot), essential=False))

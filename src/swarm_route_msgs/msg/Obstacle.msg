@@ -1,7 +1,8 @@
 # One axis-aligned rectangular obstacle, as sensed by a robot or known to the world.
 #
-# Robots share the obstacles they discover inside their RobotState broadcast, so that every
-# robot can drift around obstacles that another robot found first.
+# Robots share the obstacles they discover inside their RobotState broadcast; the coordinator
+# relays them in SwarmStatus, so that every robot can drift around obstacles that another
+# robot found first.
 
 # Identifier of the obstacle, unique within one scenario [-].
 uint32 id

@@ -1,7 +1,8 @@
 # The state one robot (one PSO particle) broadcasts on /swarm/broadcast after each step.
 #
-# It carries everything the coordinator and the other robots need for the next step: the
-# robot's position and personal best, and every obstacle it has discovered so far.
+# It carries everything the coordinator needs for the next step: the robot's position and
+# personal best, and the obstacles it has just discovered, which the coordinator relays to
+# the other robots in /swarm/status.
 
 # Stamp of the broadcast and frame of all positions (the world frame).
 std_msgs/Header header
@@ -34,7 +35,7 @@ uint8 AVOIDANCE_DRIFT=1    # the candidate was inside an obstacle; the robot dri
 uint8 AVOIDANCE_BLOCKED=2  # both drift points were blocked; the robot stayed put
 
 # Obstacles this robot sensed at this position that it did not know yet (neither from its
-# own sensing nor from the broadcasts of iteration - 1 and before) [-].
+# own sensing nor from the statuses up to this iteration) [-].
 Obstacle[] discovered_obstacles
 
 # True when fitness is within the completion radius of the target [-].

@@ -1,7 +1,10 @@
 # The coordinator's lock-step status, published latched on /swarm/status.
 #
-# A robot that sees iteration k computes its step k with the global best given here, once it
-# holds the iteration k-1 broadcasts of all active robots.
+# It is all a robot hears of the swarm: a robot that sees iteration k learns the obstacles
+# relayed here and computes its step k with the global best given here. The coordinator
+# publishes iteration k once it holds the iteration k-1 broadcasts of every active robot, so
+# every robot steps with what the whole swarm discovered up to k-1, without subscribing to
+# the all-to-all /swarm/broadcast.
 
 # Stamp of the status and frame of global_best (the world frame).
 std_msgs/Header header
@@ -27,6 +30,15 @@ uint32 global_best_robot
 
 # Identifiers of the robots still taking part in the run [-].
 uint32[] active_robots
+
+# Positions of the active robots at iteration - 1, aligned with active_robots [units]; empty
+# while waiting. Robots with a size keep clear of each other with them.
+float64[] positions_x
+float64[] positions_y
+
+# Obstacles the swarm discovered in its iteration - 1 broadcasts, relayed to every robot:
+# only those no earlier status carried [-].
+Obstacle[] discovered_obstacles
 
 # Number of active robots whose fitness is within the completion radius [robots].
 uint32 robots_reached

@@ -15,7 +15,8 @@
 """
 The method's and the swarm's node parameters, declared alike by robots and the coordinator.
 
-Both must agree on the rules (world, target, speed, drift) to judge a broadcast the same way.
+Both must agree on the method (world, target, speed, drift); the coordinator judges every
+broadcast by it.
 """
 
 from typing import List, Optional
@@ -67,9 +68,14 @@ def declare_scenario_digest(node: Node) -> str:
                    "the coordinator must agree on it; '' skips the check [-]")
 
 
+def declare_robot_count(node: Node) -> int:
+    """Declare ``robot_count``: the swarm's size."""
+    return declare(node, 'robot_count', 9, 'robots in the swarm; ids 0..count-1 [-]', 1)
+
+
 def declare_swarm_check(node: Node, params: MethodParameters) -> BroadcastCheck:
     """Declare ``robot_count`` and ``robot_starts``; return the check of broadcasts."""
-    robot_count = declare(node, 'robot_count', 9, 'robots in the swarm; ids 0..count-1 [-]', 1)
+    robot_count = declare_robot_count(node)
     flat: Optional[List[float]] = declare(
         node, 'robot_starts', Parameter.Type.DOUBLE_ARRAY,
         "every robot's start as [x0, y0, x1, y1, ...]; unset skips the start check [units]")

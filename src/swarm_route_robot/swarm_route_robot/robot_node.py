@@ -16,15 +16,17 @@
 The robot node: one PSO particle of the swarm, in namespace ``robot_<id>``.
 
 It starts knowing no obstacle. It senses through ``/world/sense`` (asynchronously, never
-blocking a callback), learns what the others discovered from ``/swarm/broadcast`` (each
-broadcast checked before it is believed), and computes step ``k`` when ``/swarm/status``
-says ``k`` and it holds the iteration ``k - 1`` broadcasts of every active robot: the inputs
-of the step are then exactly the headless simulator's, so the route is too. When it cannot
-go on it says why on ``/swarm/faults`` and stops.
+blocking a callback), broadcasts its state on ``/swarm/broadcast`` and computes step ``k``
+when ``/swarm/status`` says ``k``. That status is all it hears of the swarm: the coordinator
+publishes it once it holds (and has checked) every active robot's iteration ``k - 1``
+broadcast, and relays in it the obstacles they discovered then. The inputs of the step are
+exactly the headless simulator's, so the route is too, and a robot receives two messages an
+iteration instead of one from every peer. When it cannot go on it says why on
+``/swarm/faults`` and stops.
 """
 
 import sys
-from typing import Dict, List, Optional, Set
+from typing import Dict, Optional
 
 import numpy as np
 from rclpy.node import Node
@@ -32,7 +34,6 @@ from std_msgs.msg import Header
 from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_msgs.srv import Sense
 from swarm_route_world.conversions import msg_to_point, msg_to_rectangle, point_to_msg
-from swarm_route_world.geometry import Rectangle
 from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_QOS,
                                           FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
                                           robot_namespace, ROBOT_NODE, SENSE_QOS,
@@ -40,9 +41,8 @@ from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_
 from swarm_route_world.node_main import run_node
 from swarm_route_world.parameters import declare, require
 
-from .broadcast_judge import BroadcastJudge
 from .conversions import state_to_msg
-from .node_parameters import declare_method, declare_scenario_digest, declare_swarm_check
+from .node_parameters import declare_method, declare_robot_count, declare_scenario_digest
 from .obstacle_map import ObstacleMap
 from .particle import initial_state, ParticleState, robot_generator, step
 
@@ -68,10 +68,6 @@ class RobotNode(Node):
             'give up if /world/sense is not there, or no run started, by then [s]', 0.1)
         self.sense_timeout = declare(self, 'sense_timeout_s', 1.0,
                                      'ask /world/sense again after this, twice [s]', 0.01)
-        self.peer_wait = declare(
-            self, 'peer_wait_s', 2.5,
-            "step without a peer's previous state after waiting this long: a peer that died "
-            'mid-broadcast must not stall the others (only faults make it matter) [s]', 0.01)
         self.coordinator_timeout = declare(
             self, 'coordinator_timeout_s', 15.0,
             'give up when a running swarm hears no new status for this long [s]', 0.1)
@@ -79,14 +75,12 @@ class RobotNode(Node):
                        'fault injection for tests: share of own broadcasts not sent [-]',
                        0.0, 1.0)
         self.params = declare_method(self)
-        self.judge = BroadcastJudge(self, declare_swarm_check(self, self.params))
-        self.check = self.judge.check
-        self.refused = self.judge.refused
+        self.robot_count = declare_robot_count(self)
         self.scenario_digest = declare_scenario_digest(self)
         require(len(start) == 2 and self.params.world.contains(tuple(start)), 'start',
                 'must be [x, y] inside the world', list(start))
-        require(self.robot_id < self.check.robot_count, 'robot_id',
-                f'must be below robot_count {self.check.robot_count}', self.robot_id)
+        require(self.robot_id < self.robot_count, 'robot_id',
+                f'must be below robot_count {self.robot_count}', self.robot_id)
         namespace = self.get_namespace()
         require(namespace in ('/', '/' + robot_namespace(self.robot_id)), 'robot_id',
                 f'does not match the namespace {namespace}; start robot {self.robot_id} '
@@ -101,8 +95,6 @@ class RobotNode(Node):
         self.state: ParticleState = initial_state(self.robot_id, tuple(start), self.params,
                                                   self._rng)
         self.known = ObstacleMap()
-        self._heard: Dict[int, List[Rectangle]] = {}   # iteration -> obstacles broadcast then
-        self._heard_from: Dict[int, Set[int]] = {}     # iteration -> robots heard then
         self._sent: Dict[int, RobotState] = {}         # iteration -> our own broadcast
         self._status: Optional[SwarmStatus] = None
         self._sense_future = None
@@ -112,8 +104,6 @@ class RobotNode(Node):
 
         self._broadcast_pub = self.create_publisher(RobotState, BROADCAST_TOPIC, BROADCAST_QOS)
         self._fault_pub = self.create_publisher(Fault, FAULT_TOPIC, FAULT_QOS)
-        self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
-                                 BROADCAST_QOS)
         self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback, LATCHED_QOS)
         self._sense_client = self.create_client(Sense, SENSE_SERVICE, qos_profile=SENSE_QOS)
         self._timer = self.create_timer(0.1, self.watchdog_callback)
@@ -143,9 +133,6 @@ class RobotNode(Node):
                        f'{self.startup_timeout:g} s '
                        f'({"no status" if status is None else "still WAITING"})')
             return
-        if (status is not None and status.phase == SwarmStatus.PHASE_RUNNING
-                and self._seconds_since(self._status_since) > self.peer_wait):
-            self._try_step(without_missing_peers=True)
         if self._sense_future is not None:
             if self._seconds_since(self._sense_started) > self.sense_timeout:
                 self._sense_client.remove_pending_request(self._sense_future)
@@ -188,7 +175,6 @@ class RobotNode(Node):
             self._fail(f'sensing failed at iteration {self.state.iteration}: {reason}')
             return
         discovered = self.known.add(msg_to_rectangle(m) for m in response.obstacles)
-        self.check.learn(discovered)
         header = Header(stamp=self.get_clock().now().to_msg(), frame_id=FRAME_ID)
         msg = state_to_msg(self.state, header, discovered,
                            self.state.fitness <= self.params.completion_radius)
@@ -201,24 +187,6 @@ class RobotNode(Node):
         self._try_step()
 
     # ------------------------------------------------------------ the swarm
-
-    def broadcast_callback(self, msg: RobotState):
-        """Check a broadcast, then remember what another robot discovered, by iteration."""
-        if self.finished:
-            return
-        # Forgeries under this robot's own id are refused like any other.
-        discovered = self.judge.credible(msg)
-        if discovered is None:
-            return
-        if msg.robot_id == self.robot_id:
-            # Our own broadcast comes back; a credible one we did not send is a twin.
-            if self._sent.get(msg.iteration) != msg:
-                self._fail(f'another robot broadcasts with id {self.robot_id} '
-                           f'(iteration {msg.iteration}): robot ids must be unique')
-            return
-        self._heard.setdefault(msg.iteration, []).extend(discovered)
-        self._heard_from.setdefault(msg.iteration, set()).add(msg.robot_id)
-        self._try_step()
 
     def status_callback(self, msg: SwarmStatus):
         """Follow the coordinator: step when it says so, stop when the run is over."""
@@ -252,30 +220,16 @@ class RobotNode(Node):
         if msg.phase == SwarmStatus.PHASE_RUNNING and self.robot_id not in msg.active_robots:
             self._fail(f'dropped from the swarm at iteration {msg.iteration}: {msg.reason}')
             return
+        # What the swarm discovered at iteration - 1; known ids (our own finds) are skipped.
+        self.known.add(msg_to_rectangle(m) for m in msg.discovered_obstacles)
         self._try_step()
 
-    def _try_step(self, without_missing_peers: bool = False):
+    def _try_step(self):
         status = self._status
         if (self.finished or status is None or status.phase != SwarmStatus.PHASE_RUNNING
                 or status.iteration != self.state.iteration + 1
                 or self.state.iteration not in self._sent or self._sense_future is not None):
             return
-        previous = status.iteration - 1
-        # Checked broadcasts come in sequence per robot, so one heard at k - 1 is one that
-        # has been heard up to k - 1. The size test first keeps this O(1) per broadcast.
-        heard = self._heard_from.get(previous, set())
-        others = len(status.active_robots) - (self.robot_id in status.active_robots)
-        if len(heard) < others or not heard.issuperset(
-                r for r in status.active_robots if r != self.robot_id):
-            if not without_missing_peers:
-                return
-            missing = sorted(set(status.active_robots) - heard - {self.robot_id})
-            self.get_logger().warning(
-                f'step {status.iteration} without the iteration {previous} states of robots '
-                f'{missing}, waited {self.peer_wait:g} s (what they discovered then is missed)')
-        self._heard_from.pop(previous - 1, None)
-        for iteration in [i for i in self._heard if i <= previous]:
-            self.known.add(self._heard.pop(iteration))
         self.state, _ = step(self.state, msg_to_point(status.global_best), self.known.known,
                              self.params, self._rng)
         self._sense()

@@ -15,12 +15,14 @@
 """
 The world simulator node: ground truth, obstacle sensing, violation accounting.
 
-Serves ``/world/sense`` (robots learn obstacles only through it and each other), publishes
-the ground-truth obstacles latched on ``/world/obstacles`` (for visualisation and checking,
-never read by robots) and watches ``/swarm/broadcast`` to count ground-truth violations and
-to draw the run: the scene on ``/world/markers`` and each robot's route on
+Serves ``/world/sense`` (robots learn obstacles only through it and each other) and
+publishes the ground-truth obstacles latched on ``/world/obstacles`` (for visualisation and
+checking, never read by robots). A robot senses once at every position it takes, so the
+requests tell the world where each robot is: from them it counts ground-truth violations,
+refuses a second robot sensing under an id already sensed elsewhere for that iteration, and
+draws the run: the scene on ``/world/markers`` and each robot's route on
 ``/robot_<id>/path``, both latched, republished at most every :data:`DRAW_PERIOD_S` while
-broadcasts come in (so the last state is out within that period of the last broadcast).
+requests come in (so the last state is out within that period of the last request).
 """
 
 import math
@@ -30,22 +32,21 @@ from typing import Dict, List, Optional, Set
 from nav_msgs.msg import Path
 from rclpy.node import Node
 from std_msgs.msg import Header
-from swarm_route_msgs.msg import ObstacleArray, RobotState
+from swarm_route_msgs.msg import ObstacleArray
 from swarm_route_msgs.srv import Sense
 from visualization_msgs.msg import MarkerArray
 
 from .conversions import msg_to_point, rectangles_to_msgs
-from .geometry import Point, sense
-from .interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FRAME_ID, LATCHED_QOS,
-                         MARKERS_TOPIC, OBSTACLES_TOPIC, robot_path_topic, SENSE_QOS,
-                         SENSE_SERVICE, WORLD_NODE)
+from .geometry import Point, Rectangle, sense
+from .interfaces import (FRAME_ID, LATCHED_QOS, MARKERS_TOPIC, OBSTACLES_TOPIC,
+                         robot_path_topic, SENSE_QOS, SENSE_SERVICE, WORLD_NODE)
 from .markers import route_path, route_pose, scene_markers
 from .node_main import run_node
 from .parameters import declare, ParameterError
 from .scenario import load_scenario, resolve, ResolvedScenario, Scenario, ScenarioError
 
-# Markers and paths are redrawn at most this often while broadcasts arrive [s]: a redraw per
-# broadcast would cost O(robots x iterations) per message for the paths alone.
+# Markers and paths are redrawn at most this often while requests arrive [s]: a redraw per
+# request would cost O(robots x iterations) per message for the paths alone.
 DRAW_PERIOD_S = 0.1
 
 
@@ -75,7 +76,8 @@ class WorldNode(Node):
         self.violations = {'inside_obstacle': 0, 'segment_crossings': 0}
         self._last_position: Dict[int, Point] = {}
         self._discovered: Set[int] = set()
-        # Per robot: poses by iteration as they arrive, and the contiguous route from 0.
+        # Per robot: positions and poses by iteration as they arrive, the contiguous route.
+        self._positions: Dict[int, Dict[int, Point]] = {r: {} for r in range(self.scenario.robots)}
         self._poses: Dict[int, dict] = {r: {} for r in range(self.scenario.robots)}
         self._routes: Dict[int, List] = {r: [] for r in range(self.scenario.robots)}
         self._changed_routes: Set[int] = set(self._routes)
@@ -85,8 +87,6 @@ class WorldNode(Node):
         self._markers_pub = self.create_publisher(MarkerArray, MARKERS_TOPIC, LATCHED_QOS)
         self._path_pubs = {r: self.create_publisher(Path, robot_path_topic(r), LATCHED_QOS)
                            for r in range(self.scenario.robots)}
-        self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
-                                 BROADCAST_QOS)
         self.create_service(Sense, SENSE_SERVICE, self.sense_callback, qos_profile=SENSE_QOS)
         self._obstacles_pub.publish(ObstacleArray(
             header=self._header(), obstacles=rectangles_to_msgs(self.resolved.obstacles)))
@@ -107,9 +107,20 @@ class WorldNode(Node):
             response.error_code, response.error_msg = error
             return response
         position = msg_to_point(request.position)
+        robot, iteration = request.robot_id, request.iteration
+        before = self._positions[robot].get(iteration)
+        if before is not None and before != position:
+            response.error_code = Sense.Response.ERROR_ID_CLASH
+            response.error_msg = (
+                f'another robot uses id {robot}: it sensed iteration {iteration} at '
+                f'({before[0]:.3f}, {before[1]:.3f}), this request is from '
+                f'({position[0]:.3f}, {position[1]:.3f}); robot ids must be unique')
+            return response
+        sensed = sense(position, self.resolved.obstacles, self.scenario.sensor_range)
+        if before is None:   # not a retry of a lost answer
+            self._note_position(robot, iteration, position, sensed)
         response.error_code = Sense.Response.ERROR_NONE
-        response.obstacles = rectangles_to_msgs(
-            sense(position, self.resolved.obstacles, self.scenario.sensor_range))
+        response.obstacles = rectangles_to_msgs(sensed)
         return response
 
     def _request_error(self, request: Sense.Request) -> Optional[tuple]:
@@ -127,39 +138,33 @@ class WorldNode(Node):
                     f'[0, {self.scenario.width:g}] x [0, {self.scenario.height:g}]')
         return None
 
-    def broadcast_callback(self, msg: RobotState):
-        """Count ground-truth violations of the broadcast positions and moves; draw them."""
-        position = msg_to_point(msg.position)
-        self._note_for_drawing(msg, position)
+    def _note_position(self, robot: int, iteration: int, position: Point,
+                       sensed: List[Rectangle]) -> None:
+        """Count the ground-truth violations of a robot's new position and draw it."""
+        self._positions[robot][iteration] = position
         obstacles = self.resolved.obstacles
         inside = [r.id for r in obstacles if r.contains(position)]
         if inside:
             self.violations['inside_obstacle'] += 1
             self.get_logger().warning(
-                f'robot {msg.robot_id} at iteration {msg.iteration} stands inside obstacle '
+                f'robot {robot} at iteration {iteration} stands inside obstacle '
                 f'{inside[0]} at ({position[0]:.3f}, {position[1]:.3f})')
-        previous = self._last_position.get(msg.robot_id)
-        if previous is not None and msg.iteration > 0:
+        previous = self._positions[robot].get(iteration - 1)
+        if previous is not None:
             crossed = [r.id for r in obstacles if r.crossed_by(previous, position)]
             if crossed:
                 self.violations['segment_crossings'] += 1
                 self.get_logger().warning(
-                    f'robot {msg.robot_id} crossed obstacle {crossed[0]} in step '
-                    f'{msg.iteration}')
-        self._last_position[msg.robot_id] = position
-
-    def _note_for_drawing(self, msg: RobotState, position: Point) -> None:
-        new = {o.id for o in msg.discovered_obstacles} - self._discovered
-        self._discovered |= new
+                    f'robot {robot} crossed obstacle {crossed[0]} in step {iteration}')
+        self._last_position[robot] = position
+        self._discovered.update(rect.id for rect in sensed)
         self._scene_changed = True
-        poses = self._poses.get(msg.robot_id)
-        if poses is None:
-            return   # not a robot of this scenario: no path topic
-        poses[msg.iteration] = route_pose(position, msg.header.stamp)
-        route = self._routes[msg.robot_id]
+        poses = self._poses[robot]
+        poses[iteration] = route_pose(position, self.get_clock().now().to_msg())
+        route = self._routes[robot]
         while len(route) in poses:
             route.append(poses[len(route)])
-            self._changed_routes.add(msg.robot_id)
+            self._changed_routes.add(robot)
 
     def draw_callback(self):
         """Publish the scene and every route that changed since the last call."""

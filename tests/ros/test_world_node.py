@@ -1,0 +1,86 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The world knows where the robots are from their sense requests: violations and id clashes."""
+
+import pytest
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from ros_support import point, spin_until
+from swarm_route_msgs.srv import Sense
+from swarm_route_world.interfaces import SENSE_SERVICE
+from swarm_route_world.world_node import WorldNode
+
+pytestmark = pytest.mark.ros
+
+SCENARIO = """
+robots: 2
+obstacles:
+  - {min: [5.0, 5.0], max: [7.0, 7.0]}
+"""
+
+
+@pytest.fixture
+def world_and_ask(ros_context, tmp_path):
+    """Yield the world node and a function that sends one Sense request and waits."""
+    path = tmp_path / 'one.yaml'
+    path.write_text(SCENARIO)
+    world = WorldNode(context=ros_context,
+                      parameter_overrides=[Parameter('scenario_file', value=str(path))])
+    asker = Node('asker', context=ros_context)
+    client = asker.create_client(Sense, SENSE_SERVICE)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(world)
+    executor.add_node(asker)
+
+    def ask(robot, iteration, x, y):
+        future = client.call_async(Sense.Request(robot_id=robot, iteration=iteration,
+                                                 position=point(x, y)))
+        spin_until(executor, future.done, what='a Sense answer')
+        return future.result()
+
+    try:
+        spin_until(executor, client.service_is_ready, what='the Sense service')
+        yield world, ask
+    finally:
+        executor.shutdown()
+        world.destroy_node()
+        asker.destroy_node()
+
+
+def test_violations_are_counted_from_the_sensed_positions(world_and_ask):
+    world, ask = world_and_ask
+    for iteration, (x, y) in enumerate([(4.0, 6.0), (8.0, 6.0), (6.0, 6.0)]):
+        assert ask(0, iteration, x, y).error_code == Sense.Response.ERROR_NONE
+    # Step 1 jumped across the obstacle; step 2 ended inside it (its segment is inside too).
+    assert world.violations == {'inside_obstacle': 1, 'segment_crossings': 2}
+    # A repeated request (a lost answer asked for again) is answered but not counted twice.
+    again = ask(0, 2, 6.0, 6.0)
+    assert again.error_code == Sense.Response.ERROR_NONE and len(again.obstacles) == 1
+    assert world.violations == {'inside_obstacle': 1, 'segment_crossings': 2}
+
+
+def test_a_second_robot_under_one_id_is_refused(world_and_ask):
+    world, ask = world_and_ask
+    assert ask(1, 0, 1.0, 1.0).error_code == Sense.Response.ERROR_NONE
+    twin = ask(1, 0, 1.5, 0.5)
+    assert twin.error_code == Sense.Response.ERROR_ID_CLASH
+    assert twin.error_msg == ('another robot uses id 1: it sensed iteration 0 at (1.000, '
+                              '1.000), this request is from (1.500, 0.500); robot ids must '
+                              'be unique')
+    assert len(twin.obstacles) == 0
+    # The first robot goes on undisturbed, and so does robot 0.
+    assert ask(1, 1, 2.0, 1.5).error_code == Sense.Response.ERROR_NONE
+    assert ask(0, 0, 1.5, 0.5).error_code == Sense.Response.ERROR_NONE
