@@ -31,8 +31,8 @@ EXACT = 1e-12
 
 def params(target, **changes):
     """Return the documented defaults, spelled out, so a fixture states every gain."""
-    values = dict(target=target, world=WORLD, v_max=1.0, attraction_gain=0.5,
-                  attraction_radius=2.0, repulsion_gain=2.0, influence_distance=2.0)
+    values = {'target': target, 'world': WORLD, 'v_max': 1.0, 'attraction_gain': 0.5,
+              'attraction_radius': 2.0, 'repulsion_gain': 2.0, 'influence_distance': 2.0}
     values.update(changes)
     return FieldParameters(**values)
 
