@@ -105,11 +105,11 @@ def test_an_interrupted_run_resumes_without_repeating_finished_runs(tmp_path, mo
     real = experiments.headless_row
     calls = []
 
-    def interrupted_after_three(scenario):
+    def interrupted_after_three(scenario, *how):
         if len(calls) == 3:
             raise KeyboardInterrupt
         calls.append((scenario.robots, scenario.drift_angle_deg, scenario.seed))
-        return real(scenario)
+        return real(scenario, *how)
 
     monkeypatch.setattr(experiments, 'headless_row', interrupted_after_three)
     assert run(argv) == 130
@@ -120,8 +120,8 @@ def test_an_interrupted_run_resumes_without_repeating_finished_runs(tmp_path, mo
     with open(out / 'runs.csv', 'a', encoding='utf-8') as stream:
         stream.write('9,60,2,1,4')
     calls.clear()
-    monkeypatch.setattr(experiments, 'headless_row', lambda s: (
-        calls.append((s.robots, s.drift_angle_deg, s.seed)) or real(s)))
+    monkeypatch.setattr(experiments, 'headless_row', lambda s, *how: (
+        calls.append((s.robots, s.drift_angle_deg, s.seed)) or real(s, *how)))
     assert run(argv) == 0
     assert len(calls) == 5
     text = (out / 'runs.csv').read_text(encoding='utf-8')
@@ -167,7 +167,7 @@ def test_other_settings_in_the_same_folder_are_refused(tmp_path, capsys):
     assert run([*argv, '--max-iterations', '100']) == 2
     error = capsys.readouterr().err.strip()
     assert error.startswith('swarm-route experiments: error: ')
-    assert 'scenario.max_iterations' in error and 'another --out' in error
+    assert 'scenarios.default.max_iterations' in error and 'another --out' in error
     assert (out / 'runs.csv').read_text(encoding='utf-8') == before
 
 

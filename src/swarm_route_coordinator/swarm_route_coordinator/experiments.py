@@ -15,18 +15,23 @@
 """
 ``swarm-route experiments``: the paper's grid of runs, its tables and its figures.
 
-Every cell (robot count, drift angle) runs seeds ``1..S``, so all cells see the same obstacle
-layouts and start positions. Each finished run is appended to ``DIR/runs.csv`` at once
-(flushed per row). ``DIR/experiment.json`` records what a run means there: the scenario
-(without robots, seed and drift, which are per row) and the mode (headless, or ROS in
-processes or in one process). A rerun into the same ``DIR`` with the same scenario and mode
-resumes: it skips every (robots, angle, seed) already in ``runs.csv``, so it may also widen the
-grid (more seeds, more robot counts). A rerun with another scenario or mode refuses, naming
-what differs: use another ``--out`` or remove the folder.
+Every cell (scenario, planner, robot count, drift angle) runs seeds ``1..S``, so all cells
+of a scenario see the same obstacle layouts and start positions, whatever the planner. The
+planners are :data:`baselines.PLANNERS` (``--planner paper,safe,apf``; ``apf`` has no drift,
+so it runs once per robot count and seed). ``--scenario`` takes several files, or folders of
+``*.yaml``, each named by its file name. Each finished run is appended to ``DIR/runs.csv``
+at once (flushed per row). ``DIR/experiment.json`` records what a run means there: each
+scenario by name (without robots, seed and drift, which are per row) and the mode (headless,
+or ROS in processes or in one process). A rerun into the same ``DIR`` with the same mode and
+the same content under each scenario name resumes: it skips every run already in
+``runs.csv``, so it may also widen the grid (more seeds, robot counts, planners, scenarios).
+A rerun where a scenario of the same name differs, or the mode does, refuses, naming what
+differs: use another ``--out`` or remove the folder.
 """
 
 import argparse
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
+import glob
 import json
 import math
 import multiprocessing
@@ -39,13 +44,16 @@ from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Text
 from swarm_route_world.scenario import (load_scenario, resolve, Scenario, scenario_summary,
                                         ScenarioError)
 
-from .report import (angle_key, angle_text, format_row, NO_DRIFT, parse_row,
-                     report_markdown, RUN_COLUMNS, run_key, run_row)
+from .baselines import PLANNERS, PSO_PLANNERS, run_planner, with_profile
+from .report import (angle_key, angle_text, DEFAULT_SCENARIO, format_row, NO_DRIFT,
+                     parse_row, planner_order, report_markdown, RUN_COLUMNS, run_key, run_row)
 
 RUNS_FILE = 'runs.csv'
 MANIFEST_FILE = 'experiment.json'
 REPORT_FILE = 'report.md'
-MANIFEST_FORMAT = 1
+PAPER_SETUP = ("the paper's setup (20 x 20 world, four random 2 x 2 obstacles, target "
+               '(18, 18), start region [0, 2] x [0, 2])')
+MANIFEST_FORMAT = 2
 PAPER_ROBOTS = (6, 8, 9, 10, 12)
 PAPER_ANGLES = (60.0, 90.0)
 EXIT_OK = 0
@@ -59,12 +67,23 @@ class ExperimentError(ValueError):
 
 
 @dataclass(frozen=True)
+class NamedScenario:
+    """A scenario of the experiments, its name in runs.csv and the file it came from."""
+
+    name: str
+    scenario: Scenario
+    file: Optional[str] = None
+
+
+@dataclass(frozen=True)
 class ExperimentPlan:
     """
     What to run and where.
 
     ``angles`` holds drift angles in degrees and :data:`NO_DRIFT` for the baseline; ``base``
-    is the scenario every run derives from (robots, seed and drift are set per run).
+    is the scenario every run derives from (robots, seed and drift are set per run), named
+    ``default`` and read from ``scenario_file``; ``scenarios``, when given, replaces it with
+    several. ``planners`` are names in :data:`baselines.PLANNERS`.
     """
 
     base: Scenario
@@ -79,6 +98,8 @@ class ExperimentPlan:
     domain_id: Optional[int] = None
     figures: bool = True
     command: Optional[str] = None
+    planners: Tuple[str, ...] = ('paper',)
+    scenarios: Tuple[NamedScenario, ...] = field(default=())
 
     @property
     def mode(self) -> str:
@@ -87,17 +108,36 @@ class ExperimentPlan:
             return 'headless'
         return 'ros-one-process' if self.single_process else 'ros-processes'
 
-    def cells(self) -> List[Tuple[int, Any]]:
-        """Return the cells ``(robots, angle key)``, angle by angle, robots ascending."""
-        return [(robots, angle_key(angle)) for angle in self.angles
-                for robots in sorted(self.robots)]
+    @property
+    def named(self) -> Tuple[NamedScenario, ...]:
+        """Return the scenarios, in the order given (``base`` alone by default)."""
+        return self.scenarios or (NamedScenario(DEFAULT_SCENARIO, self.base,
+                                                self.scenario_file),)
 
-    def scenario_for(self, robots: int, angle: Any, seed: int) -> Scenario:
-        """Return the scenario of one run."""
+    def planner_angles(self, planner: str) -> Tuple[Any, ...]:
+        """Return the angle keys a planner runs: all for PSO, only no drift for ``apf``."""
+        if planner in PSO_PLANNERS:
+            return tuple(angle_key(angle) for angle in self.angles)
+        return (NO_DRIFT,)
+
+    def cells(self) -> List[Tuple[str, str, int, Any]]:
+        """
+        Return the cells ``(scenario, planner, robots, angle key)``.
+
+        Scenario by scenario, planner by planner, angle by angle, robots ascending.
+        """
+        return [(named.name, planner, robots, angle) for named in self.named
+                for planner in planner_order(self.planners)
+                for angle in self.planner_angles(planner) for robots in sorted(self.robots)]
+
+    def scenario_for(self, robots: int, angle: Any, seed: int,
+                     base: Optional[Scenario] = None) -> Scenario:
+        """Return the scenario of one run (of ``base``, default the plan's ``base``)."""
+        base = self.base if base is None else base
         key = angle_key(angle)
         if key == NO_DRIFT:
-            return replace(self.base, robots=robots, seed=seed, drift_enabled=False)
-        return replace(self.base, robots=robots, seed=seed, drift_enabled=True,
+            return replace(base, robots=robots, seed=seed, drift_enabled=False)
+        return replace(base, robots=robots, seed=seed, drift_enabled=True,
                        drift_angle_deg=key)
 
 
@@ -109,13 +149,40 @@ def is_paper_scenario(scenario: Scenario) -> bool:
                    max_iterations=default.max_iterations) == default
 
 
+def _summary(scenario: Scenario) -> Dict[str, Any]:
+    summary = scenario_summary(scenario)
+    for per_run in ('robots', 'seed', 'drift_enabled', 'drift_angle_deg', 'source'):
+        summary.pop(per_run)
+    return summary
+
+
 def manifest(plan: ExperimentPlan) -> Dict[str, Any]:
     """Return what the rows of ``plan.out`` depend on, as JSON data."""
-    scenario = scenario_summary(plan.base)
-    for per_run in ('robots', 'seed', 'drift_enabled', 'drift_angle_deg', 'source'):
-        scenario.pop(per_run)
+    scenarios = {named.name: _summary(named.scenario) for named in plan.named}
     return json.loads(json.dumps({'format': MANIFEST_FORMAT, 'mode': plan.mode,
-                                  'columns': list(RUN_COLUMNS), 'scenario': scenario}))
+                                  'columns': list(RUN_COLUMNS), 'scenarios': scenarios}))
+
+
+def merged_manifest(found: Dict[str, Any], wanted: Dict[str, Any]) -> Dict[str, Any]:
+    """
+    Return the manifest of a folder holding ``found`` that also takes the runs of ``wanted``.
+
+    Raises ExperimentError naming the keys that differ: the format, mode or columns, or the
+    content of a scenario both name. Scenarios only one of them names are all kept.
+    """
+    differing = sorted(key for key in ('format', 'mode', 'columns')
+                       if found.get(key) != wanted[key])
+    theirs = found.get('scenarios')
+    if not isinstance(theirs, dict):
+        differing.append('scenarios')
+        theirs = {}
+    for name in sorted(set(theirs) & set(wanted['scenarios'])):
+        differing += sorted(_differences(theirs[name], wanted['scenarios'][name],
+                                         f'scenarios.{name}.'))
+    if differing:
+        raise ExperimentError(f'holds runs made with other settings ({", ".join(differing)} '
+                              'differ)')
+    return {**wanted, 'scenarios': {**theirs, **wanted['scenarios']}}
 
 
 # ---------------------------------------------------------------- runs.csv
@@ -184,22 +251,31 @@ def open_runs(plan: ExperimentPlan) -> Tuple[TextIO, List[Dict[str, Any]]]:
                 f'{runs_path} exists but {manifest_path} is missing or unreadable, so its runs '
                 'cannot be matched to these settings; use another --out or remove '
                 f'{plan.out}') from None
-        if found != wanted:
-            differing = sorted(_differences(found, wanted))
-            raise ExperimentError(
-                f'{plan.out} holds runs made with other settings ({", ".join(differing)} '
-                'differ); use another --out or remove the folder')
+        try:
+            merged = merged_manifest(found, wanted) if isinstance(found, dict) else None
+        except ExperimentError as error:
+            raise ExperimentError(f'{plan.out} {error}; use another --out or remove the '
+                                  'folder') from None
+        if merged is None:
+            raise ExperimentError(f'{manifest_path} is not a manifest; use another --out or '
+                                  f'remove {plan.out}')
+        if merged != found:
+            _write_manifest(manifest_path, merged)
         _drop_partial_line(runs_path)
         rows = read_rows(runs_path)
         stream = open(runs_path, 'a', encoding='utf-8', newline='')
     else:
-        with open(manifest_path, 'w', encoding='utf-8') as out:
-            json.dump(wanted, out, indent=1)
-            out.write('\n')
+        _write_manifest(manifest_path, wanted)
         stream = open(runs_path, 'w', encoding='utf-8', newline='')
         stream.write(_csv_line(RUN_COLUMNS))
         stream.flush()
     return stream, rows
+
+
+def _write_manifest(path: str, data: Dict[str, Any]) -> None:
+    with open(path, 'w', encoding='utf-8') as out:
+        json.dump(data, out, indent=1)
+        out.write('\n')
 
 
 def _differences(found: Any, wanted: Any, prefix: str = '') -> Iterable[str]:
@@ -212,11 +288,20 @@ def _differences(found: Any, wanted: Any, prefix: str = '') -> Iterable[str]:
 
 # ---------------------------------------------------------------- one run
 
-def headless_row(scenario: Scenario) -> Dict[str, Any]:
-    """Run one scenario headless and return its runs.csv row."""
+def headless_row(scenario: Scenario, planner: str = 'paper',
+                 name: str = DEFAULT_SCENARIO) -> Dict[str, Any]:
+    """Run one scenario headless with ``planner`` and return its runs.csv row."""
     from .result import result_dict
-    from .simulator import simulate
-    return run_row(result_dict(simulate(resolve(scenario))))
+    return run_row(result_dict(run_planner(planner, scenario)), planner, name)
+
+
+# One run to make: (scenario name, planner, the run's scenario).
+Task = Tuple[str, str, Scenario]
+
+
+def _task_row(task: Task) -> Dict[str, Any]:
+    name, planner, scenario = task
+    return headless_row(scenario, planner, name)
 
 
 def _worker_init() -> None:
@@ -225,38 +310,41 @@ def _worker_init() -> None:
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
-def _headless_rows(scenarios: List[Scenario], jobs: int) -> Iterable[Dict[str, Any]]:
-    if jobs <= 1 or len(scenarios) <= 1:
-        for scenario in scenarios:
-            yield headless_row(scenario)
+def _headless_rows(tasks: List[Task], jobs: int) -> Iterable[Dict[str, Any]]:
+    if jobs <= 1 or len(tasks) <= 1:
+        for name, planner, scenario in tasks:
+            yield headless_row(scenario, planner, name)
         return
-    pool = multiprocessing.get_context('spawn').Pool(min(jobs, len(scenarios)),
+    pool = multiprocessing.get_context('spawn').Pool(min(jobs, len(tasks)),
                                                      initializer=_worker_init)
     try:
-        yield from pool.imap_unordered(headless_row, scenarios, chunksize=1)
+        yield from pool.imap_unordered(_task_row, tasks, chunksize=1)
         pool.close()
     finally:
         pool.terminate()
         pool.join()
 
 
-def _ros_rows(plan: ExperimentPlan, scenarios: List[Scenario],
+def _ros_rows(plan: ExperimentPlan, tasks: List[Task],
               failures: List[str]) -> Iterable[Dict[str, Any]]:
     from swarm_route_world.parameters import ParameterError
     from .launcher import LaunchError, run_swarm
     from .result import result_dict
-    for scenario in scenarios:
-        label = f'{scenario.robots}_{_angle_of(scenario)}_{scenario.seed}'
+    files = {named.name: named.file for named in plan.named}
+    several = len(plan.named) > 1
+    for name, planner, scenario in tasks:
+        label = ((f'{name}_' if several else '')
+                 + f'{scenario.robots}_{_angle_of(scenario)}_{scenario.seed}')
         log_dir = os.path.join(plan.out, 'ros_logs', label)
         try:
-            record = run_swarm(resolve(scenario), plan.scenario_file, plan.single_process,
+            record = run_swarm(resolve(scenario), files[name], plan.single_process,
                                log_dir, domain_id=plan.domain_id)
         except ParameterError as error:
             raise ExperimentError(str(error)) from None
         except LaunchError as error:
             failures.append(f'{label}: {error}')
             continue
-        yield run_row(result_dict(record))
+        yield run_row(result_dict(record), planner, name)
 
 
 def _angle_of(scenario: Scenario) -> str:
@@ -270,8 +358,7 @@ class Progress:
 
     WIDTH = 24
 
-    def __init__(self, cells: Dict[Tuple[int, str], int], done: Dict[Tuple[int, str], int],
-                 stream: TextIO):
+    def __init__(self, cells: Dict[Any, int], done: Dict[Any, int], stream: TextIO):
         """Track ``cells`` (cell -> runs it needs) of which ``done`` are finished already."""
         self.needed = dict(cells)
         self.done = {cell: min(done.get(cell, 0), need) for cell, need in cells.items()}
@@ -290,7 +377,7 @@ class Progress:
         """Return how many runs of the grid are finished."""
         return sum(self.done.values())
 
-    def advance(self, cell: Tuple[int, str]) -> None:
+    def advance(self, cell: Any) -> None:
         """Count one finished run of ``cell`` and redraw."""
         self.done[cell] = self.done.get(cell, 0) + 1
         self.show()
@@ -344,19 +431,27 @@ class Outcome:
 def run_experiments(plan: ExperimentPlan, stderr: TextIO = sys.stderr) -> Outcome:
     """Run every missing run of ``plan``, then write report.md and the figures."""
     began = time.monotonic()
+    if plan.ros:
+        refused = [p for p in plan.planners if p != 'paper']
+        if refused:
+            raise ExperimentError(f'--planner {",".join(refused)} cannot run with --ros: only '
+                                  'the paper planner has ROS nodes here; run the others '
+                                  'headless (without --ros)')
     stream, rows = open_runs(plan)
     have = {run_key(row) for row in rows}
-    todo = []
-    cells: Dict[Tuple[int, str], int] = {}
-    done: Dict[Tuple[int, str], int] = {}
-    for robots, angle in plan.cells():
-        cell = (robots, angle_text(angle))
+    todo: List[Task] = []
+    cells: Dict[Tuple[str, str, int, str], int] = {}
+    done: Dict[Tuple[str, str, int, str], int] = {}
+    bases = {named.name: named.scenario for named in plan.named}
+    for name, planner, robots, angle in plan.cells():
+        cell = (name, planner, robots, angle_text(angle))
         cells[cell] = plan.seeds
         for seed in range(1, plan.seeds + 1):
-            if (robots, cell[1], seed) in have:
+            if (*cell, seed) in have:
                 done[cell] = done.get(cell, 0) + 1
             else:
-                todo.append(plan.scenario_for(robots, angle, seed))
+                todo.append((name, planner,
+                             plan.scenario_for(robots, angle, seed, bases[name])))
     reused = sum(done.values())
     progress = Progress(cells, done, stderr)
     if reused:
@@ -373,7 +468,8 @@ def run_experiments(plan: ExperimentPlan, stderr: TextIO = sys.stderr) -> Outcom
             stream.flush()
             rows.append(row)
             runs_now += 1
-            progress.advance((row['robots'], row['angle_deg']))
+            progress.advance((row['scenario'], row['planner'], row['robots'],
+                              row['angle_deg']))
     except KeyboardInterrupt:
         interrupted = True
     finally:
@@ -393,35 +489,62 @@ def write_outputs(plan: ExperimentPlan, rows: List[Dict[str, Any]], duration_s: 
     """Write the figures (unless turned off) and report.md; return the paths written."""
     files = []
     figure_notes: List[Tuple[str, str]] = []
+    failure_notes: List[Tuple[str, str]] = []
+    first = plan.named[0]
+    several = len(plan.named) > 1
+    bases = {named.name: named.scenario for named in plan.named}
     if plan.figures:
-        from .figures import draw_figures, iterations_vs_robots
-        paper = is_paper_scenario(plan.base)
-        path = os.path.join(plan.out, 'iterations_vs_robots.png')
-        iterations_vs_robots(rows, plan.robots, plan.angles, plan.seeds, path, paper)
-        figure_notes.append((os.path.basename(path), 'best-of and median iterations against '
-                             'robot count' + (", the paper's points overlaid" if paper else '')))
-        files.append(path)
-        for name, note in draw_figures(plan.base, plan.seeds, plan.out):
-            figure_notes.append((name, note))
-            files.append(os.path.join(plan.out, name))
+        from .figures import draw_failure_figures, draw_figures, iterations_vs_robots
+        where = f' (scenario `{first.name}`)' if several else ''
+        if 'paper' in plan.planners:
+            paper = is_paper_scenario(first.scenario)
+            paper_rows = [r for r in rows
+                          if r['scenario'] == first.name and r['planner'] == 'paper']
+            path = os.path.join(plan.out, 'iterations_vs_robots.png')
+            iterations_vs_robots(paper_rows, plan.robots, plan.angles, plan.seeds, path,
+                                 paper)
+            figure_notes.append((os.path.basename(path), 'best-of and median iterations '
+                                 'against robot count' + where
+                                 + (", the paper's points overlaid" if paper else '')))
+            files.append(path)
+            for name, note in draw_figures(first.scenario, plan.seeds, plan.out):
+                figure_notes.append((name, note + where))
+                files.append(os.path.join(plan.out, name))
+        if _compares(plan):
+            def scenario_of(row: Dict[str, Any]) -> Scenario:
+                return plan.scenario_for(int(row['robots']), row['angle_deg'],
+                                         int(row['seed']), bases[row['scenario']])
+            chosen = [r for r in rows if r['scenario'] in bases and r['planner'] in plan.planners
+                      and 1 <= int(r['seed']) <= plan.seeds]
+            names = [named.name for named in plan.named]
+            for name, note in draw_failure_figures(chosen, scenario_of, names, plan.planners,
+                                                   plan.angles[0], plan.out):
+                failure_notes.append((name, note))
+                files.append(os.path.join(plan.out, name))
         if plan.ros:
             figure_notes.append(('note', 'the route figures are drawn from headless re-runs of '
                                  'the chosen seeds, which give the same routes as the nodes'))
     settings = {
-        'mode': plan.mode, 'max_iterations': plan.base.max_iterations,
-        'paper_scenario': is_paper_scenario(plan.base),
-        'scenario': (plan.scenario_file or "the paper's setup (20 x 20 world, four random "
-                     '2 x 2 obstacles, target (18, 18), start region [0, 2] x [0, 2])'),
+        'mode': plan.mode, 'max_iterations': first.scenario.max_iterations,
+        'scenarios': [(named.name, is_paper_scenario(named.scenario),
+                       named.file or PAPER_SETUP) for named in plan.named],
+        'planners': plan.planners,
         'command': plan.command,
         'duration_s': duration_s,
         'runs_now': runs_now,
     }
-    text = report_markdown(rows, plan.robots, plan.angles, plan.seeds, settings, figure_notes)
+    text = report_markdown(rows, plan.robots, plan.angles, plan.seeds, settings, figure_notes,
+                           failure_notes)
     path = os.path.join(plan.out, REPORT_FILE)
     with open(path, 'w', encoding='utf-8') as out:
         out.write(text)
     files.insert(0, path)
     return files
+
+
+def _compares(plan: ExperimentPlan) -> bool:
+    """Return True if the report has the side-by-side section (and its pictures)."""
+    return tuple(plan.planners) != ('paper',) or len(plan.named) > 1
 
 
 # ---------------------------------------------------------------- command line
@@ -447,6 +570,53 @@ def _comma_list(kind: Callable, what: str, allowed: Callable[[Any], bool], rule:
 _int_list = _comma_list(int, 'integers', lambda v: v >= 1, 'robot counts must be >= 1')
 _angle_list = _comma_list(float, 'angles in degrees', lambda v: 0.0 < v < 180.0,
                           'angles must lie in (0, 180)', descending=True)
+_planner_list = _comma_list(str, 'planner names', lambda v: v in PLANNERS,
+                            f'planners must be among {", ".join(PLANNERS)}')
+
+
+def scenario_files(text: str) -> List[str]:
+    """
+    Return the scenario files a ``--scenario`` value names, in the order given.
+
+    The value is a comma-separated list of YAML files and folders; a folder stands for its
+    ``*.yaml`` files (not its subfolders), by name. A file named twice counts once.
+    """
+    files: List[str] = []
+    for part in text.split(','):
+        if not part:
+            raise ExperimentError(f'--scenario: empty name in {text!r}')
+        if os.path.isdir(part):
+            found = sorted(glob.glob(os.path.join(part, '*.yaml')))
+            if not found:
+                raise ExperimentError(f'--scenario: folder {part} holds no *.yaml file')
+        else:
+            found = [part]
+        files += [path for path in found if os.path.normpath(path) not in
+                  {os.path.normpath(f) for f in files}]
+    return files
+
+
+def scenario_names(files: Sequence[str]) -> List[str]:
+    """
+    Return a short, distinct runs.csv name for each file: its name without ``.yaml``.
+
+    Files of the same name are told apart by as many parent folders as it takes
+    (``hard/open`` beside ``open``).
+    """
+    parts = [os.path.normpath(os.path.splitext(path)[0]).split(os.sep) for path in files]
+    depth = [1] * len(files)
+    while True:
+        names = ['/'.join(p[-d:]) for p, d in zip(parts, depth)]
+        clash = [i for i, name in enumerate(names) if names.count(name) > 1
+                 and depth[i] < len(parts[i])]
+        if not clash:
+            break
+        for i in clash:
+            depth[i] += 1
+    for name, path in zip(names, files):
+        if names.count(name) > 1 or ',' in name:
+            raise ExperimentError(f'--scenario: cannot name {path} apart from the others')
+    return names
 
 
 def _positive_int(text: str) -> int:
@@ -472,8 +642,13 @@ def add_experiments_parser(commands) -> argparse.ArgumentParser:
                         help='also run every robot count without drift')
     parser.add_argument('--seeds', metavar='S', type=_positive_int, default=20,
                         help='seeds 1..S in every cell (default 20, the paper\'s "best of 20")')
-    parser.add_argument('--scenario', metavar='FILE',
-                        help="scenario YAML file (default: the paper's setup)")
+    parser.add_argument('--scenario', metavar='FILE,...',
+                        help='scenario YAML files or folders of them, comma-separated '
+                        "(default: the paper's setup)")
+    parser.add_argument('--planner', metavar='NAME,...', type=_planner_list,
+                        default=('paper',),
+                        help='planners to run side by side: paper, safe (PSO profiles), apf '
+                        '(potential field); default paper')
     parser.add_argument('--max-iterations', metavar='K', type=_positive_int,
                         help="give up a run after K iterations (default: the scenario's)")
     parser.add_argument('--ros', action='store_true',
@@ -495,15 +670,34 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
     """Return the plan the parsed command line asks for."""
     if args.single_process and not args.ros:
         raise ExperimentError('--single-process needs --ros')
-    base = load_scenario(args.scenario) if args.scenario else Scenario()
-    base = base.with_overrides(max_iterations=args.max_iterations)
-    # A layout that cannot be realised is bad input: say so before any run starts (the
-    # largest swarm of the first seed; other seeds may still fail, and are reported then).
-    resolve(base.with_overrides(robots=max(args.robots), seed=1))
+    planners = planner_order(args.planner)
+    if args.ros and planners != ('paper',):
+        raise ExperimentError(f'--planner {",".join(p for p in planners if p != "paper")} '
+                              'cannot run with --ros: only the paper planner has ROS nodes '
+                              'here; run the others headless (without --ros)')
+    if args.scenario:
+        files = scenario_files(args.scenario)
+        named = [NamedScenario(name, load_scenario(path), path)
+                 for name, path in zip(scenario_names(files), files)]
+    else:
+        named = [NamedScenario(DEFAULT_SCENARIO, Scenario())]
+    named = [replace(n, scenario=n.scenario.with_overrides(max_iterations=args.max_iterations))
+             for n in named]
+    for n in named:
+        # A layout that cannot be realised is bad input: say so before any run starts (the
+        # largest swarm of the first seed; other seeds may still fail, and are reported
+        # then). So is a planner whose profile this scenario does not have.
+        resolve(n.scenario.with_overrides(robots=max(args.robots), seed=1))
+        for planner in planners:
+            if planner in PSO_PLANNERS:
+                _check_profile(n.scenario, planner)
+    base = named[0].scenario
     angles = tuple(args.angles) + ((NO_DRIFT,) if args.no_drift_baseline else ())
     command = ['./swarm-route experiments', '--robots', ','.join(map(str, args.robots)),
                '--angles', ','.join(f'{a:g}' for a in sorted(args.angles)),
                '--seeds', str(args.seeds)]
+    if planners != ('paper',):
+        command += ['--planner', ','.join(planners)]
     for flag, value in (('--no-drift-baseline', args.no_drift_baseline), ('--ros', args.ros),
                         ('--single-process', args.single_process),
                         ('--no-figures', args.no_figures)):
@@ -519,8 +713,16 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
     return ExperimentPlan(base=base, robots=tuple(args.robots), angles=angles,
                           seeds=args.seeds, out=args.out, ros=args.ros,
                           single_process=args.single_process, jobs=args.jobs,
-                          scenario_file=args.scenario, figures=not args.no_figures,
-                          command=' '.join(command))
+                          scenario_file=named[0].file, figures=not args.no_figures,
+                          command=' '.join(command), planners=planners,
+                          scenarios=tuple(named))
+
+
+def _check_profile(scenario: Scenario, planner: str) -> None:
+    try:
+        with_profile(scenario, planner)
+    except (KeyError, ValueError) as error:
+        raise ExperimentError(f'--planner {planner}: {error}') from None
 
 
 def experiments_command(args: argparse.Namespace) -> int:

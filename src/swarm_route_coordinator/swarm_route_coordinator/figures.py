@@ -13,28 +13,31 @@
 # limitations under the License.
 
 """
-The experiments' pictures: iterations against robots, and the paper's Figures 3-6.
+The experiments' pictures: iterations against robots, the paper's Figures 3-6, failures.
 
 The route figures come from headless runs of the scenario's own robot count (9 in the
 paper's setup) for seeds ``1..S``; the seed of each is chosen by a stated rule, and the
 note returned with each figure says which seed it is and why. The close-ups reconstruct a
 drift from the route alone: the step from ``P`` to ``Q`` is a drift about corner ``C`` by
 ``theta`` exactly when ``Q`` is one of ``drift_points(P, C, theta)``; nothing is drawn that
-the route does not show.
+the route does not show. A failure picture shows the first run (by a stated order) of a
+planner that has one failure class, beside the ``safe`` planner's routes on the same run.
 """
 
 from dataclasses import dataclass, replace
 import math
 import os
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import matplotlib
 from swarm_route_robot.drift import drift_points
 from swarm_route_world.geometry import distance, Point, Rectangle
 from swarm_route_world.scenario import resolve, Scenario
 
-from .plots import plot_routes
-from .report import angle_key, cell_stats, NO_DRIFT, PAPER_TABLES
+from .baselines import run_planner
+from .failure_modes import classify, CROSSING, ORBITING, parse_failure, TRAP_WINDOW, TRAPPED
+from .plots import plot_routes, plot_side_by_side
+from .report import angle_key, angle_text, cell_stats, NO_DRIFT, PAPER_TABLES
 from .result import result_dict
 from .simulator import simulate
 
@@ -284,3 +287,90 @@ def iterations_vs_robots(rows: Sequence[Mapping[str, Any]], robots: Sequence[int
     figure.tight_layout()
     figure.savefig(path)
     plt.close(figure)
+
+
+# The planners whose failures are pictured, and the classes, in this order.
+FAILING_PLANNERS = ('paper', 'apf')
+PICTURED_CLASSES = (TRAPPED, CROSSING, ORBITING)
+
+
+def _draw_failure(result: Mapping[str, Any], kind: str):
+    """Return a decorate function marking what makes ``result`` of class ``kind``."""
+    failure = classify(result)
+    robots = {robot['id']: robot for robot in result['robots']}
+
+    def decorate(axes) -> None:
+        if kind == CROSSING:
+            _draw_crossings(axes, crossing_segments(result))
+            return
+        label = f'{kind} robot' + (f': its last {TRAP_WINDOW} steps' if kind == ORBITING
+                                   else ': where it ends')
+        for robot_id, robot_kind in sorted(failure.robots.items()):
+            if robot_kind != kind:
+                continue
+            route = robots[robot_id]['route']
+            if kind == ORBITING:
+                xs, ys = zip(*route[-TRAP_WINDOW - 1:])
+                axes.plot(xs, ys, '-', color='red', linewidth=2.0, label=label)
+            else:
+                axes.plot(*route[-1], 'X', color='red', markersize=12, label=label)
+            label = None
+    return decorate
+
+
+def _run_key(row: Mapping[str, Any], scenarios: Sequence[str]) -> Tuple:
+    angle = angle_text(row['angle_deg'])
+    return (scenarios.index(row['scenario']), int(row['robots']),
+            (angle == NO_DRIFT, angle), int(row['seed']))
+
+
+def draw_failure_figures(rows: Sequence[Mapping[str, Any]],
+                         scenario_of: Callable[[Mapping[str, Any]], Scenario],
+                         scenarios: Sequence[str], planners: Sequence[str],
+                         safe_angle: Any, out: str) -> List[Tuple[str, str]]:
+    """
+    Write one picture per failing planner and class, beside ``safe``; return the notes.
+
+    For ``paper`` and ``apf`` (those of ``planners``) and each of trapped, crossing and
+    orbiting, the run shown is the first of that planner whose runs.csv ``failure`` has the
+    class, in the order scenario (as given), robots, drift angle, seed; it is re-run
+    headless (``scenario_of(row)`` rebuilds its scenario) and drawn beside the ``safe``
+    planner's run of the same scenario, robots and seed (with the same drift angle; an
+    ``apf`` row has none, so ``safe`` takes ``safe_angle``). File names are
+    ``failure_<planner>_<class>.png``.
+    """
+    notes = []
+    for planner in (p for p in FAILING_PLANNERS if p in planners):
+        mine = sorted((r for r in rows if r['planner'] == planner),
+                      key=lambda r: _run_key(r, scenarios))
+        for kind in PICTURED_CLASSES:
+            row = next((r for r in mine if kind in parse_failure(r['failure'])), None)
+            if row is None:
+                continue
+            scenario = scenario_of(row)
+            failed = result_dict(run_planner(planner, scenario))
+            safe_scenario = (scenario_of({**row, 'angle_deg': safe_angle}) if planner == 'apf'
+                             else scenario)
+            try:
+                safe = result_dict(run_planner('safe', safe_scenario))
+            except (AttributeError, ValueError):
+                safe = None
+            name = f'failure_{planner}_{kind}.png'
+            where = (f"`{row['scenario']}`, {row['robots']} robots, seed {row['seed']}"
+                     + ('' if planner == 'apf' else f", drift {angle_text(row['angle_deg'])}"))
+            plot_side_by_side(
+                [(failed, f"{planner}: {kind} ({failed['iterations']} iterations, "
+                  f"{'complete' if failed['complete'] else 'not complete'})",
+                  _draw_failure(failed, kind)),
+                 (safe, 'safe' + ('' if safe is None else
+                                  f" ({safe['iterations']} iterations, "
+                                  f"{'complete' if safe['complete'] else 'not complete'}, "
+                                  f"{safe['violations']['segment_crossings']} crossings)"),
+                  None)],
+                os.path.join(out, name), message='the safe profile is not available')
+            count = sum(1 for r in mine if kind in parse_failure(r['failure']))
+            notes.append((name, f'{planner} {kind}, {where}: the first of its {count} runs '
+                          f'of this class (scenario, robots, angle, seed in order); right: '
+                          + ('safe on the same run' if safe is not None else
+                             'safe not available')))
+    return notes

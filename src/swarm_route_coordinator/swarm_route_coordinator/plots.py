@@ -12,17 +12,19 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Route pictures drawn like the paper's Figs. 3-4, from a JSON result."""
+"""Route pictures drawn like the paper's Figs. 3-4, from a JSON result; one or side by side."""
 
-from typing import Any, Callable, Dict, Optional, Tuple
+from typing import Any, Callable, Dict, Optional, Sequence, Tuple
 
 import matplotlib
 from matplotlib.patches import Circle, Rectangle
 
+Limits = Tuple[Tuple[float, float], Tuple[float, float]]
+Decorate = Callable[[Any], None]
+
 
 def plot_routes(result: Dict[str, Any], path: str, title: Optional[str] = None,
-                limits: Optional[Tuple[Tuple[float, float], Tuple[float, float]]] = None,
-                decorate: Optional[Callable[[Any], None]] = None) -> None:
+                limits: Optional[Limits] = None, decorate: Optional[Decorate] = None) -> None:
     """
     Write a PNG of the obstacles, start region, target and every robot's route.
 
@@ -31,9 +33,44 @@ def plot_routes(result: Dict[str, Any], path: str, title: Optional[str] = None,
     """
     matplotlib.use('Agg')   # files only: no display needed
     import matplotlib.pyplot as plt
+    figure, axes = plt.subplots(figsize=(7, 7), dpi=110)
+    draw_routes(axes, result, title, limits, decorate)
+    figure.tight_layout()
+    figure.savefig(path)
+    plt.close(figure)
+
+
+def plot_side_by_side(panels: Sequence[Tuple[Optional[Dict[str, Any]], str,
+                                             Optional[Decorate]]],
+                      path: str, message: str = 'nothing to draw') -> None:
+    """
+    Write a PNG of several route pictures in a row, one per ``(result, title, decorate)``.
+
+    A panel whose result is None shows ``message`` instead (a run that could not be made).
+    """
+    matplotlib.use('Agg')   # files only: no display needed
+    import matplotlib.pyplot as plt
+    figure, axes_row = plt.subplots(1, len(panels), figsize=(7 * len(panels), 7), dpi=90,
+                                    squeeze=False)
+    for axes, (result, title, decorate) in zip(axes_row[0], panels):
+        if result is None:
+            axes.set_title(title)
+            axes.text(0.5, 0.5, message, ha='center', va='center', wrap=True,
+                      transform=axes.transAxes)
+            axes.set_axis_off()
+        else:
+            draw_routes(axes, result, title, None, decorate)
+    figure.tight_layout()
+    figure.savefig(path)
+    plt.close(figure)
+
+
+def draw_routes(axes, result: Dict[str, Any], title: Optional[str] = None,
+                limits: Optional[Limits] = None, decorate: Optional[Decorate] = None) -> None:
+    """Draw the obstacles, start region, target and routes of ``result`` into ``axes``."""
+    import matplotlib.pyplot as plt
     scenario = result['scenario']
     width, height = scenario['world']['width'], scenario['world']['height']
-    figure, axes = plt.subplots(figsize=(7, 7), dpi=110)
     region = scenario['start_region']
     axes.add_patch(Rectangle(region['min'], region['max'][0] - region['min'][0],
                              region['max'][1] - region['min'][1], fill=False,
@@ -77,6 +114,3 @@ def plot_routes(result: Dict[str, Any], path: str, title: Optional[str] = None,
     if decorate is not None:
         decorate(axes)
     axes.legend(loc='lower right', fontsize=8)
-    figure.tight_layout()
-    figure.savefig(path)
-    plt.close(figure)

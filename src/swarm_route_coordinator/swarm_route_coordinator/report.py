@@ -15,10 +15,12 @@
 """
 The experiments' rows, per-cell statistics and ``report.md``, beside the paper's Tables I-II.
 
-Pure module: standard library only. A *run* is one (robots, drift angle, seed); a *cell* is
-one (robots, drift angle) over seeds ``1..S``. Iteration statistics are over the runs that
-completed: a run that hit ``max_iterations`` has no iteration count to speak of, and the
-success rate says how many those were.
+Pure module: standard library only. A *run* is one (scenario, planner, robots, drift angle,
+seed); a *cell* is one (robots, drift angle) of one scenario and planner over seeds
+``1..S``. Iteration statistics are over the runs that completed: a run that hit
+``max_iterations`` has no iteration count to speak of, and the success rate says how many
+those were. With several planners or scenarios, a side-by-side section compares them
+(:func:`comparison_markdown`), each failure classified by :mod:`failure_modes`.
 """
 
 from dataclasses import dataclass
@@ -26,17 +28,24 @@ import math
 import statistics
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
-# No drift at all (the paper's Fig. 3 method), in the ``angle_deg`` column.
+from .failure_modes import (CLASSES, classify, CROSSING, ORBIT_RADII, ORBITING,
+                            parse_failure, PROGRESS_STEPS, TRAP_WINDOW, TRAPPED, UNFINISHED)
+
+# No drift at all (the paper's Fig. 3 method, and every apf run), in the ``angle_deg`` column.
 NO_DRIFT = 'none'
+# The ``scenario`` column of the paper's setup when no scenario file is given.
+DEFAULT_SCENARIO = 'default'
 
 # runs.csv, one row a run, in this column order.
 RUN_COLUMNS = (
-    'robots', 'angle_deg', 'seed', 'complete', 'iterations', 'wall_time_s',
+    'scenario', 'planner', 'robots', 'angle_deg', 'seed', 'complete', 'iterations', 'wall_time_s',
     'mean_path_length', 'max_path_length', 'path_ratio', 'drifts', 'blocked',
     'inside_obstacle', 'segment_crossings', 'min_robot_distance', 'lower_bound_iterations',
-    'reached', 'lost', 'scenario_digest',
+    'reached', 'lost', 'failure', 'scenario_digest',
 )
 COLUMN_NOTES = {
+    'scenario': 'name of the scenario (its file name without .yaml; default: the paper setup)',
+    'planner': 'paper or safe (the PSO method under that profile), apf (potential field)',
     'robots': 'number of robots',
     'angle_deg': f'circular drift angle [deg], or {NO_DRIFT!r} for no drift',
     'seed': 'scenario seed (obstacles, starts, every robot stream)',
@@ -54,6 +63,8 @@ COLUMN_NOTES = {
     'lower_bound_iterations': 'straight-line bound for the farthest start [iterations]',
     'reached': 'robots within the completion disk at the end',
     'lost': 'robots dropped by the coordinator (ROS runs only)',
+    'failure': f'failure classes joined by + ({", ".join(CLASSES)}; empty: none), '
+               'see report.md',
     'scenario_digest': 'hash of the resolved scenario (equal layouts have equal digests '
                        'up to robots and drift)',
 }
@@ -81,7 +92,8 @@ def angle_text(angle: Any) -> str:
     return NO_DRIFT if key == NO_DRIFT else f'{key:g}'
 
 
-def run_row(result: Mapping[str, Any]) -> Dict[str, Any]:
+def run_row(result: Mapping[str, Any], planner: str = 'paper',
+            scenario: str = DEFAULT_SCENARIO) -> Dict[str, Any]:
     """Return the runs.csv row of one JSON result (see ``result.result_dict``)."""
     drift = result['scenario']['drift']
     robots = result['robots']
@@ -90,6 +102,8 @@ def run_row(result: Mapping[str, Any]) -> Dict[str, Any]:
               if 0.0 < best < math.inf]
     violations = result['violations']
     return {
+        'scenario': scenario,
+        'planner': planner,
         'robots': len(robots),
         'angle_deg': angle_text(drift['angle_deg'] if drift['enabled'] else NO_DRIFT),
         'seed': result['seed'],
@@ -107,6 +121,7 @@ def run_row(result: Mapping[str, Any]) -> Dict[str, Any]:
         'lower_bound_iterations': result['lower_bound_iterations'],
         'reached': sum(1 for r in robots if r['reached']),
         'lost': sum(1 for r in robots if 'lost' in r),
+        'failure': classify(result).text,
         'scenario_digest': result['scenario_digest'],
     }
 
@@ -146,6 +161,9 @@ def parse_row(fields: Mapping[str, str]) -> Dict[str, Any]:
                 row[column] = float(text) if text != '' else None
             elif column == 'angle_deg':
                 row[column] = angle_text(text if text == NO_DRIFT else float(text))
+            elif column == 'failure':
+                parse_failure(text)
+                row[column] = text
             else:
                 row[column] = text
         except ValueError:
@@ -153,9 +171,10 @@ def parse_row(fields: Mapping[str, str]) -> Dict[str, Any]:
     return row
 
 
-def run_key(row: Mapping[str, Any]) -> Tuple[int, str, int]:
-    """Return the identity of a run: ``(robots, angle text, seed)``."""
-    return (int(row['robots']), angle_text(row['angle_deg']), int(row['seed']))
+def run_key(row: Mapping[str, Any]) -> Tuple[str, str, int, str, int]:
+    """Return the identity of a run: ``(scenario, planner, robots, angle text, seed)``."""
+    return (str(row['scenario']), str(row['planner']), int(row['robots']),
+            angle_text(row['angle_deg']), int(row['seed']))
 
 
 @dataclass(frozen=True)
@@ -352,49 +371,245 @@ def table_paragraph(stats: Sequence[CellStats], seeds: int, paper_scenario: bool
     return ' '.join(sentences)
 
 
+# ---------------------------------------------------------------- planners side by side
+
+# The order planners are shown in, whatever order they were asked for.
+PLANNER_ORDER = ('paper', 'safe', 'apf')
+PLANNER_NOTES = {
+    'paper': "the paper's method exactly (PSO, inertia 1.0, circular drift)",
+    'safe': 'the PSO method with the safe profile',
+    'apf': 'artificial potential field (Khatib), per robot, same knowledge and v_max',
+}
+
+
+def planner_order(planners: Iterable[str]) -> Tuple[str, ...]:
+    """Return ``planners`` in :data:`PLANNER_ORDER` (unknown names last, by name)."""
+    ranks = {name: rank for rank, name in enumerate(PLANNER_ORDER)}
+    return tuple(sorted(set(planners), key=lambda p: (ranks.get(p, len(ranks)), p)))
+
+
+@dataclass(frozen=True)
+class PlannerStats:
+    """
+    One (scenario, planner, drift angle) over every robot count and seed.
+
+    Iterations and route lengths are over the complete runs; ``failures`` counts runs by
+    class (a run may have several); distances in units.
+    """
+
+    scenario: str
+    planner: str
+    angle: Any
+    runs: int
+    complete: int
+    median_iterations: Optional[float]
+    median_lower_bound: Optional[float]
+    median_path_ratio: Optional[float]
+    runs_crossing: int
+    segments_crossing: int
+    runs_inside: int
+    least_robot_distance: Optional[float]
+    median_robot_distance: Optional[float]
+    failures: Dict[str, int]
+
+
+def select_rows(rows: Iterable[Mapping[str, Any]], scenario: Optional[str] = None,
+                planner: Optional[str] = None) -> List[Mapping[str, Any]]:
+    """Return the rows of ``scenario`` and ``planner`` (None: any)."""
+    return [r for r in rows if (scenario is None or r['scenario'] == scenario)
+            and (planner is None or r['planner'] == planner)]
+
+
+def planner_stats(rows: Iterable[Mapping[str, Any]], scenario: str, planner: str,
+                  angle: Any) -> PlannerStats:
+    """Return the statistics of one scenario, planner and drift angle over the rows."""
+    angle = angle_text(angle)
+    runs = [r for r in select_rows(rows, scenario, planner)
+            if angle_text(r['angle_deg']) == angle]
+    done = [r for r in runs if int(r['complete'])]
+    distances = [r['min_robot_distance'] for r in runs if r['min_robot_distance'] is not None]
+    failures = {name: 0 for name in CLASSES}
+    for r in runs:
+        for name in parse_failure(r['failure']):
+            failures[name] += 1
+    return PlannerStats(
+        scenario=scenario, planner=planner, angle=angle_key(angle), runs=len(runs),
+        complete=len(done),
+        median_iterations=_median([int(r['iterations']) for r in done]),
+        median_lower_bound=_median([int(r['lower_bound_iterations']) for r in runs]),
+        median_path_ratio=_median([r['path_ratio'] for r in done
+                                   if r['path_ratio'] is not None]),
+        runs_crossing=sum(1 for r in runs if int(r['segment_crossings']) > 0),
+        segments_crossing=sum(int(r['segment_crossings']) for r in runs),
+        runs_inside=sum(1 for r in runs if int(r['inside_obstacle']) > 0),
+        least_robot_distance=min(distances) if distances else None,
+        median_robot_distance=_median(distances), failures=failures)
+
+
+def _angle_label(planner: str, angle: Any) -> str:
+    if planner == 'apf':
+        return '–'
+    return 'none' if angle_key(angle) == NO_DRIFT else f'{angle_key(angle):g}°'
+
+
+def comparison_table(stats: Sequence[PlannerStats]) -> str:
+    """Return the side-by-side table in Markdown, one line per scenario, planner and drift."""
+    header = ['scenario', 'planner', 'drift', 'success', 'median iterations',
+              'lower bound', 'median length / optimum', 'runs crossing', 'segments crossing',
+              'runs inside', 'min robot distance (least / median)', 'trapped', 'orbiting',
+              'unfinished']
+    lines = ['| ' + ' | '.join(header) + ' |', '|' + '---|' * len(header)]
+    for c in stats:
+        ratio = '–' if c.median_path_ratio is None else f'{c.median_path_ratio:.3f}'
+        distance = '–' if c.least_robot_distance is None else (
+            f'{c.least_robot_distance:.3f} / {c.median_robot_distance:.3f}')
+        rate = f'{c.complete}/{c.runs}' + (f' ({100.0 * c.complete / c.runs:.0f}%)'
+                                           if c.runs else '')
+        lines.append('| ' + ' | '.join([
+            f'`{c.scenario}`', f'`{c.planner}`', _angle_label(c.planner, c.angle), rate,
+            _num(c.median_iterations), _num(c.median_lower_bound), ratio,
+            f'{c.runs_crossing}/{c.runs}', str(c.segments_crossing),
+            f'{c.runs_inside}/{c.runs}', distance,
+            str(c.failures[TRAPPED]), str(c.failures[ORBITING]),
+            str(c.failures[UNFINISHED])]) + ' |')
+    return '\n'.join(lines)
+
+
+def _pooled(stats: Sequence[PlannerStats]) -> Tuple[int, int, Dict[str, int], int]:
+    runs = sum(c.runs for c in stats)
+    complete = sum(c.complete for c in stats)
+    failures = {name: sum(c.failures[name] for c in stats) for name in CLASSES}
+    return runs, complete, failures, sum(c.runs_crossing for c in stats)
+
+
+def failure_sentence(scenario: str, planner: str, stats: Sequence[PlannerStats]) -> str:
+    """Return one plain sentence: how often ``planner`` fails on ``scenario``, and how."""
+    runs, complete, failures, crossing = _pooled(stats)
+    if not runs:
+        return f'`{planner}` has no runs on `{scenario}`.'
+    head = (f'`{planner}` on `{scenario}` completes {complete} of {runs} runs '
+            f'({100.0 * complete / runs:.0f}%)')
+    kinds = [f'{failures[name]} with a robot {name}' for name in (TRAPPED, ORBITING, UNFINISHED)
+             if failures[name]]
+    parts = []
+    if runs - complete:
+        parts.append(f'of the {runs - complete} that do not, '
+                     + (', '.join(kinds) if kinds else 'none is classified'))
+    parts.append(f'{crossing} of {runs} runs cross an obstacle' if crossing
+                 else 'no run crosses an obstacle')
+    return head + '; ' + '; '.join(parts) + '.'
+
+
+def comparison_markdown(rows: Sequence[Mapping[str, Any]], scenarios: Sequence[str],
+                        planners: Sequence[str], angles: Sequence[Any],
+                        figures: Sequence[Tuple[str, str]] = ()) -> str:
+    """
+    Return the side-by-side section: the table, where each planner fails, the pictures.
+
+    PSO planners have a line per drift angle, ``apf`` one line (it has no drift).
+    ``figures`` is ``[(file, note), ...]`` of the failure pictures.
+    """
+    planners = planner_order(planners)
+    stats: Dict[Tuple[str, str], List[PlannerStats]] = {}
+    for scenario in scenarios:
+        for planner in planners:
+            planner_angles = (NO_DRIFT,) if planner == 'apf' else angles
+            stats[(scenario, planner)] = [planner_stats(rows, scenario, planner, a)
+                                          for a in planner_angles]
+    out = ['## Planners side by side', '']
+    out += ['Every planner runs the same scenarios, robot counts and seeds: '
+            + '; '.join(f'`{p}`: {PLANNER_NOTES.get(p, p)}' for p in planners) + '. '
+            'A line pools every robot count. *success* is complete runs of all runs; median '
+            'iterations and median length / optimum (the mean over robots of route length '
+            'over the shortest obstacle-free route, by the visibility graph) are over the '
+            'complete runs; *lower bound* is the median straight-line bound; *runs crossing* '
+            'counts runs with a route segment through a real obstacle, *segments crossing* '
+            'all such segments, *runs inside* runs with a position inside one; the robot '
+            'distance is the least and the median over runs of the closest two robots came; '
+            'the last three columns count runs with a robot of that class.', '']
+    out += [comparison_table([c for key in stats for c in stats[key]]), '']
+    out += ['### Failure classes', '',
+            f'A robot not within the completion radius *r* at the end is **{ORBITING}** if '
+            f'it ends within {ORBIT_RADII:g} *r* of the target (it got there and circles or '
+            f'hovers without settling); **{TRAPPED}** if it ends farther away and came no '
+            f'{PROGRESS_STEPS:g} v_max closer to the target in the last {TRAP_WINDOW} '
+            'iterations than it had been before (a local minimum in front of a wall or in '
+            f'a U, or oscillation in place); **{UNFINISHED}** otherwise (far, still '
+            f'approaching). A run is **{CROSSING}** if a route segment passes through a '
+            "real obstacle's interior. A run may have several classes.", '']
+    out += ['### Where each planner fails', '']
+    for scenario in scenarios:
+        for planner in planners:
+            out.append('- ' + failure_sentence(scenario, planner, stats[(scenario, planner)]))
+    out.append('')
+    if figures:
+        out += ['### Failure pictures', '']
+        for name, note in figures:
+            out += [f'![{name}]({name})', '', f'`{name}`: {note}', '']
+    return '\n'.join(out)
+
+
 def report_markdown(rows: Sequence[Mapping[str, Any]], robots: Sequence[int],
                     angles: Sequence[Any], seeds: int, settings: Mapping[str, Any],
-                    figures: Sequence[Tuple[str, str]] = ()) -> str:
+                    figures: Sequence[Tuple[str, str]] = (),
+                    failure_figures: Sequence[Tuple[str, str]] = ()) -> str:
     """
-    Return ``report.md``: one table and paragraph per angle, then the figures' notes.
+    Return ``report.md``: one table and paragraph per angle, the planners, the figures.
 
     ``angles`` may hold :data:`NO_DRIFT` for the baseline; ``settings`` needs ``mode``,
-    ``max_iterations``, ``paper_scenario`` (bool), ``scenario`` (a description) and may
-    hold ``command`` and ``duration_s``. ``figures`` is ``[(file, note), ...]``.
-    Only rows of seeds ``1..seeds`` count.
+    ``max_iterations`` and ``scenarios``, ``[(name, is the paper's setup, description),
+    ...]``, and may hold ``planners`` (default ``('paper',)``), ``command`` and
+    ``duration_s``. The Tables I-II part is over the ``paper`` planner's rows of each
+    scenario; with more than one planner or scenario the side-by-side section follows.
+    ``figures`` and ``failure_figures`` are ``[(file, note), ...]``. Only rows of seeds
+    ``1..seeds`` and of the given scenarios and planners count.
     """
-    rows = [r for r in rows if 1 <= int(r['seed']) <= seeds]
-    paper = bool(settings['paper_scenario'])
-    out = ['# Reproducing Mulpuru & Kollu, Tables I and II', '']
+    scenarios = list(settings['scenarios'])
+    planners = planner_order(settings.get('planners', ('paper',)))
+    names = [name for name, _, _ in scenarios]
+    rows = [r for r in rows if 1 <= int(r['seed']) <= seeds and r['scenario'] in names
+            and r['planner'] in planners]
+    several = len(scenarios) > 1
+    out = ['# Reproducing Mulpuru & Kollu, Tables I and II'
+           + (', and the planners side by side' if planners != ('paper',) else ''), '']
     if settings.get('command'):
         out += [f"Command: `{settings['command']}`", '']
     duration = settings.get('duration_s')
-    out += [f"Scenario: {settings['scenario']}; runs {settings['mode']}; seeds 1..{seeds} in "
-            'every cell (the same obstacle layouts and starts for every robot count and '
-            f"angle); at most {settings['max_iterations']} iterations a run"
+    described = '; '.join((f'`{name}`: ' if several else '') + text
+                          for name, _, text in scenarios)
+    out += [f'Scenario{"s" if several else ""}: {described}; runs {settings["mode"]}; '
+            f'planners {", ".join(planners)}; seeds 1..{seeds} in '
+            'every cell (the same obstacle layouts and starts for every robot count, '
+            f"angle and planner); at most {settings['max_iterations']} iterations a run"
             + (f'; {len(rows)} runs, this invocation took {duration:.1f} s.' if duration
                is not None else '.'), '']
-    out += ['Columns: *best of S* is the fewest iterations among the complete runs (the '
-            "paper's statistic, with the seed that gave it); *success* is complete runs of "
-            'all runs; median, mean and standard deviation of iterations, median time and '
-            'median route length relative to the shortest obstacle-free route are over the '
-            'complete runs; *runs crossing obstacles* counts runs with a route segment through '
-            'a real obstacle (ground truth, which the robots never see).', '']
+    if 'paper' in planners:
+        out += ['Columns: *best of S* is the fewest iterations among the complete runs (the '
+                "paper's statistic, with the seed that gave it); *success* is complete runs of "
+                'all runs; median, mean and standard deviation of iterations, median time and '
+                'median route length relative to the shortest obstacle-free route are over '
+                'the complete runs; *runs crossing obstacles* counts runs with a route segment '
+                'through a real obstacle (ground truth, which the robots never see).', '']
     order = sorted(angles, key=lambda a: (a == NO_DRIFT, -float(a) if a != NO_DRIFT else 0))
-    for angle in order:
-        key = angle_key(angle)
-        stats = [cell_stats(rows, n, key) for n in sorted(robots)]
-        if key == NO_DRIFT:
-            title = 'Baseline: no circular drift'
-        else:
-            name = TABLE_NAMES.get(key) if paper else None
-            title = (f'{name}: {key:g}° angular drift' if name
-                     else f'{key:g}° angular drift')
-        out += [f'## {title}', '', table_markdown(stats, seeds, paper), '',
-                table_paragraph(stats, seeds, paper, settings['max_iterations']), '']
-    if not paper:
-        out += ["The scenario is not the paper's setup, so the paper's numbers are left out.",
-                '']
+    for name, paper, _ in (scenarios if 'paper' in planners else ()):
+        cell_rows = select_rows(rows, name, 'paper')
+        prefix = f'`{name}`, ' if several else ''
+        for angle in order:
+            key = angle_key(angle)
+            stats = [cell_stats(cell_rows, n, key) for n in sorted(robots)]
+            if key == NO_DRIFT:
+                title = 'Baseline: no circular drift'
+            else:
+                table = TABLE_NAMES.get(key) if paper else None
+                title = (f'{table}: {key:g}° angular drift' if table
+                         else f'{key:g}° angular drift')
+            out += [f'## {prefix}{title}', '', table_markdown(stats, seeds, paper), '',
+                    table_paragraph(stats, seeds, paper, settings['max_iterations']), '']
+        if not paper:
+            out += [f"The scenario{f' `{name}`' if several else ''} is not the paper's "
+                    "setup, so the paper's numbers are left out.", '']
+    if planners != ('paper',) or several:
+        out += [comparison_markdown(rows, names, planners, angles, failure_figures), '']
     if figures:
         out += ['## Figures', '']
         out += [f'- `{name}`: {note}' for name, note in figures]
