@@ -40,11 +40,11 @@ def swarm(ros_context, tmp_path):
 
 
 def test_killed_robot_is_dropped_and_the_rest_finish(swarm):
-    # After a robot is killed, the world was seen to answer no /world/sense call for over
-    # 2 s (cause not found, see README); an 8 s step deadline (sense timeouts 2 s, asked
-    # three times) lets the others ride that out.
+    # While the robots shared /world/sense, the world was seen to answer no call for over
+    # 2 s after a robot was killed; each robot has its own service now (see README), and the
+    # others must finish within the same 3 s step deadline as every fault test.
     s = swarm(Scenario(robots=4, seed=1, max_iterations=150),
-              deadlines=Deadlines(startup_s=30.0, step_s=8.0))
+              deadlines=Deadlines(startup_s=30.0, step_s=3.0))
     s.start_and_kill('robot_3', at_iteration=5)
     s.spin_until(lambda: s.monitor.finished, 60.0, 'the end of the run')
     lost_at, reason = s.monitor.lost[3]

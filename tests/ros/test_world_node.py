@@ -20,7 +20,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from ros_support import point, spin_until
 from swarm_route_msgs.srv import Sense
-from swarm_route_world.interfaces import SENSE_SERVICE
+from swarm_route_world.interfaces import robot_sense_service, SENSE_SERVICE
 from swarm_route_world.world_node import WorldNode
 
 pytestmark = pytest.mark.ros
@@ -84,3 +84,38 @@ def test_a_second_robot_under_one_id_is_refused(world_and_ask):
     # The first robot goes on undisturbed, and so does robot 0.
     assert ask(1, 1, 2.0, 1.5).error_code == Sense.Response.ERROR_NONE
     assert ask(0, 0, 1.5, 0.5).error_code == Sense.Response.ERROR_NONE
+
+
+def test_each_robot_has_its_own_sense_service(ros_context, tmp_path):
+    path = tmp_path / 'one.yaml'
+    path.write_text(SCENARIO)
+    world = WorldNode(context=ros_context,
+                      parameter_overrides=[Parameter('scenario_file', value=str(path))])
+    asker = Node('asker', context=ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
+    try:
+        executor.add_node(world)
+        executor.add_node(asker)
+        spin_until(executor, lambda: all(
+            robot_sense_service(r) in dict(asker.get_service_names_and_types())
+            for r in (0, 1)), what="the robots' sense services")
+        services = dict(asker.get_service_names_and_types())
+        assert robot_sense_service(2) not in services          # the scenario has 2 robots
+        assert services['/robot_1/sense'] == ['swarm_route_msgs/srv/Sense']
+        client = asker.create_client(Sense, robot_sense_service(1))
+        spin_until(executor, client.service_is_ready, what='/robot_1/sense')
+        answers = {}
+        for robot in (1, 0):
+            future = client.call_async(Sense.Request(robot_id=robot, position=point(6, 4.5)))
+            spin_until(executor, future.done, what='a Sense answer')
+            answers[robot] = future.result()
+        assert answers[1].error_code == Sense.Response.ERROR_NONE
+        assert [o.id for o in answers[1].obstacles] == [0]
+        # Another robot's service refuses: it would be asking for robot 0 under robot 1.
+        assert answers[0].error_code == Sense.Response.ERROR_MALFORMED
+        assert answers[0].error_msg == ('robot 0 asked on /robot_1/sense, the service of '
+                                        'robot 1')
+    finally:
+        executor.shutdown()
+        world.destroy_node()
+        asker.destroy_node()

@@ -50,8 +50,8 @@ from typing import Any, Dict, List, Optional
 
 # An iteration's critical path in hops (one-way deliveries), which no robot can shorten:
 # status k -> robot, robot -> world (sense request), world -> robot (sense response),
-# robot's broadcast k -> coordinator, which then publishes status k + 1. The other robots'
-# copies of the broadcast travel in parallel with the last hop.
+# robot's broadcast k -> coordinator, which then publishes status k + 1 (relaying what the
+# robots discovered).
 CRITICAL_PATH_HOPS = 4
 CRITICAL_PATH = ('status -> robot', 'robot -> world (sense request)',
                  'world -> robot (sense response)', 'robot broadcast -> coordinator')

@@ -15,8 +15,8 @@
 """
 The robot node: one PSO particle of the swarm, in namespace ``robot_<id>``.
 
-It starts knowing no obstacle. It senses through ``/world/sense`` (asynchronously, never
-blocking a callback), broadcasts its state on ``/swarm/broadcast`` and computes step ``k``
+It starts knowing no obstacle. It senses through its own ``/robot_<id>/sense``, served by
+the world (asynchronously, never blocking a callback), broadcasts its state on ``/swarm/broadcast`` and computes step ``k``
 when ``/swarm/status`` says ``k``. That status is all it hears of the swarm: the coordinator
 publishes it once it holds (and has checked) every active robot's iteration ``k - 1``
 broadcast, and relays in it the obstacles they discovered then. The inputs of the step are
@@ -36,8 +36,8 @@ from swarm_route_msgs.srv import Sense
 from swarm_route_world.conversions import msg_to_point, msg_to_rectangle, point_to_msg
 from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_QOS,
                                           FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
-                                          robot_namespace, ROBOT_NODE, SENSE_QOS,
-                                          SENSE_SERVICE, STATUS_TOPIC)
+                                          robot_namespace, robot_sense_service,
+                                          ROBOT_NODE, SENSE_QOS, STATUS_TOPIC)
 from swarm_route_world.node_main import run_node
 from swarm_route_world.parameters import declare, require
 
@@ -65,9 +65,9 @@ class RobotNode(Node):
                        0)
         self.startup_timeout = declare(
             self, 'startup_timeout_s', 60.0,
-            'give up if /world/sense is not there, or no run started, by then [s]', 0.1)
+            'give up if /robot_<id>/sense is not there, or no run started, by then [s]', 0.1)
         self.sense_timeout = declare(self, 'sense_timeout_s', 1.0,
-                                     'ask /world/sense again after this, twice [s]', 0.01)
+                                     'ask /robot_<id>/sense again after this, twice [s]', 0.01)
         self.coordinator_timeout = declare(
             self, 'coordinator_timeout_s', 15.0,
             'give up when a running swarm hears no new status for this long [s]', 0.1)
@@ -105,7 +105,9 @@ class RobotNode(Node):
         self._broadcast_pub = self.create_publisher(RobotState, BROADCAST_TOPIC, BROADCAST_QOS)
         self._fault_pub = self.create_publisher(Fault, FAULT_TOPIC, FAULT_QOS)
         self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback, LATCHED_QOS)
-        self._sense_client = self.create_client(Sense, SENSE_SERVICE, qos_profile=SENSE_QOS)
+        self._sense_service = robot_sense_service(self.robot_id)
+        self._sense_client = self.create_client(Sense, self._sense_service,
+                                                qos_profile=SENSE_QOS)
         self._timer = self.create_timer(0.1, self.watchdog_callback)
         drift = f'{self.params.drift_angle_deg:g} deg' if self.params.drift_enabled else 'off'
         self.get_logger().info(
@@ -138,13 +140,13 @@ class RobotNode(Node):
                 self._sense_client.remove_pending_request(self._sense_future)
                 self._sense_future = None
                 if self._sense_attempts > SENSE_RETRIES:
-                    self._fail(f'sensing failed: {SENSE_SERVICE} did not answer '
+                    self._fail(f'sensing failed: {self._sense_service} did not answer '
                                f'{self._sense_attempts} requests within '
                                f'{self.sense_timeout:g} s each at iteration '
                                f'{self.state.iteration}')
                     return
                 self.get_logger().warning(
-                    f'{SENSE_SERVICE} did not answer within {self.sense_timeout:g} s at '
+                    f'{self._sense_service} did not answer within {self.sense_timeout:g} s at '
                     f'iteration {self.state.iteration}; asking again')
                 self._sense(retry=True)
             return
@@ -152,7 +154,8 @@ class RobotNode(Node):
             if self._sense_client.service_is_ready():
                 self._sense()
             elif self._seconds_since(self._began) > self.startup_timeout:
-                self._fail(f'{SENSE_SERVICE} not available after {self.startup_timeout:g} s')
+                self._fail(f'{self._sense_service} not available after '
+                           f'{self.startup_timeout:g} s')
 
     def _sense(self, retry: bool = False):
         # The world's answer depends only on the position, so asking again is harmless.

@@ -27,6 +27,7 @@ FAULT_TOPIC = '/swarm/faults'
 OBSTACLES_TOPIC = '/world/obstacles'
 MARKERS_TOPIC = '/world/markers'
 SENSE_SERVICE = '/world/sense'
+SENSE_SERVICE_OF_ROBOT = 'sense'
 PATH_TOPIC = 'path'
 FRAME_ID = 'world'
 
@@ -45,6 +46,18 @@ def robot_path_topic(robot_id: int) -> str:
     return f'/{robot_namespace(robot_id)}/{PATH_TOPIC}'
 
 
+def robot_sense_service(robot_id: int) -> str:
+    """
+    Return the absolute name of robot ``robot_id``'s own sense service: ``/robot_<id>/sense``.
+
+    The world serves it besides ``/world/sense``. Every client of one service receives every
+    response and drops those for others (one response topic per service), so a swarm on
+    ``/world/sense`` would wake each robot for every robot's answer; one service per robot
+    wakes only the robot asked for.
+    """
+    return f'/{robot_namespace(robot_id)}/{SENSE_SERVICE_OF_ROBOT}'
+
+
 # Latched: the last message reaches late subscribers (status, ground truth, markers).
 LATCHED_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=1,
@@ -59,9 +72,10 @@ BROADCAST_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=BROADCAST_DEPTH,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
-# /world/sense. All clients of a service share one response topic, so the world's response
-# writer must keep a whole iteration's answers: with the default depth of 10, a burst of
-# more than 10 robots' requests lets the writer overwrite answers not yet delivered.
+# /world/sense and /robot_<id>/sense. All clients of a service share one response topic, so
+# the world's response writer must keep a whole burst of answers: with the default depth of
+# 10, more than 10 robots' requests at once on /world/sense let the writer overwrite answers
+# not yet delivered.
 SENSE_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=BROADCAST_DEPTH,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)

@@ -15,7 +15,8 @@
 """
 The world simulator node: ground truth, obstacle sensing, violation accounting.
 
-Serves ``/world/sense`` (robots learn obstacles only through it and each other) and
+Serves ``/world/sense`` and, for each robot, ``/robot_<id>/sense`` (robots learn obstacles
+only through sensing and each other) and
 publishes the ground-truth obstacles latched on ``/world/obstacles`` (for visualisation and
 checking, never read by robots). A robot senses once at every position it takes, so the
 requests tell the world where each robot is: from them it counts ground-truth violations,
@@ -39,7 +40,8 @@ from visualization_msgs.msg import MarkerArray
 from .conversions import msg_to_point, rectangles_to_msgs
 from .geometry import Point, Rectangle, sense
 from .interfaces import (FRAME_ID, LATCHED_QOS, MARKERS_TOPIC, OBSTACLES_TOPIC,
-                         robot_path_topic, SENSE_QOS, SENSE_SERVICE, WORLD_NODE)
+                         robot_path_topic, robot_sense_service, SENSE_QOS, SENSE_SERVICE,
+                         WORLD_NODE)
 from .markers import route_path, route_pose, scene_markers
 from .node_main import run_node
 from .parameters import declare, ParameterError
@@ -88,6 +90,12 @@ class WorldNode(Node):
         self._path_pubs = {r: self.create_publisher(Path, robot_path_topic(r), LATCHED_QOS)
                            for r in range(self.scenario.robots)}
         self.create_service(Sense, SENSE_SERVICE, self.sense_callback, qos_profile=SENSE_QOS)
+        for robot in range(self.scenario.robots):
+            self.create_service(
+                Sense, robot_sense_service(robot),
+                lambda request, response, robot=robot: self.sense_callback(request, response,
+                                                                           robot),
+                qos_profile=SENSE_QOS)
         self._obstacles_pub.publish(ObstacleArray(
             header=self._header(), obstacles=rectangles_to_msgs(self.resolved.obstacles)))
         self.draw_callback()
@@ -100,9 +108,10 @@ class WorldNode(Node):
     def _header(self) -> Header:
         return Header(stamp=self.get_clock().now().to_msg(), frame_id=FRAME_ID)
 
-    def sense_callback(self, request: Sense.Request, response: Sense.Response):
+    def sense_callback(self, request: Sense.Request, response: Sense.Response,
+                       robot_service: Optional[int] = None):
         """Report the obstacles within sensor range of the request's position."""
-        error = self._request_error(request)
+        error = self._request_error(request, robot_service)
         if error is not None:
             response.error_code, response.error_msg = error
             return response
@@ -123,12 +132,17 @@ class WorldNode(Node):
         response.obstacles = rectangles_to_msgs(sensed)
         return response
 
-    def _request_error(self, request: Sense.Request) -> Optional[tuple]:
+    def _request_error(self, request: Sense.Request,
+                       robot_service: Optional[int]) -> Optional[tuple]:
         x, y = request.position.x, request.position.y
         if request.robot_id >= self.scenario.robots:
             return (Sense.Response.ERROR_UNKNOWN_ROBOT,
                     f'robot {request.robot_id} is not in this scenario '
                     f'(robots 0..{self.scenario.robots - 1})')
+        if robot_service is not None and request.robot_id != robot_service:
+            return (Sense.Response.ERROR_MALFORMED,
+                    f'robot {request.robot_id} asked on {robot_sense_service(robot_service)}, '
+                    f'the service of robot {robot_service}')
         if not (math.isfinite(x) and math.isfinite(y)):
             return (Sense.Response.ERROR_MALFORMED,
                     f'position ({x}, {y}) is not a finite point')
