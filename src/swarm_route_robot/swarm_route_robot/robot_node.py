@@ -16,8 +16,8 @@
 The robot node: one PSO particle of the swarm, in namespace ``robot_<id>``.
 
 It starts knowing no obstacle. It senses through its own ``/robot_<id>/sense``, served by
-the world (asynchronously, never blocking a callback), broadcasts its state on ``/swarm/broadcast`` and computes step ``k``
-when ``/swarm/status`` says ``k``. That status is all it hears of the swarm: the coordinator
+the world (asynchronously, never blocking a callback), broadcasts its state on
+``/swarm/broadcast`` and computes step ``k`` when ``/swarm/status`` says ``k``. That status is all it hears of the swarm: the coordinator
 publishes it once it holds (and has checked) every active robot's iteration ``k - 1``
 broadcast, and relays in it the obstacles they discovered then. The inputs of the step are
 exactly the headless simulator's, so the route is too, and a robot receives two messages an
@@ -36,8 +36,8 @@ from swarm_route_msgs.srv import Sense
 from swarm_route_world.conversions import msg_to_point, msg_to_rectangle, point_to_msg
 from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_QOS,
                                           FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
-                                          robot_namespace, robot_sense_service,
-                                          ROBOT_NODE, SENSE_QOS, STATUS_TOPIC)
+                                          robot_namespace, ROBOT_NODE,
+                                          robot_sense_service, SENSE_QOS, STATUS_TOPIC)
 from swarm_route_world.node_main import run_node
 from swarm_route_world.parameters import declare, require
 
