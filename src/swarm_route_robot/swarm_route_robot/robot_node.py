@@ -17,11 +17,12 @@ The robot node: one PSO particle of the swarm, in namespace ``robot_<id>``.
 
 It starts knowing no obstacle. It senses through its own ``/robot_<id>/sense``, served by
 the world (asynchronously, never blocking a callback), broadcasts its state on
-``/swarm/broadcast`` and computes step ``k`` when ``/swarm/status`` says ``k``. That status is all it hears of the swarm: the coordinator
-publishes it once it holds (and has checked) every active robot's iteration ``k - 1``
-broadcast, and relays in it the obstacles they discovered then. The inputs of the step are
-exactly the headless simulator's, so the route is too, and a robot receives two messages an
-iteration instead of one from every peer. When it cannot go on it says why on
+``/swarm/broadcast`` and computes step ``k`` when ``/swarm/status`` says ``k``. That status
+is all it hears of the swarm: the coordinator publishes it once it holds (and has checked)
+every active robot's iteration ``k - 1`` broadcast, and relays in it the obstacles they
+discovered then. The inputs of the step are exactly the headless simulator's, so the route
+is too, and a robot receives two messages an iteration instead of one from every peer. When
+it cannot go on it says why on
 ``/swarm/faults`` and stops.
 """
 
