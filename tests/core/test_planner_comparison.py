@@ -25,7 +25,8 @@ import pytest
 from swarm_route_coordinator import experiments
 from swarm_route_coordinator.baselines import (PLANNERS, run_planner,
                                                simulate_potential_field)
-from swarm_route_coordinator.report import RUN_COLUMNS
+from swarm_route_coordinator.report import (failure_sentence, planner_stats, RUN_COLUMNS,
+                                            summary_sentence)
 from swarm_route_coordinator.result import result_dict
 from swarm_route_coordinator.simulator import completion_reason, simulate
 from swarm_route_world.scenario import load_scenario, resolve, Scenario
@@ -253,3 +254,32 @@ def test_apf_through_ros_is_refused_in_one_line(tmp_path, capsys):
 def test_an_unknown_planner_is_refused_by_the_parser():
     with pytest.raises(_Exit, match='planners must be among paper, safe, apf'):
         parse(['--planner', 'paper,astar'])
+
+
+def _row(planner, seed, complete, failure='', crossings=0, distance=0.5, ratio=1.2):
+    return {'scenario': 'w', 'planner': planner, 'robots': 6, 'seed': seed,
+            'angle_deg': 'none' if planner == 'apf' else '60', 'complete': complete,
+            'iterations': 30 + seed if complete else 150, 'lower_bound_iterations': 25,
+            'path_ratio': ratio, 'segment_crossings': crossings, 'inside_obstacle': 0,
+            'min_robot_distance': distance, 'failure': failure}
+
+
+def test_planner_statistics_and_the_plain_sentences_from_hand_made_rows():
+    rows = [_row('apf', 1, 1), _row('apf', 2, 0, 'trapped', distance=0.0),
+            _row('apf', 3, 0, 'trapped+crossing', crossings=3, distance=0.1, ratio=None),
+            _row('paper', 1, 1, distance=None), _row('other', 1, 0, 'orbiting')]
+    stats = planner_stats(rows, 'w', 'apf', 'none')
+    assert (stats.runs, stats.complete, stats.median_iterations) == (3, 1, 31)
+    assert (stats.runs_crossing, stats.segments_crossing) == (1, 3)
+    assert (stats.least_robot_distance, stats.median_robot_distance) == (0.0, 0.1)
+    assert stats.failures == {'trapped': 2, 'orbiting': 0, 'crossing': 1, 'unfinished': 0}
+    assert stats.median_path_ratio == 1.2   # complete runs only
+    assert failure_sentence('w', 'apf', [stats]) == (
+        '`apf` on `w` completes 1 of 3 runs (33%); of the 2 that do not, 2 with a robot '
+        'trapped; 1 of 3 runs cross an obstacle.')
+    assert summary_sentence('apf', {'w': [stats]}) == (
+        '`apf` fails on `w` (2 of 3 runs incomplete; runs by class: trapped 2, crossing 1).')
+    clean = planner_stats(rows, 'w', 'paper', 60.0)
+    assert clean.least_robot_distance is None
+    assert summary_sentence('paper', {'w': [clean], 'v': [clean]}) == (
+        '`paper` completes every run without crossing an obstacle on `w` and `v`.')

@@ -525,9 +525,10 @@ def write_outputs(plan: ExperimentPlan, rows: List[Dict[str, Any]], duration_s: 
             figure_notes.append(('note', 'the route figures are drawn from headless re-runs of '
                                  'the chosen seeds, which give the same routes as the nodes'))
     settings = {
-        'mode': plan.mode, 'max_iterations': first.scenario.max_iterations,
+        'mode': plan.mode,
         'scenarios': [(named.name, is_paper_scenario(named.scenario),
-                       named.file or PAPER_SETUP) for named in plan.named],
+                       named.file or PAPER_SETUP, named.scenario.max_iterations)
+                      for named in plan.named],
         'planners': plan.planners,
         'command': plan.command,
         'duration_s': duration_s,

@@ -500,6 +500,35 @@ def failure_sentence(scenario: str, planner: str, stats: Sequence[PlannerStats])
     return head + '; ' + '; '.join(parts) + '.'
 
 
+def summary_sentence(planner: str, by_scenario: Mapping[str, Sequence[PlannerStats]]) -> str:
+    """
+    Return one sentence: the scenarios where ``planner`` fails, by class, and where not.
+
+    A scenario counts as failed if a run is incomplete or crosses an obstacle.
+    """
+    failed, clean = [], []
+    for scenario, stats in by_scenario.items():
+        runs, complete, failures, crossing = _pooled(stats)
+        if not runs:
+            continue
+        if complete == runs and not crossing:
+            clean.append(f'`{scenario}`')
+            continue
+        kinds = ', '.join(f'{name} {failures[name]}' for name in CLASSES if failures[name])
+        failed.append(f'`{scenario}` ({runs - complete} of {runs} runs incomplete; runs by '
+                      f'class: {kinds})')
+    if not failed:
+        return (f'`{planner}` completes every run without crossing an obstacle on '
+                f'{_and(clean)}.') if clean else f'`{planner}` has no runs.'
+    return (f'`{planner}` fails on {_and(failed)}'
+            + (f', and completes every run without crossing on {_and(clean)}' if clean
+               else '') + '.')
+
+
+def _and(items: Sequence[str]) -> str:
+    return items[0] if len(items) == 1 else ', '.join(items[:-1]) + ' and ' + items[-1]
+
+
 def comparison_markdown(rows: Sequence[Mapping[str, Any]], scenarios: Sequence[str],
                         planners: Sequence[str], angles: Sequence[Any],
                         figures: Sequence[Tuple[str, str]] = ()) -> str:
@@ -538,6 +567,8 @@ def comparison_markdown(rows: Sequence[Mapping[str, Any]], scenarios: Sequence[s
             f'approaching). A run is **{CROSSING}** if a route segment passes through a '
             "real obstacle's interior. A run may have several classes.", '']
     out += ['### Where each planner fails', '']
+    out += [' '.join(summary_sentence(planner, {s: stats[(s, planner)] for s in scenarios})
+                     for planner in planners), '']
     for scenario in scenarios:
         for planner in planners:
             out.append('- ' + failure_sentence(scenario, planner, stats[(scenario, planner)]))
@@ -556,9 +587,9 @@ def report_markdown(rows: Sequence[Mapping[str, Any]], robots: Sequence[int],
     """
     Return ``report.md``: one table and paragraph per angle, the planners, the figures.
 
-    ``angles`` may hold :data:`NO_DRIFT` for the baseline; ``settings`` needs ``mode``,
-    ``max_iterations`` and ``scenarios``, ``[(name, is the paper's setup, description),
-    ...]``, and may hold ``planners`` (default ``('paper',)``), ``command`` and
+    ``angles`` may hold :data:`NO_DRIFT` for the baseline; ``settings`` needs ``mode`` and
+    ``scenarios``, ``[(name, is the paper's setup, description, max_iterations), ...]``,
+    and may hold ``planners`` (default ``('paper',)``), ``command`` and
     ``duration_s``. The Tables I-II part is over the ``paper`` planner's rows of each
     scenario; with more than one planner or scenario the side-by-side section follows.
     ``figures`` and ``failure_figures`` are ``[(file, note), ...]``. Only rows of seeds
@@ -566,7 +597,8 @@ def report_markdown(rows: Sequence[Mapping[str, Any]], robots: Sequence[int],
     """
     scenarios = list(settings['scenarios'])
     planners = planner_order(settings.get('planners', ('paper',)))
-    names = [name for name, _, _ in scenarios]
+    names = [name for name, _, _, _ in scenarios]
+    limits = {name: limit for name, _, _, limit in scenarios}
     rows = [r for r in rows if 1 <= int(r['seed']) <= seeds and r['scenario'] in names
             and r['planner'] in planners]
     several = len(scenarios) > 1
@@ -576,11 +608,14 @@ def report_markdown(rows: Sequence[Mapping[str, Any]], robots: Sequence[int],
         out += [f"Command: `{settings['command']}`", '']
     duration = settings.get('duration_s')
     described = '; '.join((f'`{name}`: ' if several else '') + text
-                          for name, _, text in scenarios)
+                          for name, _, text, _ in scenarios)
+    limit = (f'at most {scenarios[0][3]} iterations a run' if len(set(limits.values())) == 1
+             else 'at most ' + ', '.join(f'{limits[n]} (`{n}`)' for n in names)
+             + ' iterations a run')
     out += [f'Scenario{"s" if several else ""}: {described}; runs {settings["mode"]}; '
             f'planners {", ".join(planners)}; seeds 1..{seeds} in '
             'every cell (the same obstacle layouts and starts for every robot count, '
-            f"angle and planner); at most {settings['max_iterations']} iterations a run"
+            f'angle and planner); {limit}'
             + (f'; {len(rows)} runs, this invocation took {duration:.1f} s.' if duration
                is not None else '.'), '']
     if 'paper' in planners:
@@ -591,7 +626,7 @@ def report_markdown(rows: Sequence[Mapping[str, Any]], robots: Sequence[int],
                 'the complete runs; *runs crossing obstacles* counts runs with a route segment '
                 'through a real obstacle (ground truth, which the robots never see).', '']
     order = sorted(angles, key=lambda a: (a == NO_DRIFT, -float(a) if a != NO_DRIFT else 0))
-    for name, paper, _ in (scenarios if 'paper' in planners else ()):
+    for name, paper, _, _ in (scenarios if 'paper' in planners else ()):
         cell_rows = select_rows(rows, name, 'paper')
         prefix = f'`{name}`, ' if several else ''
         for angle in order:
@@ -604,7 +639,7 @@ def report_markdown(rows: Sequence[Mapping[str, Any]], robots: Sequence[int],
                 title = (f'{table}: {key:g}° angular drift' if table
                          else f'{key:g}° angular drift')
             out += [f'## {prefix}{title}', '', table_markdown(stats, seeds, paper), '',
-                    table_paragraph(stats, seeds, paper, settings['max_iterations']), '']
+                    table_paragraph(stats, seeds, paper, limits[name]), '']
         if not paper:
             out += [f"The scenario{f' `{name}`' if several else ''} is not the paper's "
                     "setup, so the paper's numbers are left out.", '']
