@@ -614,8 +614,10 @@ def report_markdown(rows: Sequence[Mapping[str, Any]], robots: Sequence[int],
              + ' iterations a run')
     out += [f'Scenario{"s" if several else ""}: {described}; runs {settings["mode"]}; '
             f'planners {", ".join(planners)}; seeds 1..{seeds} in '
-            'every cell (the same obstacle layouts and starts for every robot count, '
-            f'angle and planner); {limit}'
+            'every cell (the same obstacle layouts and start draws for every robot count, '
+            'angle and planner'
+            + ('; the safe profile redraws a start that its robot radius forbids'
+               if 'safe' in planners else '') + f'); {limit}'
             + (f'; {len(rows)} runs, this invocation took {duration:.1f} s.' if duration
                is not None else '.'), '']
     if 'paper' in planners:
