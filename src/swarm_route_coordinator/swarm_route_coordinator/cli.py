@@ -28,7 +28,8 @@ import sys
 import time
 from typing import Callable, List, Optional
 
-from swarm_route_world.scenario import load_scenario, resolve, Scenario, ScenarioError
+from swarm_route_world.scenario import (load_scenario, PROFILES, resolve, Scenario,
+                                        ScenarioError)
 from swarm_route_world.signals import interrupt_on_sigterm
 
 from .bench import add_bench_parser
@@ -94,6 +95,11 @@ def add_scenario_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--max-iterations', metavar='K',
                         type=_ranged(int, 1, what='an integer'),
                         help='give up after K iterations')
+    parser.add_argument('--profile', choices=PROFILES,
+                        help="the method's options: paper (the paper's method exactly) or safe "
+                             '(swept check, drift fallback, robot radius, constriction, '
+                             "stagnation escape, target attraction); default: the scenario's "
+                             'own (paper unless its file has a safety section)')
 
 
 def add_ros_arguments(parser: argparse.ArgumentParser) -> None:
@@ -137,6 +143,8 @@ def _replace_old_bag(path: str) -> None:
 def scenario_from_arguments(args: argparse.Namespace) -> Scenario:
     """Load the scenario file (or the paper's defaults) and apply the options."""
     scenario = load_scenario(args.scenario) if args.scenario else Scenario()
+    if getattr(args, 'profile', None):
+        scenario = scenario.with_profile(args.profile)
     return scenario.with_overrides(
         robots=args.robots, seed=args.seed, max_iterations=args.max_iterations,
         drift_enabled=False if args.no_drift else (True if args.drift_angle else None),

@@ -25,6 +25,8 @@ yields exactly the values of ``n`` calls of ``random()``), the circular drift by
 :func:`circular_drift` the robot node calls, and sensing only of obstacles not yet known.
 :func:`simulate_per_robot` is the plain loop over :func:`particle.step` and
 :func:`geometry.sense`, the reference the tests hold :func:`simulate` equal to, bit for bit.
+The fast loop is the paper's method only; a scenario with any safe-profile option on runs
+through :func:`simulate_per_robot` (the very steps the robot nodes take).
 """
 
 import math
@@ -52,7 +54,10 @@ def method_parameters(scenario: Scenario) -> MethodParameters:
         target=scenario.target, world=scenario.world, v_max=scenario.v_max,
         inertia=scenario.inertia, correction_factor=scenario.correction_factor,
         velocity_clamp=scenario.velocity_clamp, drift_enabled=scenario.drift_enabled,
-        drift_angle_deg=scenario.drift_angle_deg)
+        drift_angle_deg=scenario.drift_angle_deg, swept_check=scenario.swept_check,
+        drift_fallback=scenario.drift_fallback, robot_radius=scenario.robot_radius,
+        convergence=scenario.convergence, stagnation_escape=scenario.stagnation_escape,
+        target_attraction=scenario.target_attraction)
 
 
 def completion_reason(complete: bool, iterations: int, max_iterations: int) -> str:
@@ -82,7 +87,10 @@ def simulate_per_robot(resolved: ResolvedScenario) -> RunRecord:
         iteration += 1
         best, _, _ = global_best(states)
         obstacles = known.known
-        states = [step(state, best, obstacles, params, generators[i])[0]
+        # Every robot steps from the iteration k-1 positions of its peers (lock-step).
+        positions = [state.position for state in states]
+        states = [step(state, best, obstacles, params, generators[i],
+                       peers=positions[:i] + positions[i + 1:])[0]
                   for i, state in enumerate(states)]
         for state in states:
             known.add(sense(state.position, resolved.obstacles, scenario.sensor_range))
@@ -98,8 +106,11 @@ def simulate(resolved: ResolvedScenario) -> RunRecord:
     """
     Run the scenario to completion or ``max_iterations`` and record every route.
 
-    Gives exactly the routes of :func:`simulate_per_robot` (and of the nodes), faster.
+    Gives exactly the routes of :func:`simulate_per_robot` (and of the nodes), faster; a
+    scenario with safe-profile options is left to :func:`simulate_per_robot`.
     """
+    if not resolved.scenario.is_paper:
+        return simulate_per_robot(resolved)
     began = time.perf_counter()
     scenario = resolved.scenario
     params = method_parameters(scenario)

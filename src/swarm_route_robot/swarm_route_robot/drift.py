@@ -59,23 +59,81 @@ def drift_points(position: Point, corner: Point, angle_rad: float) -> Tuple[Poin
 
 
 def circular_drift(position: Point, obstacle: Rectangle, known_obstacles: Sequence[Rectangle],
-                   angle_rad: float, world: World) -> DriftChoice:
+                   angle_rad: float, world: World, swept: bool = False,
+                   toward: Optional[Point] = None) -> DriftChoice:
     """
     Drift around ``obstacle``'s corner nearest to ``position`` by ``angle_rad`` (eq. 5).
 
     Of the two points on the circle, prefer the one whose summed distance to the obstacle's
     other three corners is larger (ties go to the counter-clockwise one); if it lies strictly
     inside a known obstacle or outside the world, take the other; if both do, return a
-    choice with ``point=None``: the step is blocked.
+    choice with ``point=None``: the step is blocked. With ``swept`` (the safe profile's swept
+    check) a point is blocked also when the chord to it passes through a known obstacle.
+    With ``toward`` (the safe profile's target attraction) the point nearer to it is
+    preferred instead (ties: counter-clockwise).
     """
-    corners = obstacle.corners
-    corner = min(corners, key=lambda c: distance(position, c))
-    others = [c for c in corners if c != corner]
-    candidates = drift_points(position, corner, angle_rad)
-    spread = [sum(distance(point, c) for c in others) for point in candidates]
-    preferred = 0 if spread[0] >= spread[1] else 1
+    corner, candidates, preferred = _drift_circle(position, obstacle, angle_rad, toward)
     for index in (preferred, 1 - preferred):
         point = candidates[index]
-        if world.contains(point) and not any(rect.contains(point) for rect in known_obstacles):
+        if _free(position, point, known_obstacles, world, swept):
             return DriftChoice(point, corner, candidates, preferred)
     return DriftChoice(None, corner, candidates, preferred)
+
+
+# The drift fallback's further angles, as multiples of the drift angle, in the order tried
+# after the drift angle itself: wider first (past a neighbouring obstacle), then narrower.
+FALLBACK_ANGLE_FACTORS = (1.5, 2.0, 2.5, 0.5, 0.25)
+
+
+def bounded_drift(position: Point, obstacle: Rectangle, known_obstacles: Sequence[Rectangle],
+                  angle_rad: float, world: World, max_step: float,
+                  swept: bool = True, toward: Optional[Point] = None) -> DriftChoice:
+    """
+    Drift like :func:`circular_drift`, never farther than ``max_step``, trying more points.
+
+    The safe profile's drift fallback. Every point lies on the same circle about the nearest
+    corner; an angle whose chord would exceed ``max_step`` [units] is narrowed to the angle
+    whose chord is ``max_step`` (a shorter step along the circle). The drift angle is tried
+    first (preferred point, then the other), then :data:`FALLBACK_ANGLE_FACTORS` times it
+    (below 180 degrees). ``point`` is None only if every one of them is blocked. ``swept``
+    and ``toward`` as for :func:`circular_drift`.
+    """
+    corner, candidates, preferred = _drift_circle(position, obstacle, angle_rad, toward)
+    radius = distance(position, corner)
+    # Narrowed by a hair so that the chord's float length stays within max_step.
+    widest = math.pi if 2.0 * radius <= max_step else (
+        2.0 * math.asin(max_step / (2.0 * radius)) * (1.0 - 1e-9))
+    tried = set()
+    for factor in (1.0,) + FALLBACK_ANGLE_FACTORS:
+        angle = min(angle_rad * factor, widest, math.pi * (1.0 - 1e-9))
+        if angle in tried:
+            continue
+        tried.add(angle)
+        points = drift_points(position, corner, angle)
+        for index in (preferred, 1 - preferred):
+            point = points[index]
+            if distance(position, point) <= max_step and _free(position, point,
+                                                               known_obstacles, world, swept):
+                return DriftChoice(point, corner, candidates, preferred)
+    return DriftChoice(None, corner, candidates, preferred)
+
+
+def _drift_circle(position: Point, obstacle: Rectangle, angle_rad: float,
+                  toward: Optional[Point]) -> Tuple[Point, Tuple[Point, Point], int]:
+    corners = obstacle.corners
+    corner = min(corners, key=lambda c: distance(position, c))
+    candidates = drift_points(position, corner, angle_rad)
+    if toward is not None:
+        gaps = [distance(point, toward) for point in candidates]
+        return corner, candidates, 0 if gaps[0] <= gaps[1] else 1
+    others = [c for c in corners if c != corner]
+    spread = [sum(distance(point, c) for c in others) for point in candidates]
+    preferred = 0 if spread[0] >= spread[1] else 1
+    return corner, candidates, preferred
+
+
+def _free(position: Point, point: Point, known_obstacles: Sequence[Rectangle], world: World,
+          swept: bool) -> bool:
+    if not world.contains(point) or any(rect.contains(point) for rect in known_obstacles):
+        return False
+    return not (swept and any(rect.crossed_by(position, point) for rect in known_obstacles))

@@ -16,8 +16,12 @@
 One robot as a PSO particle: its state, its initial state, and one lock-step move.
 
 Pure module: standard library and numpy. A step takes everything it depends on as
-arguments (state, global best, known obstacles, parameters, generator) and returns new
-records; nothing is hidden, so a node and the headless simulator compute the same route.
+arguments (state, global best, known obstacles, parameters, generator, peers) and returns
+new records; nothing is hidden, so a node and the headless simulator compute the same route.
+
+With every safe-profile option off (the defaults) a step is the paper's method exactly.
+Each option of the safe profile is one switch in :class:`MethodParameters`; see
+:func:`step` for what each one changes.
 """
 
 from dataclasses import dataclass
@@ -28,8 +32,13 @@ from typing import Optional, Sequence, Tuple
 import numpy as np
 from swarm_route_world.geometry import first_containing, Point, Rectangle, World
 
-from .drift import circular_drift
-from .pso import CLAMP_NORM, clamp_velocity, fitness, initial_velocity, update_velocity
+from .detour import detour_waypoint, line_of_sight, PROGRESS_FRACTION, STALL_STEPS
+from .drift import bounded_drift, circular_drift
+from .pso import (CLAMP_NORM, clamp_velocity, CONSTRICTION, CONSTRICTION_CHI,
+                  CONSTRICTION_PULL, CONVERGENCE_NONE, fitness, initial_velocity,
+                  update_velocity)
+from .safety import (arrival_slot, blocking_obstacle, cap_step, inflate, keep_to_cell,
+                     last_free_point, obstacle_constraints, separation_constraints, violated)
 
 
 class Avoidance(enum.IntEnum):
@@ -42,7 +51,12 @@ class Avoidance(enum.IntEnum):
 
 @dataclass(frozen=True)
 class MethodParameters:
-    """The method's knobs for one robot; lengths in units, angle in degrees."""
+    """
+    The method's knobs for one robot; lengths in units, angle in degrees.
+
+    The fields from ``swept_check`` on are the safe profile's options; their defaults are
+    the paper's method (see :func:`step`).
+    """
 
     target: Point
     world: World
@@ -52,6 +66,12 @@ class MethodParameters:
     velocity_clamp: str = CLAMP_NORM
     drift_enabled: bool = True
     drift_angle_deg: float = 60.0
+    swept_check: bool = False
+    drift_fallback: bool = False
+    robot_radius: float = 0.0
+    convergence: str = CONVERGENCE_NONE
+    stagnation_escape: bool = False
+    target_attraction: bool = False
 
     def __post_init__(self):
         """Refuse parameters the method cannot run with."""
@@ -60,6 +80,18 @@ class MethodParameters:
         if not 0.0 < self.drift_angle_deg < 180.0:
             raise ValueError('drift angle must lie strictly between 0 and 180 degrees '
                              f'(got {self.drift_angle_deg!r})')
+        if not (self.robot_radius >= 0 and math.isfinite(self.robot_radius)):
+            raise ValueError(f'robot radius must be a number >= 0 (got {self.robot_radius!r})')
+        if self.convergence not in (CONVERGENCE_NONE, CONSTRICTION):
+            raise ValueError(f'convergence must be {CONVERGENCE_NONE!r} or {CONSTRICTION!r} '
+                             f'(got {self.convergence!r})')
+
+    @property
+    def is_paper(self) -> bool:
+        """Return True if every safe-profile option is off: the paper's method exactly."""
+        return not (self.swept_check or self.drift_fallback or self.robot_radius > 0
+                    or self.convergence != CONVERGENCE_NONE or self.stagnation_escape
+                    or self.target_attraction)
 
     @property
     def completion_radius(self) -> float:
@@ -69,7 +101,14 @@ class MethodParameters:
 
 @dataclass(frozen=True)
 class ParticleState:
-    """A robot's PSO state after ``iteration`` steps (0 = initial state)."""
+    """
+    A robot's PSO state after ``iteration`` steps (0 = initial state).
+
+    The last three fields are the stagnation escape's memory (they keep their defaults
+    without it): ``progress_fitness`` [units] is the fitness when the robot last made
+    progress, ``stalled_steps`` [iterations] how many steps since, ``escape_fitness`` [units]
+    the progress fitness at which its current escape began (None: not escaping).
+    """
 
     robot_id: int
     iteration: int
@@ -79,6 +118,9 @@ class ParticleState:
     personal_best_fitness: float
     fitness: float
     avoidance: Avoidance = Avoidance.NONE
+    progress_fitness: float = math.inf
+    stalled_steps: int = 0
+    escape_fitness: Optional[float] = None
 
 
 @dataclass(frozen=True)
@@ -105,15 +147,37 @@ def initial_state(robot_id: int, start: Point, params: MethodParameters,
 
 
 def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rectangle],
-         params: MethodParameters,
-         rng: np.random.Generator) -> Tuple[ParticleState, StepOutcome]:
+         params: MethodParameters, rng: np.random.Generator,
+         peers: Sequence[Point] = ()) -> Tuple[ParticleState, StepOutcome]:
     """
     Move one robot by one PSO step, drifting if the candidate is in a known obstacle.
 
     The velocity after the step is the move actually made: the clamped PSO velocity for a
     free move, the chord for a drift (it may exceed ``v_max``, as in the paper), the clipped
-    move at the world's edge, zero when blocked.
+    move at the world's edge, zero when blocked. ``peers`` are the other robots' positions
+    at the previous iteration; only the robot radius uses them.
+
+    The safe profile's options, each on its own:
+
+    - ``swept_check``: a move whose segment passes through a known obstacle is treated like
+      one that ends in it (the drift's chord too);
+    - ``drift_fallback``: no move is longer than ``v_max``; a drift narrows its angle so its
+      chord is at most ``v_max`` and, when both points are blocked, tries further angles,
+      then the free part of the PSO move, before staying put;
+    - ``robot_radius`` > 0: known obstacles count as grown by the radius, and the new
+      position keeps to the robot's buffered Voronoi cell among ``peers``;
+    - ``convergence='constriction'``: Clerc and Kennedy's constriction replaces the inertia
+      and correction factor, so the swarm settles instead of orbiting;
+    - ``stagnation_escape``: after :data:`detour.STALL_STEPS` steps without progress the robot
+      follows the known obstacles' outline towards the target (see :mod:`detour`);
+    - ``target_attraction``: the social term pulls towards the known target (the fitness's
+      optimum) instead of the swarm's global best, and a drift prefers the point on its
+      circle nearer the target.
+
+    With all of them off, ``rng`` is drawn from exactly as in the paper's step.
     """
+    if not params.is_paper:
+        return _safe_step(state, global_best, known_obstacles, params, rng, peers)
     position = state.position
     velocity = update_velocity(state.velocity, position, state.personal_best, global_best,
                                params.inertia, params.correction_factor, rng)
@@ -140,3 +204,97 @@ def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rec
         (new_position[0] - position[0], new_position[1] - position[1]),
         personal_best, personal_best_fitness, value, avoidance)
     return new_state, StepOutcome(avoidance, candidate, corner)
+
+
+def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rectangle],
+               params: MethodParameters, rng: np.random.Generator,
+               peers: Sequence[Point]) -> Tuple[ParticleState, StepOutcome]:
+    position, world, v_max = state.position, params.world, params.v_max
+    obstacles = inflate(known_obstacles, params.robot_radius)
+    attractor = global_best
+    if params.target_attraction:
+        attractor = arrival_slot(params.target, params.completion_radius, params.robot_radius,
+                                 state.robot_id)
+    if params.convergence == CONSTRICTION:
+        inertia, pull = CONSTRICTION_CHI, CONSTRICTION_CHI * CONSTRICTION_PULL
+    else:
+        inertia, pull = params.inertia, params.correction_factor
+    velocity = update_velocity(state.velocity, position, state.personal_best, attractor,
+                               inertia, pull, rng)
+    velocity = clamp_velocity(velocity, v_max, params.velocity_clamp)
+    if params.stagnation_escape and state.escape_fitness is not None:
+        waypoint = detour_waypoint(position, params.target, obstacles, world)
+        if waypoint is not None:
+            velocity = _towards(position, waypoint, v_max)
+    candidate = world.clip((position[0] + velocity[0], position[1] + velocity[1]))
+    avoidance, corner, new_position = Avoidance.NONE, None, candidate
+    if params.drift_enabled:
+        obstacle = blocking_obstacle(position, candidate, obstacles, params.swept_check)
+        if obstacle is not None:
+            angle = math.radians(params.drift_angle_deg)
+            toward = params.target if params.target_attraction else None
+            if params.drift_fallback:
+                choice = bounded_drift(position, obstacle, obstacles, angle, world, v_max,
+                                       swept=params.swept_check, toward=toward)
+            else:
+                choice = circular_drift(position, obstacle, obstacles, angle, world,
+                                        swept=params.swept_check, toward=toward)
+            corner = choice.corner
+            if choice.point is not None:
+                avoidance, new_position = Avoidance.DRIFT, choice.point
+            elif params.drift_fallback and last_free_point(position, candidate,
+                                                           obstacles) != position:
+                avoidance = Avoidance.DRIFT
+                new_position = last_free_point(position, candidate, obstacles)
+            else:
+                avoidance, new_position = Avoidance.BLOCKED, position
+    if params.robot_radius > 0 and peers:
+        planes = separation_constraints(position, peers, params.robot_radius, v_max,
+                                        params.target)
+        if violated(new_position, planes):
+            # The move leaves the robot's cell among its peers: go to the cell's point
+            # nearest the intended one, with the cell cut down to a convex piece free of
+            # the known obstacles too, so the robot slides along peers and walls alike.
+            planes += obstacle_constraints(position, obstacles, v_max)
+            new_position = keep_to_cell(position, new_position, planes, world)
+    if params.drift_fallback:
+        new_position = cap_step(position, new_position, v_max)
+    value = fitness(new_position, params.target)
+    if value < state.personal_best_fitness:
+        personal_best, personal_best_fitness = new_position, value
+    else:
+        personal_best, personal_best_fitness = state.personal_best, state.personal_best_fitness
+    memory = {}
+    if params.stagnation_escape:
+        memory = _stagnation_memory(state, new_position, value, obstacles, params)
+    new_state = ParticleState(
+        state.robot_id, state.iteration + 1, new_position,
+        (new_position[0] - position[0], new_position[1] - position[1]),
+        personal_best, personal_best_fitness, value, avoidance, **memory)
+    return new_state, StepOutcome(avoidance, candidate, corner)
+
+
+def _towards(position: Point, waypoint: Point, v_max: float) -> Point:
+    dx, dy = waypoint[0] - position[0], waypoint[1] - position[1]
+    length = math.hypot(dx, dy)
+    if length <= v_max:
+        return (dx, dy)
+    return (dx * v_max / length, dy * v_max / length)
+
+
+def _stagnation_memory(state: ParticleState, position: Point, value: float,
+                       obstacles: Sequence[Rectangle], params: MethodParameters) -> dict:
+    """Return the escape's memory fields after a move to ``position`` (fitness ``value``)."""
+    progress = PROGRESS_FRACTION * params.v_max
+    if value < state.progress_fitness - progress:
+        progress_fitness, stalled = value, 0
+    else:
+        progress_fitness, stalled = state.progress_fitness, state.stalled_steps + 1
+    escape = state.escape_fitness
+    if escape is None:
+        if stalled >= STALL_STEPS and value > params.completion_radius:
+            escape = progress_fitness
+    elif value < escape - progress and line_of_sight(position, params.target, obstacles):
+        escape, progress_fitness, stalled = None, value, 0
+    return {'progress_fitness': progress_fitness, 'stalled_steps': stalled,
+            'escape_fitness': escape}

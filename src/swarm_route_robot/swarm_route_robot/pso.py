@@ -29,6 +29,15 @@ Vector = Tuple[float, float]
 CLAMP_NORM = 'norm'
 CLAMP_COMPONENT = 'component'
 
+# Convergence rules: none keeps eq. 2 as it is; constriction is Clerc and Kennedy's
+# ``v' = chi (v + c r1 (pbest - P) + c r2 (gbest - P))`` with ``c = 2.05``, ``phi = 2 c = 4.1``
+# and ``chi = 2 / |2 - phi - sqrt(phi^2 - 4 phi)| = 0.7298``: a damped swarm that settles.
+CONVERGENCE_NONE = 'none'
+CONSTRICTION = 'constriction'
+CONSTRICTION_PULL = 2.05
+CONSTRICTION_CHI = 2.0 / abs(2.0 - 2 * CONSTRICTION_PULL
+                             - math.sqrt((2 * CONSTRICTION_PULL) ** 2 - 8 * CONSTRICTION_PULL))
+
 
 def fitness(position: Vector, target: Vector) -> float:
     """

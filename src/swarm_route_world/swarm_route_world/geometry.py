@@ -77,6 +77,15 @@ class Rectangle:
         Liang-Barsky clipping against the closed rectangle, then a check that the clipped
         piece is not just a touch of the boundary (its midpoint must be strictly inside).
         """
+        return self.entry_fraction(start, end) is not None
+
+    def entry_fraction(self, start: Point, end: Point) -> Optional[float]:
+        """
+        Return where the segment ``start``-``end`` enters the interior, or None if it never does.
+
+        The result ``t`` in ``[0, 1]`` is the fraction of the segment from ``start`` at which
+        its clipped piece through the closed rectangle begins (see :meth:`crossed_by`).
+        """
         (x0, y0), (x1, y1) = start, end
         dx, dy = x1 - x0, y1 - y0
         t_enter, t_exit = 0.0, 1.0
@@ -84,7 +93,7 @@ class Rectangle:
                      (-dy, y0 - self.min_y), (dy, self.max_y - y0)):
             if p == 0.0:
                 if q < 0.0:
-                    return False
+                    return None
                 continue
             t = q / p
             if p < 0.0:
@@ -92,9 +101,14 @@ class Rectangle:
             else:
                 t_exit = min(t_exit, t)
             if t_enter > t_exit:
-                return False
+                return None
         t_mid = 0.5 * (t_enter + t_exit)
-        return self.contains((x0 + t_mid * dx, y0 + t_mid * dy))
+        return t_enter if self.contains((x0 + t_mid * dx, y0 + t_mid * dy)) else None
+
+    def inflated(self, margin: float) -> 'Rectangle':
+        """Return the rectangle grown by ``margin`` [units] on every side (same id)."""
+        return Rectangle(self.id, self.min_x - margin, self.min_y - margin,
+                         self.max_x + margin, self.max_y + margin)
 
 
 @dataclass(frozen=True)

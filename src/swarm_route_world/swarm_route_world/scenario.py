@@ -39,6 +39,13 @@ START_STREAM = 1_000_001
 # Bound on rejection sampling, per obstacle and per robot: impossible layouts fail, never hang.
 PLACEMENT_TRIES = 1000
 VELOCITY_CLAMPS = ('norm', 'component')
+# The safe profile's convergence rules: none keeps eq. 2 with the scenario's inertia;
+# constriction is Clerc and Kennedy's coefficients (chi 0.7298, c1 = c2 = 2.05).
+CONVERGENCE_RULES = ('none', 'constriction')
+# The named sets of method options: the paper's method exactly, and the safe additions.
+PROFILES = ('paper', 'safe')
+# The safe profile's robot radius [units] (issue 9).
+SAFE_ROBOT_RADIUS = 0.15
 
 
 class ScenarioError(ValueError):
@@ -51,7 +58,9 @@ class Scenario:
     Everything that defines a run, with the paper's setup as the defaults.
 
     Lengths are in world units, angles in degrees, ``max_iterations`` in PSO steps.
-    ``random_obstacles`` is ``(count, width, height)``.
+    ``random_obstacles`` is ``(count, width, height)``. The fields from ``swept_check`` to
+    ``target_attraction`` are the safe profile's options (YAML section ``safety``); their
+    defaults are the paper's method.
     """
 
     width: float = 20.0
@@ -68,6 +77,12 @@ class Scenario:
     velocity_clamp: str = 'norm'
     drift_enabled: bool = True
     drift_angle_deg: float = 60.0
+    swept_check: bool = False
+    drift_fallback: bool = False
+    robot_radius: float = 0.0
+    convergence: str = 'none'
+    stagnation_escape: bool = False
+    target_attraction: bool = False
     max_iterations: int = 500
     seed: int = 1
     source: str = field(default='<paper defaults>', compare=False)
@@ -96,6 +111,29 @@ class Scenario:
         changes = {key: value for key, value in changes.items() if value is not None}
         return replace(self, **changes) if changes else self
 
+    @property
+    def safety_options(self) -> Dict[str, Any]:
+        """Return the safe profile's options as the YAML section ``safety`` spells them."""
+        return {key: getattr(self, name) for key, name in _SAFETY_KEYS}
+
+    @property
+    def is_paper(self) -> bool:
+        """Return True if every safe-profile option is off: the paper's method exactly."""
+        return self.safety_options == PROFILE_OPTIONS['paper']
+
+    def with_profile(self, name: str) -> 'Scenario':
+        """
+        Return the scenario with profile ``name``'s options (one of :data:`PROFILES`).
+
+        ``paper`` turns every safe option off (the paper's method); ``safe`` turns them all
+        on with the robot radius :data:`SAFE_ROBOT_RADIUS`. Other fields stay as they are.
+        """
+        if name not in PROFILE_OPTIONS:
+            raise ScenarioError(f'{self.source}: profile: must be one of {", ".join(PROFILES)} '
+                                f'(got {name!r})')
+        return replace(self, **{field_name: PROFILE_OPTIONS[name][key]
+                                for key, field_name in _SAFETY_KEYS})
+
 
 @dataclass(frozen=True)
 class ResolvedScenario:
@@ -108,7 +146,7 @@ class ResolvedScenario:
     def to_dict(self) -> Dict[str, Any]:
         """Return the resolved scenario in the YAML format, with explicit obstacles."""
         s = self.scenario
-        return {
+        data = {
             'world': {'width': s.width, 'height': s.height},
             'target': list(s.target),
             'start_region': {'min': list(s.start_min), 'max': list(s.start_max)},
@@ -124,6 +162,10 @@ class ResolvedScenario:
             'seed': s.seed,
             'starts': [list(p) for p in self.starts],
         }
+        if not s.is_paper:
+            # Only then: a paper-profile scenario keeps the digest it had before the section.
+            data['safety'] = s.safety_options
+        return data
 
     def digest(self) -> str:
         """Return a short hash of the resolved scenario, equal on every host."""
@@ -170,6 +212,14 @@ def _validate(s: Scenario) -> None:
     if not (0.0 < s.drift_angle_deg < 180.0):
         _fail(s, 'drift.angle_deg', 'must lie strictly between 0 and 180 degrees',
               s.drift_angle_deg)
+    if not (math.isfinite(s.robot_radius) and s.robot_radius >= 0):
+        _fail(s, 'safety.robot_radius', 'must be a number >= 0', s.robot_radius)
+    if s.convergence not in CONVERGENCE_RULES:
+        _fail(s, 'safety.convergence', f'must be one of {", ".join(CONVERGENCE_RULES)}',
+              s.convergence)
+    for key in ('swept_check', 'drift_fallback', 'stagnation_escape', 'target_attraction'):
+        if not isinstance(getattr(s, key), bool):
+            _fail(s, f'safety.{key}', 'must be true or false', getattr(s, key))
     if s.max_iterations < 1:
         _fail(s, 'max_iterations', 'must be at least 1', s.max_iterations)
     if s.seed < 0:
@@ -203,7 +253,9 @@ def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
 
     Random obstacles are uniform inside the world, overlapping neither each other, the
     explicit obstacles, the start region, nor the completion disk around the target. Start
-    positions are uniform in the start region and never strictly inside an obstacle.
+    positions are uniform in the start region and never strictly inside an obstacle; with a
+    robot radius ``r > 0`` also at least ``r`` from every obstacle and ``2 r`` from the
+    robots placed before (for ``r = 0`` the draws are exactly the paper profile's).
     """
     if seed is not None and seed != scenario.seed:
         scenario = replace(scenario, seed=seed)
@@ -232,14 +284,20 @@ def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
                 f'({size_x} x {size_y}) in {PLACEMENT_TRIES} tries with seed {seed}; '
                 f'use fewer or smaller obstacles (got {count})')
     rng = np.random.default_rng([seed, START_STREAM])
-    starts = []
+    starts: list = []
+    radius = scenario.robot_radius
     for robot in range(scenario.robots):
         for _ in range(PLACEMENT_TRIES):
             point = (float(rng.uniform(scenario.start_min[0], scenario.start_max[0])),
                      float(rng.uniform(scenario.start_min[1], scenario.start_max[1])))
-            if not any(rect.contains(point) for rect in obstacles):
-                starts.append(point)
-                break
+            if any(rect.contains(point) for rect in obstacles):
+                continue
+            if radius > 0 and (
+                    any(rect.distance_to(point) < radius for rect in obstacles)
+                    or any(math.dist(point, other) < 2.0 * radius for other in starts)):
+                continue
+            starts.append(point)
+            break
         else:
             raise ScenarioError(
                 f'{scenario.source}: start_region: no free start position for robot {robot} '
@@ -251,7 +309,7 @@ def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
 # ---------------------------------------------------------------- YAML
 
 _TOP_KEYS = ('world', 'target', 'start_region', 'robots', 'sensor_range', 'obstacles',
-             'random_obstacles', 'pso', 'drift', 'max_iterations', 'seed')
+             'random_obstacles', 'pso', 'drift', 'safety', 'max_iterations', 'seed')
 # The plain values: (YAML section or None for the top level, key, Scenario field, kind).
 _FIELDS = (
     ('world', 'width', 'width', 'number'),
@@ -266,6 +324,12 @@ _FIELDS = (
     ('pso', 'velocity_clamp', 'velocity_clamp', 'string'),
     ('drift', 'enabled', 'drift_enabled', 'boolean'),
     ('drift', 'angle_deg', 'drift_angle_deg', 'number'),
+    ('safety', 'swept_check', 'swept_check', 'boolean'),
+    ('safety', 'drift_fallback', 'drift_fallback', 'boolean'),
+    ('safety', 'robot_radius', 'robot_radius', 'number'),
+    ('safety', 'convergence', 'convergence', 'string'),
+    ('safety', 'stagnation_escape', 'stagnation_escape', 'boolean'),
+    ('safety', 'target_attraction', 'target_attraction', 'boolean'),
     (None, 'max_iterations', 'max_iterations', 'integer'),
     (None, 'seed', 'seed', 'integer'),
 )
@@ -275,6 +339,17 @@ _SUB_KEYS = {
     'random_obstacles': ('count', 'size'),
     'pso': ('inertia', 'correction_factor', 'velocity_clamp'),
     'drift': ('enabled', 'angle_deg'),
+    'safety': tuple(key for section, key, _, _ in _FIELDS if section == 'safety'),
+}
+# The safety section's (YAML key, Scenario field) pairs, in the table's order.
+_SAFETY_KEYS = tuple((key, name) for section, key, name, _ in _FIELDS if section == 'safety')
+# Each profile's safety options, by YAML key.
+PROFILE_OPTIONS: Dict[str, Dict[str, Any]] = {
+    'paper': {'swept_check': False, 'drift_fallback': False, 'robot_radius': 0.0,
+              'convergence': 'none', 'stagnation_escape': False, 'target_attraction': False},
+    'safe': {'swept_check': True, 'drift_fallback': True, 'robot_radius': SAFE_ROBOT_RADIUS,
+             'convergence': 'constriction', 'stagnation_escape': True,
+             'target_attraction': True},
 }
 
 

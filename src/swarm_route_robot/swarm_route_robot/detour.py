@@ -1,0 +1,97 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The safe profile's stagnation escape: leave a trap along the known obstacles' boundary.
+
+Pure module: standard library only (plus the world package's pure geometry).
+
+A robot that has not come closer to the target for :data:`STALL_STEPS` steps (say at the
+bottom of a U facing it) follows the boundary of the obstacles it knows, tangent-bug style:
+its heading is the first leg of the shortest route to the target that keeps out of every
+known (inflated) obstacle and treats unknown space as free. That route runs from corner to
+corner of the known obstacles, so the robot moves along their outline, and each step replans
+with what the swarm has learnt meanwhile. The escape ends once the robot is closer to the
+target than where it got stuck and sees the target past every known obstacle.
+"""
+
+import functools
+import heapq
+import math
+from typing import List, Optional, Sequence, Tuple
+
+from swarm_route_world.geometry import Point, Rectangle, World
+
+# Steps without progress before a robot escapes [iterations].
+STALL_STEPS = 1
+# Progress is coming closer to the target by this fraction of v_max.
+PROGRESS_FRACTION = 0.1
+# The route keeps this much [units] off the inflated obstacles, so that a move along it is
+# never taken for one into them through rounding.
+ROUTE_CLEARANCE = 1e-6
+
+
+def line_of_sight(start: Point, end: Point, obstacles: Sequence[Rectangle]) -> bool:
+    """Return True if the segment passes through no obstacle's interior."""
+    return not any(rect.crossed_by(start, end) for rect in obstacles)
+
+
+@functools.lru_cache(maxsize=128)
+def _corner_routes(obstacles: Tuple[Rectangle, ...], target: Point,
+                   world: World) -> Tuple[Tuple[Point, ...], Tuple[float, ...],
+                                          Tuple[Rectangle, ...]]:
+    # The visibility graph of the grown obstacles' corners and the target, solved once per
+    # known map (the swarm shares it, and it changes only when an obstacle is discovered):
+    # a pure function of its arguments, cached because every robot asks it every step.
+    grown = tuple(rect.inflated(ROUTE_CLEARANCE) for rect in obstacles)
+    corners = [c for rect in grown for c in rect.corners
+               if world.contains(c) and not any(other.contains(c) for other in grown)]
+    nodes: List[Point] = [target] + corners
+    remaining = [math.inf] * len(nodes)
+    remaining[0] = 0.0
+    done = [False] * len(nodes)
+    queue = [(0.0, 0)]
+    while queue:
+        length, i = heapq.heappop(queue)
+        if done[i]:
+            continue
+        done[i] = True
+        for j, node in enumerate(nodes):
+            if not done[j] and line_of_sight(nodes[i], node, grown):
+                candidate = length + math.dist(nodes[i], node)
+                if candidate < remaining[j]:
+                    remaining[j] = candidate
+                    heapq.heappush(queue, (candidate, j))
+    return tuple(nodes[1:]), tuple(remaining[1:]), grown
+
+
+def detour_waypoint(position: Point, target: Point, obstacles: Sequence[Rectangle],
+                    world: World) -> Optional[Point]:
+    """
+    Return the next corner (or the target) on the shortest route around ``obstacles``.
+
+    ``obstacles`` are the known ones, already grown by the robot radius; the route treats
+    everything else as free. None if no route is known (the target is walled in).
+    """
+    if line_of_sight(position, target, obstacles):
+        return target
+    corners, remaining, _ = _corner_routes(tuple(obstacles), target, world)
+    best, best_length = None, math.inf
+    for corner, rest in zip(corners, remaining):
+        leg = math.dist(position, corner)
+        if leg < 1e-6 or math.isinf(rest) or leg + rest >= best_length:
+            continue
+        if line_of_sight(position, corner, obstacles):
+            best, best_length = corner, leg + rest
+    return best
