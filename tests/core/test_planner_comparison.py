@@ -182,6 +182,11 @@ def test_paper_and_apf_side_by_side_on_two_scenarios(tmp_path, u_trap, capsys):
     assert ('failure_apf_trapped.png', 'apf', 'trapped') in pictures
     for name, _, _ in pictures:
         assert (out / name).stat().st_size > 0
+    # A picture is of the scenario where its class is most frequent: apf is trapped in the
+    # U only, so its picture is of the U although `paper` comes first.
+    traps = sum('trapped' in r['failure'] for r in rows if r['planner'] == 'apf')
+    assert (f'`failure_apf_trapped.png`: apf trapped, `u_trap`, 6 robots, seed 1: of its '
+            f'{traps} runs of this class, 2 are on `u_trap`') in report
     manifest = json.loads((out / 'experiment.json').read_text(encoding='utf-8'))
     assert sorted(manifest['scenarios']) == ['paper', 'u_trap']
 

@@ -332,8 +332,9 @@ def draw_failure_figures(rows: Sequence[Mapping[str, Any]],
     Write one picture per failing planner and class, beside ``safe``; return the notes.
 
     For ``paper`` and ``apf`` (those of ``planners``) and each of trapped, crossing and
-    orbiting, the run shown is the first of that planner whose runs.csv ``failure`` has the
-    class, in the order scenario (as given), robots, drift angle, seed; it is re-run
+    orbiting, the run shown is on the scenario where that planner has the most runs of the
+    class (ties: the order given), the first there whose runs.csv ``failure`` has the class,
+    in the order robots, drift angle, seed; it is re-run
     headless (``scenario_of(row)`` rebuilds its scenario) and drawn beside the ``safe``
     planner's run of the same scenario, robots and seed (with the same drift angle; an
     ``apf`` row has none, so ``safe`` takes ``safe_angle``). File names are
@@ -344,9 +345,13 @@ def draw_failure_figures(rows: Sequence[Mapping[str, Any]],
         mine = sorted((r for r in rows if r['planner'] == planner),
                       key=lambda r: _run_key(r, scenarios))
         for kind in PICTURED_CLASSES:
-            row = next((r for r in mine if kind in parse_failure(r['failure'])), None)
-            if row is None:
+            failing = [r for r in mine if kind in parse_failure(r['failure'])]
+            if not failing:
                 continue
+            counts = {name: sum(1 for r in failing if r['scenario'] == name)
+                      for name in scenarios}
+            most = max(scenarios, key=lambda name: (counts[name], -scenarios.index(name)))
+            row = next(r for r in failing if r['scenario'] == most)
             scenario = scenario_of(row)
             failed = result_dict(run_planner(planner, scenario))
             safe_scenario = (scenario_of({**row, 'angle_deg': safe_angle}) if planner == 'apf'
@@ -368,9 +373,9 @@ def draw_failure_figures(rows: Sequence[Mapping[str, Any]],
                                   f"{safe['violations']['segment_crossings']} crossings)"),
                   None)],
                 os.path.join(out, name), message='the safe profile is not available')
-            count = sum(1 for r in mine if kind in parse_failure(r['failure']))
-            notes.append((name, f'{planner} {kind}, {where}: the first of its {count} runs '
-                          f'of this class (scenario, robots, angle, seed in order); right: '
+            notes.append((name, f'{planner} {kind}, {where}: of its {len(failing)} runs of '
+                          f'this class, {counts[most]} are on `{most}`, the most of any '
+                          'scenario; the first of those (robots, angle, seed in order); right: '
                           + ('safe on the same run' if safe is not None else
                              'safe not available')))
     return notes
