@@ -81,23 +81,9 @@ def simulate_potential_field(resolved: ResolvedScenario) -> RunRecord:
                      routes, avoidance, wall_time_s=time.perf_counter() - began)
 
 
-def with_profile(scenario: Scenario, name: str) -> Scenario:
-    """
-    Return ``scenario`` under the PSO profile ``name``.
-
-    A build without profiles (``Scenario.with_profile``) has only the paper's method:
-    ``paper`` is the scenario itself there, any other name a ValueError.
-    """
-    if hasattr(scenario, 'with_profile'):
-        return scenario.with_profile(name)
-    if name == 'paper':
-        return scenario
-    raise ValueError(f'profile {name!r} is not available: this build has no profiles')
-
-
 def _profiled(name: str) -> Callable[[Scenario], RunRecord]:
     def run(scenario: Scenario) -> RunRecord:
-        return simulate(resolve(with_profile(scenario, name)))
+        return simulate(resolve(scenario.with_profile(name)))
     run.__doc__ = f'Run the PSO method with the {name!r} profile headless.'
     return run
 

@@ -44,7 +44,7 @@ from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Text
 from swarm_route_world.scenario import (load_scenario, resolve, Scenario, scenario_summary,
                                         ScenarioError)
 
-from .baselines import PLANNERS, PSO_PLANNERS, run_planner, with_profile
+from .baselines import PLANNERS, PSO_PLANNERS, run_planner
 from .report import (angle_key, angle_text, DEFAULT_SCENARIO, format_row, NO_DRIFT,
                      parse_row, planner_order, report_markdown, RUN_COLUMNS, run_key, run_row)
 
@@ -687,11 +687,8 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
     for n in named:
         # A layout that cannot be realised is bad input: say so before any run starts (the
         # largest swarm of the first seed; other seeds may still fail, and are reported
-        # then). So is a planner whose profile this scenario does not have.
+        # then).
         resolve(n.scenario.with_overrides(robots=max(args.robots), seed=1))
-        for planner in planners:
-            if planner in PSO_PLANNERS:
-                _check_profile(n.scenario, planner)
     base = named[0].scenario
     angles = tuple(args.angles) + ((NO_DRIFT,) if args.no_drift_baseline else ())
     command = ['./swarm-route experiments', '--robots', ','.join(map(str, args.robots)),
@@ -717,13 +714,6 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
                           scenario_file=named[0].file, figures=not args.no_figures,
                           command=' '.join(command), planners=planners,
                           scenarios=tuple(named))
-
-
-def _check_profile(scenario: Scenario, planner: str) -> None:
-    try:
-        with_profile(scenario, planner)
-    except (KeyError, ValueError) as error:
-        raise ExperimentError(f'--planner {planner}: {error}') from None
 
 
 def experiments_command(args: argparse.Namespace) -> int:

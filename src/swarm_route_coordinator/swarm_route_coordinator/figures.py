@@ -356,10 +356,7 @@ def draw_failure_figures(rows: Sequence[Mapping[str, Any]],
             failed = result_dict(run_planner(planner, scenario))
             safe_scenario = (scenario_of({**row, 'angle_deg': safe_angle}) if planner == 'apf'
                              else scenario)
-            try:
-                safe = result_dict(run_planner('safe', safe_scenario))
-            except (AttributeError, ValueError):
-                safe = None
+            safe = result_dict(run_planner('safe', safe_scenario))
             name = f'failure_{planner}_{kind}.png'
             where = (f"`{row['scenario']}`, {row['robots']} robots, seed {row['seed']}"
                      + ('' if planner == 'apf' else f", drift {angle_text(row['angle_deg'])}"))
@@ -367,15 +364,12 @@ def draw_failure_figures(rows: Sequence[Mapping[str, Any]],
                 [(failed, f"{planner}: {kind} ({failed['iterations']} iterations, "
                   f"{'complete' if failed['complete'] else 'not complete'})",
                   _draw_failure(failed, kind)),
-                 (safe, 'safe' + ('' if safe is None else
-                                  f" ({safe['iterations']} iterations, "
-                                  f"{'complete' if safe['complete'] else 'not complete'}, "
-                                  f"{safe['violations']['segment_crossings']} crossings)"),
-                  None)],
-                os.path.join(out, name), message='the safe profile is not available')
+                 (safe, f"safe ({safe['iterations']} iterations, "
+                  f"{'complete' if safe['complete'] else 'not complete'}, "
+                  f"{safe['violations']['segment_crossings']} crossings)", None)],
+                os.path.join(out, name))
             notes.append((name, f'{planner} {kind}, {where}: of its {len(failing)} runs of '
                           f'this class, {counts[most]} are on `{most}`, the most of any '
                           'scenario; the first of those (robots, angle, seed in order); right: '
-                          + ('safe on the same run' if safe is not None else
-                             'safe not available')))
+                          'safe on the same run'))
     return notes

@@ -40,26 +40,15 @@ def plot_routes(result: Dict[str, Any], path: str, title: Optional[str] = None,
     plt.close(figure)
 
 
-def plot_side_by_side(panels: Sequence[Tuple[Optional[Dict[str, Any]], str,
-                                             Optional[Decorate]]],
-                      path: str, message: str = 'nothing to draw') -> None:
-    """
-    Write a PNG of several route pictures in a row, one per ``(result, title, decorate)``.
-
-    A panel whose result is None shows ``message`` instead (a run that could not be made).
-    """
+def plot_side_by_side(panels: Sequence[Tuple[Dict[str, Any], str, Optional[Decorate]]],
+                      path: str) -> None:
+    """Write a PNG of several route pictures in a row, one per ``(result, title, decorate)``."""
     matplotlib.use('Agg')   # files only: no display needed
     import matplotlib.pyplot as plt
     figure, axes_row = plt.subplots(1, len(panels), figsize=(7 * len(panels), 7), dpi=90,
                                     squeeze=False)
     for axes, (result, title, decorate) in zip(axes_row[0], panels):
-        if result is None:
-            axes.set_title(title)
-            axes.text(0.5, 0.5, message, ha='center', va='center', wrap=True,
-                      transform=axes.transAxes)
-            axes.set_axis_off()
-        else:
-            draw_routes(axes, result, title, None, decorate)
+        draw_routes(axes, result, title, None, decorate)
     figure.tight_layout()
     figure.savefig(path)
     plt.close(figure)
