@@ -23,7 +23,7 @@ from swarm_route_robot import broadcast_check as bc
 from swarm_route_robot.obstacle_map import ObstacleMap
 from swarm_route_robot.particle import Avoidance, initial_state, robot_generator, step
 from swarm_route_world.geometry import sense
-from swarm_route_world.scenario import resolve, Scenario
+from swarm_route_world.scenario import load_scenario, resolve, Scenario
 
 
 def genuine_broadcasts(scenario):
@@ -37,17 +37,63 @@ def genuine_broadcasts(scenario):
         if iteration:
             best = min(states, key=lambda s: (s.personal_best_fitness, s.robot_id))
             obstacles = known.known
-            states = [step(s, best.personal_best, obstacles, params, rngs[i])[0]
+            positions = [s.position for s in states]
+            states = [step(s, best.personal_best, obstacles, params, rngs[i],
+                           peers=positions[:i] + positions[i + 1:])[0]
                       for i, s in enumerate(states)]
         for state in states:
             new = known.add(sense(state.position, resolved.obstacles, scenario.sensor_range))
             yield bc.Claim(state, tuple((r.id, r.corners) for r in new))
 
 
-def checker(scenario, starts=None):
+def checker(scenario, starts=None, profile_moves=bc.PAPER_MOVES):
     return bc.BroadcastCheck(scenario.robots, scenario.world, scenario.target,
                              scenario.v_max, scenario.velocity_clamp,
-                             scenario.drift_angle_deg, starts)
+                             scenario.drift_angle_deg, starts, profile_moves)
+
+
+def test_the_profile_says_what_a_drift_may_be():
+    assert bc.profile_moves_of(method_parameters(Scenario())) == bc.PAPER_MOVES
+    safe = Scenario().with_profile('safe')
+    assert bc.profile_moves_of(method_parameters(safe)) == bc.BOUNDED_MOVES
+    swept_only = Scenario(swept_check=True)
+    assert bc.profile_moves_of(method_parameters(swept_only)) == bc.FREE_DRIFTS
+    with pytest.raises(ValueError, match="profile_moves: 'loose' is none of"):
+        checker(Scenario(), profile_moves='loose')
+
+
+@pytest.mark.parametrize('name, seed', [('clutter', 1), ('u_trap', 2), ('long_wall', 3)])
+def test_safe_profile_broadcasts_pass_its_own_rules_not_the_papers(name, seed):
+    scenario = load_scenario(f'scenarios/hard/{name}.yaml').with_overrides(
+        seed=seed).with_profile('safe')
+    starts = resolve(scenario).starts
+    safe, paper = checker(scenario, starts, bc.BOUNDED_MOVES), checker(scenario, starts)
+    drifts, refused_by_paper = 0, 0
+    for claim in genuine_broadcasts(scenario):
+        assert safe.check(claim)[0] is None, claim.state
+        drifts += claim.state.avoidance == Avoidance.DRIFT
+        refused_by_paper += paper.check(claim)[0] is not None
+    assert drifts > 0
+    # The safe drifts (narrowed to v_max, slid along walls) are no chords of the paper's.
+    assert refused_by_paper > 0
+
+
+def test_bounded_moves_refuse_a_drift_longer_than_v_max():
+    scenario = Scenario(seed=1).with_profile('safe')
+    check = checker(scenario, resolve(scenario).starts, bc.BOUNDED_MOVES)
+    first = next(iter(genuine_broadcasts(scenario)))
+    assert check.check(first)[0] is None
+    x, y = first.state.position
+    away = (x + 1.2 * scenario.v_max, y)
+    forged = forge(first, iteration=1, position=away, avoidance=Avoidance.DRIFT,
+                   fitness=math.dist(away, scenario.target))
+    assert check.check(forged) == (bc.TOO_FAST, [])
+    free = checker(scenario, resolve(scenario).starts, bc.FREE_DRIFTS)
+    assert free.check(first)[0] is None
+    pb = forged.state
+    if pb.fitness < first.state.personal_best_fitness:
+        forged = forge(forged, personal_best=away, personal_best_fitness=pb.fitness)
+    assert free.check(forged)[0] is None   # other mixes of the options do not bound drifts
 
 
 @pytest.mark.parametrize('seed, angle', [(s, a) for s in range(1, 9) for a in (60.0, 90.0)])

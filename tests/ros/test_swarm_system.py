@@ -34,7 +34,8 @@ from swarm_route_world.geometry import Rectangle, World
 from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, LATCHED_QOS,
                                           STATUS_TOPIC)
 from swarm_route_world.parameters import ParameterError
-from swarm_route_world.scenario import parse_scenario, resolve, Scenario
+from swarm_route_world.scenario import (load_scenario, parse_scenario, resolve,
+                                        Scenario)
 from swarm_route_world.world_node import WorldNode
 
 pytestmark = pytest.mark.ros
@@ -90,6 +91,25 @@ def test_one_process_run_equals_headless_simulator(ros_domain_id, robots, seed, 
     assert distributed.iterations == headless.iterations
     assert distributed.complete == headless.complete
     assert routes_close(distributed.routes, headless.routes)
+    assert distributed.avoidance == headless.avoidance
+
+
+@pytest.mark.parametrize('scenario_file, robots, seed', [
+    ('', 6, 2), ('scenarios/hard/u_trap.yaml', 6, 1), ('scenarios/hard/corridor.yaml', 4, 3)])
+def test_safe_profile_through_the_nodes_equals_headless(ros_domain_id, scenario_file, robots,
+                                                        seed):
+    # The robots keep apart with the peers' positions that the status relays.
+    scenario = load_scenario(scenario_file) if scenario_file else Scenario()
+    resolved = resolve(scenario.with_overrides(robots=robots, seed=seed, max_iterations=150)
+                       .with_profile('safe'))
+    headless = simulate(resolved)
+    distributed = run_swarm(resolved, scenario_file, True, log_dir='', domain_id=ros_domain_id)
+    assert headless.complete
+    assert distributed.iterations == headless.iterations
+    assert distributed.complete
+    assert distributed.routes == headless.routes
+    # The monitor judges every broadcast by the safe profile's rules: a refused one would
+    # be missing from its routes.
     assert distributed.avoidance == headless.avoidance
 
 
@@ -206,6 +226,8 @@ def test_robot_without_the_relay_drifts_into_it(ros_context, tmp_path):
     ('velocity_clamp', 'diagonal', 'must be norm or component'),
     ('start', [25.0, 1.0], 'parameter start: must be [x, y] inside the world'),
     ('sensor_range', 2, 'wrong type'),
+    ('convergence', 'spiral', 'must be none or constriction'),
+    ('robot_radius', -0.1, 'parameter robot_radius'),
 ])
 def test_bad_robot_parameters_are_refused_with_a_reason(ros_context, name, value, message):
     with pytest.raises(ParameterError, match=message.replace('[', r'\[').replace(']', r'\]')):

@@ -126,6 +126,9 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
         'sensor_range': s.sensor_range, 'inertia': s.inertia,
         'correction_factor': s.correction_factor, 'velocity_clamp': s.velocity_clamp,
         'drift_enabled': s.drift_enabled, 'drift_angle_deg': s.drift_angle_deg,
+        'swept_check': s.swept_check, 'drift_fallback': s.drift_fallback,
+        'robot_radius': s.robot_radius, 'convergence': s.convergence,
+        'stagnation_escape': s.stagnation_escape, 'target_attraction': s.target_attraction,
         'robot_count': s.robots, 'scenario_digest': resolved.digest()}
     nodes = [
         NodeSpec('swarm_route_world', 'world', 'world', {

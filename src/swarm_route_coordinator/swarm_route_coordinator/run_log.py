@@ -23,19 +23,21 @@ therefore produce the same :class:`RunRecord`.
 
 from typing import Dict, List, Optional, Tuple
 
-from swarm_route_robot.broadcast_check import (BroadcastCheck, claim_of, RefusalTally,
-                                               REPEAT)
+from swarm_route_robot.broadcast_check import (BroadcastCheck, claim_of, profile_moves_of,
+                                               RefusalTally, REPEAT)
 from swarm_route_world.geometry import Point
 from swarm_route_world.scenario import ResolvedScenario
 
 from .result import RunRecord
+from .simulator import method_parameters
 
 
 def broadcast_check_for(resolved: ResolvedScenario) -> BroadcastCheck:
     """Return the check that a run of ``resolved`` holds every broadcast to."""
     s = resolved.scenario
     return BroadcastCheck(s.robots, s.world, s.target, s.v_max, s.velocity_clamp,
-                          s.drift_angle_deg, resolved.starts)
+                          s.drift_angle_deg, resolved.starts,
+                          profile_moves_of(method_parameters(s)))
 
 
 # SwarmStatus.PHASE_* (swarm_route_msgs/msg/SwarmStatus.msg); a test checks they agree.

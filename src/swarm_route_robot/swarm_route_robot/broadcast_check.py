@@ -28,7 +28,7 @@ from typing import Dict, List, Optional, Sequence, Set, Tuple
 from swarm_route_world.geometry import distance, Point, Rectangle, World
 from swarm_route_world.rectangles import rectangle_from_corners
 
-from .particle import Avoidance, ParticleState
+from .particle import Avoidance, MethodParameters, ParticleState
 from .pso import CLAMP_COMPONENT
 
 # Reasons a broadcast is refused; stable strings, used as counter keys and in logs.
@@ -56,6 +56,18 @@ _AVOIDANCES = frozenset(int(a) for a in Avoidance)
 
 # Relative tolerance of the geometric checks: far above rounding, far below any real cheat.
 TOLERANCE = 1e-9
+
+# What a drift may be, by the method's profile (see BroadcastCheck).
+PAPER_MOVES = 'paper'          # a chord of the drift angle about a known corner
+BOUNDED_MOVES = 'bounded'      # any move of at most v_max, drifts included
+FREE_DRIFTS = 'free drifts'    # drifts not checked beyond the general rules
+
+
+def profile_moves_of(params: MethodParameters) -> str:
+    """Return what a drift of a robot running ``params`` may be."""
+    if params.is_paper:
+        return PAPER_MOVES
+    return BOUNDED_MOVES if params.drift_fallback else FREE_DRIFTS
 
 
 @dataclass(frozen=True)
@@ -98,13 +110,24 @@ class BroadcastCheck:
 
     def __init__(self, robot_count: int, world: World, target: Point, v_max: float,
                  velocity_clamp: str, drift_angle_deg: float,
-                 starts: Optional[Sequence[Point]] = None):
-        """Set the rules: the swarm's size, the world, the method and (optionally) starts."""
+                 starts: Optional[Sequence[Point]] = None, profile_moves: str = PAPER_MOVES):
+        """
+        Set the rules: the swarm's size, the world, the method and (optionally) starts.
+
+        ``profile_moves`` says what a drift may be (:func:`profile_moves_of` derives it from
+        the method's parameters): the paper's chord about a known corner, any move of at
+        most ``v_max`` (the safe profile's drift fallback bounds every move), or, for other
+        mixes of the safe options, a drift that is not checked beyond the general rules.
+        """
         self.robot_count = robot_count
         self.world = world
         self.target = target
         self.max_move = v_max * (math.sqrt(2.0) if velocity_clamp == CLAMP_COMPONENT else 1.0)
         self.chord_factor = 2.0 * math.sin(math.radians(drift_angle_deg) / 2.0)
+        if profile_moves not in (PAPER_MOVES, BOUNDED_MOVES, FREE_DRIFTS):
+            raise ValueError(f'profile_moves: {profile_moves!r} is none of '
+                             f'{PAPER_MOVES}, {BOUNDED_MOVES}, {FREE_DRIFTS}')
+        self.profile_moves = profile_moves
         self.starts = list(starts) if starts else None
         self.obstacles: Dict[int, Rectangle] = {}
         self._history: Dict[int, _History] = {}
@@ -173,7 +196,9 @@ class BroadcastCheck:
         move = distance(before.position, after.position)
         if after.avoidance == Avoidance.BLOCKED:
             return None if move == 0.0 else BAD_BLOCKED
-        if after.avoidance == Avoidance.DRIFT:
+        if after.avoidance == Avoidance.DRIFT and self.profile_moves == FREE_DRIFTS:
+            return None
+        if after.avoidance == Avoidance.DRIFT and self.profile_moves == PAPER_MOVES:
             for rect in self.obstacles.values():
                 for corner in rect.corners:
                     radius = distance(before.position, corner)

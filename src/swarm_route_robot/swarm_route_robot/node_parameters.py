@@ -26,9 +26,9 @@ from rclpy.parameter import Parameter
 from swarm_route_world.geometry import World
 from swarm_route_world.parameters import declare, require
 
-from .broadcast_check import BroadcastCheck
+from .broadcast_check import BroadcastCheck, profile_moves_of
 from .particle import MethodParameters
-from .pso import CLAMP_COMPONENT, CLAMP_NORM
+from .pso import CLAMP_COMPONENT, CLAMP_NORM, CONSTRICTION, CONVERGENCE_NONE
 
 
 def declare_method(node: Node) -> MethodParameters:
@@ -55,10 +55,31 @@ def declare_method(node: Node) -> MethodParameters:
             f'must be {CLAMP_NORM} or {CLAMP_COMPONENT}', clamp)
     require(0.0 < angle < 180.0, 'drift_angle_deg', 'must lie strictly between 0 and 180',
             angle)
+    # The safe profile's options (all off: the paper's method).
+    safe = {
+        'swept_check': declare(node, 'swept_check', False,
+                               'safe: a step whose segment crosses a known obstacle drifts '
+                               'too [-]'),
+        'drift_fallback': declare(node, 'drift_fallback', False,
+                                  'safe: no move longer than v_max; narrower angles and '
+                                  'shorter steps before staying put [-]'),
+        'robot_radius': declare(node, 'robot_radius', 0.0,
+                                'safe: robot radius; 0 is a point robot [units]', 0.0, 100.0),
+        'convergence': declare(node, 'convergence', CONVERGENCE_NONE,
+                               f'safe: {CONVERGENCE_NONE} (inertia and correction factor) or '
+                               f'{CONSTRICTION} (Clerc-Kennedy) [-]'),
+        'stagnation_escape': declare(node, 'stagnation_escape', False,
+                                     'safe: a stalled robot follows the known obstacles '
+                                     'towards the target [-]'),
+        'target_attraction': declare(node, 'target_attraction', False,
+                                     'safe: the social pull goes to the known target [-]'),
+    }
+    require(safe['convergence'] in (CONVERGENCE_NONE, CONSTRICTION), 'convergence',
+            f'must be {CONVERGENCE_NONE} or {CONSTRICTION}', safe['convergence'])
     return MethodParameters(target=(float(target[0]), float(target[1])), world=world,
                             v_max=0.5 * sensor_range, inertia=inertia,
                             correction_factor=correction, velocity_clamp=clamp,
-                            drift_enabled=drift, drift_angle_deg=angle)
+                            drift_enabled=drift, drift_angle_deg=angle, **safe)
 
 
 def declare_scenario_digest(node: Node) -> str:
@@ -85,4 +106,5 @@ def declare_swarm_check(node: Node, params: MethodParameters) -> BroadcastCheck:
                 f'must hold 2 x robot_count = {2 * robot_count} numbers', list(flat))
         starts = [(flat[2 * i], flat[2 * i + 1]) for i in range(robot_count)]
     return BroadcastCheck(robot_count, params.world, params.target, params.v_max,
-                          params.velocity_clamp, params.drift_angle_deg, starts)
+                          params.velocity_clamp, params.drift_angle_deg, starts,
+                          profile_moves_of(params))

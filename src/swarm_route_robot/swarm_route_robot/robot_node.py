@@ -234,8 +234,14 @@ class RobotNode(Node):
                 or status.iteration != self.state.iteration + 1
                 or self.state.iteration not in self._sent or self._sense_future is not None):
             return
+        peers = ()
+        if self.params.robot_radius > 0:
+            # The others' positions at iteration - 1, in id order, as the simulator has them.
+            peers = [(x, y) for robot, x, y in zip(status.active_robots, status.positions_x,
+                                                   status.positions_y)
+                     if robot != self.robot_id]
         self.state, _ = step(self.state, msg_to_point(status.global_best), self.known.known,
-                             self.params, self._rng)
+                             self.params, self._rng, peers=peers)
         self._sense()
 
     def _fail(self, reason: str):
