@@ -50,3 +50,27 @@ def test_ros_cell_equals_headless(tmp_path, ros_domain_id, single_process, mode)
     for column in CLOSE:
         assert b[column] == pytest.approx(a[column], rel=1e-12, abs=1e-12), column
     assert f'"{mode}"' in (tmp_path / 'ros' / 'experiment.json').read_text()
+
+
+@pytest.mark.ros
+def test_ros_safe_planner_equals_headless(tmp_path, ros_domain_id):
+    # The safe profile's rows through the nodes (one process) equal its headless rows.
+    cell = {**CELL, 'robots': (6,), 'planners': ('paper', 'safe')}
+    headless = ExperimentPlan(base=Scenario(max_iterations=80), out=str(tmp_path / 'h'),
+                              figures=False, **cell)
+    ros = ExperimentPlan(base=Scenario(max_iterations=80), out=str(tmp_path / 'r'),
+                         figures=False, ros=True, single_process=True,
+                         domain_id=ros_domain_id, **cell)
+    assert not run_experiments(headless, io.StringIO()).interrupted
+    outcome = run_experiments(ros, io.StringIO())
+    assert not outcome.interrupted and outcome.failures == [] and outcome.runs_now == 2
+    rows = {r['planner']: r for r in read_rows(f'{headless.out}/runs.csv')}
+    ros_rows = {r['planner']: r for r in read_rows(f'{ros.out}/runs.csv')}
+    assert set(rows) == set(ros_rows) == {'paper', 'safe'}
+    assert rows['safe']['complete'] == 1 and rows['safe']['min_robot_distance'] >= 0.3
+    for planner in rows:
+        for column in SAME:
+            assert ros_rows[planner][column] == rows[planner][column], (planner, column)
+        for column in CLOSE:
+            assert ros_rows[planner][column] == pytest.approx(
+                rows[planner][column], rel=1e-12, abs=1e-12), (planner, column)

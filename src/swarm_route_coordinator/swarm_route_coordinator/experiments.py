@@ -325,6 +325,15 @@ def _headless_rows(tasks: List[Task], jobs: int) -> Iterable[Dict[str, Any]]:
         pool.join()
 
 
+def _refuse_planners_without_nodes(planners: Sequence[str]) -> None:
+    """Refuse, in one line, planners that have no ROS nodes (only the PSO profiles do)."""
+    refused = [p for p in planners if p not in PSO_PLANNERS]
+    if refused:
+        raise ExperimentError(f'--planner {",".join(refused)} cannot run with --ros: only '
+                              f'{" and ".join(PSO_PLANNERS)} have ROS nodes; run the others '
+                              'headless (without --ros)')
+
+
 def _ros_rows(plan: ExperimentPlan, tasks: List[Task],
               failures: List[str]) -> Iterable[Dict[str, Any]]:
     from swarm_route_world.parameters import ParameterError
@@ -333,12 +342,12 @@ def _ros_rows(plan: ExperimentPlan, tasks: List[Task],
     files = {named.name: named.file for named in plan.named}
     several = len(plan.named) > 1
     for name, planner, scenario in tasks:
-        label = ((f'{name}_' if several else '')
+        label = ((f'{name}_' if several else '') + f'{planner}_'
                  + f'{scenario.robots}_{_angle_of(scenario)}_{scenario.seed}')
         log_dir = os.path.join(plan.out, 'ros_logs', label)
         try:
-            record = run_swarm(resolve(scenario), files[name], plan.single_process,
-                               log_dir, domain_id=plan.domain_id)
+            record = run_swarm(resolve(scenario.with_profile(planner)), files[name],
+                               plan.single_process, log_dir, domain_id=plan.domain_id)
         except ParameterError as error:
             raise ExperimentError(str(error)) from None
         except LaunchError as error:
@@ -432,11 +441,7 @@ def run_experiments(plan: ExperimentPlan, stderr: TextIO = sys.stderr) -> Outcom
     """Run every missing run of ``plan``, then write report.md and the figures."""
     began = time.monotonic()
     if plan.ros:
-        refused = [p for p in plan.planners if p != 'paper']
-        if refused:
-            raise ExperimentError(f'--planner {",".join(refused)} cannot run with --ros: only '
-                                  'the paper planner has ROS nodes here; run the others '
-                                  'headless (without --ros)')
+        _refuse_planners_without_nodes(plan.planners)
     stream, rows = open_runs(plan)
     have = {run_key(row) for row in rows}
     todo: List[Task] = []
@@ -672,10 +677,8 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
     if args.single_process and not args.ros:
         raise ExperimentError('--single-process needs --ros')
     planners = planner_order(args.planner)
-    if args.ros and planners != ('paper',):
-        raise ExperimentError(f'--planner {",".join(p for p in planners if p != "paper")} '
-                              'cannot run with --ros: only the paper planner has ROS nodes '
-                              'here; run the others headless (without --ros)')
+    if args.ros:
+        _refuse_planners_without_nodes(planners)
     if args.scenario:
         files = scenario_files(args.scenario)
         named = [NamedScenario(name, load_scenario(path), path)
