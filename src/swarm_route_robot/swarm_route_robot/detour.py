@@ -34,7 +34,7 @@ from typing import List, Optional, Sequence, Tuple
 from swarm_route_world.geometry import Point, Rectangle, World
 
 # Steps without progress before a robot escapes [iterations].
-STALL_STEPS = 1
+STALL_STEPS = 2
 # Progress is coming closer to the target by this fraction of v_max.
 PROGRESS_FRACTION = 0.1
 # The route keeps this much [units] off the inflated obstacles, so that a move along it is
@@ -49,14 +49,16 @@ def line_of_sight(start: Point, end: Point, obstacles: Sequence[Rectangle]) -> b
 
 @functools.lru_cache(maxsize=128)
 def _corner_routes(obstacles: Tuple[Rectangle, ...], target: Point,
-                   world: World) -> Tuple[Tuple[Point, ...], Tuple[float, ...],
-                                          Tuple[Rectangle, ...]]:
+                   world: World) -> Tuple[Tuple[Point, ...], Tuple[float, ...]]:
     # The visibility graph of the grown obstacles' corners and the target, solved once per
     # known map (the swarm shares it, and it changes only when an obstacle is discovered):
     # a pure function of its arguments, cached because every robot asks it every step.
+    # The route's corners lie ROUTE_CLEARANCE outside the obstacles and its legs are checked
+    # against the obstacles themselves: a leg that only grazes a corner is never taken for
+    # one that crosses (at a corner the crossing test is at the mercy of rounding).
     grown = tuple(rect.inflated(ROUTE_CLEARANCE) for rect in obstacles)
     corners = [c for rect in grown for c in rect.corners
-               if world.contains(c) and not any(other.contains(c) for other in grown)]
+               if world.contains(c) and not any(other.contains(c) for other in obstacles)]
     nodes: List[Point] = [target] + corners
     remaining = [math.inf] * len(nodes)
     remaining[0] = 0.0
@@ -68,30 +70,38 @@ def _corner_routes(obstacles: Tuple[Rectangle, ...], target: Point,
             continue
         done[i] = True
         for j, node in enumerate(nodes):
-            if not done[j] and line_of_sight(nodes[i], node, grown):
+            if not done[j] and line_of_sight(nodes[i], node, obstacles):
                 candidate = length + math.dist(nodes[i], node)
                 if candidate < remaining[j]:
                     remaining[j] = candidate
                     heapq.heappush(queue, (candidate, j))
-    return tuple(nodes[1:]), tuple(remaining[1:]), grown
+    return tuple(nodes[1:]), tuple(remaining[1:])
 
 
 def detour_waypoint(position: Point, target: Point, obstacles: Sequence[Rectangle],
-                    world: World) -> Optional[Point]:
+                    world: World, passage_margin: float = 0.0) -> Optional[Point]:
     """
     Return the next corner (or the target) on the shortest route around ``obstacles``.
 
     ``obstacles`` are the known ones, already grown by the robot radius; the route treats
-    everything else as free. None if no route is known (the target is walled in).
+    everything else as free. With ``passage_margin`` [units] the route between corners keeps
+    that much farther from the obstacles, so it avoids gaps that robots can pass only one at
+    a time, if there is another way; else it takes them. None if no route is known (the
+    target is walled in).
     """
     if line_of_sight(position, target, obstacles):
         return target
-    corners, remaining, _ = _corner_routes(tuple(obstacles), target, world)
-    best, best_length = None, math.inf
-    for corner, rest in zip(corners, remaining):
-        leg = math.dist(position, corner)
-        if leg < 1e-6 or math.isinf(rest) or leg + rest >= best_length:
-            continue
-        if line_of_sight(position, corner, obstacles):
-            best, best_length = corner, leg + rest
-    return best
+    tries = [tuple(rect.inflated(passage_margin) for rect in obstacles)] if (
+        passage_margin > 0) else []
+    for graph in tries + [tuple(obstacles)]:
+        corners, remaining = _corner_routes(graph, target, world)
+        best, best_length = None, math.inf
+        for corner, rest in zip(corners, remaining):
+            leg = math.dist(position, corner)
+            if leg < 1e-6 or math.isinf(rest) or leg + rest >= best_length:
+                continue
+            if line_of_sight(position, corner, obstacles):
+                best, best_length = corner, leg + rest
+        if best is not None:
+            return best
+    return None

@@ -223,7 +223,8 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
                                inertia, pull, rng)
     velocity = clamp_velocity(velocity, v_max, params.velocity_clamp)
     if params.stagnation_escape and state.escape_fitness is not None:
-        waypoint = detour_waypoint(position, params.target, obstacles, world)
+        waypoint = detour_waypoint(position, params.target, obstacles, world,
+                                   passage_margin=params.robot_radius)
         if waypoint is not None:
             velocity = _towards(position, waypoint, v_max)
     candidate = world.clip((position[0] + velocity[0], position[1] + velocity[1]))

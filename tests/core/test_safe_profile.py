@@ -1,0 +1,122 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The profiles: scenario fields and YAML, the CLI option, and the simulator's two loops."""
+
+import numpy as np
+import pytest
+from swarm_route_coordinator.cli import build_parser, scenario_from_arguments
+from swarm_route_coordinator.simulator import method_parameters, simulate, simulate_per_robot
+from swarm_route_robot.particle import initial_state, MethodParameters, ParticleState, step
+from swarm_route_world.geometry import Rectangle, World
+from swarm_route_world.scenario import (parse_scenario, PROFILES, resolve, Scenario,
+                                        scenario_from_dict, ScenarioError)
+
+SAFE = {'swept_check': True, 'drift_fallback': True, 'robot_radius': 0.15,
+        'convergence': 'constriction', 'stagnation_escape': True, 'target_attraction': True}
+
+
+def test_profiles_switch_every_option():
+    assert PROFILES == ('paper', 'safe')
+    paper = Scenario()
+    assert paper.is_paper
+    safe = paper.with_profile('safe')
+    assert safe.safety_options == SAFE and not safe.is_paper
+    assert safe.with_profile('paper') == paper
+    # Nothing else changes.
+    fields = {'swept_check': False, 'drift_fallback': False, 'robot_radius': 0.0,
+              'convergence': 'none', 'stagnation_escape': False, 'target_attraction': False}
+    assert safe.with_overrides(**fields) == paper
+
+
+def test_unknown_profile_is_refused_in_one_line():
+    with pytest.raises(ScenarioError, match=r"profile: must be one of paper, safe \(got 'fast'\)"):
+        Scenario().with_profile('fast')
+
+
+def test_safety_section_reads_validates_and_round_trips():
+    scenario = parse_scenario('safety: {robot_radius: 0.2, swept_check: true}', 'x.yaml')
+    assert scenario.robot_radius == 0.2 and scenario.swept_check
+    assert not scenario.drift_fallback
+    data = resolve(scenario).to_dict()
+    assert data['safety']['robot_radius'] == 0.2
+    data.pop('starts')
+    assert scenario_from_dict(data, 'again').safety_options == scenario.safety_options
+
+
+@pytest.mark.parametrize('text, message', [
+    ('safety: {robot_radius: -0.1}', 'x.yaml: safety.robot_radius: must be a number >= 0 '
+                                     '(got -0.1)'),
+    ('safety: {convergence: inertia}', 'x.yaml: safety.convergence: must be one of none, '
+                                       "constriction (got 'inertia')"),
+    ('safety: {swept_check: 1}', 'x.yaml: safety.swept_check: must be true or false (got 1)'),
+    ('safety: {sweep: true}', 'x.yaml: safety.sweep: unknown key; allowed: swept_check, '),
+    ('safety: 3', 'x.yaml: safety: must be a mapping (got 3)'),
+])
+def test_bad_safety_values_are_refused_naming_file_key_and_value(text, message):
+    with pytest.raises(ScenarioError) as error:
+        parse_scenario(text, 'x.yaml')
+    assert str(error.value).startswith(message)
+
+
+def test_paper_scenarios_keep_their_dict_and_digest():
+    # No safety section for the paper profile, so digests of earlier runs and bags still hold.
+    resolved = resolve(Scenario())
+    assert 'safety' not in resolved.to_dict()
+    assert resolve(Scenario().with_profile('safe')).digest() != resolved.digest()
+
+
+def test_cli_profile_option_applies_the_profile():
+    parser = build_parser()
+    args = parser.parse_args(['simulate', '--scenario', 'scenarios/paper.yaml',
+                              '--profile', 'safe'])
+    assert scenario_from_arguments(args).safety_options == SAFE
+    args = parser.parse_args(['simulate', '--profile', 'paper'])
+    assert scenario_from_arguments(args).is_paper
+    assert scenario_from_arguments(parser.parse_args(['simulate'])).is_paper
+    with pytest.raises(SystemExit):
+        parser.parse_args(['simulate', '--profile', 'fast'])
+
+
+def test_method_parameters_carry_the_options():
+    params = method_parameters(Scenario().with_profile('safe'))
+    assert (params.swept_check, params.drift_fallback, params.robot_radius, params.convergence,
+            params.stagnation_escape, params.target_attraction) == tuple(SAFE.values())
+    assert method_parameters(Scenario()).is_paper
+
+
+def test_safe_simulate_is_the_per_robot_loop():
+    resolved = resolve(Scenario(robots=6, seed=4, max_iterations=80).with_profile('safe'))
+    fast, reference = simulate(resolved), simulate_per_robot(resolved)
+    assert (fast.complete, fast.iterations, fast.routes, fast.avoidance) == (
+        reference.complete, reference.iterations, reference.routes, reference.avoidance)
+
+
+def test_paper_step_ignores_peers_and_draws_as_before():
+    params = MethodParameters(target=(18.0, 18.0), world=World(20.0, 20.0), v_max=1.0)
+    obstacles = [Rectangle(0, 2.0, 2.0, 4.0, 4.0)]
+    state = initial_state(0, (1.0, 1.5), params, np.random.default_rng(5))
+    alone = step(state, (1.5, 1.5), obstacles, params, np.random.default_rng(9))
+    crowded = step(state, (1.5, 1.5), obstacles, params, np.random.default_rng(9),
+                   peers=[(1.05, 1.5), (1.0, 1.6)])
+    assert alone == crowded
+    rng = np.random.default_rng(9)
+    step(state, (1.5, 1.5), obstacles, params, rng, peers=[(1.05, 1.5)])
+    # Two draws, r1 and r2, exactly as the paper's step.
+    assert rng.random() == np.random.default_rng(9).random(3)[2]
+
+
+def test_particle_state_memory_fields_default_for_existing_callers():
+    state = ParticleState(0, 0, (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), 1.0, 1.0)
+    assert state.stalled_steps == 0 and state.escape_fitness is None
