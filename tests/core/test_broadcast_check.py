@@ -186,3 +186,28 @@ def test_refusals_are_counted_per_reason_and_new_pairs_flagged_once():
     assert tally.count(4, bc.TOO_FAST) is True
     assert tally.count(3, bc.DUPLICATE) is True
     assert tally.counts == {bc.TOO_FAST: 3, bc.DUPLICATE: 1}
+
+
+def test_moving_obstacles_may_move_but_not_change_size_or_nature():
+    scenario = Scenario(seed=1)
+    check = checker(scenario, resolve(scenario).starts)
+    claims = [c for c in genuine_broadcasts(scenario) if c.state.iteration == 0]
+    box = ((1.0, 1.0), (3.0, 1.0), (3.0, 2.0), (1.0, 2.0))
+    moved = ((2.0, 1.0), (4.0, 1.0), (4.0, 2.0), (2.0, 2.0))
+    bigger = ((2.0, 1.0), (5.0, 1.0), (5.0, 2.0), (2.0, 2.0))
+
+    def claim(i, corners, velocity):
+        return bc.Claim(claims[i].state, ((50, corners),), (velocity,))
+    reason, rects = check.check(claim(0, box, (0.5, 0.0)))
+    assert reason is None and rects[0].min_x == 1.0
+    # Seen elsewhere later by another robot: a moving obstacle is believed where it is now.
+    assert check.check(claim(1, moved, (0.5, 0.0)))[0] is None
+    assert check.obstacles[50].min_x == 2.0
+    # Of another size, or claimed static, it is a contradiction.
+    assert check.check(claim(2, bigger, (0.5, 0.0))) == (bc.OBSTACLE_CONFLICT, [])
+    assert check.check(bc.Claim(claims[3].state, ((50, moved),))) == (bc.OBSTACLE_CONFLICT, [])
+    # And a static obstacle does not start moving.
+    assert check.check(bc.Claim(claims[4].state, ((60, box),)))[0] is None
+    assert check.check(claim(5, moved, (0.5, 0.0)))[0] is None      # id 50: fine
+    assert check.check(bc.Claim(claims[6].state, ((60, moved),), ((0.5, 0.0),))) == (
+        bc.OBSTACLE_CONFLICT, [])

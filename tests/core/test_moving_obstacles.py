@@ -16,8 +16,11 @@
 
 from hypothesis import given, settings, strategies as st
 import pytest
+from swarm_route_coordinator.metrics import count_crossings, count_inside
+from swarm_route_robot.obstacle_map import ObstacleMap
 from swarm_route_world.geometry import Rectangle, World
-from swarm_route_world.moving import MovingObstacle, obstacles_at
+from swarm_route_world.moving import MovingObstacle, obstacles_at, Sighting
+from swarm_route_world.scenario import parse_scenario, resolve, Scenario, ScenarioError
 
 WORLD = World(10.0, 6.0)
 
@@ -74,3 +77,93 @@ def test_it_always_stays_inside_the_world_and_keeps_its_size(x, y, vx, vy, itera
     after = box.at(iteration + 1, WORLD)
     assert abs(after.min_x - rect.min_x) <= abs(vx) + 1e-9
     assert abs(after.min_y - rect.min_y) <= abs(vy) + 1e-9
+
+
+# ---------------------------------------------------------------- scenarios
+
+MOVING_YAML = """
+robots: 2
+obstacles:
+  - {min: [8.0, 8.0], max: [10.0, 10.0]}
+random_obstacles: {count: 1, size: [1.0, 1.0]}
+moving_obstacles:
+  - {min: [2.0, 5.0], max: [4.0, 6.0], velocity: [0.5, 0.0]}
+"""
+
+
+def test_moving_obstacles_load_and_are_numbered_after_the_static_ones():
+    scenario = parse_scenario(MOVING_YAML)
+    assert scenario.moving_obstacles == (
+        MovingObstacle(Rectangle(0, 2.0, 5.0, 4.0, 6.0), (0.5, 0.0)),)
+    resolved = resolve(scenario)
+    assert [r.id for r in resolved.obstacles] == [0, 1]
+    assert resolved.moving == (MovingObstacle(Rectangle(2, 2.0, 5.0, 4.0, 6.0), (0.5, 0.0)),)
+    assert resolved.obstacles_at(4) == resolved.obstacles + (Rectangle(2, 4.0, 5.0, 6.0, 6.0),)
+    assert resolved.to_dict()['moving_obstacles'] == [
+        {'min': [2.0, 5.0], 'max': [4.0, 6.0], 'velocity': [0.5, 0.0]}]
+    # The motion is part of the digest: robots with another velocity refuse the run.
+    faster = parse_scenario(MOVING_YAML.replace('[0.5, 0.0]', '[0.6, 0.0]'))
+    assert resolve(faster).digest() != resolved.digest()
+    # A scenario without moving obstacles keeps its digest (no empty key is added).
+    assert 'moving_obstacles' not in resolve(Scenario()).to_dict()
+
+
+def test_sensing_reports_moving_obstacles_where_they_are_then():
+    resolved = resolve(parse_scenario(MOVING_YAML))
+    static, seen = resolved.sense((7.0, 5.5), 0)       # the box is 3 units away at 0
+    assert seen == []
+    static, seen = resolved.sense((7.0, 5.5), 4)       # and touching distance 1 at 4
+    assert seen == [Sighting(Rectangle(2, 4.0, 5.0, 6.0, 6.0), (0.5, 0.0), 4)]
+    assert [r.id for r in static] == [r.id for r in resolved.obstacles
+                                      if r.distance_to((7.0, 5.5)) <= 2.0]
+
+
+@pytest.mark.parametrize('text, message', [
+    ('moving_obstacles: [{min: [1, 1], max: [2, 2]}]',
+     r'moving_obstacles\[0\]: needs a velocity \[vx, vy\]'),
+    ('moving_obstacles: [{min: [1, 1], max: [2, 2], velocity: [3.0, 0]}]',
+     r'moving_obstacles\[0\].velocity: must not exceed the sensor range per iteration'),
+    ('moving_obstacles: [{min: [19, 1], max: [21, 2], velocity: [1, 0]}]',
+     r'moving_obstacles\[0\]: lies \(partly\) outside the world'),
+    ('moving_obstacles: [{min: [17, 17], max: [19, 19], velocity: [1, 0]}]',
+     'target: lies inside moving obstacle 0 at iteration 0'),
+    ('moving_obstacles: [{min: [1, 1], max: [2, 2], velocity: [1, 0], spin: 3}]',
+     r'moving_obstacles\[0\].spin: unknown key; allowed: min, max, velocity'),
+    ('moving_obstacles: [{min: [1, 1], max: [2, 2], velocity: one}]',
+     r'moving_obstacles\[0\].velocity: must be a list of two numbers'),
+    ('moving_obstacles: {min: [1, 1]}', 'moving_obstacles: must be a list of'),
+])
+def test_bad_moving_obstacles_are_refused_in_one_line(text, message):
+    with pytest.raises(ScenarioError, match=message):
+        parse_scenario(text, source='bad.yaml')
+
+
+# ---------------------------------------------------------------- knowledge
+
+def test_a_newer_sighting_replaces_an_older_one_and_prediction_is_exact():
+    known = ObstacleMap()
+    static = Rectangle(0, 8.0, 8.0, 9.0, 9.0)
+    first = Sighting(Rectangle(1, 1.0, 1.0, 2.0, 2.0), (0.5, 0.0), 3)
+    later = Sighting(Rectangle(1, 2.0, 1.0, 3.0, 2.0), (0.5, 0.0), 5)
+    assert known.learn([static], [later]) == ([static], [later])
+    assert known.see([first]) == []                 # older: ignored
+    assert known.see([later]) == []                 # the same again: no news
+    assert known.known == [static, later.rect]      # by id, the moving one as last seen
+    world = World(20.0, 20.0)
+    assert known.believed(6, world, predict=False) == [static, later.rect]
+    assert known.believed(6, world, predict=True) == [static, Rectangle(1, 2.5, 1.0, 3.5, 2.0)]
+    assert known.sightings == [later] and len(known) == 2
+
+
+def test_violations_count_against_where_moving_obstacles_really_are():
+    resolved = resolve(parse_scenario(MOVING_YAML))
+    # A robot standing at (5, 5.5) from iteration 0: the box (x from 2 + 0.5 k) covers it
+    # strictly at iterations 3 to 5 (x in (1, 3) and beyond until min_x reaches 5).
+    routes = [[(5.0, 5.5)] * 8]
+    inside = [k for k in range(8) if any(r.contains((5.0, 5.5))
+                                         for r in resolved.obstacles_at(k))]
+    assert inside == [3, 4, 5]
+    assert count_inside(routes, resolved.obstacles_at) == 3
+    assert count_inside(routes, resolved.obstacles) == 0       # the static truth alone
+    # Stepping from (5, 4) to (5, 7) at step 4 passes through the box where it is then.
+    assert count_crossings([[(5.0, 4.0)] * 4 + [(5.0, 7.0)]], resolved.obstacles_at) == 1

@@ -24,7 +24,11 @@ from swarm_route_world.scenario import (parse_scenario, PROFILES, resolve, Scena
                                         scenario_from_dict, ScenarioError)
 
 SAFE = {'swept_check': True, 'drift_fallback': True, 'robot_radius': 0.15,
-        'convergence': 'constriction', 'stagnation_escape': True, 'target_attraction': True}
+        'convergence': 'constriction', 'stagnation_escape': True, 'target_attraction': True,
+        'predict_motion': True}
+# The options that shape a step; predict_motion shapes what a robot believes of moving
+# obstacles (obstacle_map.ObstacleMap.believed), not the step itself.
+STEP_OPTIONS = tuple(SAFE)[:-1]
 
 
 def test_profiles_switch_every_option():
@@ -36,7 +40,8 @@ def test_profiles_switch_every_option():
     assert safe.with_profile('paper') == paper
     # Nothing else changes.
     fields = {'swept_check': False, 'drift_fallback': False, 'robot_radius': 0.0,
-              'convergence': 'none', 'stagnation_escape': False, 'target_attraction': False}
+              'convergence': 'none', 'stagnation_escape': False, 'target_attraction': False,
+              'predict_motion': False}
     assert safe.with_overrides(**fields) == paper
 
 
@@ -92,7 +97,8 @@ def test_cli_profile_option_applies_the_profile():
 def test_method_parameters_carry_the_options():
     params = method_parameters(Scenario().with_profile('safe'))
     assert (params.swept_check, params.drift_fallback, params.robot_radius, params.convergence,
-            params.stagnation_escape, params.target_attraction) == tuple(SAFE.values())
+            params.stagnation_escape, params.target_attraction) == tuple(
+                SAFE[key] for key in STEP_OPTIONS)
     assert method_parameters(Scenario()).is_paper
 
 

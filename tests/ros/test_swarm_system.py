@@ -113,6 +113,22 @@ def test_safe_profile_through_the_nodes_equals_headless(ros_domain_id, scenario_
     assert distributed.avoidance == headless.avoidance
 
 
+@pytest.mark.parametrize('profile, seed', [('paper', 1), ('safe', 2)])
+def test_moving_obstacles_through_the_nodes_equal_headless(ros_domain_id, profile, seed):
+    # The world moves the obstacles by the iteration of each sense request; robots relay
+    # their sightings through the coordinator, as the simulator's shared knowledge has it.
+    path = 'scenarios/hard/moving.yaml'
+    resolved = resolve(load_scenario(path).with_overrides(
+        robots=6, seed=seed, max_iterations=120).with_profile(profile))
+    headless = simulate(resolved)
+    assert any(a for steps in headless.avoidance for a in steps)   # obstacles met
+    distributed = run_swarm(resolved, path, True, log_dir='', domain_id=ros_domain_id)
+    assert distributed.iterations == headless.iterations
+    assert distributed.complete == headless.complete
+    assert distributed.routes == headless.routes
+    assert distributed.avoidance == headless.avoidance
+
+
 def test_a_dropped_robot_is_named_and_the_run_goes_on(ros_context):
     resolved = resolve(Scenario(robots=3, seed=1))
     specs = swarm_nodes(resolved, '', Deadlines(startup_s=30.0, step_s=0.5))

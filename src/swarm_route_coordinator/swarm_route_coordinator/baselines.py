@@ -28,7 +28,7 @@ from typing import Callable, Dict, List
 from swarm_route_robot.obstacle_map import ObstacleMap
 from swarm_route_robot.particle import Avoidance
 from swarm_route_robot.potential_field import field_step, FieldParameters
-from swarm_route_world.geometry import distance, Point, sense
+from swarm_route_world.geometry import distance, Point
 from swarm_route_world.scenario import resolve, ResolvedScenario, Scenario
 
 from .result import RunRecord
@@ -60,19 +60,19 @@ def simulate_potential_field(resolved: ResolvedScenario) -> RunRecord:
     positions: List[Point] = [(float(p[0]), float(p[1])) for p in resolved.starts]
     known = ObstacleMap()
     for position in positions:
-        known.add(sense(position, resolved.obstacles, scenario.sensor_range))
+        known.learn(*resolved.sense(position, 0))
     routes = [[position] for position in positions]
     avoidance: List[List[int]] = [[] for _ in positions]
     iteration = 0
     complete = all(distance(p, target) <= radius for p in positions)
     while not complete and iteration < scenario.max_iterations:
         iteration += 1
-        obstacles = known.known
+        obstacles = known.known   # moving ones where last seen: APF predicts nothing
         positions = [field_step(position, obstacles, positions[:i] + positions[i + 1:],
                                 params).position
                      for i, position in enumerate(positions)]
         for i, position in enumerate(positions):
-            known.add(sense(position, resolved.obstacles, scenario.sensor_range))
+            known.learn(*resolved.sense(position, iteration))
             routes[i].append(position)
             avoidance[i].append(int(Avoidance.NONE))
         complete = all(distance(p, target) <= radius for p in positions)

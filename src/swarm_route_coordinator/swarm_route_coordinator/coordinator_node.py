@@ -31,14 +31,14 @@ from typing import Dict, List
 
 from rclpy.node import Node
 from std_msgs.msg import Header
-from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
+from swarm_route_msgs.msg import Fault, Obstacle, RobotState, SwarmStatus
 from swarm_route_robot.broadcast_judge import BroadcastJudge
 from swarm_route_robot.node_parameters import (declare_method, declare_scenario_digest,
                                                declare_swarm_check)
 from swarm_route_robot.obstacle_map import ObstacleMap
 from swarm_route_robot.particle import ParticleState
-from swarm_route_world.conversions import point_to_msg, rectangles_to_msgs
-from swarm_route_world.geometry import Rectangle
+from swarm_route_world.conversions import (point_to_msg, rectangles_to_msgs, sighting_to_msg,
+                                           split_obstacles)
 from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDINATOR_NODE,
                                           FAULT_QOS, FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
                                           STATUS_TOPIC)
@@ -85,7 +85,7 @@ class CoordinatorNode(Node):
         self._faults: Dict[int, str] = {}              # robot id -> the fault it reported
         self._notes: List[str] = []                    # drops to report with the next status
         self.known = ObstacleMap()                     # every obstacle the swarm discovered
-        self._relay: List[Rectangle] = []              # discovered at k, sent in status k + 1
+        self._relay: List[Obstacle] = []               # discovered at k, sent in status k + 1
         self._began = self._phase_began = self.get_clock().now()
         self._status_pub = self.create_publisher(SwarmStatus, STATUS_TOPIC, LATCHED_QOS)
         self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
@@ -103,13 +103,15 @@ class CoordinatorNode(Node):
         """Check a broadcast; collect the states of the iteration in progress."""
         if self.finished:
             return
-        discovered = self.judge.credible(msg)
-        if discovered is None:
+        if self.judge.credible(msg) is None:
             return
         if msg.robot_id not in self.active or msg.iteration != self.iteration:
             return
         self._pending[msg.robot_id] = self.check.last_state(msg.robot_id)
-        self._relay += self.known.add(discovered)
+        if msg.discovered_obstacles:
+            static, sightings = self.known.learn(
+                *split_obstacles(msg.discovered_obstacles, msg.iteration))
+            self._relay += rectangles_to_msgs(static) + [sighting_to_msg(s) for s in sightings]
         self._advance_if_ready()
 
     def fault_callback(self, msg: Fault):
@@ -207,7 +209,7 @@ class CoordinatorNode(Node):
         if self.phase == SwarmStatus.PHASE_RUNNING:
             status.positions_x = [s.position[0] for s in states]
             status.positions_y = [s.position[1] for s in states]
-            status.discovered_obstacles = rectangles_to_msgs(self._relay)
+            status.discovered_obstacles = self._relay
             self._relay = []
         if states:
             position, fitness, robot = global_best(states)

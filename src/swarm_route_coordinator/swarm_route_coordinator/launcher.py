@@ -143,6 +143,7 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
     for robot, start in enumerate(resolved.starts):
         nodes.append(NodeSpec('swarm_route_robot', 'robot', f'robot_{robot}', {
             **rules, 'robot_id': robot, 'start': list(start), 'seed': s.seed,
+            'predict_motion': s.predict_motion,
             'startup_timeout_s': deadlines.startup_s,
             # A robot that cannot sense gives up (and says why) before its step is late.
             'sense_timeout_s': deadlines.step_s / (SENSE_RETRIES + 2),

@@ -21,7 +21,7 @@ which the robots never see directly.
 
 import heapq
 import math
-from typing import List, Sequence
+from typing import Callable, List, Sequence, Union
 
 from swarm_route_world.geometry import distance, Point, Rectangle
 
@@ -36,15 +36,36 @@ def longest_step(route: Sequence[Point]) -> float:
     return max((distance(a, b) for a, b in zip(route, route[1:])), default=0.0)
 
 
-def count_inside(routes: Sequence[Sequence[Point]], obstacles: Sequence[Rectangle]) -> int:
-    """Count route positions strictly inside a real obstacle, over all robots and steps."""
-    return sum(1 for route in routes for p in route if any(r.contains(p) for r in obstacles))
+# The real obstacles: all of them, or where they are at each iteration (moving obstacles).
+Truth = Union[Sequence[Rectangle], Callable[[int], Sequence[Rectangle]]]
 
 
-def count_crossings(routes: Sequence[Sequence[Point]], obstacles: Sequence[Rectangle]) -> int:
-    """Count route segments that pass through a real obstacle's interior."""
-    return sum(1 for route in routes for a, b in zip(route, route[1:])
-               if any(r.crossed_by(a, b) for r in obstacles))
+def _at(obstacles: Truth) -> Callable[[int], Sequence[Rectangle]]:
+    return obstacles if callable(obstacles) else (lambda iteration: obstacles)
+
+
+def count_inside(routes: Sequence[Sequence[Point]], obstacles: Truth) -> int:
+    """
+    Count route positions strictly inside a real obstacle, over all robots and steps.
+
+    ``obstacles`` is a sequence, or a function of the iteration for moving obstacles: the
+    position after step ``k`` counts against the obstacles at iteration ``k``.
+    """
+    at = _at(obstacles)
+    return sum(1 for route in routes for k, p in enumerate(route)
+               if any(r.contains(p) for r in at(k)))
+
+
+def count_crossings(routes: Sequence[Sequence[Point]], obstacles: Truth) -> int:
+    """
+    Count route segments that pass through a real obstacle's interior.
+
+    With a function of the iteration, step ``k``'s segment counts against the obstacles at
+    iteration ``k`` (where they are when the step ends).
+    """
+    at = _at(obstacles)
+    return sum(1 for route in routes for k, (a, b) in enumerate(zip(route, route[1:]), 1)
+               if any(r.crossed_by(a, b) for r in at(k)))
 
 
 def min_robot_distance(routes: Sequence[Sequence[Point]]) -> float:

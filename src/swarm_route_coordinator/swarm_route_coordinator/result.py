@@ -58,6 +58,8 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
     scenario = resolved.scenario
     radius = scenario.completion_radius
     obstacles = resolved.obstacles
+    # Ground truth over time: moving obstacles count where they are at each iteration.
+    truth = resolved.obstacles_at if resolved.moving else obstacles
     robots = []
     for robot_id, route in enumerate(record.routes):
         steps = record.avoidance[robot_id]
@@ -85,14 +87,18 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
         'target': list(scenario.target),
         'obstacles': [{'id': r.id, 'min': [r.min_x, r.min_y], 'max': [r.max_x, r.max_y]}
                       for r in obstacles],
+        'moving_obstacles': [{'id': m.id, 'min': [m.rect.min_x, m.rect.min_y],
+                              'max': [m.rect.max_x, m.rect.max_y],
+                              'velocity': list(m.velocity)} for m in resolved.moving],
         'robots': robots,
         'violations': {
-            'inside_obstacle': count_inside(record.routes, obstacles),
-            'segment_crossings': count_crossings(record.routes, obstacles),
+            'inside_obstacle': count_inside(record.routes, truth),
+            'segment_crossings': count_crossings(record.routes, truth),
             'min_robot_distance': None if math.isinf(min_distance) else min_distance,
         },
         'lower_bound_iterations': lower_bound_iterations(
             resolved.starts, scenario.target, radius, scenario.v_max),
+        # Among the static obstacles (moving ones have no fixed optimum).
         'optimal_path_length': [shortest_route_length(start, scenario.target, obstacles)
                                 for start in resolved.starts],
         'wall_time_s': record.wall_time_s,

@@ -16,7 +16,9 @@
 The headless simulator: the lock-step iteration in one loop over the pure functions.
 
 Pure module: standard library and numpy. What a robot knows at step ``k`` is what was
-sensed or broadcast up to step ``k - 1``, exactly as in the distributed system.
+sensed or broadcast up to step ``k - 1``, exactly as in the distributed system: static
+obstacles once found, moving ones by their latest sighting (where last seen, or where that
+sighting predicts them at ``k`` with the safe profile's ``predict_motion``).
 
 :func:`simulate` is the fast loop: the arithmetic of :func:`particle.step` written out
 over plain floats (the same IEEE operations in the same order, ``math.hypot`` included),
@@ -25,8 +27,9 @@ yields exactly the values of ``n`` calls of ``random()``), the circular drift by
 :func:`circular_drift` the robot node calls, and sensing only of obstacles not yet known.
 :func:`simulate_per_robot` is the plain loop over :func:`particle.step` and
 :func:`geometry.sense`, the reference the tests hold :func:`simulate` equal to, bit for bit.
-The fast loop is the paper's method only; a scenario with any safe-profile option on runs
-through :func:`simulate_per_robot` (the very steps the robot nodes take).
+The fast loop is the paper's method in a static world only; a scenario with any
+safe-profile option on, or with moving obstacles, runs through :func:`simulate_per_robot`
+(the very steps the robot nodes take).
 """
 
 import math
@@ -38,7 +41,6 @@ from swarm_route_robot.obstacle_map import ObstacleMap
 from swarm_route_robot.particle import (Avoidance, initial_state, MethodParameters,
                                         ParticleState, robot_generator, step)
 from swarm_route_robot.pso import CLAMP_NORM
-from swarm_route_world.geometry import sense
 from swarm_route_world.scenario import ResolvedScenario, Scenario
 
 from .result import RunRecord
@@ -78,7 +80,7 @@ def simulate_per_robot(resolved: ResolvedScenario) -> RunRecord:
                                    for i, start in enumerate(resolved.starts)]
     known = ObstacleMap()
     for state in states:
-        known.add(sense(state.position, resolved.obstacles, scenario.sensor_range))
+        known.learn(*resolved.sense(state.position, 0))
     routes = [[state.position] for state in states]
     avoidance: List[List[int]] = [[] for _ in states]
     iteration = 0
@@ -86,14 +88,14 @@ def simulate_per_robot(resolved: ResolvedScenario) -> RunRecord:
     while not complete and iteration < scenario.max_iterations:
         iteration += 1
         best, _, _ = global_best(states)
-        obstacles = known.known
+        obstacles = known.believed(iteration, scenario.world, scenario.predict_motion)
         # Every robot steps from the iteration k-1 positions of its peers (lock-step).
         positions = [state.position for state in states]
         states = [step(state, best, obstacles, params, generators[i],
                        peers=positions[:i] + positions[i + 1:])[0]
                   for i, state in enumerate(states)]
         for state in states:
-            known.add(sense(state.position, resolved.obstacles, scenario.sensor_range))
+            known.learn(*resolved.sense(state.position, iteration))
             routes[state.robot_id].append(state.position)
             avoidance[state.robot_id].append(int(state.avoidance))
         complete = is_complete(states, radius)
@@ -107,9 +109,10 @@ def simulate(resolved: ResolvedScenario) -> RunRecord:
     Run the scenario to completion or ``max_iterations`` and record every route.
 
     Gives exactly the routes of :func:`simulate_per_robot` (and of the nodes), faster; a
-    scenario with safe-profile options is left to :func:`simulate_per_robot`.
+    scenario with safe-profile options or moving obstacles is left to
+    :func:`simulate_per_robot`.
     """
-    if not resolved.scenario.is_paper:
+    if not resolved.scenario.is_paper or resolved.moving:
         return simulate_per_robot(resolved)
     began = time.perf_counter()
     scenario = resolved.scenario

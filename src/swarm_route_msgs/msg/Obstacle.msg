@@ -11,3 +11,7 @@ uint32 id
 # Order: (min x, min y), (max x, min y), (max x, max y), (min x, max y), i.e.
 # counter-clockwise starting from the lower-left corner.
 geometry_msgs/Point[4] corners
+
+# Velocity of a moving obstacle where the corners place it [units/iteration]; zero for a
+# static one. A moving obstacle is shared each time it is seen, with where it is then.
+geometry_msgs/Vector3 velocity

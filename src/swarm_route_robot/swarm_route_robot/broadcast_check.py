@@ -76,6 +76,7 @@ class Claim:
 
     state: ParticleState
     obstacles: Tuple[Tuple[int, Tuple[Point, ...]], ...] = ()
+    velocities: Tuple[Point, ...] = ()   # per obstacle; empty: all static
 
 
 def claim_of(msg) -> Claim:
@@ -94,7 +95,10 @@ def claim_of(msg) -> Claim:
         avoidance=int(msg.avoidance))
     obstacles = tuple((int(o.id), tuple(xy(c) for c in o.corners))
                       for o in msg.discovered_obstacles)
-    return Claim(state, obstacles)
+    velocities = tuple(xy(o.velocity) for o in msg.discovered_obstacles)
+    if not any(v != (0.0, 0.0) for v in velocities):
+        velocities = ()
+    return Claim(state, obstacles, velocities)
 
 
 @dataclass
@@ -129,7 +133,8 @@ class BroadcastCheck:
                              f'{PAPER_MOVES}, {BOUNDED_MOVES}, {FREE_DRIFTS}')
         self.profile_moves = profile_moves
         self.starts = list(starts) if starts else None
-        self.obstacles: Dict[int, Rectangle] = {}
+        self.obstacles: Dict[int, Rectangle] = {}       # moving ones: the latest sighting
+        self._moving: Dict[int, List[Rectangle]] = {}  # every sighting of a moving one
         self._history: Dict[int, _History] = {}
 
     def learn(self, obstacles: Sequence[Rectangle]) -> None:
@@ -167,7 +172,8 @@ class BroadcastCheck:
             rects = [rectangle_from_corners(i, corners) for i, corners in claim.obstacles]
         except ValueError:
             return NOT_RECTANGLE, []
-        if any(r.id in self.obstacles and self.obstacles[r.id] != r for r in rects):
+        moving = [v != (0.0, 0.0) for v in claim.velocities] or [False] * len(rects)
+        if any(self._conflicts(r, m) for r, m in zip(rects, moving)):
             return OBSTACLE_CONFLICT, []
         if not self._close(s.fitness, distance(s.position, self.target)):
             return FITNESS_MISMATCH, []
@@ -185,7 +191,23 @@ class BroadcastCheck:
         if reason is not None:
             return reason, []
         self._record(history, claim, rects)
+        for rect, is_moving in zip(rects, moving):
+            if is_moving:
+                self.obstacles[rect.id] = rect
+                self._moving.setdefault(rect.id, []).append(rect)
         return None, rects
+
+    def _conflicts(self, rect: Rectangle, moving: bool) -> bool:
+        """Tell whether ``rect`` contradicts what is known under its id."""
+        known = self.obstacles.get(rect.id)
+        if known is None:
+            return False
+        if (rect.id in self._moving) != moving:
+            return True   # a static obstacle that moves, or a moving one that stopped
+        if moving:        # it may be elsewhere now, but not of another size
+            return not (self._close(rect.max_x - rect.min_x, known.max_x - known.min_x)
+                        and self._close(rect.max_y - rect.min_y, known.max_y - known.min_y))
+        return known != rect
 
     def _check_start(self, s: ParticleState) -> Optional[str]:
         if self.starts is not None and s.position != tuple(self.starts[s.robot_id]):
@@ -199,7 +221,8 @@ class BroadcastCheck:
         if after.avoidance == Avoidance.DRIFT and self.profile_moves == FREE_DRIFTS:
             return None
         if after.avoidance == Avoidance.DRIFT and self.profile_moves == PAPER_MOVES:
-            for rect in self.obstacles.values():
+            sighted = [rect for rects in self._moving.values() for rect in rects]
+            for rect in list(self.obstacles.values()) + sighted:
                 for corner in rect.corners:
                     radius = distance(before.position, corner)
                     if (self._close(distance(after.position, corner), radius)

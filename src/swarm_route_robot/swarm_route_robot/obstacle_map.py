@@ -15,12 +15,15 @@
 """
 What a robot knows of the unknown space: the obstacles it sensed or heard of.
 
-Pure module: standard library only.
+Pure module: standard library only (and the world package's pure geometry). A static
+obstacle is learnt once, by id. A moving one is known by its latest sighting (where it was,
+its velocity, and the iteration it was seen then): a newer sighting replaces an older one.
 """
 
-from typing import Dict, Iterable, List
+from typing import Dict, Iterable, List, Tuple
 
-from swarm_route_world.geometry import Rectangle
+from swarm_route_world.geometry import Rectangle, World
+from swarm_route_world.moving import Sighting
 
 
 class ObstacleMap:
@@ -29,24 +32,64 @@ class ObstacleMap:
     def __init__(self):
         """Start knowing nothing: the space is unknown."""
         self._known: Dict[int, Rectangle] = {}
+        self._sightings: Dict[int, Sighting] = {}
         self._snapshot: List[Rectangle] = []
 
     def add(self, obstacles: Iterable[Rectangle]) -> List[Rectangle]:
-        """Learn ``obstacles``; return the ones that were new."""
+        """Learn static ``obstacles``; return the ones that were new."""
         new = []
         for rect in obstacles:
             if rect.id not in self._known:
                 self._known[rect.id] = rect
                 new.append(rect)
         if new:
-            self._snapshot = sorted(self._known.values(), key=lambda rect: rect.id)
+            self._refresh()
         return new
+
+    def see(self, sightings: Iterable[Sighting]) -> List[Sighting]:
+        """Learn moving obstacles' sightings; return those newer than what was known."""
+        newer = []
+        for sighting in sightings:
+            known = self._sightings.get(sighting.id)
+            if known is None or sighting.iteration > known.iteration:
+                self._sightings[sighting.id] = sighting
+                newer.append(sighting)
+        if newer:
+            self._refresh()
+        return newer
+
+    def learn(self, static: Iterable[Rectangle],
+              sightings: Iterable[Sighting]) -> Tuple[List[Rectangle], List[Sighting]]:
+        """Learn what one sensing (or one message) reported; return what was news."""
+        return self.add(static), self.see(sightings)
+
+    def _refresh(self) -> None:
+        rects = list(self._known.values()) + [s.rect for s in self._sightings.values()]
+        self._snapshot = sorted(rects, key=lambda rect: rect.id)
 
     @property
     def known(self) -> List[Rectangle]:
-        """Return the known obstacles by id (a list shared until the next change)."""
+        """Return the known obstacles by id, moving ones where last seen (shared list)."""
         return self._snapshot
+
+    @property
+    def sightings(self) -> List[Sighting]:
+        """Return the latest sighting of every moving obstacle known, by id."""
+        return [self._sightings[i] for i in sorted(self._sightings)]
+
+    def believed(self, iteration: int, world: World, predict: bool) -> List[Rectangle]:
+        """
+        Return the obstacles as a robot stepping to ``iteration`` takes them.
+
+        Static ones are where they are; moving ones where last seen (the paper's robots
+        know nothing of motion) or, with ``predict``, where their sightings say they will be
+        at ``iteration``.
+        """
+        if not predict or not self._sightings:
+            return self._snapshot
+        moved = {s.id: s.predicted(iteration, world) for s in self._sightings.values()}
+        return [moved.get(rect.id, rect) for rect in self._snapshot]
 
     def __len__(self) -> int:
         """Return how many obstacles are known."""
-        return len(self._known)
+        return len(self._known) + len(self._sightings)

@@ -34,7 +34,7 @@ from rclpy.node import Node
 from std_msgs.msg import Header
 from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_msgs.srv import Sense
-from swarm_route_world.conversions import msg_to_point, msg_to_rectangle, point_to_msg
+from swarm_route_world.conversions import msg_to_point, point_to_msg, split_obstacles
 from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_QOS,
                                           FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
                                           robot_namespace, ROBOT_NODE,
@@ -76,6 +76,10 @@ class RobotNode(Node):
                        'fault injection for tests: share of own broadcasts not sent [-]',
                        0.0, 1.0)
         self.params = declare_method(self)
+        self.predict_motion = declare(
+            self, 'predict_motion', False,
+            'safe: take moving obstacles where their last sighting says they will be at the '
+            "step's end, not where they were seen [-]")
         self.robot_count = declare_robot_count(self)
         self.scenario_digest = declare_scenario_digest(self)
         require(len(start) == 2 and self.params.world.contains(tuple(start)), 'start',
@@ -178,10 +182,11 @@ class RobotNode(Node):
             reason = 'no response' if response is None else response.error_msg
             self._fail(f'sensing failed at iteration {self.state.iteration}: {reason}')
             return
-        discovered = self.known.add(msg_to_rectangle(m) for m in response.obstacles)
+        discovered, seen = self.known.learn(
+            *split_obstacles(response.obstacles, self.state.iteration))
         header = Header(stamp=self.get_clock().now().to_msg(), frame_id=FRAME_ID)
         msg = state_to_msg(self.state, header, discovered,
-                           self.state.fitness <= self.params.completion_radius)
+                           self.state.fitness <= self.params.completion_radius, seen)
         self._sent[self.state.iteration] = msg
         if self._loss and self._loss_rng.random() < self._loss:
             self.get_logger().warning(f'fault injection: broadcast of iteration '
@@ -225,7 +230,8 @@ class RobotNode(Node):
             self._fail(f'dropped from the swarm at iteration {msg.iteration}: {msg.reason}')
             return
         # What the swarm discovered at iteration - 1; known ids (our own finds) are skipped.
-        self.known.add(msg_to_rectangle(m) for m in msg.discovered_obstacles)
+        if msg.discovered_obstacles:
+            self.known.learn(*split_obstacles(msg.discovered_obstacles, msg.iteration - 1))
         self._try_step()
 
     def _try_step(self):
@@ -240,7 +246,9 @@ class RobotNode(Node):
             peers = [(x, y) for robot, x, y in zip(status.active_robots, status.positions_x,
                                                    status.positions_y)
                      if robot != self.robot_id]
-        self.state, _ = step(self.state, msg_to_point(status.global_best), self.known.known,
+        obstacles = self.known.believed(status.iteration, self.params.world,
+                                        self.predict_motion)
+        self.state, _ = step(self.state, msg_to_point(status.global_best), obstacles,
                              self.params, self._rng, peers=peers)
         self._sense()
 

@@ -14,12 +14,13 @@
 
 """Adapters between the world's pure records and ``swarm_route_msgs`` / geometry messages."""
 
-from typing import Iterable, List
+from typing import Iterable, List, Tuple
 
-from geometry_msgs.msg import Point as PointMsg
+from geometry_msgs.msg import Point as PointMsg, Vector3
 from swarm_route_msgs.msg import Obstacle
 
 from .geometry import Point, Rectangle
+from .moving import Sighting
 from .rectangles import rectangle_from_corners
 
 
@@ -36,6 +37,31 @@ def msg_to_point(msg) -> Point:
 def rectangle_to_msg(rect: Rectangle) -> Obstacle:
     """Return the Obstacle message of ``rect``: its id and four corners."""
     return Obstacle(id=rect.id, corners=[point_to_msg(c) for c in rect.corners])
+
+
+def sighting_to_msg(sighting: Sighting) -> Obstacle:
+    """Return the Obstacle message of a moving obstacle's sighting, with its velocity."""
+    msg = rectangle_to_msg(sighting.rect)
+    msg.velocity = Vector3(x=float(sighting.velocity[0]), y=float(sighting.velocity[1]))
+    return msg
+
+
+def is_moving(msg: Obstacle) -> bool:
+    """Return True if an Obstacle message is a moving obstacle's (its velocity is not 0)."""
+    return msg.velocity.x != 0.0 or msg.velocity.y != 0.0
+
+
+def split_obstacles(msgs: Iterable[Obstacle],
+                    iteration: int) -> Tuple[List[Rectangle], List[Sighting]]:
+    """Return the static rectangles and the moving sightings (seen at ``iteration``)."""
+    static, sightings = [], []
+    for msg in msgs:
+        if is_moving(msg):
+            sightings.append(Sighting(msg_to_rectangle(msg), msg_to_point(msg.velocity),
+                                      iteration))
+        else:
+            static.append(msg_to_rectangle(msg))
+    return static, sightings
 
 
 def msg_to_rectangle(msg: Obstacle) -> Rectangle:

@@ -23,7 +23,7 @@ route is a ``nav_msgs/Path`` on ``/robot_<id>/path``. Everything is in the frame
 (:data:`~swarm_route_world.interfaces.FRAME_ID`); the plane is z = 0.
 """
 
-from typing import Collection, Mapping, Sequence
+from typing import Collection, Mapping, Optional, Sequence
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Point as PointMsg, Pose, PoseStamped, Quaternion, Vector3
@@ -83,18 +83,21 @@ def obstacle_markers(obstacles: Sequence[Rectangle], discovered: Collection[int]
 
 
 def scene_markers(resolved: ResolvedScenario, discovered: Collection[int],
-                  positions: Mapping[int, Point], stamp: Time) -> MarkerArray:
+                  positions: Mapping[int, Point], stamp: Time,
+                  obstacles: Optional[Sequence[Rectangle]] = None) -> MarkerArray:
     """
     Return the whole scene: obstacles, target, completion disk, start region and robots.
 
-    ``discovered`` holds the ids of the obstacles some robot has broadcast; ``positions``
-    maps a robot id to its latest position [units]. The array opens with a DELETEALL so that
+    ``discovered`` holds the ids of the obstacles some robot has sensed; ``positions`` maps a
+    robot id to its latest position [units]; ``obstacles`` are where every obstacle is now
+    (default: the resolved scenario's static ones). The array opens with a DELETEALL so that
     a viewer drops whatever an earlier world drew.
     """
     s = resolved.scenario
     header = Header(stamp=stamp, frame_id=FRAME_ID)
     markers = [Marker(header=header, action=Marker.DELETEALL)]
-    markers += obstacle_markers(resolved.obstacles, discovered, header)
+    markers += obstacle_markers(resolved.obstacles if obstacles is None else obstacles,
+                                discovered, header)
     markers.append(_marker('target', 0, Marker.SPHERE, header, _pose(s.target),
                            Vector3(x=0.4, y=0.4, z=0.4), TARGET_COLOUR))
     diameter = 2 * s.completion_radius

@@ -55,7 +55,7 @@ class MovingObstacle:
 
     @property
     def id(self) -> int:  # noqa: A003, the paper and the messages call it id
-        """Return the obstacle's id (its rectangle's)."""
+        """Return the obstacle's identifier, its rectangle's."""
         return self.rect.id
 
     def state_at(self, iteration: int, world: World) -> Tuple[Rectangle, Point]:
@@ -77,3 +77,34 @@ def obstacles_at(static: Sequence[Rectangle], moving: Sequence[MovingObstacle],
     if not moving:
         return tuple(static)
     return tuple(static) + tuple(m.at(iteration, world) for m in moving)
+
+
+@dataclass(frozen=True)
+class Sighting:
+    """A moving obstacle as a robot saw it: its rectangle and velocity at ``iteration``."""
+
+    rect: Rectangle
+    velocity: Point
+    iteration: int
+
+    @property
+    def id(self) -> int:  # noqa: A003, the paper and the messages call it id
+        """Return the obstacle's id."""
+        return self.rect.id
+
+    def predicted(self, iteration: int, world: World) -> Rectangle:
+        """
+        Return where the obstacle will be at ``iteration`` by its motion model.
+
+        The motion is known (constant velocity, bouncing off the world's edges), so the
+        prediction from a sighting is exact as long as nothing else moves the obstacle.
+        """
+        if iteration == self.iteration:
+            return self.rect
+        return MovingObstacle(self.rect, self.velocity).at(iteration - self.iteration, world)
+
+
+def sightings_at(moving: Sequence[MovingObstacle], iteration: int,
+                 world: World) -> Tuple[Sighting, ...]:
+    """Return every moving obstacle as it would be seen at ``iteration``."""
+    return tuple(Sighting(*m.state_at(iteration, world), iteration) for m in moving)

@@ -25,12 +25,13 @@ from dataclasses import asdict, dataclass, field, replace
 import hashlib
 import json
 import math
-from typing import Any, Dict, Mapping, Optional, Tuple
+from typing import Any, Dict, List, Mapping, Optional, Tuple
 
 import numpy as np
 import yaml
 
-from .geometry import Point, Rectangle, World
+from .geometry import Point, Rectangle, sense, World
+from .moving import MovingObstacle, obstacles_at, Sighting, sightings_at
 
 # Independent random streams of one scenario seed. Robot ``i`` uses ``[seed, i]``; these sit
 # far above any robot id so the streams never collide.
@@ -58,9 +59,11 @@ class Scenario:
     Everything that defines a run, with the paper's setup as the defaults.
 
     Lengths are in world units, angles in degrees, ``max_iterations`` in PSO steps.
-    ``random_obstacles`` is ``(count, width, height)``. The fields from ``swept_check`` to
-    ``target_attraction`` are the safe profile's options (YAML section ``safety``); their
-    defaults are the paper's method.
+    ``random_obstacles`` is ``(count, width, height)``. ``moving_obstacles`` are where they
+    are at iteration 0 with their velocity [units/iteration] (their ids here are their
+    indices; :func:`resolve` numbers them after the static ones). The fields from
+    ``swept_check`` to ``predict_motion`` are the safe profile's options (YAML section
+    ``safety``); their defaults are the paper's method.
     """
 
     width: float = 20.0
@@ -72,6 +75,7 @@ class Scenario:
     sensor_range: float = 2.0
     obstacles: Tuple[Rectangle, ...] = ()
     random_obstacles: Tuple[int, float, float] = (4, 2.0, 2.0)
+    moving_obstacles: Tuple[MovingObstacle, ...] = ()
     inertia: float = 1.0
     correction_factor: float = 2.0
     velocity_clamp: str = 'norm'
@@ -83,6 +87,7 @@ class Scenario:
     convergence: str = 'none'
     stagnation_escape: bool = False
     target_attraction: bool = False
+    predict_motion: bool = False
     max_iterations: int = 500
     seed: int = 1
     source: str = field(default='<paper defaults>', compare=False)
@@ -142,6 +147,28 @@ class ResolvedScenario:
     scenario: Scenario
     obstacles: Tuple[Rectangle, ...]
     starts: Tuple[Point, ...]
+    moving: Tuple[MovingObstacle, ...] = ()
+
+    def obstacles_at(self, iteration: int) -> Tuple[Rectangle, ...]:
+        """Return every obstacle where it is at ``iteration``: the static, then the moving."""
+        return obstacles_at(self.obstacles, self.moving, iteration, self.scenario.world)
+
+    def sense(self, position: Point,
+              iteration: int) -> Tuple[List[Rectangle], List[Sighting]]:
+        """
+        Return what a robot at ``position`` senses at ``iteration``.
+
+        The static obstacles within the sensor range, and the moving ones within it where
+        they are then, as sightings (with their velocity).
+        """
+        reach = self.scenario.sensor_range
+        static = sense(position, self.obstacles, reach)
+        if not self.moving:
+            return static, []
+        world = self.scenario.world
+        seen = [s for s in sightings_at(self.moving, iteration, world)
+                if s.rect.distance_to(position) <= reach]
+        return static, seen
 
     def to_dict(self) -> Dict[str, Any]:
         """Return the resolved scenario in the YAML format, with explicit obstacles."""
@@ -165,6 +192,8 @@ class ResolvedScenario:
         if not s.is_paper:
             # Only then: a paper-profile scenario keeps the digest it had before the section.
             data['safety'] = s.safety_options
+        if self.moving:
+            data['moving_obstacles'] = [_moving_dict(m) for m in self.moving]
         return data
 
     def digest(self) -> str:
@@ -234,6 +263,21 @@ def _validate(s: Scenario) -> None:
         if _covers(rect, start_region):
             _fail(s, 'start_region', f'lies entirely inside obstacle {rect.id}, no robot fits',
                   {'min': list(s.start_min), 'max': list(s.start_max)})
+    for moving in s.moving_obstacles:
+        key = f'moving_obstacles[{moving.id}]'
+        rect = moving.rect
+        if not world.contains_rectangle(rect):
+            _fail(s, key, 'lies (partly) outside the world', _moving_dict(moving))
+        if not all(abs(v) <= s.sensor_range for v in moving.velocity):
+            _fail(s, f'{key}.velocity', 'must not exceed the sensor range per iteration in '
+                  'either axis', list(moving.velocity))
+        if rect.contains(s.target):
+            _fail(s, 'target', f'lies inside moving obstacle {moving.id} at iteration 0',
+                  list(s.target))
+        if _covers(rect, start_region):
+            _fail(s, 'start_region', f'lies entirely inside moving obstacle {moving.id} at '
+                  'iteration 0, no robot fits',
+                  {'min': list(s.start_min), 'max': list(s.start_max)})
 
 
 def _covers(rect: Rectangle, region: Tuple[Point, Point]) -> bool:
@@ -245,6 +289,10 @@ def _rect_dict(rect: Rectangle) -> Dict[str, list]:
     return {'min': [rect.min_x, rect.min_y], 'max': [rect.max_x, rect.max_y]}
 
 
+def _moving_dict(moving: MovingObstacle) -> Dict[str, list]:
+    return {**_rect_dict(moving.rect), 'velocity': list(moving.velocity)}
+
+
 # ---------------------------------------------------------------- resolution
 
 def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
@@ -252,15 +300,18 @@ def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
     Place the random obstacles and the robots for ``seed`` (default: the scenario's).
 
     Random obstacles are uniform inside the world, overlapping neither each other, the
-    explicit obstacles, the start region, nor the completion disk around the target. Start
-    positions are uniform in the start region and never strictly inside an obstacle; with a
-    robot radius ``r > 0`` also at least ``r`` from every obstacle and ``2 r`` from the
-    robots placed before (for ``r = 0`` the draws are exactly the paper profile's).
+    explicit obstacles, the moving ones at iteration 0, the start region, nor the completion
+    disk around the target. Start positions are uniform in the start region and never
+    strictly inside an obstacle (moving ones where they are at iteration 0); with a robot
+    radius ``r > 0`` also at least ``r`` from every obstacle and ``2 r`` from the robots
+    placed before (for ``r = 0`` the draws are exactly the paper profile's). The moving
+    obstacles are numbered after the static ones.
     """
     if seed is not None and seed != scenario.seed:
         scenario = replace(scenario, seed=seed)
     seed = scenario.seed
     obstacles = list(scenario.obstacles)
+    moving_at_start = [m.rect for m in scenario.moving_obstacles]
     rng = np.random.default_rng([seed, OBSTACLE_STREAM])
     count, size_x, size_y = scenario.random_obstacles
     start_zone = Rectangle(-1, scenario.start_min[0], scenario.start_min[1],
@@ -274,7 +325,8 @@ def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
                              float(x + size_x), float(y + size_y))
             if (not rect.overlaps(start_zone)
                     and rect.distance_to(scenario.target) > scenario.completion_radius
-                    and not any(rect.overlaps(other) for other in obstacles)):
+                    and not any(rect.overlaps(other) for other in obstacles)
+                    and not any(rect.overlaps(other) for other in moving_at_start)):
                 obstacles.append(rect)
                 break
         else:
@@ -283,6 +335,9 @@ def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
                 f'{len(obstacles) - len(scenario.obstacles) + 1} of {count} '
                 f'({size_x} x {size_y}) in {PLACEMENT_TRIES} tries with seed {seed}; '
                 f'use fewer or smaller obstacles (got {count})')
+    moving = tuple(MovingObstacle(replace(m.rect, id=len(obstacles) + index), m.velocity)
+                   for index, m in enumerate(scenario.moving_obstacles))
+    blocking = obstacles + [m.rect for m in moving]
     rng = np.random.default_rng([seed, START_STREAM])
     starts: list = []
     radius = scenario.robot_radius
@@ -290,10 +345,10 @@ def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
         for _ in range(PLACEMENT_TRIES):
             point = (float(rng.uniform(scenario.start_min[0], scenario.start_max[0])),
                      float(rng.uniform(scenario.start_min[1], scenario.start_max[1])))
-            if any(rect.contains(point) for rect in obstacles):
+            if any(rect.contains(point) for rect in blocking):
                 continue
             if radius > 0 and (
-                    any(rect.distance_to(point) < radius for rect in obstacles)
+                    any(rect.distance_to(point) < radius for rect in blocking)
                     or any(math.dist(point, other) < 2.0 * radius for other in starts)):
                 continue
             starts.append(point)
@@ -303,13 +358,14 @@ def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
                 f'{scenario.source}: start_region: no free start position for robot {robot} '
                 f'in {PLACEMENT_TRIES} tries (got min {list(scenario.start_min)}, '
                 f'max {list(scenario.start_max)})')
-    return ResolvedScenario(scenario, tuple(obstacles), tuple(starts))
+    return ResolvedScenario(scenario, tuple(obstacles), tuple(starts), moving)
 
 
 # ---------------------------------------------------------------- YAML
 
 _TOP_KEYS = ('world', 'target', 'start_region', 'robots', 'sensor_range', 'obstacles',
-             'random_obstacles', 'pso', 'drift', 'safety', 'max_iterations', 'seed')
+             'random_obstacles', 'moving_obstacles', 'pso', 'drift', 'safety',
+             'max_iterations', 'seed')
 # The plain values: (YAML section or None for the top level, key, Scenario field, kind).
 _FIELDS = (
     ('world', 'width', 'width', 'number'),
@@ -330,6 +386,7 @@ _FIELDS = (
     ('safety', 'convergence', 'convergence', 'string'),
     ('safety', 'stagnation_escape', 'stagnation_escape', 'boolean'),
     ('safety', 'target_attraction', 'target_attraction', 'boolean'),
+    ('safety', 'predict_motion', 'predict_motion', 'boolean'),
     (None, 'max_iterations', 'max_iterations', 'integer'),
     (None, 'seed', 'seed', 'integer'),
 )
@@ -346,10 +403,11 @@ _SAFETY_KEYS = tuple((key, name) for section, key, name, _ in _FIELDS if section
 # Each profile's safety options, by YAML key.
 PROFILE_OPTIONS: Dict[str, Dict[str, Any]] = {
     'paper': {'swept_check': False, 'drift_fallback': False, 'robot_radius': 0.0,
-              'convergence': 'none', 'stagnation_escape': False, 'target_attraction': False},
+              'convergence': 'none', 'stagnation_escape': False, 'target_attraction': False,
+              'predict_motion': False},
     'safe': {'swept_check': True, 'drift_fallback': True, 'robot_radius': SAFE_ROBOT_RADIUS,
              'convergence': 'constriction', 'stagnation_escape': True,
-             'target_attraction': True},
+             'target_attraction': True, 'predict_motion': True},
 }
 
 
@@ -395,6 +453,8 @@ def scenario_from_dict(data: Mapping[str, Any], source: str = '<dict>') -> Scena
             values[name] = getattr(reader, kind)(where, mapping[key])
     if 'obstacles' in data:
         values['obstacles'] = reader.obstacles(data['obstacles'])
+    if 'moving_obstacles' in data:
+        values['moving_obstacles'] = reader.moving_obstacles(data['moving_obstacles'])
     if 'random_obstacles' in data:
         spec = data['random_obstacles']
         count = reader.integer('random_obstacles.count', spec.get('count', 4))
@@ -454,25 +514,38 @@ class _Reader:
             self.fail(key, 'must be a list of two numbers [x, y]', value)
         return (self.number(key, value[0]), self.number(key, value[1]))
 
-    def obstacles(self, value: Any) -> Tuple[Rectangle, ...]:
+    def obstacles(self, value: Any, key: str = 'obstacles',
+                  extra: Tuple[str, ...] = ()) -> Tuple[Rectangle, ...]:
         if not isinstance(value, list):
-            self.fail('obstacles', 'must be a list of {min: [x, y], max: [x, y]}', value)
+            self.fail(key, 'must be a list of {min: [x, y], max: [x, y]'
+                      + ''.join(f', {k}: [x, y]' for k in extra) + '}', value)
         rects = []
         for index, item in enumerate(value):
-            key = f'obstacles[{index}]'
-            self.check_keys(key, self.mapping(key, item), ('min', 'max'))
+            where = f'{key}[{index}]'
+            self.check_keys(where, self.mapping(where, item), ('min', 'max') + extra)
             if 'min' not in item or 'max' not in item:
-                self.fail(key, 'needs both min and max', item)
-            low = self.point(f'{key}.min', item['min'])
-            high = self.point(f'{key}.max', item['max'])
+                self.fail(where, 'needs both min and max', item)
+            low = self.point(f'{where}.min', item['min'])
+            high = self.point(f'{where}.max', item['max'])
             if not (high[0] > low[0] and high[1] > low[1]):
-                self.fail(key, 'max must exceed min in both axes (positive size)', item)
+                self.fail(where, 'max must exceed min in both axes (positive size)', item)
             rects.append(Rectangle(index, low[0], low[1], high[0], high[1]))
         return tuple(rects)
+
+    def moving_obstacles(self, value: Any) -> Tuple[MovingObstacle, ...]:
+        rects = self.obstacles(value, 'moving_obstacles', ('velocity',))
+        moving = []
+        for index, (rect, item) in enumerate(zip(rects, value)):
+            key = f'moving_obstacles[{index}].velocity'
+            if 'velocity' not in item:
+                self.fail(f'moving_obstacles[{index}]', 'needs a velocity [vx, vy]', item)
+            moving.append(MovingObstacle(rect, self.point(key, item['velocity'])))
+        return tuple(moving)
 
 
 def scenario_summary(scenario: Scenario) -> Dict[str, Any]:
     """Return the scenario's fields as plain data (for logs and JSON)."""
     data = asdict(scenario)
     data['obstacles'] = [_rect_dict(rect) for rect in scenario.obstacles]
+    data['moving_obstacles'] = [_moving_dict(m) for m in scenario.moving_obstacles]
     return data

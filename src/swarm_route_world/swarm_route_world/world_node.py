@@ -37,12 +37,13 @@ from swarm_route_msgs.msg import ObstacleArray
 from swarm_route_msgs.srv import Sense
 from visualization_msgs.msg import MarkerArray
 
-from .conversions import msg_to_point, rectangles_to_msgs
-from .geometry import Point, Rectangle, sense
+from .conversions import msg_to_point, rectangles_to_msgs, sighting_to_msg
+from .geometry import Point, Rectangle
 from .interfaces import (FRAME_ID, LATCHED_QOS, MARKERS_TOPIC, OBSTACLES_TOPIC,
                          robot_path_topic, robot_sense_service, SENSE_QOS, SENSE_SERVICE,
                          WORLD_NODE)
 from .markers import route_path, route_pose, scene_markers
+from .moving import sightings_at
 from .node_main import run_node
 from .parameters import declare, ParameterError
 from .scenario import load_scenario, resolve, ResolvedScenario, Scenario, ScenarioError
@@ -77,6 +78,8 @@ class WorldNode(Node):
         self.scenario = self.resolved.scenario
         self.violations = {'inside_obstacle': 0, 'segment_crossings': 0}
         self._last_position: Dict[int, Point] = {}
+        self._iteration = 0             # the latest iteration sensed (moving obstacles)
+        self._truth_changed = False
         self._discovered: Set[int] = set()
         # Per robot: positions and poses by iteration as they arrive, the contiguous route.
         self._positions: Dict[int, Dict[int, Point]] = {r: {} for r in range(self.scenario.robots)}
@@ -96,8 +99,7 @@ class WorldNode(Node):
                 lambda request, response, robot=robot: self.sense_callback(request, response,
                                                                            robot),
                 qos_profile=SENSE_QOS)
-        self._obstacles_pub.publish(ObstacleArray(
-            header=self._header(), obstacles=rectangles_to_msgs(self.resolved.obstacles)))
+        self._publish_truth()
         self.draw_callback()
         self.create_timer(DRAW_PERIOD_S, self.draw_callback)
         self.get_logger().info(
@@ -107,6 +109,19 @@ class WorldNode(Node):
 
     def _header(self) -> Header:
         return Header(stamp=self.get_clock().now().to_msg(), frame_id=FRAME_ID)
+
+    def _truth(self, iteration: int):
+        """Return every obstacle where it really is at ``iteration``."""
+        return self.resolved.obstacles_at(iteration) if self.resolved.moving \
+            else self.resolved.obstacles
+
+    def _publish_truth(self) -> None:
+        """Publish the ground truth: static obstacles, moving ones where they are now."""
+        sightings = sightings_at(self.resolved.moving, self._iteration, self.scenario.world)
+        self._obstacles_pub.publish(ObstacleArray(
+            header=self._header(),
+            obstacles=rectangles_to_msgs(self.resolved.obstacles)
+            + [sighting_to_msg(s) for s in sightings]))
 
     def sense_callback(self, request: Sense.Request, response: Sense.Response,
                        robot_service: Optional[int] = None):
@@ -125,11 +140,13 @@ class WorldNode(Node):
                 f'({before[0]:.3f}, {before[1]:.3f}), this request is from '
                 f'({position[0]:.3f}, {position[1]:.3f}); robot ids must be unique')
             return response
-        sensed = sense(position, self.resolved.obstacles, self.scenario.sensor_range)
+        static, sightings = self.resolved.sense(position, iteration)
         if before is None:   # not a retry of a lost answer
-            self._note_position(robot, iteration, position, sensed)
+            self._note_position(robot, iteration, position,
+                                static + [s.rect for s in sightings])
         response.error_code = Sense.Response.ERROR_NONE
-        response.obstacles = rectangles_to_msgs(sensed)
+        response.obstacles = rectangles_to_msgs(static) + [sighting_to_msg(s)
+                                                           for s in sightings]
         return response
 
     def _request_error(self, request: Sense.Request,
@@ -156,7 +173,10 @@ class WorldNode(Node):
                        sensed: List[Rectangle]) -> None:
         """Count the ground-truth violations of a robot's new position and draw it."""
         self._positions[robot][iteration] = position
-        obstacles = self.resolved.obstacles
+        if iteration > self._iteration and self.resolved.moving:
+            self._iteration = iteration
+            self._scene_changed = self._truth_changed = True
+        obstacles = self._truth(iteration)
         inside = [r.id for r in obstacles if r.contains(position)]
         if inside:
             self.violations['inside_obstacle'] += 1
@@ -186,9 +206,13 @@ class WorldNode(Node):
         for robot in sorted(self._changed_routes):
             self._path_pubs[robot].publish(route_path(self._routes[robot], stamp))
         self._changed_routes.clear()
+        if self._truth_changed:
+            self._publish_truth()
+            self._truth_changed = False
         if self._scene_changed:
             self._markers_pub.publish(scene_markers(
-                self.resolved, self._discovered, self._last_position, stamp))
+                self.resolved, self._discovered, self._last_position, stamp,
+                self._truth(self._iteration)))
             self._scene_changed = False
 
 
