@@ -14,10 +14,10 @@
 
 """The ``experiments`` command headless: files, columns, best-of values, resume, refusal."""
 
-import argparse
 import csv
 import re
 
+from experiments_support import _Exit, csv_rows, parse, run
 import pytest
 from swarm_route_coordinator import experiments
 from swarm_route_coordinator.report import (cell_stats, NO_DRIFT, RUN_COLUMNS, run_key,
@@ -26,32 +26,6 @@ from swarm_route_coordinator.report import (cell_stats, NO_DRIFT, RUN_COLUMNS, r
 SMALL = ['--robots', '6,9', '--angles', '60,90', '--seeds', '2', '--max-iterations', '150']
 FIGURES = ('iterations_vs_robots.png', 'fig3_no_drift.png', 'fig4_drift60.png',
            'fig5_drift90_closeup.png', 'fig6_drift60_closeup.png')
-
-
-class _Exit(Exception):
-    pass
-
-
-class _Parser(argparse.ArgumentParser):
-
-    def error(self, message):
-        raise _Exit(message)
-
-
-def parse(argv):
-    parser = _Parser(prog='swarm-route')
-    commands = parser.add_subparsers(dest='command', parser_class=_Parser)
-    experiments.add_experiments_parser(commands)
-    return parser.parse_args(['experiments', *argv])
-
-
-def run(argv):
-    return experiments.experiments_command(parse(argv))
-
-
-def csv_rows(path):
-    with open(path, newline='', encoding='utf-8') as stream:
-        return list(csv.DictReader(stream))
 
 
 def report_best(report_text, title, robots):

@@ -14,13 +14,13 @@
 
 """The APF runner, the planner registry, and ``experiments --planner`` side by side."""
 
-import argparse
 import csv
 from dataclasses import replace
 import json
 import math
 import re
 
+from experiments_support import _Exit, csv_rows, parse, run
 import pytest
 from swarm_route_coordinator import experiments
 from swarm_route_coordinator.baselines import (PLANNERS, run_planner,
@@ -99,32 +99,6 @@ def test_the_registry_runs_each_planner_as_documented():
 
 
 # ---------------------------------------------------------------- experiments --planner
-
-class _Exit(Exception):
-    pass
-
-
-class _Parser(argparse.ArgumentParser):
-
-    def error(self, message):
-        raise _Exit(message)
-
-
-def parse(argv):
-    parser = _Parser(prog='swarm-route')
-    commands = parser.add_subparsers(dest='command', parser_class=_Parser)
-    experiments.add_experiments_parser(commands)
-    return parser.parse_args(['experiments', *argv])
-
-
-def run(argv):
-    return experiments.experiments_command(parse(argv))
-
-
-def csv_rows(path):
-    with open(path, newline='', encoding='utf-8') as stream:
-        return list(csv.DictReader(stream))
-
 
 def table_line(report, scenario, planner, drift):
     for line in report.splitlines():
