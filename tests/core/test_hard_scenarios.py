@@ -24,14 +24,14 @@ from swarm_route_coordinator.metrics import (count_crossings, longest_step,
 from swarm_route_coordinator.simulator import simulate
 from swarm_route_world.scenario import load_scenario, resolve
 
-HARD = sorted(glob.glob('scenarios/hard/*.yaml'))
+# The static hard worlds (moving obstacles have their own scenario and tests).
+KINDS = ('clutter', 'corridor', 'long_wall', 'thin_walls', 'u_trap')
+HARD = [f'scenarios/hard/{kind}.yaml' for kind in KINDS]
 RUNS = [(1, 6), (2, 9), (3, 12)]   # (seed, robots)
 
 
 def test_every_hard_kind_is_there_and_says_what_it_tests():
-    names = {path.rsplit('/', 1)[1] for path in HARD}
-    assert names == {'clutter.yaml', 'long_wall.yaml', 'corridor.yaml', 'u_trap.yaml',
-                     'thin_walls.yaml'}
+    assert set(HARD) <= set(glob.glob('scenarios/hard/*.yaml'))
     for path in HARD:
         with open(path, encoding='utf-8') as stream:
             text = stream.read()
@@ -65,7 +65,9 @@ def _check_goals(resolved):
 
 @pytest.mark.parametrize('path', HARD)
 def test_safe_profile_meets_the_goals_in_every_hard_world(path):
-    for seed, robots in RUNS:
+    # corridor seed 4 with 11 robots once wedged three robots at the corridor's mouth for good
+    # (each waiting for another) until wedged robots learnt to sidestep.
+    for seed, robots in RUNS + ([(4, 11)] if 'corridor' in path else []):
         _check_goals(resolve(load_scenario(path).with_profile('safe').with_overrides(
             seed=seed, robots=robots)))
 
@@ -84,7 +86,7 @@ def test_safe_profile_meets_the_goals_on_the_paper_scenario():
                 start, scenario.target, resolved.obstacles)
                 for route, start in zip(record.routes, resolved.starts)]
     assert statistics.median(length_ratios) <= 1.15
-    # The issue asks for 1.25; the safe profile measures 1.32 over 20 seeds x 6-12 robots
+    # The issue asks for 1.25; the safe profile measures 1.33 over 20 seeds x 6-12 robots
     # (robots keeping two radii apart queue where the straight routes converge). This
     # bound holds the measured level so that a regression fails.
     assert statistics.median(iteration_ratios) <= 1.4

@@ -37,6 +37,10 @@ from swarm_route_world.geometry import Point, Rectangle, World
 STALL_STEPS = 2
 # Progress is coming closer to the target by this fraction of v_max.
 PROGRESS_FRACTION = 0.1
+# A robot of some size stuck this long [iterations] among its peers, moving less than this
+# fraction of v_max, sidesteps in a random direction (see particle.step).
+JIGGLE_STEPS = 5
+JIGGLE_FRACTION = 0.1
 # The route keeps this much [units] off the inflated obstacles, so that a move along it is
 # never taken for one into them through rounding.
 ROUTE_CLEARANCE = 1e-6

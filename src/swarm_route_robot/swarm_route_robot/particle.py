@@ -32,13 +32,15 @@ from typing import Optional, Sequence, Tuple
 import numpy as np
 from swarm_route_world.geometry import first_containing, Point, Rectangle, World
 
-from .detour import detour_waypoint, line_of_sight, PROGRESS_FRACTION, STALL_STEPS
+from .detour import (detour_waypoint, JIGGLE_FRACTION, JIGGLE_STEPS, line_of_sight,
+                     PROGRESS_FRACTION, STALL_STEPS)
 from .drift import bounded_drift, circular_drift
 from .pso import (CLAMP_NORM, clamp_velocity, CONSTRICTION, CONSTRICTION_CHI,
                   CONSTRICTION_PULL, CONVERGENCE_NONE, fitness, initial_velocity,
                   update_velocity)
 from .safety import (arrival_slot, blocking_obstacle, cap_step, inflate, keep_to_cell,
-                     last_free_point, obstacle_constraints, separation_constraints, violated)
+                     last_free_point, obstacle_constraints, project_into_cell,
+                     separation_constraints, violated)
 
 
 class Avoidance(enum.IntEnum):
@@ -169,7 +171,8 @@ def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rec
     - ``convergence='constriction'``: Clerc and Kennedy's constriction replaces the inertia
       and correction factor, so the swarm settles instead of orbiting;
     - ``stagnation_escape``: after :data:`detour.STALL_STEPS` steps without progress the robot
-      follows the known obstacles' outline towards the target (see :mod:`detour`);
+      follows the known obstacles' outline towards the target (see :mod:`detour`); a sized
+      robot wedged among peers for :data:`detour.JIGGLE_STEPS` steps sidesteps at random;
     - ``target_attraction``: the social term pulls towards the known target (the fitness's
       optimum) instead of the swarm's global best, and a drift prefers the point on its
       circle nearer the target.
@@ -258,6 +261,14 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
             # the known obstacles too, so the robot slides along peers and walls alike.
             planes += obstacle_constraints(position, obstacles, v_max)
             new_position = keep_to_cell(position, new_position, planes, world)
+            if (params.stagnation_escape and state.stalled_steps >= JIGGLE_STEPS
+                    and math.dist(position, new_position) < JIGGLE_FRACTION * v_max):
+                # Wedged among peers for a while (say at a corridor's mouth, each waiting
+                # for another): a random sidestep inside the cell breaks the lock.
+                heading = rng.uniform(0.0, 2.0 * math.pi)
+                sidestep = (position[0] + 0.5 * v_max * math.cos(heading),
+                            position[1] + 0.5 * v_max * math.sin(heading))
+                new_position = project_into_cell(position, sidestep, planes, world)
     if params.drift_fallback:
         new_position = cap_step(position, new_position, v_max)
     value = fitness(new_position, params.target)
