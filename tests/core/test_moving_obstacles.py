@@ -17,10 +17,14 @@
 from hypothesis import given, settings, strategies as st
 import pytest
 from swarm_route_coordinator.metrics import count_crossings, count_inside
-from swarm_route_robot.obstacle_map import ObstacleMap
+from swarm_route_robot.obstacle_map import LOOKAHEAD, ObstacleMap
+from swarm_route_coordinator.result import result_dict
+from swarm_route_coordinator.simulator import simulate
+from swarm_route_robot.safety import evasion
 from swarm_route_world.geometry import Rectangle, World
 from swarm_route_world.moving import MovingObstacle, obstacles_at, Sighting
-from swarm_route_world.scenario import parse_scenario, resolve, Scenario, ScenarioError
+from swarm_route_world.scenario import (load_scenario, parse_scenario, resolve, Scenario,
+                                        ScenarioError)
 
 WORLD = World(10.0, 6.0)
 
@@ -151,7 +155,10 @@ def test_a_newer_sighting_replaces_an_older_one_and_prediction_is_exact():
     assert known.known == [static, later.rect]      # by id, the moving one as last seen
     world = World(20.0, 20.0)
     assert known.believed(6, world, predict=False) == [static, later.rect]
-    assert known.believed(6, world, predict=True) == [static, Rectangle(1, 2.5, 1.0, 3.5, 2.0)]
+    # Predicted: where it will be at the step's end (6) and the LOOKAHEAD iterations after.
+    assert known.believed(6, world, predict=True) == [static] + [
+        Rectangle(1, 2.5 + 0.5 * ahead, 1.0, 3.5 + 0.5 * ahead, 2.0)
+        for ahead in range(LOOKAHEAD + 1)]
     assert known.sightings == [later] and len(known) == 2
 
 
@@ -167,3 +174,40 @@ def test_violations_count_against_where_moving_obstacles_really_are():
     assert count_inside(routes, resolved.obstacles) == 0       # the static truth alone
     # Stepping from (5, 4) to (5, 7) at step 4 passes through the box where it is then.
     assert count_crossings([[(5.0, 4.0)] * 4 + [(5.0, 7.0)]], resolved.obstacles_at) == 1
+
+
+def test_safe_robots_never_end_inside_a_moving_obstacle():
+    # The paper's robots, who take a moving obstacle where it was seen, are run over; the
+    # safe profile's, who predict it and step out of its way, never end inside one.
+    base = load_scenario('scenarios/hard/moving.yaml')
+    paper_inside = safe_inside = 0
+    for seed in range(1, 11):
+        for profile in ('paper', 'safe'):
+            result = result_dict(simulate(resolve(base.with_overrides(
+                robots=9, seed=seed, max_iterations=200).with_profile(profile))))
+            inside = result['violations']['inside_obstacle']
+            if profile == 'paper':
+                paper_inside += inside
+            else:
+                safe_inside += inside
+                assert result['complete']
+                assert result['violations']['min_robot_distance'] >= 0.3 - 1e-9
+                assert max(robot['max_step'] for robot in result['robots']) <= 1.0 + 1e-9
+    assert paper_inside > 0
+    assert safe_inside == 0
+
+
+def test_evasion_steps_out_of_an_obstacle_that_came_onto_the_robot():
+    world = World(20.0, 20.0)
+    box = Rectangle(0, 4.0, 4.0, 6.0, 6.0)
+    # Nearest edge first: from (4.3, 5.0) the way out is 0.3 to the left.
+    out = evasion((4.3, 5.0), [box], world, 1.0)
+    assert out[0] < 4.0 and abs(out[0] - 4.0) < 1e-6 and out[1] == 5.0
+    # A way blocked by another obstacle is not taken: then the bottom edge (0.4 away).
+    wall = Rectangle(1, 3.0, 4.0, 4.0, 5.5)
+    out = evasion((4.3, 4.4), [box, wall], world, 1.0)
+    assert out[0] == 4.3 and out[1] < 4.0
+    # Deep inside, it gets as far out as one step goes; outside every obstacle, None.
+    deep = Rectangle(2, 0.0, 10.0, 20.0, 13.0)
+    assert evasion((10.0, 11.6), [deep], world, 1.0) == pytest.approx((10.0, 12.6))   # up: 1.4
+    assert evasion((1.0, 1.0), [box], world, 1.0) is None

@@ -26,6 +26,12 @@ from swarm_route_world.geometry import Rectangle, World
 from swarm_route_world.moving import Sighting
 
 
+# With prediction, a moving obstacle is avoided where it will be at the step's end and at
+# the next LOOKAHEAD iterations: ending a step where one will come next would leave the
+# robot a single step to flee, which its peers may not give it room for.
+LOOKAHEAD = 4
+
+
 class ObstacleMap:
     """The obstacles a robot (or the swarm) knows, from sensing and broadcasts, by id."""
 
@@ -82,13 +88,22 @@ class ObstacleMap:
         Return the obstacles as a robot stepping to ``iteration`` takes them.
 
         Static ones are where they are; moving ones where last seen (the paper's robots
-        know nothing of motion) or, with ``predict``, where their sightings say they will be
-        at ``iteration``.
+        know nothing of motion) or, with ``predict``, twice: where their sightings say they
+        will be at ``iteration`` (the step's end) and one iteration later. A robot then
+        keeps its step clear of where an obstacle will be, and does not end it where one
+        will come next.
         """
         if not predict or not self._sightings:
             return self._snapshot
-        moved = {s.id: s.predicted(iteration, world) for s in self._sightings.values()}
-        return [moved.get(rect.id, rect) for rect in self._snapshot]
+        believed = []
+        for rect in self._snapshot:
+            sighting = self._sightings.get(rect.id)
+            if sighting is None:
+                believed.append(rect)
+            else:
+                believed += [sighting.predicted(iteration + ahead, world)
+                             for ahead in range(LOOKAHEAD + 1)]
+        return believed
 
     def __len__(self) -> int:
         """Return how many obstacles are known."""

@@ -38,8 +38,8 @@ from .drift import bounded_drift, circular_drift
 from .pso import (CLAMP_NORM, clamp_velocity, CONSTRICTION, CONSTRICTION_CHI,
                   CONSTRICTION_PULL, CONVERGENCE_NONE, fitness, initial_velocity,
                   update_velocity)
-from .safety import (arrival_slot, blocking_obstacle, cap_step, inflate, keep_to_cell,
-                     last_free_point, obstacle_constraints, project_into_cell,
+from .safety import (arrival_slot, blocking_obstacle, cap_step, evasion, inflate,
+                     keep_to_cell, last_free_point, obstacle_constraints, project_into_cell,
                      separation_constraints, violated)
 
 
@@ -165,7 +165,9 @@ def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rec
       one that ends in it (the drift's chord too);
     - ``drift_fallback``: no move is longer than ``v_max``; a drift narrows its angle so its
       chord is at most ``v_max`` and, when both points are blocked, tries further angles,
-      then the free part of the PSO move, before staying put;
+      then the free part of the PSO move, before staying put; and it never stays put (or
+      ends) inside a known obstacle: one that moves onto the robot is stepped out of
+      (:func:`safety.evasion`), within the robot's cell among its peers as far as that goes;
     - ``robot_radius`` > 0: known obstacles count as grown by the radius, and the new
       position keeps to the robot's buffered Voronoi cell among ``peers``;
     - ``convergence='constriction'``: Clerc and Kennedy's constriction replaces the inertia
@@ -252,6 +254,7 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
                 new_position = last_free_point(position, candidate, obstacles)
             else:
                 avoidance, new_position = Avoidance.BLOCKED, position
+    planes = []
     if params.robot_radius > 0 and peers:
         planes = separation_constraints(position, peers, params.robot_radius, v_max,
                                         params.target)
@@ -259,8 +262,8 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
             # The move leaves the robot's cell among its peers: go to the cell's point
             # nearest the intended one, with the cell cut down to a convex piece free of
             # the known obstacles too, so the robot slides along peers and walls alike.
-            planes += obstacle_constraints(position, obstacles, v_max)
-            new_position = keep_to_cell(position, new_position, planes, world)
+            cell = planes + obstacle_constraints(position, obstacles, v_max)
+            new_position = keep_to_cell(position, new_position, cell, world)
             if (params.stagnation_escape and state.stalled_steps >= JIGGLE_STEPS
                     and math.dist(position, new_position) < JIGGLE_FRACTION * v_max):
                 # Wedged among peers for a while (say at a corridor's mouth, each waiting
@@ -268,9 +271,20 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
                 heading = rng.uniform(0.0, 2.0 * math.pi)
                 sidestep = (position[0] + 0.5 * v_max * math.cos(heading),
                             position[1] + 0.5 * v_max * math.sin(heading))
-                new_position = project_into_cell(position, sidestep, planes, world)
+                new_position = project_into_cell(position, sidestep, cell, world)
     if params.drift_fallback:
         new_position = cap_step(position, new_position, v_max)
+        if first_containing(obstacles, new_position) is not None:
+            # A moving obstacle comes onto the robot: never stay put inside one.
+            escape = evasion(position, obstacles, world, v_max, planes)
+            if escape is not None and violated(escape, planes):
+                # Peers come first: the farthest out the robot's cell allows (the moving
+                # obstacle is avoided LOOKAHEAD steps ahead, so there is room to come).
+                escape = project_into_cell(position, escape, planes, world)
+            if escape is None:
+                avoidance, new_position = Avoidance.BLOCKED, position
+            else:
+                avoidance, new_position = Avoidance.DRIFT, escape
     value = fitness(new_position, params.target)
     if value < state.personal_best_fitness:
         personal_best, personal_best_fitness = new_position, value

@@ -101,6 +101,39 @@ def last_free_point(start: Point, end: Point, obstacles: Sequence[Rectangle]) ->
     return point
 
 
+def evasion(position: Point, obstacles: Sequence[Rectangle], world: World, v_max: float,
+            planes: Sequence[HalfPlane] = ()) -> Optional[Point]:
+    """
+    Return where to step out of the obstacles ``position`` lies in, or None if it is free.
+
+    A moving obstacle can come onto a robot that stands still (or that nothing else moves
+    out of the way). The way out is the shortest one straight across an edge of an obstacle
+    containing the robot to a point that is in the world and in no obstacle, on a segment
+    through no other obstacle. Ways out within one step come first, and among them those
+    that end inside the robot's cell among its peers (``planes``); at most ``v_max`` of
+    the way is taken, so a robot too deep inside gets as far out as one step goes.
+    """
+    inside = [rect for rect in obstacles if rect.contains(position)]
+    if not inside:
+        return None
+    x, y = position
+    exits = []
+    for rect in inside:
+        margin = _EDGE_BACKOFF * max(1.0, rect.max_x - rect.min_x, rect.max_y - rect.min_y)
+        exits += [(rect.min_x - margin, y), (rect.max_x + margin, y),
+                  (x, rect.min_y - margin), (x, rect.max_y + margin)]
+    others = [rect for rect in obstacles if not rect.contains(position)]
+    free = [p for p in exits
+            if world.contains(p) and first_containing(obstacles, p) is None
+            and not any(rect.crossed_by(position, cap_step(position, p, v_max))
+                        for rect in others)]
+    within_step = [p for p in free if math.dist(position, p) <= v_max]
+    in_cell = [p for p in within_step if not violated(p, planes)]
+    goal = min(in_cell or within_step or free or [world.clip(p) for p in exits],
+               key=lambda p: math.dist(position, p))
+    return cap_step(position, goal, v_max)
+
+
 def separation_constraints(position: Point, peers: Sequence[Point], radius: float,
                            reach: float, target: Point) -> List[HalfPlane]:
     """
