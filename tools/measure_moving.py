@@ -65,7 +65,8 @@ def row(name: str, profile: str, results) -> str:
             f'({sum(x["inside_obstacle"] for x in v)}) '
             f'| {sum(x["segment_crossings"] > 0 for x in v)} '
             f'({sum(x["segment_crossings"] for x in v)}) '
-            f'| {min(x["min_robot_distance"] for x in v):.3f} | {steps:.3f} '
+            f'| {min(x["min_robot_distance"] for x in v):.3f} '
+            f'| {sum(x["min_robot_distance"] < 0.3 - 1e-9 for x in v)} | {steps:.3f} '
             f'| {statistics.median(r["iterations"] for r in results):g} |')
 
 

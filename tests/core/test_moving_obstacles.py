@@ -155,10 +155,10 @@ def test_a_newer_sighting_replaces_an_older_one_and_prediction_is_exact():
     assert known.known == [static, later.rect]      # by id, the moving one as last seen
     world = World(20.0, 20.0)
     assert known.believed(6, world, predict=False) == [static, later.rect]
-    # Predicted: where it will be at the step's end (6) and the LOOKAHEAD iterations after.
-    assert known.believed(6, world, predict=True) == [static] + [
-        Rectangle(1, 2.5 + 0.5 * ahead, 1.0, 3.5 + 0.5 * ahead, 2.0)
-        for ahead in range(LOOKAHEAD + 1)]
+    # Predicted: where it will be at the step's end (6), and the LOOKAHEAD iterations after.
+    assert known.believed(6, world, predict=True) == [static, Rectangle(1, 2.5, 1.0, 3.5, 2.0)]
+    assert known.ahead(6, world) == [[Rectangle(1, 2.5 + 0.5 * k, 1.0, 3.5 + 0.5 * k, 2.0)]
+                                     for k in range(1, LOOKAHEAD + 1)]
     assert known.sightings == [later] and len(known) == 2
 
 
@@ -211,3 +211,14 @@ def test_evasion_steps_out_of_an_obstacle_that_came_onto_the_robot():
     deep = Rectangle(2, 0.0, 10.0, 20.0, 13.0)
     assert evasion((10.0, 11.6), [deep], world, 1.0) == pytest.approx((10.0, 12.6))   # up: 1.4
     assert evasion((1.0, 1.0), [box], world, 1.0) is None
+
+
+def test_evasion_keeps_to_the_cell_when_a_way_out_ends_there():
+    world = World(20.0, 20.0)
+    box = Rectangle(0, 4.0, 4.0, 6.0, 6.0)
+    # From (4.3, 4.6) the left way out is 0.3 and the bottom one 0.6. A peer's cell boundary
+    # x >= 4.25 (the half-plane -x + 4.25 <= 0) forbids the left one: the bottom one is taken.
+    out = evasion((4.3, 4.6), [box], world, 1.0, [(-1.0, 0.0, -4.25)])
+    assert out[0] == pytest.approx(4.3) and out[1] < 4.0
+    out = evasion((4.3, 4.6), [box], world, 1.0)                  # no peers: left
+    assert out[0] < 4.0 and out[1] == 4.6

@@ -192,7 +192,7 @@ def worker_run(robots: int, single_process: bool, seed: int, max_iterations: int
     own_kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     robot_kib = [p['kib'] for p in peaks.values() if p['label'] == 'robot']
     result = {'robots': robots, 'seed': seed, 'iterations': record.iterations,
-              'complete': record.complete, 'timing': record.timing,
+              'complete': record.complete, 'reason': record.reason, 'timing': record.timing,
               'routes_equal_headless': record.routes == simulate(resolved).routes}
     if single_process:
         result['memory_total_kib'] = own_kib
@@ -336,6 +336,9 @@ def ros_runs(bench: Bench, robots: int, single_process: bool, profile: Dict[str,
         result = bench.worker(*args)
         if result is not None and result.get('timing'):
             runs.append(result)
+        elif result is not None:
+            bench.failures.append(f'{" ".join(args)}: no iterations timed after '
+                                  f'{result["iterations"]} iterations: {result.get("reason")}')
         progress(f'{"one process" if single_process else "processes"} {robots} robots, '
                  f'run {repeat + 1}: ' + (f'{result["timing"]["per_iteration_s"] * 1e3:.2f} '
                                           'ms/iteration' if runs and result is runs[-1]

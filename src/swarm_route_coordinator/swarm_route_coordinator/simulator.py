@@ -89,10 +89,11 @@ def simulate_per_robot(resolved: ResolvedScenario) -> RunRecord:
         iteration += 1
         best, _, _ = global_best(states)
         obstacles = known.believed(iteration, scenario.world, scenario.predict_motion)
+        ahead = known.ahead(iteration, scenario.world) if scenario.predict_motion else ()
         # Every robot steps from the iteration k-1 positions of its peers (lock-step).
         positions = [state.position for state in states]
         states = [step(state, best, obstacles, params, generators[i],
-                       peers=positions[:i] + positions[i + 1:])[0]
+                       peers=positions[:i] + positions[i + 1:], ahead=ahead)[0]
                   for i, state in enumerate(states)]
         for state in states:
             known.learn(*resolved.sense(state.position, iteration))

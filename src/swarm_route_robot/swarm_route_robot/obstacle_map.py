@@ -88,22 +88,25 @@ class ObstacleMap:
         Return the obstacles as a robot stepping to ``iteration`` takes them.
 
         Static ones are where they are; moving ones where last seen (the paper's robots
-        know nothing of motion) or, with ``predict``, twice: where their sightings say they
-        will be at ``iteration`` (the step's end) and one iteration later. A robot then
-        keeps its step clear of where an obstacle will be, and does not end it where one
-        will come next.
+        know nothing of motion) or, with ``predict``, where their sightings say they will be
+        at ``iteration`` (the step's end); :meth:`ahead` adds where they will be after it.
         """
         if not predict or not self._sightings:
             return self._snapshot
-        believed = []
-        for rect in self._snapshot:
-            sighting = self._sightings.get(rect.id)
-            if sighting is None:
-                believed.append(rect)
-            else:
-                believed += [sighting.predicted(iteration + ahead, world)
-                             for ahead in range(LOOKAHEAD + 1)]
-        return believed
+        moved = {s.id: s.predicted(iteration, world) for s in self._sightings.values()}
+        return [moved.get(rect.id, rect) for rect in self._snapshot]
+
+    def ahead(self, iteration: int, world: World) -> List[List[Rectangle]]:
+        """
+        Return where the moving obstacles will be in each of the LOOKAHEAD iterations after.
+
+        Item ``j`` holds them at ``iteration + 1 + j``. A robot predicting motion keeps clear
+        of these too, so that it does not end a step where an obstacle will come soon and
+        then have a single step to flee.
+        """
+        sightings = self.sightings
+        return [[s.predicted(iteration + ahead, world) for s in sightings]
+                for ahead in range(1, LOOKAHEAD + 1)]
 
     def __len__(self) -> int:
         """Return how many obstacles are known."""

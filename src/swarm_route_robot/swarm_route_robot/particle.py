@@ -150,14 +150,19 @@ def initial_state(robot_id: int, start: Point, params: MethodParameters,
 
 def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rectangle],
          params: MethodParameters, rng: np.random.Generator,
-         peers: Sequence[Point] = ()) -> Tuple[ParticleState, StepOutcome]:
+         peers: Sequence[Point] = (),
+         ahead: Sequence[Sequence[Rectangle]] = ()) -> Tuple[ParticleState, StepOutcome]:
     """
     Move one robot by one PSO step, drifting if the candidate is in a known obstacle.
 
     The velocity after the step is the move actually made: the clamped PSO velocity for a
     free move, the chord for a drift (it may exceed ``v_max``, as in the paper), the clipped
     move at the world's edge, zero when blocked. ``peers`` are the other robots' positions
-    at the previous iteration; only the robot radius uses them.
+    at the previous iteration; only the robot radius uses them. ``ahead[j]`` are where the
+    moving obstacles will be ``j + 1`` iterations after the step (``ObstacleMap.ahead``):
+    the safe step keeps clear of them like of the known obstacles. To step out of one the
+    robot keeps to its cell among its peers, unless the obstacle will be there at the step's
+    end or the iteration after: then the obstacle comes first.
 
     The safe profile's options, each on its own:
 
@@ -182,7 +187,7 @@ def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rec
     With all of them off, ``rng`` is drawn from exactly as in the paper's step.
     """
     if not params.is_paper:
-        return _safe_step(state, global_best, known_obstacles, params, rng, peers)
+        return _safe_step(state, global_best, known_obstacles, params, rng, peers, ahead)
     position = state.position
     velocity = update_velocity(state.velocity, position, state.personal_best, global_best,
                                params.inertia, params.correction_factor, rng)
@@ -212,10 +217,15 @@ def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rec
 
 
 def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rectangle],
-               params: MethodParameters, rng: np.random.Generator,
-               peers: Sequence[Point]) -> Tuple[ParticleState, StepOutcome]:
+               params: MethodParameters, rng: np.random.Generator, peers: Sequence[Point],
+               ahead: Sequence[Sequence[Rectangle]]) -> Tuple[ParticleState, StepOutcome]:
     position, world, v_max = state.position, params.world, params.v_max
     obstacles = inflate(known_obstacles, params.robot_radius)
+    # What the robot must be out of by the step's end, and the iteration after.
+    urgent = obstacles + inflate(ahead[0], params.robot_radius) if ahead else obstacles
+    if ahead:
+        obstacles = urgent + inflate([r for later in ahead[1:] for r in later],
+                                     params.robot_radius)
     attractor = global_best
     if params.target_attraction:
         attractor = arrival_slot(params.target, params.completion_radius, params.robot_radius,
@@ -278,9 +288,12 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
             # A moving obstacle comes onto the robot: never stay put inside one.
             escape = evasion(position, obstacles, world, v_max, planes)
             if escape is not None and violated(escape, planes):
-                # Peers come first: the farthest out the robot's cell allows (the moving
-                # obstacle is avoided LOOKAHEAD steps ahead, so there is room to come).
-                escape = project_into_cell(position, escape, planes, world)
+                # Keep to the cell when its way out clears where the obstacles will be at
+                # the step's end (what is only ahead leaves steps to flee); otherwise the
+                # obstacle comes first.
+                in_cell = project_into_cell(position, escape, planes, world)
+                if first_containing(urgent, in_cell) is None:
+                    escape = in_cell
             if escape is None:
                 avoidance, new_position = Avoidance.BLOCKED, position
             else:

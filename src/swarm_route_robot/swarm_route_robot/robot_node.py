@@ -246,10 +246,11 @@ class RobotNode(Node):
             peers = [(x, y) for robot, x, y in zip(status.active_robots, status.positions_x,
                                                    status.positions_y)
                      if robot != self.robot_id]
-        obstacles = self.known.believed(status.iteration, self.params.world,
-                                        self.predict_motion)
+        world = self.params.world
+        obstacles = self.known.believed(status.iteration, world, self.predict_motion)
+        ahead = self.known.ahead(status.iteration, world) if self.predict_motion else ()
         self.state, _ = step(self.state, msg_to_point(status.global_best), obstacles,
-                             self.params, self._rng, peers=peers)
+                             self.params, self._rng, peers=peers, ahead=ahead)
         self._sense()
 
     def _fail(self, reason: str):

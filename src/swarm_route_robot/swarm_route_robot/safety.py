@@ -107,11 +107,12 @@ def evasion(position: Point, obstacles: Sequence[Rectangle], world: World, v_max
     Return where to step out of the obstacles ``position`` lies in, or None if it is free.
 
     A moving obstacle can come onto a robot that stands still (or that nothing else moves
-    out of the way). The way out is the shortest one straight across an edge of an obstacle
-    containing the robot to a point that is in the world and in no obstacle, on a segment
-    through no other obstacle. Ways out within one step come first, and among them those
-    that end inside the robot's cell among its peers (``planes``); at most ``v_max`` of
-    the way is taken, so a robot too deep inside gets as far out as one step goes.
+    out of the way). A way out runs straight across an edge of an obstacle containing the
+    robot to a point in the world and in no obstacle, on a segment through no other one. If
+    the robot's cell among its peers (``planes``) holds the end of a way out, or of a way
+    bent into the cell, the shortest such is taken; otherwise the shortest way out, at most
+    ``v_max`` of it (the caller decides whether leaving the cell is worth it), so a robot too
+    deep inside gets as far out as one step goes.
     """
     inside = [rect for rect in obstacles if rect.contains(position)]
     if not inside:
@@ -123,14 +124,19 @@ def evasion(position: Point, obstacles: Sequence[Rectangle], world: World, v_max
         exits += [(rect.min_x - margin, y), (rect.max_x + margin, y),
                   (x, rect.min_y - margin), (x, rect.max_y + margin)]
     others = [rect for rect in obstacles if not rect.contains(position)]
-    free = [p for p in exits
-            if world.contains(p) and first_containing(obstacles, p) is None
-            and not any(rect.crossed_by(position, cap_step(position, p, v_max))
-                        for rect in others)]
-    within_step = [p for p in free if math.dist(position, p) <= v_max]
-    in_cell = [p for p in within_step if not violated(p, planes)]
-    goal = min(in_cell or within_step or free or [world.clip(p) for p in exits],
-               key=lambda p: math.dist(position, p))
+
+    def clear(point: Point) -> bool:
+        return (world.contains(point) and first_containing(obstacles, point) is None
+                and not any(rect.crossed_by(position, point) for rect in others))
+
+    steps = [cap_step(position, p, v_max) for p in exits]
+    free = [p for p, end in zip(exits, steps) if clear(end) or clear(p)]
+    if planes:
+        in_cell = [q for q in (project_into_cell(position, cap_step(position, p, v_max), planes,
+                                                 world) for p in free or exits) if clear(q)]
+        if in_cell:
+            return min(in_cell, key=lambda q: math.dist(position, q))
+    goal = min(free or [world.clip(p) for p in exits], key=lambda p: math.dist(position, p))
     return cap_step(position, goal, v_max)
 
 
