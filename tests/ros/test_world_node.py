@@ -33,17 +33,29 @@ obstacles:
 
 
 @pytest.fixture
-def world_and_ask(ros_context, tmp_path):
-    """Yield the world node and a function that sends one Sense request and waits."""
+def world_scene(ros_context, tmp_path):
+    """Yield the world node on SCENARIO, another node to ask it from, and their executor."""
     path = tmp_path / 'one.yaml'
     path.write_text(SCENARIO)
     world = WorldNode(context=ros_context,
                       parameter_overrides=[Parameter('scenario_file', value=str(path))])
     asker = Node('asker', context=ros_context)
-    client = asker.create_client(Sense, SENSE_SERVICE)
     executor = SingleThreadedExecutor(context=ros_context)
     executor.add_node(world)
     executor.add_node(asker)
+    try:
+        yield world, asker, executor
+    finally:
+        executor.shutdown()
+        world.destroy_node()
+        asker.destroy_node()
+
+
+@pytest.fixture
+def world_and_ask(world_scene):
+    """Yield the world node and a function that sends one Sense request and waits."""
+    world, asker, executor = world_scene
+    client = asker.create_client(Sense, SENSE_SERVICE)
 
     def ask(robot, iteration, x, y):
         future = client.call_async(Sense.Request(robot_id=robot, iteration=iteration,
@@ -51,13 +63,8 @@ def world_and_ask(ros_context, tmp_path):
         spin_until(executor, future.done, what='a Sense answer')
         return future.result()
 
-    try:
-        spin_until(executor, client.service_is_ready, what='the Sense service')
-        yield world, ask
-    finally:
-        executor.shutdown()
-        world.destroy_node()
-        asker.destroy_node()
+    spin_until(executor, client.service_is_ready, what='the Sense service')
+    yield world, ask
 
 
 def test_violations_are_counted_from_the_sensed_positions(world_and_ask):
@@ -86,36 +93,23 @@ def test_a_second_robot_under_one_id_is_refused(world_and_ask):
     assert ask(0, 0, 1.5, 0.5).error_code == Sense.Response.ERROR_NONE
 
 
-def test_each_robot_has_its_own_sense_service(ros_context, tmp_path):
-    path = tmp_path / 'one.yaml'
-    path.write_text(SCENARIO)
-    world = WorldNode(context=ros_context,
-                      parameter_overrides=[Parameter('scenario_file', value=str(path))])
-    asker = Node('asker', context=ros_context)
-    executor = SingleThreadedExecutor(context=ros_context)
-    try:
-        executor.add_node(world)
-        executor.add_node(asker)
-        spin_until(executor, lambda: all(
-            robot_sense_service(r) in dict(asker.get_service_names_and_types())
-            for r in (0, 1)), what="the robots' sense services")
-        services = dict(asker.get_service_names_and_types())
-        assert robot_sense_service(2) not in services          # the scenario has 2 robots
-        assert services['/robot_1/sense'] == ['swarm_route_msgs/srv/Sense']
-        client = asker.create_client(Sense, robot_sense_service(1))
-        spin_until(executor, client.service_is_ready, what='/robot_1/sense')
-        answers = {}
-        for robot in (1, 0):
-            future = client.call_async(Sense.Request(robot_id=robot, position=point(6, 4.5)))
-            spin_until(executor, future.done, what='a Sense answer')
-            answers[robot] = future.result()
-        assert answers[1].error_code == Sense.Response.ERROR_NONE
-        assert [o.id for o in answers[1].obstacles] == [0]
-        # Another robot's service refuses: it would be asking for robot 0 under robot 1.
-        assert answers[0].error_code == Sense.Response.ERROR_MALFORMED
-        assert answers[0].error_msg == ('robot 0 asked on /robot_1/sense, the service of '
-                                        'robot 1')
-    finally:
-        executor.shutdown()
-        world.destroy_node()
-        asker.destroy_node()
+def test_each_robot_has_its_own_sense_service(world_scene):
+    world, asker, executor = world_scene
+    spin_until(executor, lambda: all(
+        robot_sense_service(r) in dict(asker.get_service_names_and_types())
+        for r in (0, 1)), what="the robots' sense services")
+    services = dict(asker.get_service_names_and_types())
+    assert robot_sense_service(2) not in services          # the scenario has 2 robots
+    assert services['/robot_1/sense'] == ['swarm_route_msgs/srv/Sense']
+    client = asker.create_client(Sense, robot_sense_service(1))
+    spin_until(executor, client.service_is_ready, what='/robot_1/sense')
+    answers = {}
+    for robot in (1, 0):
+        future = client.call_async(Sense.Request(robot_id=robot, position=point(6, 4.5)))
+        spin_until(executor, future.done, what='a Sense answer')
+        answers[robot] = future.result()
+    assert answers[1].error_code == Sense.Response.ERROR_NONE
+    assert [o.id for o in answers[1].obstacles] == [0]
+    # Another robot's service refuses: it would be asking for robot 0 under robot 1.
+    assert answers[0].error_code == Sense.Response.ERROR_MALFORMED
+    assert answers[0].error_msg == 'robot 0 asked on /robot_1/sense, the service of robot 1'
