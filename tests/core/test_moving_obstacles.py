@@ -20,7 +20,7 @@ from swarm_route_coordinator.metrics import count_crossings, count_inside
 from swarm_route_coordinator.result import result_dict
 from swarm_route_coordinator.simulator import simulate
 from swarm_route_robot.obstacle_map import LOOKAHEAD, ObstacleMap
-from swarm_route_robot.safety import evasion
+from swarm_route_robot.safety import evasion, separation_constraints
 from swarm_route_world.geometry import Rectangle, World
 from swarm_route_world.moving import MovingObstacle, obstacles_at, Sighting
 from swarm_route_world.scenario import (load_scenario, parse_scenario, resolve, Scenario,
@@ -222,3 +222,18 @@ def test_evasion_keeps_to_the_cell_when_a_way_out_ends_there():
     assert out[0] == pytest.approx(4.3) and out[1] < 4.0
     out = evasion((4.3, 4.6), [box], world, 1.0)                  # no peers: left
     assert out[0] < 4.0 and out[1] == 4.6
+
+
+def test_a_robot_in_an_obstacles_way_gets_the_gap_to_its_peer():
+    # Two robots 0.5 apart, the target as far from both: the free gap 0.5 - 2 x 0.15 = 0.2
+    # is halved. With robot A standing where a moving obstacle will come, A gets 95 % of it,
+    # and B, computing the same split from its side, keeps 5 %: their shares still sum to
+    # the gap, so they still end at least two radii apart.
+    a, b, target = (0.0, 0.0), (0.5, 0.0), (0.25, 10.0)
+    way = [Rectangle(0, -1.0, -1.0, 0.2, 1.0)]          # holds A, not B
+    (nx, ny, offset), = separation_constraints(a, [b], 0.15, 1.0, target)
+    assert (nx, ny) == (1.0, 0.0) and offset == pytest.approx(0.1)
+    (_, _, offset), = separation_constraints(a, [b], 0.15, 1.0, target, way)
+    assert offset == pytest.approx(0.19)
+    (nx, _, offset_b), = separation_constraints(b, [a], 0.15, 1.0, target, way)
+    assert nx == -1.0 and -offset_b - 0.5 == pytest.approx(-0.01)   # B may come 0.01 closer

@@ -267,7 +267,7 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
     planes = []
     if params.robot_radius > 0 and peers:
         planes = separation_constraints(position, peers, params.robot_radius, v_max,
-                                        params.target)
+                                        params.target, obstacles if ahead else ())
         if violated(new_position, planes):
             # The move leaves the robot's cell among its peers: go to the cell's point
             # nearest the intended one, with the cell cut down to a convex piece free of

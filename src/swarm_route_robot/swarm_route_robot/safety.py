@@ -44,6 +44,8 @@ _EDGE_BACKOFF = 1e-9
 # How strongly the robot farther from the target gets the larger share of a gap [units]:
 # a difference of this much in distance to the target splits the gap about 88 : 12.
 PRIORITY_SCALE = 0.25
+# The share of a gap that goes to a robot in a moving obstacle's way when its peer is not.
+WAY_SHARE = 0.95
 
 
 def inflate(obstacles: Sequence[Rectangle], radius: float) -> List[Rectangle]:
@@ -141,7 +143,8 @@ def evasion(position: Point, obstacles: Sequence[Rectangle], world: World, v_max
 
 
 def separation_constraints(position: Point, peers: Sequence[Point], radius: float,
-                           reach: float, target: Point) -> List[HalfPlane]:
+                           reach: float, target: Point,
+                           in_the_way: Sequence[Rectangle] = ()) -> List[HalfPlane]:
     """
     Return the buffered Voronoi cell of a robot at ``position`` as half-planes.
 
@@ -150,7 +153,10 @@ def separation_constraints(position: Point, peers: Sequence[Point], radius: floa
     at the same time they stay at least ``2 radius`` apart. Plain buffered Voronoi cells
     split it in halves; here the robot farther from ``target`` gets the larger share
     (weight ``(1 + tanh(delta / PRIORITY_SCALE)) / 2`` for a distance difference ``delta``),
-    because the last robot to arrive decides when the swarm completes; a share beyond
+    because the last robot to arrive decides when the swarm completes; but a robot standing
+    in one of ``in_the_way`` (where a moving obstacle will come) and its peer not gets
+    :data:`WAY_SHARE` of the gap, so that it has room to get out (both robots know the same
+    obstacles, so both compute the same split); a share beyond
     ``reach`` (the longest move) goes to the other robot. Both robots compute the same split
     from the same iteration-``k - 1`` positions. A peer whose share for this robot is
     ``reach`` or more cannot bind and gives no half-plane; a peer already closer than
@@ -161,6 +167,7 @@ def separation_constraints(position: Point, peers: Sequence[Point], radius: floa
     buffer = 2.0 * (radius * (1.0 + _BUFFER_SLACK) + _BUFFER_SLACK)
     px, py = position
     own = math.hypot(target[0] - px, target[1] - py)
+    mine = bool(in_the_way) and first_containing(in_the_way, position) is not None
     for qx, qy in peers:
         gap = math.hypot(qx - px, qy - py)
         if gap == 0.0:
@@ -172,8 +179,12 @@ def separation_constraints(position: Point, peers: Sequence[Point], radius: floa
             continue
         if free >= 2.0 * reach:
             continue
-        other = math.hypot(target[0] - qx, target[1] - qy)
-        weight = 0.5 + 0.5 * math.tanh((own - other) / PRIORITY_SCALE)
+        theirs = bool(in_the_way) and first_containing(in_the_way, (qx, qy)) is not None
+        if mine != theirs:
+            weight = WAY_SHARE if mine else 1.0 - WAY_SHARE
+        else:
+            other = math.hypot(target[0] - qx, target[1] - qy)
+            weight = 0.5 + 0.5 * math.tanh((own - other) / PRIORITY_SCALE)
         share, rest = weight * free, (1.0 - weight) * free
         if share > reach:
             share, rest = reach, rest + share - reach
