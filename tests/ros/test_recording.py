@@ -168,3 +168,22 @@ def test_run_log_phases_are_the_messages():
     assert (run_log.PHASE_WAITING, run_log.PHASE_RUNNING, run_log.PHASE_COMPLETE,
             run_log.PHASE_FAILED) == (SwarmStatus.PHASE_WAITING, SwarmStatus.PHASE_RUNNING,
                                       SwarmStatus.PHASE_COMPLETE, SwarmStatus.PHASE_FAILED)
+
+
+def test_a_run_among_moving_obstacles_replays_to_the_live_json(ros_domain_id, tmp_path):
+    # The safe profile among moving obstacles: the bag's /world/obstacles shows them where
+    # they last were, and inspect rebuilds the same run (moving obstacles included).
+    scenario = os.path.abspath('scenarios/hard/moving.yaml')
+    done = cli('run', '--scenario', scenario, '--profile', 'safe', '--robots', '4', '--seed',
+               '2', '--record', 'bag', '--json', 'live.json', cwd=tmp_path)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert '3 obstacles and 4 moving' in done.stdout
+    live = json.loads((tmp_path / 'live.json').read_text())
+    assert len(live['moving_obstacles']) == 4 and live['violations']['inside_obstacle'] == 0
+    done = cli('inspect', 'bag', '--json', 'replay.json', cwd=tmp_path)
+    assert done.returncode == 0, done.stdout + done.stderr
+    replay = json.loads((tmp_path / 'replay.json').read_text())
+    assert without_times(replay) == without_times(live)
+    truth = read_bag(str(tmp_path / 'bag'))['/world/obstacles']
+    assert len(truth) > 1   # republished as the obstacles moved
+    assert sum((o.velocity.x, o.velocity.y) != (0.0, 0.0) for o in truth[-1].obstacles) == 4

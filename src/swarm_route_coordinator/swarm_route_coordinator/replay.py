@@ -29,6 +29,7 @@ accepted only if its obstacles and start positions are exactly those in the bag.
 
 from dataclasses import dataclass, field
 import json
+import math
 import os
 from typing import Callable, Dict, List, Optional
 
@@ -37,7 +38,8 @@ from rosbags.rosbag2 import Reader
 from rosbags.rosbag2.errors import ReaderError
 from rosbags.typesys import get_types_from_idl, get_types_from_msg, get_typestore, Stores
 from swarm_route_world.interfaces import BROADCAST_TOPIC, OBSTACLES_TOPIC, STATUS_TOPIC
-from swarm_route_world.scenario import ResolvedScenario, scenario_from_dict, ScenarioError
+from swarm_route_world.scenario import (numbered_moving, ResolvedScenario, scenario_from_dict,
+                                        ScenarioError)
 import yaml
 
 from .result import RunRecord
@@ -94,7 +96,8 @@ def resolved_from_dict(data: dict, source: str) -> ResolvedScenario:
     data = dict(data)
     starts = tuple(tuple(float(c) for c in p) for p in data.pop('starts'))
     scenario = scenario_from_dict(data, source)
-    return ResolvedScenario(scenario, scenario.obstacles, starts)
+    return ResolvedScenario(scenario, scenario.obstacles, starts,
+                            numbered_moving(scenario, len(scenario.obstacles)))
 
 
 def read_run(path: str, fallback: Optional[Callable[[int], ResolvedScenario]] = None) -> BagRun:
@@ -159,16 +162,29 @@ def read_run(path: str, fallback: Optional[Callable[[int], ResolvedScenario]] = 
 
 def _check_ground_truth(path: str, resolved: ResolvedScenario, log: RunLog,
                         obstacle_msgs: List) -> None:
+    # The static obstacles exactly; the moving ones (recorded wherever they were when last
+    # published) by id and size.
     expected = [(r.id, r.min_x, r.min_y, r.max_x, r.max_y) for r in resolved.obstacles]
+    sizes = [(m.id, m.rect.max_x - m.rect.min_x, m.rect.max_y - m.rect.min_y)
+             for m in resolved.moving]
     if obstacle_msgs:
-        recorded = []
+        recorded, moving = [], []
         for obstacle in obstacle_msgs[-1].obstacles:
             xs = [float(c.x) for c in obstacle.corners]
             ys = [float(c.y) for c in obstacle.corners]
-            recorded.append((int(obstacle.id), min(xs), min(ys), max(xs), max(ys)))
+            velocity = getattr(obstacle, 'velocity', None)
+            if velocity is not None and (float(velocity.x), float(velocity.y)) != (0.0, 0.0):
+                moving.append((int(obstacle.id), max(xs) - min(xs), max(ys) - min(ys)))
+            else:
+                recorded.append((int(obstacle.id), min(xs), min(ys), max(xs), max(ys)))
         if recorded != expected:
             raise BagError(f'{path}: the obstacles on {OBSTACLES_TOPIC} {recorded} are not the '
                            f"scenario's {expected}")
+        if [m[0] for m in moving] != [m[0] for m in sizes] or not all(
+                math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-9)
+                for got, want in zip(moving, sizes) for a, b in zip(got[1:], want[1:])):
+            raise BagError(f'{path}: the moving obstacles on {OBSTACLES_TOPIC} (id, width, '
+                           f"height) {moving} are not the scenario's {sizes}")
     for robot, start in enumerate(resolved.starts):
         recorded = log.positions[robot].get(0)
         if recorded is not None and recorded != tuple(start):

@@ -116,7 +116,9 @@ def summary_text(result: Dict[str, Any]) -> str:
         'INTERRUPTED' if result.get('interrupted') else 'NOT COMPLETE')
     lines = [
         f"{outcome} after {result['iterations']} iterations: {result['reason']}",
-        f"  {len(robots)} robots, {len(result['obstacles'])} obstacles, {method}, "
+        f"  {len(robots)} robots, {len(result['obstacles'])} obstacles"
+        + (f" and {len(result['moving_obstacles'])} moving" if result.get('moving_obstacles')
+           else '') + f", {method}, "
         f"seed {result['seed']}, lower bound {result['lower_bound_iterations']} iterations",
         f"  reached {sum(r['reached'] for r in robots)}/{len(robots)}, "
         f"drifts {sum(r['drifts'] for r in robots)}, "

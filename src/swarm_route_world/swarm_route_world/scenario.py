@@ -335,8 +335,7 @@ def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
                 f'{len(obstacles) - len(scenario.obstacles) + 1} of {count} '
                 f'({size_x} x {size_y}) in {PLACEMENT_TRIES} tries with seed {seed}; '
                 f'use fewer or smaller obstacles (got {count})')
-    moving = tuple(MovingObstacle(replace(m.rect, id=len(obstacles) + index), m.velocity)
-                   for index, m in enumerate(scenario.moving_obstacles))
+    moving = numbered_moving(scenario, len(obstacles))
     blocking = obstacles + [m.rect for m in moving]
     rng = np.random.default_rng([seed, START_STREAM])
     starts: list = []
@@ -359,6 +358,12 @@ def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
                 f'in {PLACEMENT_TRIES} tries (got min {list(scenario.start_min)}, '
                 f'max {list(scenario.start_max)})')
     return ResolvedScenario(scenario, tuple(obstacles), tuple(starts), moving)
+
+
+def numbered_moving(scenario: Scenario, static_count: int) -> Tuple[MovingObstacle, ...]:
+    """Return the scenario's moving obstacles numbered after ``static_count`` static ones."""
+    return tuple(MovingObstacle(replace(m.rect, id=static_count + index), m.velocity)
+                 for index, m in enumerate(scenario.moving_obstacles))
 
 
 # ---------------------------------------------------------------- YAML
