@@ -114,11 +114,11 @@ def summary_text(result: Dict[str, Any]) -> str:
     method = f"drift {drift['angle_deg']:g} deg" if drift['enabled'] else 'no drift'
     outcome = 'COMPLETE' if result['complete'] else (
         'INTERRUPTED' if result.get('interrupted') else 'NOT COMPLETE')
+    count = len(result.get('moving_obstacles', ()))
+    moving = f' and {count} moving' if count else ''
     lines = [
         f"{outcome} after {result['iterations']} iterations: {result['reason']}",
-        f"  {len(robots)} robots, {len(result['obstacles'])} obstacles"
-        + (f" and {len(result['moving_obstacles'])} moving" if result.get('moving_obstacles')
-           else '') + f", {method}, "
+        f"  {len(robots)} robots, {len(result['obstacles'])} obstacles{moving}, {method}, "
         f"seed {result['seed']}, lower bound {result['lower_bound_iterations']} iterations",
         f"  reached {sum(r['reached'] for r in robots)}/{len(robots)}, "
         f"drifts {sum(r['drifts'] for r in robots)}, "
