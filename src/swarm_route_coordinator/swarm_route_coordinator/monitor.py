@@ -22,7 +22,7 @@ simulator; the bookkeeping is :class:`RunLog`'s, which ``inspect`` uses on a bag
 
 import copy
 import time
-from typing import Callable, Optional
+from typing import Callable, Optional, Sequence, Tuple
 
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
@@ -50,17 +50,22 @@ def every_message(profile: QoSProfile) -> QoSProfile:
     return deep
 
 
-def when_matched(node: Node, subscription, publishers: int, then: Callable[[], None]) -> None:
+def when_matched(node: Node, subscription, publishers: int, then: Callable[[], None],
+                 also: Sequence[Tuple[object, int]] = ()) -> None:
     """
     Call ``then()`` once ``subscription`` has matched ``publishers`` publishers.
+
+    ``also`` lists further ``(subscription, publishers)`` pairs that must have matched too.
 
     An observer that the coordinator waits for (it counts ``/swarm/status`` subscribers)
     subscribes to the status only after its broadcast subscription has matched every robot:
     so the coordinator's wait also covers that matching. Otherwise a short run can end, and
     its robots exit, before a slowly discovered robot's broadcasts ever reach the observer.
     """
+    wanted = [(subscription, publishers), *also]
+
     def check_callback():
-        if subscription.get_publisher_count() >= publishers:
+        if all(sub.get_publisher_count() >= count for sub, count in wanted):
             node.destroy_timer(timer)
             then()
     timer = node.create_timer(MATCH_POLL_S, check_callback)

@@ -132,11 +132,13 @@ class BagRecorder(Node):
                 self.create_subscription, msg_class, topic,
                 self._callback(topic, connection), every_message(qos), raw=True)
         # The coordinator waits for this status subscriber: it comes once every robot's
-        # broadcast writer has matched, so no robot's states can be missed.
-        when_matched(self, subscriptions.pop(BROADCAST_TOPIC)(), resolved.scenario.robots,
-                     subscriptions.pop(STATUS_TOPIC))
-        for subscribe in subscriptions.values():
-            subscribe()
+        # broadcast writer and the world's ground truth have matched, so neither the robots'
+        # states nor the world's drawing can be missed (a short run may end within a second).
+        status = subscriptions.pop(STATUS_TOPIC)
+        broadcasts = subscriptions.pop(BROADCAST_TOPIC)()
+        started = {topic: subscribe() for topic, subscribe in subscriptions.items()}
+        when_matched(self, broadcasts, resolved.scenario.robots, status,
+                     also=[(started[topic], 1) for topic in started if topic != FAULT_TOPIC])
         # Not a daemon: even a second Ctrl-C leaves the interpreter waiting for the bag.
         self._thread = threading.Thread(target=self._write_loop, name='bag_writer')
         self._thread.start()
