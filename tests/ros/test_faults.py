@@ -54,7 +54,10 @@ def test_killed_robot_is_dropped_and_the_rest_finish(swarm):
 
 
 def test_killed_world_fails_the_run_with_the_sensing_error(swarm):
-    s = swarm()
+    # Three asks of a quarter of the step deadline each, timed by a 0.1 s watchdog, end
+    # just before the deadline; a 4 s deadline leaves the robots' reports room to arrive
+    # first (with 3 s, a loaded machine once saw a robot dropped by the deadline instead).
+    s = swarm(deadlines=Deadlines(startup_s=30.0, step_s=4.0))
     s.start_and_kill('world', at_iteration=3)
     s.spin_until(lambda: s.monitor.final is not None, 30.0, 'the outcome')
     final = s.monitor.final

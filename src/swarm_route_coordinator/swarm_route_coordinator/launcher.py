@@ -146,8 +146,7 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
             'predict_motion': s.predict_motion,
             'startup_timeout_s': deadlines.startup_s,
             # A robot that cannot sense gives up (and says why) before its step is late.
-            # (SENSE_RETRIES + 1 asks, each timed by a 0.1 s watchdog: a fifth leaves room.)
-            'sense_timeout_s': deadlines.step_s / (SENSE_RETRIES + 3),
+            'sense_timeout_s': deadlines.step_s / (SENSE_RETRIES + 2),
             # The coordinator may wait a whole step deadline before its next status.
             'coordinator_timeout_s': 2.0 * deadlines.step_s + 1.0},
             robot_namespace(robot), essential=False))
