@@ -157,8 +157,9 @@ def test_a_newer_sighting_replaces_an_older_one_and_prediction_is_exact():
     assert known.believed(6, world, predict=False) == [static, later.rect]
     # Predicted: where it will be at the step's end (6), and the LOOKAHEAD iterations after.
     assert known.believed(6, world, predict=True) == [static, Rectangle(1, 2.5, 1.0, 3.5, 2.0)]
-    assert known.ahead(6, world) == [[Rectangle(1, 2.5 + 0.5 * k, 1.0, 3.5 + 0.5 * k, 2.0)]
-                                     for k in range(1, LOOKAHEAD + 1)]
+    assert known.ahead(6, world, predict=False) == []
+    assert known.ahead(6, world, predict=True) == [
+        [Rectangle(1, 2.5 + 0.5 * k, 1.0, 3.5 + 0.5 * k, 2.0)] for k in range(1, LOOKAHEAD + 1)]
     assert known.sightings == [later] and len(known) == 2
 
 

@@ -37,8 +37,7 @@ from swarm_route_robot.node_parameters import (declare_method, declare_scenario_
                                                declare_swarm_check)
 from swarm_route_robot.obstacle_map import ObstacleMap
 from swarm_route_robot.particle import ParticleState
-from swarm_route_world.conversions import (point_to_msg, rectangles_to_msgs, sighting_to_msg,
-                                           split_obstacles)
+from swarm_route_world.conversions import obstacles_to_msgs, point_to_msg, split_obstacles
 from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDINATOR_NODE,
                                           FAULT_QOS, FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
                                           STATUS_TOPIC)
@@ -111,7 +110,7 @@ class CoordinatorNode(Node):
         if msg.discovered_obstacles:
             static, sightings = self.known.learn(
                 *split_obstacles(msg.discovered_obstacles, msg.iteration))
-            self._relay += rectangles_to_msgs(static) + [sighting_to_msg(s) for s in sightings]
+            self._relay += obstacles_to_msgs(static, sightings)
         self._advance_if_ready()
 
     def fault_callback(self, msg: Fault):

@@ -58,8 +58,6 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
     scenario = resolved.scenario
     radius = scenario.completion_radius
     obstacles = resolved.obstacles
-    # Ground truth over time: moving obstacles count where they are at each iteration.
-    truth = resolved.obstacles_at if resolved.moving else obstacles
     robots = []
     for robot_id, route in enumerate(record.routes):
         steps = record.avoidance[robot_id]
@@ -92,8 +90,9 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
                               'velocity': list(m.velocity)} for m in resolved.moving],
         'robots': robots,
         'violations': {
-            'inside_obstacle': count_inside(record.routes, truth),
-            'segment_crossings': count_crossings(record.routes, truth),
+            # Ground truth over time: moving obstacles where they are at each iteration.
+            'inside_obstacle': count_inside(record.routes, resolved.obstacles_at),
+            'segment_crossings': count_crossings(record.routes, resolved.obstacles_at),
             'min_robot_distance': None if math.isinf(min_distance) else min_distance,
         },
         'lower_bound_iterations': lower_bound_iterations(

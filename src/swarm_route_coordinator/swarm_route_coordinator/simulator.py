@@ -89,7 +89,7 @@ def simulate_per_robot(resolved: ResolvedScenario) -> RunRecord:
         iteration += 1
         best, _, _ = global_best(states)
         obstacles = known.believed(iteration, scenario.world, scenario.predict_motion)
-        ahead = known.ahead(iteration, scenario.world) if scenario.predict_motion else ()
+        ahead = known.ahead(iteration, scenario.world, scenario.predict_motion)
         # Every robot steps from the iteration k-1 positions of its peers (lock-step).
         positions = [state.position for state in states]
         states = [step(state, best, obstacles, params, generators[i],

@@ -19,7 +19,7 @@ from typing import Iterable
 from geometry_msgs.msg import Vector3
 from std_msgs.msg import Header
 from swarm_route_msgs.msg import RobotState
-from swarm_route_world.conversions import point_to_msg, rectangles_to_msgs, sighting_to_msg
+from swarm_route_world.conversions import obstacles_to_msgs, point_to_msg
 from swarm_route_world.geometry import Rectangle
 from swarm_route_world.moving import Sighting
 
@@ -34,13 +34,11 @@ def state_to_msg(state: ParticleState, header: Header, discovered: Iterable[Rect
     It carries the static obstacles it newly discovered, then the moving ones it has just
     seen where they are now.
     """
-    msg = RobotState(
+    return RobotState(
         header=header, robot_id=state.robot_id, iteration=state.iteration,
         position=point_to_msg(state.position),
         velocity=Vector3(x=float(state.velocity[0]), y=float(state.velocity[1]), z=0.0),
         personal_best=point_to_msg(state.personal_best),
         personal_best_fitness=float(state.personal_best_fitness),
         fitness=float(state.fitness), avoidance=int(state.avoidance),
-        discovered_obstacles=rectangles_to_msgs(discovered), reached=bool(reached))
-    msg.discovered_obstacles.extend(sighting_to_msg(s) for s in sightings)
-    return msg
+        discovered_obstacles=obstacles_to_msgs(discovered, sightings), reached=bool(reached))

@@ -96,14 +96,16 @@ class ObstacleMap:
         moved = {s.id: s.predicted(iteration, world) for s in self._sightings.values()}
         return [moved.get(rect.id, rect) for rect in self._snapshot]
 
-    def ahead(self, iteration: int, world: World) -> List[List[Rectangle]]:
+    def ahead(self, iteration: int, world: World, predict: bool) -> List[List[Rectangle]]:
         """
         Return where the moving obstacles will be in each of the LOOKAHEAD iterations after.
 
         Item ``j`` holds them at ``iteration + 1 + j``. A robot predicting motion keeps clear
         of these too, so that it does not end a step where an obstacle will come soon and
-        then have a single step to flee.
+        then have a single step to flee; without ``predict``, or a moving obstacle, none.
         """
+        if not predict or not self._sightings:
+            return []
         sightings = self.sightings
         return [[s.predicted(iteration + ahead, world) for s in sightings]
                 for ahead in range(1, LOOKAHEAD + 1)]

@@ -220,10 +220,10 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
                params: MethodParameters, rng: np.random.Generator, peers: Sequence[Point],
                ahead: Sequence[Sequence[Rectangle]]) -> Tuple[ParticleState, StepOutcome]:
     position, world, v_max = state.position, params.world, params.v_max
-    obstacles = inflate(known_obstacles, params.robot_radius)
-    # What the robot must be out of by the step's end, and the iteration after.
-    urgent = obstacles + inflate(ahead[0], params.robot_radius) if ahead else obstacles
+    obstacles = urgent = inflate(known_obstacles, params.robot_radius)
     if ahead:
+        # What the robot must be out of by the step's end and the iteration after; then all.
+        urgent = obstacles + inflate(ahead[0], params.robot_radius)
         obstacles = urgent + inflate([r for later in ahead[1:] for r in later],
                                      params.robot_radius)
     attractor = global_best

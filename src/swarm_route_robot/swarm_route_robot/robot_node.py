@@ -248,7 +248,7 @@ class RobotNode(Node):
                      if robot != self.robot_id]
         world = self.params.world
         obstacles = self.known.believed(status.iteration, world, self.predict_motion)
-        ahead = self.known.ahead(status.iteration, world) if self.predict_motion else ()
+        ahead = self.known.ahead(status.iteration, world, self.predict_motion)
         self.state, _ = step(self.state, msg_to_point(status.global_best), obstacles,
                              self.params, self._rng, peers=peers, ahead=ahead)
         self._sense()

@@ -131,11 +131,11 @@ def evasion(position: Point, obstacles: Sequence[Rectangle], world: World, v_max
         return (world.contains(point) and first_containing(obstacles, point) is None
                 and not any(rect.crossed_by(position, point) for rect in others))
 
-    steps = [cap_step(position, p, v_max) for p in exits]
-    free = [p for p, end in zip(exits, steps) if clear(end) or clear(p)]
+    steps = {p: cap_step(position, p, v_max) for p in exits}
+    free = [p for p in exits if clear(steps[p]) or clear(p)]
     if planes:
-        in_cell = [q for q in (project_into_cell(position, cap_step(position, p, v_max), planes,
-                                                 world) for p in free or exits) if clear(q)]
+        in_cell = [q for q in (project_into_cell(position, steps[p], planes, world)
+                               for p in free or exits) if clear(q)]
         if in_cell:
             return min(in_cell, key=lambda q: math.dist(position, q))
     goal = min(free or [world.clip(p) for p in exits], key=lambda p: math.dist(position, p))

@@ -46,6 +46,12 @@ def sighting_to_msg(sighting: Sighting) -> Obstacle:
     return msg
 
 
+def obstacles_to_msgs(static: Iterable[Rectangle],
+                      sightings: Iterable[Sighting] = ()) -> List[Obstacle]:
+    """Return the Obstacle messages of static rectangles, then of moving sightings."""
+    return rectangles_to_msgs(static) + [sighting_to_msg(s) for s in sightings]
+
+
 def is_moving(msg: Obstacle) -> bool:
     """Return True if an Obstacle message is a moving obstacle's (its velocity is not 0)."""
     return msg.velocity.x != 0.0 or msg.velocity.y != 0.0

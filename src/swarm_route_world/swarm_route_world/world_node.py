@@ -37,7 +37,7 @@ from swarm_route_msgs.msg import ObstacleArray
 from swarm_route_msgs.srv import Sense
 from visualization_msgs.msg import MarkerArray
 
-from .conversions import msg_to_point, rectangles_to_msgs, sighting_to_msg
+from .conversions import msg_to_point, obstacles_to_msgs
 from .geometry import Point, Rectangle
 from .interfaces import (FRAME_ID, LATCHED_QOS, MARKERS_TOPIC, OBSTACLES_TOPIC,
                          robot_path_topic, robot_sense_service, SENSE_QOS, SENSE_SERVICE,
@@ -110,18 +110,12 @@ class WorldNode(Node):
     def _header(self) -> Header:
         return Header(stamp=self.get_clock().now().to_msg(), frame_id=FRAME_ID)
 
-    def _truth(self, iteration: int):
-        """Return every obstacle where it really is at ``iteration``."""
-        return self.resolved.obstacles_at(iteration) if self.resolved.moving \
-            else self.resolved.obstacles
-
     def _publish_truth(self) -> None:
         """Publish the ground truth: static obstacles, moving ones where they are now."""
         sightings = sightings_at(self.resolved.moving, self._iteration, self.scenario.world)
         self._obstacles_pub.publish(ObstacleArray(
             header=self._header(),
-            obstacles=rectangles_to_msgs(self.resolved.obstacles)
-            + [sighting_to_msg(s) for s in sightings]))
+            obstacles=obstacles_to_msgs(self.resolved.obstacles, sightings)))
 
     def sense_callback(self, request: Sense.Request, response: Sense.Response,
                        robot_service: Optional[int] = None):
@@ -145,8 +139,7 @@ class WorldNode(Node):
             self._note_position(robot, iteration, position,
                                 static + [s.rect for s in sightings])
         response.error_code = Sense.Response.ERROR_NONE
-        response.obstacles = rectangles_to_msgs(static) + [sighting_to_msg(s)
-                                                           for s in sightings]
+        response.obstacles = obstacles_to_msgs(static, sightings)
         return response
 
     def _request_error(self, request: Sense.Request,
@@ -176,7 +169,7 @@ class WorldNode(Node):
         if iteration > self._iteration and self.resolved.moving:
             self._iteration = iteration
             self._scene_changed = self._truth_changed = True
-        obstacles = self._truth(iteration)
+        obstacles = self.resolved.obstacles_at(iteration)
         inside = [r.id for r in obstacles if r.contains(position)]
         if inside:
             self.violations['inside_obstacle'] += 1
@@ -212,7 +205,7 @@ class WorldNode(Node):
         if self._scene_changed:
             self._markers_pub.publish(scene_markers(
                 self.resolved, self._discovered, self._last_position, stamp,
-                self._truth(self._iteration)))
+                self.resolved.obstacles_at(self._iteration)))
             self._scene_changed = False
 
 
