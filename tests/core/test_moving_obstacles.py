@@ -19,8 +19,9 @@ import pytest
 from swarm_route_coordinator.metrics import count_crossings, count_inside
 from swarm_route_coordinator.result import result_dict
 from swarm_route_coordinator.simulator import simulate
+from swarm_route_robot.cells import separation_constraints
 from swarm_route_robot.obstacle_map import LOOKAHEAD, ObstacleMap
-from swarm_route_robot.safety import evasion, separation_constraints
+from swarm_route_robot.safety import evasion
 from swarm_route_world.geometry import Rectangle, World
 from swarm_route_world.moving import MovingObstacle, obstacles_at, Sighting
 from swarm_route_world.scenario import (load_scenario, parse_scenario, resolve, Scenario,

@@ -46,6 +46,9 @@ def test_safe_runs_never_cross_never_jump_never_touch(seed, robots, count, size_
 
 
 _coordinate = st.floats(0.5, 19.5)
+# A corner of the world 3 units wide, the target in the far corner: crowded robots whose
+# separating lines move along with them (cells.shifted_cell).
+_crowded = st.floats(0.2, 3.2)
 
 
 @settings(max_examples=200, deadline=None)
@@ -57,6 +60,20 @@ _coordinate = st.floats(0.5, 19.5)
 def test_one_lock_step_keeps_every_pair_apart_and_out_of_obstacles(boxes, robots, seed):
     # Robots placed anywhere legal (two radii apart, a radius off every obstacle), with any
     # velocity and their own best as the global best: one simultaneous step of all of them.
+    _check_one_lock_step(boxes, robots, seed)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(_crowded, _crowded, st.floats(0.05, 1.5), st.floats(0.05, 1.5)),
+                max_size=3),
+       st.lists(st.tuples(_crowded, _crowded, st.floats(-1, 1), st.floats(-1, 1)),
+                min_size=2, max_size=14),
+       st.integers(0, 2**31 - 1))
+def test_one_lock_step_of_a_crowd_keeps_every_pair_apart(boxes, robots, seed):
+    _check_one_lock_step(boxes, robots, seed)
+
+
+def _check_one_lock_step(boxes, robots, seed):
     obstacles = [Rectangle(i, x, y, x + w, y + h) for i, (x, y, w, h) in enumerate(boxes)]
     grown = inflate(obstacles, RADIUS)
     placed = []

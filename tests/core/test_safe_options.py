@@ -19,11 +19,12 @@ import math
 import numpy as np
 import pytest
 from swarm_route_coordinator.simulator import simulate
+from swarm_route_robot.cells import (obstacle_constraints, project_into_cell,
+                                     separation_constraints)
 from swarm_route_robot.detour import detour_waypoint, STALL_STEPS
 from swarm_route_robot.drift import bounded_drift, circular_drift
 from swarm_route_robot.particle import Avoidance, MethodParameters, ParticleState, step
-from swarm_route_robot.safety import (arrival_slot, obstacle_constraints, project_into_cell,
-                                      separation_constraints)
+from swarm_route_robot.safety import arrival_slot
 from swarm_route_world.geometry import Rectangle, World
 from swarm_route_world.scenario import load_scenario, resolve
 
@@ -148,7 +149,7 @@ def test_robot_radius_keeps_one_radius_off_a_known_obstacle():
 def test_robot_radius_keeps_two_robots_moving_at_each_other_two_radii_apart():
     # Both step at once from the same iteration-(k-1) positions, 0.6 apart, each heading
     # 0.4 towards the other: point robots end 0.2 apart; sized ones at least 0.3 (each
-    # closes its share of the 0.3 free gap, or slides aside by the right-hand rule).
+    # keeps to its side of their separating line, however far that moved).
     a, b = (5.0, 5.0), (5.6, 5.0)
     gaps = {}
     for radius in (0.0, 0.15):
@@ -160,7 +161,57 @@ def test_robot_radius_keeps_two_robots_moving_at_each_other_two_radii_apart():
         gaps[radius] = math.dist(new_a.position, new_b.position)
         assert math.dist(a, new_a.position) <= 0.4 + 1e-12
     assert gaps[0.0] == pytest.approx(0.2)
-    assert 0.3 <= gaps[0.15] < 0.6
+    assert gaps[0.15] >= 0.3
+
+
+def _file_step(obstacles=()):
+    # A robot 0.5 behind another on their way to the target, both heading there at v_max:
+    # one lock-step of both from the same positions.
+    behind, ahead = (10.0, 10.0), (10.5, 10.0)
+    params = _params(robot_radius=0.15, target=(18.0, 10.0))
+    new_behind, _ = step(_state(behind, (1.0, 0.0)), behind, obstacles, params,
+                         np.random.default_rng(1), peers=[ahead])
+    new_ahead, _ = step(_state(ahead, (1.0, 0.0)), ahead, obstacles, params,
+                        np.random.default_rng(2), peers=[behind])
+    return behind, ahead, new_behind.position, new_ahead.position
+
+
+def test_robots_in_file_move_their_separating_line_along_with_them():
+    # Free gap 0.5 - 0.3 = 0.2: the plain split lets the robot behind close only its share
+    # of it (0.196); with the line moved by the leader's commitment to carry on, the robot
+    # behind makes the full step to 11.0 and the leader, which must end beyond 11.3, makes
+    # its own full step to 11.5.
+    behind, ahead, new_behind, new_ahead = _file_step()
+    (nx, ny, bound), = separation_constraints(behind, [ahead], 0.15, 1.0, (18.0, 10.0))
+    assert bound - nx * behind[0] - ny * behind[1] == pytest.approx(0.196, abs=1e-3)
+    assert new_behind == pytest.approx((11.0, 10.0))
+    assert new_ahead == pytest.approx((11.5, 10.0))
+    assert math.dist(new_behind, new_ahead) >= 0.3
+
+
+def test_a_leader_that_cannot_carry_on_holds_its_follower_to_the_plain_split():
+    # A wall right in front of the leader: its nominal move cannot keep to its cell, so it
+    # commits to nothing and the robot behind gets only its plain share of the gap.
+    wall = Rectangle(0, 11.0, 8.0, 11.5, 12.0)
+    behind, ahead, new_behind, new_ahead = _file_step([wall])
+    (nx, ny, bound), = separation_constraints(behind, [ahead], 0.15, 1.0, (18.0, 10.0))
+    assert nx * new_behind[0] + ny * new_behind[1] <= bound + 1e-9
+    assert new_behind[0] < 10.2
+    assert math.dist(new_behind, new_ahead) >= 0.3
+
+
+def test_an_arrived_robot_stays_in_the_completion_disk():
+    # Inside the completion disk (radius v_max = 1) and moving out at v_max: with the
+    # target attraction the move stops at the disk's edge; without it, it goes on.
+    position = (18.5, 18.0)
+    moved = {}
+    for attraction in (False, True):
+        params = _params(target_attraction=attraction)
+        state = ParticleState(0, 3, position, (1.0, 0.0), position, 0.5, 0.5)
+        moved[attraction], _ = step(state, position, [], params, np.random.default_rng(0))
+    assert moved[False].position == pytest.approx((19.5, 18.0))
+    assert moved[True].position == pytest.approx((19.0, 18.0))
+    assert moved[True].fitness <= 1.0
 
 
 def test_peer_nearer_the_target_gets_the_smaller_share_of_the_gap():

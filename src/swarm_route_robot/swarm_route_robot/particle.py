@@ -32,15 +32,15 @@ from typing import Optional, Sequence, Tuple
 import numpy as np
 from swarm_route_world.geometry import first_containing, Point, Rectangle, World
 
+from .cells import (cap_step, cap_towards, keep_to_cell, last_within, obstacle_constraints,
+                    project_into_cell, separation_constraints, shifted_cell, violated)
 from .detour import (detour_waypoint, JIGGLE_FRACTION, JIGGLE_STEPS, line_of_sight,
                      PROGRESS_FRACTION, STALL_STEPS)
 from .drift import bounded_drift, circular_drift
 from .pso import (CLAMP_NORM, clamp_velocity, CONSTRICTION, CONSTRICTION_CHI,
                   CONSTRICTION_PULL, CONVERGENCE_NONE, fitness, initial_velocity,
                   update_velocity)
-from .safety import (arrival_slot, blocking_obstacle, cap_step, evasion, inflate,
-                     keep_to_cell, last_free_point, obstacle_constraints, project_into_cell,
-                     separation_constraints, violated)
+from .safety import arrival_slot, blocking_obstacle, evasion, inflate, last_free_point
 
 
 class Avoidance(enum.IntEnum):
@@ -174,15 +174,17 @@ def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rec
       ends) inside a known obstacle: one that moves onto the robot is stepped out of
       (:func:`safety.evasion`), within the robot's cell among its peers as far as that goes;
     - ``robot_radius`` > 0: known obstacles count as grown by the radius, and the new
-      position keeps to the robot's buffered Voronoi cell among ``peers``;
+      position keeps to the robot's buffered Voronoi cell among ``peers``, whose lines move
+      along with robots heading the same way (:func:`cells.shifted_cell`; not while moving
+      obstacles are in view, whose ways out come first);
     - ``convergence='constriction'``: Clerc and Kennedy's constriction replaces the inertia
       and correction factor, so the swarm settles instead of orbiting;
     - ``stagnation_escape``: after :data:`detour.STALL_STEPS` steps without progress the robot
       follows the known obstacles' outline towards the target (see :mod:`detour`); a sized
       robot wedged among peers for :data:`detour.JIGGLE_STEPS` steps sidesteps at random;
     - ``target_attraction``: the social term pulls towards the known target (the fitness's
-      optimum) instead of the swarm's global best, and a drift prefers the point on its
-      circle nearer the target.
+      optimum) instead of the swarm's global best, a drift prefers the point on its circle
+      nearer the target, and a robot in the completion disk does not step out of it.
 
     With all of them off, ``rng`` is drawn from exactly as in the paper's step.
     """
@@ -264,16 +266,20 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
                 new_position = last_free_point(position, candidate, obstacles)
             else:
                 avoidance, new_position = Avoidance.BLOCKED, position
-    planes = []
+    planes, anchor = [], position
     if params.robot_radius > 0 and peers:
+        shifts = ()
+        if not ahead:
+            shifts, anchor = shifted_cell(position, peers, params.robot_radius, v_max,
+                                          params.target, obstacles, world)
         planes = separation_constraints(position, peers, params.robot_radius, v_max,
-                                        params.target, obstacles if ahead else ())
+                                        params.target, obstacles if ahead else (), shifts)
         if violated(new_position, planes):
             # The move leaves the robot's cell among its peers: go to the cell's point
             # nearest the intended one, with the cell cut down to a convex piece free of
             # the known obstacles too, so the robot slides along peers and walls alike.
             cell = planes + obstacle_constraints(position, obstacles, v_max)
-            new_position = keep_to_cell(position, new_position, cell, world)
+            new_position = keep_to_cell(position, new_position, cell, world, anchor)
             if (params.stagnation_escape and state.stalled_steps >= JIGGLE_STEPS
                     and math.dist(position, new_position) < JIGGLE_FRACTION * v_max):
                 # Wedged among peers for a while (say at a corridor's mouth, each waiting
@@ -281,7 +287,13 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
                 heading = rng.uniform(0.0, 2.0 * math.pi)
                 sidestep = (position[0] + 0.5 * v_max * math.cos(heading),
                             position[1] + 0.5 * v_max * math.sin(heading))
-                new_position = project_into_cell(position, sidestep, cell, world)
+                new_position = project_into_cell(anchor, sidestep, cell, world)
+            new_position = cap_towards(position, new_position, anchor, v_max)
+    arrived = params.completion_radius
+    if (params.target_attraction and anchor == position and state.fitness <= arrived
+            and fitness(new_position, params.target) > arrived):
+        # Arrived robots stay arrived: the move stops at the completion disk's edge.
+        new_position = last_within(position, new_position, params.target, arrived)
     if params.drift_fallback:
         new_position = cap_step(position, new_position, v_max)
         if first_containing(obstacles, new_position) is not None:
