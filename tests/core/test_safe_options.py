@@ -200,6 +200,25 @@ def test_a_leader_that_cannot_carry_on_holds_its_follower_to_the_plain_split():
     assert math.dist(new_behind, new_ahead) >= 0.3
 
 
+def test_a_leader_cut_short_by_an_obstacle_still_commits_to_what_it_can_do():
+    # The leader's nominal end (11.5, 10) lies beyond the half-plane that keeps it off the
+    # corner of a block diagonally ahead, but a point of its cell within reach (near the
+    # block's corner) leaves room for the robot 0.7 behind: that one makes its full step
+    # (free gap 0.4: plainly it would close only 0.3985), the leader stays beyond 11.1.
+    block = Rectangle(0, 11.3, 10.2, 13.0, 12.0)
+    behind, ahead = (9.8, 10.0), (10.5, 10.0)
+    corner_plane, = obstacle_constraints(ahead, [block.inflated(0.15)], 1.0)
+    assert corner_plane[0] * 11.5 + corner_plane[1] * 10.0 > corner_plane[2]
+    params = _params(robot_radius=0.15, target=(18.0, 10.0))
+    new_behind, _ = step(_state(behind, (1.0, 0.0)), behind, [block], params,
+                         np.random.default_rng(1), peers=[ahead])
+    new_ahead, _ = step(_state(ahead, (1.0, 0.0)), ahead, [block], params,
+                        np.random.default_rng(2), peers=[behind])
+    assert new_behind.position == pytest.approx((10.8, 10.0))
+    assert new_ahead.position[0] >= 11.1
+    assert math.dist(new_behind.position, new_ahead.position) >= 0.3
+
+
 def test_an_arrived_robot_stays_in_the_completion_disk():
     # Inside the completion disk (radius v_max = 1) and moving out at v_max: with the
     # target attraction the move stops at the disk's edge; without it, it goes on.

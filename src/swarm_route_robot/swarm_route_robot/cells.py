@@ -182,13 +182,14 @@ def shifted_cell(position: Point, peers: Sequence[Point], radius: float, reach: 
     (:func:`pair_shift`): the robot it moves towards commits to move out of the way, and
     the line moves only if that robot can keep every commitment at once, that is if its
     own nominal move keeps to its shifted cell (and to the world, out of the known
-    obstacles). Every robot judges this alike from what all know (the positions of
+    obstacles), or else a point of that cell within ``reach``. Every robot judges this
+    alike from what all know (the positions of
     iteration ``k - 1``, the target and the known obstacles), so both robots of a pair
     decide the same. A robot's judgement counts the shifts towards it that its peers'
     commitments allow, :data:`COMMIT_DEPTH` levels deep; each level only widens cells, so
     a shallower judgement never promises what a deeper one takes back. The anchor is a
-    point known to keep to the robot's shifted cell: its position, or the end of its
-    nominal move when it commits.
+    point known to keep to the robot's shifted cell: its position, or when it commits the
+    end of its nominal move (or the cell's point nearest to that end).
     """
     everyone = [position] + list(peers)
     nominal = {}
@@ -234,16 +235,22 @@ def shifted_cell(position: Point, peers: Sequence[Point], radius: float, reach: 
 
 
 def _nominal_end(position: Point, move: Point, others: Sequence[Point],
-                 shifts: Sequence[float],
-                 radius: float, reach: float, target: Point, obstacles: Sequence[Rectangle],
-                 world: World) -> Optional[Point]:
-    # The end of the robot's nominal move, if it keeps to its cell with ``shifts``.
-    end = (position[0] + move[0], position[1] + move[1])
-    if not world.contains(end) or first_containing(obstacles, position) is not None:
+                 shifts: Sequence[float], radius: float, reach: float, target: Point,
+                 obstacles: Sequence[Rectangle], world: World) -> Optional[Point]:
+    # The end of the robot's nominal move if it keeps to its cell with ``shifts``, else
+    # the cell's point nearest to it if that is within ``reach``; None if neither.
+    if first_containing(obstacles, position) is not None:
         return None
+    end = (position[0] + move[0], position[1] + move[1])
     cell = (separation_constraints(position, others, radius, reach, target, shifts=shifts)
             + obstacle_constraints(position, obstacles, reach))
-    return end if _feasible(end, cell) else None
+    if world.contains(end) and _feasible(end, cell):
+        return end
+    nearest = project_into_cell(position, end, cell, world)
+    if (math.dist(position, nearest) <= reach and world.contains(nearest)
+            and _feasible(nearest, cell)):
+        return nearest
+    return None
 
 
 def obstacle_constraints(position: Point, obstacles: Sequence[Rectangle],
