@@ -93,6 +93,11 @@ def along_diagonal(rng, offset: float):
     return 1.0 + 17.0 * t - side, 1.0 + 17.0 * t + side
 
 
+def world(obstacles, **fields) -> Scenario:
+    """Return the scenario of exactly ``obstacles`` (no random ones), 20 x 20 units."""
+    return Scenario(obstacles=tuple(obstacles), random_obstacles=(0, 2.0, 2.0), **fields)
+
+
 def clutter(rng) -> Scenario:
     """Return 12-20 rectangles of 0.3-3 units, 0.7 or more apart, along the diagonal."""
     rects = []
@@ -106,7 +111,7 @@ def clutter(rng) -> Scenario:
                 break
         else:
             raise ScenarioError(f'clutter: no room for rectangle {index}')
-    return Scenario(obstacles=tuple(rects))
+    return world(rects)
 
 
 def long_wall(rng) -> Scenario:
@@ -116,8 +121,8 @@ def long_wall(rng) -> Scenario:
     vertical = bool(rng.random() < 0.5)
     pieces = [(low, high) for low, high in ((0.0, opening), (opening + gap, SIZE))
               if high - low > 1e-6]
-    return Scenario(obstacles=tuple(box(i, low, at, high, at + thick, vertical)
-                                    for i, (low, high) in enumerate(pieces)))
+    return world(box(i, low, at, high, at + thick, vertical)
+                 for i, (low, high) in enumerate(pieces))
 
 
 def corridor(rng) -> Scenario:
@@ -125,8 +130,8 @@ def corridor(rng) -> Scenario:
     thick, width = draw(rng, 2.0, 6.0), draw(rng, 0.6, 1.2)
     at, opening = draw(rng, 4.0, 16.0 - thick), draw(rng, 1.0, SIZE - 1.0 - width)
     vertical = bool(rng.random() < 0.5)
-    return Scenario(obstacles=(box(0, 0.0, at, opening, at + thick, vertical),
-                               box(1, opening + width, at, SIZE, at + thick, vertical)))
+    return world((box(0, 0.0, at, opening, at + thick, vertical),
+                  box(1, opening + width, at, SIZE, at + thick, vertical)))
 
 
 def u_trap(rng) -> Scenario:
@@ -137,10 +142,9 @@ def u_trap(rng) -> Scenario:
     middle = draw(rng, 1.0 + tall / 2, SIZE - 1.0 - tall / 2)
     back, low, high = mouth + depth, middle - tall / 2, middle + tall / 2
     target = (round(back + behind, 3), draw(rng, low + thick, high - thick))
-    return Scenario(target=target, start_min=(0.0, middle - 1.0), start_max=(2.0, middle + 1.0),
-                    obstacles=(box(0, mouth, high - thick, back, high),
-                               box(1, mouth, low, back, low + thick),
-                               box(2, back - thick, low + thick, back, high - thick)))
+    return world((box(0, mouth, high - thick, back, high), box(1, mouth, low, back, low + thick),
+                  box(2, back - thick, low + thick, back, high - thick)),
+                 target=target, start_min=(0.0, middle - 1.0), start_max=(2.0, middle + 1.0))
 
 
 def thin_walls(rng) -> Scenario:
@@ -160,7 +164,7 @@ def thin_walls(rng) -> Scenario:
                 break
         else:
             raise ScenarioError(f'thin_walls: no room for wall {index}')
-    return Scenario(obstacles=tuple(rects))
+    return world(rects)
 
 
 KINDS = {'clutter': clutter, 'long_wall': long_wall, 'corridor': corridor, 'u_trap': u_trap,
@@ -250,8 +254,8 @@ def main() -> None:
     failures = []
     with Pool(args.jobs) as pool:
         for kind in args.kinds:
-            scenarios = [(index, world.with_overrides(robots=robots, seed=seed))
-                         for index, world in enumerate(
+            scenarios = [(index, base.with_overrides(robots=robots, seed=seed))
+                         for index, base in enumerate(
                              unseen_worlds(kind, args.worlds, args.world_seed))
                          for robots, seed in RUNS]
             runs = pool.map(run, [scenario for _, scenario in scenarios])
