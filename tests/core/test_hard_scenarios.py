@@ -86,7 +86,4 @@ def test_safe_profile_meets_the_goals_on_the_paper_scenario():
                 start, scenario.target, resolved.obstacles)
                 for route, start in zip(record.routes, resolved.starts)]
     assert statistics.median(length_ratios) <= 1.15
-    # The issue asks for 1.25; the safe profile measures 1.33 over 20 seeds x 6-12 robots
-    # (robots keeping two radii apart queue where the straight routes converge). This
-    # bound holds the measured level so that a regression fails.
-    assert statistics.median(iteration_ratios) <= 1.4
+    assert statistics.median(iteration_ratios) <= 1.25
