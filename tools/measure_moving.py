@@ -16,14 +16,16 @@
 Measure both profiles among moving obstacles, headless: the shipped world and unseen ones.
 
 Run in the project's environment: ``eval "$(./swarm-route env)"; python3
-tools/measure_moving.py [--unseen N]``. The shipped world is ``scenarios/hard/moving.yaml``
-with 6, 9 and 12 robots and seeds 1-20; each unseen world (random, from a fixed seed) has 3
-static 2 x 2 obstacles and 3-5 moving rectangles of 1-2.5 units at up to 0.6 units per
-iteration per axis, run with 6 robots (seed 1), 9 (seed 2) and 12 (seed 3). Prints one
-Markdown table row per world kind and profile.
+tools/measure_moving.py [--unseen N] [--world-seed S] [--profile P]``. The shipped world is
+``scenarios/hard/moving.yaml`` with 6, 9 and 12 robots and seeds 1-20; each unseen world
+(random, from the generator seed ``S``, 2026 unless told) has 3 static 2 x 2 obstacles and
+3-5 moving rectangles of 1-2.5 units at up to 0.6 units per iteration per axis, run with 6
+robots (seed 1), 9 (seed 2) and 12 (seed 3). Prints one Markdown table row per world kind
+and profile (``--profile`` measures only the profiles named).
 """
 
 import argparse
+from multiprocessing import Pool
 import statistics
 
 import numpy as np
@@ -56,6 +58,11 @@ def unseen_worlds(count: int, seed: int = 2026):
         made += 1
 
 
+def run(scenario: Scenario) -> dict:
+    """Return the result of one run, as :func:`result_dict` gives it."""
+    return result_dict(simulate(resolve(scenario)))
+
+
 def row(name: str, profile: str, results) -> str:
     """Return the Markdown table row of ``results``."""
     v = [r['violations'] for r in results]
@@ -74,18 +81,23 @@ def main() -> None:
     """Measure and print the rows."""
     parser = argparse.ArgumentParser(description=__doc__.strip().splitlines()[0])
     parser.add_argument('--unseen', type=int, default=60, help='unseen worlds (default 60)')
+    parser.add_argument('--world-seed', type=int, default=2026,
+                        help="the unseen worlds' generator seed (default 2026)")
+    parser.add_argument('--profile', choices=PROFILES, action='append',
+                        help='measure only this profile (repeatable; default both)')
+    parser.add_argument('--jobs', type=int, default=1, help='processes (default 1)')
     args = parser.parse_args()
     shipped = load_scenario('scenarios/hard/moving.yaml')
     kinds = {'moving.yaml': [shipped.with_overrides(robots=robots, seed=seed)
                              for robots in (6, 9, 12) for seed in range(1, 21)],
              'unseen': [world.with_overrides(robots=robots, seed=seed)
-                        for world in unseen_worlds(args.unseen)
+                        for world in unseen_worlds(args.unseen, args.world_seed)
                         for robots, seed in ((6, 1), (9, 2), (12, 3))]}
-    for name, scenarios in kinds.items():
-        for profile in PROFILES:
-            results = [result_dict(simulate(resolve(s.with_profile(profile))))
-                       for s in scenarios]
-            print(row(name, profile, results), flush=True)
+    with Pool(args.jobs) as pool:
+        for name, scenarios in kinds.items():
+            for profile in args.profile or PROFILES:
+                results = pool.map(run, [s.with_profile(profile) for s in scenarios])
+                print(row(name, profile, results), flush=True)
 
 
 if __name__ == '__main__':

@@ -14,12 +14,14 @@
 
 """Moving obstacles: constant velocity, bouncing off the world's edges, in closed form."""
 
+import math
+
 from hypothesis import given, settings, strategies as st
 import pytest
 from swarm_route_coordinator.metrics import count_crossings, count_inside
 from swarm_route_coordinator.result import result_dict
 from swarm_route_coordinator.simulator import simulate
-from swarm_route_robot.cells import separation_constraints
+from swarm_route_robot.flight import flight_plan, safe_until
 from swarm_route_robot.obstacle_map import LOOKAHEAD, ObstacleMap
 from swarm_route_robot.safety import evasion
 from swarm_route_world.geometry import Rectangle, World
@@ -226,16 +228,46 @@ def test_evasion_keeps_to_the_cell_when_a_way_out_ends_there():
     assert out[0] < 4.0 and out[1] == 4.6
 
 
-def test_a_robot_in_an_obstacles_way_gets_the_gap_to_its_peer():
-    # Two robots 0.5 apart, the target as far from both: the free gap 0.5 - 2 x 0.15 = 0.2
-    # is halved. With robot A standing where a moving obstacle will come, A gets 95 % of it,
-    # and B, computing the same split from its side, keeps 5 %: their shares still sum to
-    # the gap, so they still end at least two radii apart.
-    a, b, target = (0.0, 0.0), (0.5, 0.0), (0.25, 10.0)
-    way = [Rectangle(0, -1.0, -1.0, 0.2, 1.0)]          # holds A, not B
-    (nx, ny, offset), = separation_constraints(a, [b], 0.15, 1.0, target)
-    assert (nx, ny) == (1.0, 0.0) and offset == pytest.approx(0.1)
-    (_, _, offset), = separation_constraints(a, [b], 0.15, 1.0, target, way)
-    assert offset == pytest.approx(0.19)
-    (nx, _, offset_b), = separation_constraints(b, [a], 0.15, 1.0, target, way)
-    assert nx == -1.0 and -offset_b - 0.5 == pytest.approx(-0.01)   # B may come 0.01 closer
+def test_a_file_of_robots_in_an_obstacles_way_flees_from_its_front():
+    # Three robots 0.3 apart in a file, an obstacle (grown) below y = 5.1 holding them all:
+    # the front one steps out first, the others follow into the room it leaves. The plan
+    # is the same whatever order the positions come in, and every end keeps two radii.
+    world = World(20.0, 20.0)
+    file = [(5.0, 5.0), (5.0, 4.7), (5.0, 4.4)]
+    aside = (8.0, 8.0)                                    # in no obstacle's way: not planned
+    layers = ((Rectangle(0, 3.0, 3.0, 7.0, 5.1),),)
+    plan = flight_plan(file + [aside], layers, world, 1.0, 0.15)
+    assert flight_plan([aside] + file[::-1], layers, world, 1.0, 0.15) == plan
+    assert sorted(plan) == sorted(file)
+    assert plan[(5.0, 5.0)] == pytest.approx((5.0, 5.1))   # straight across the edge
+    for start, end in plan.items():
+        assert math.dist(start, end) <= 1.0
+        assert safe_until(end, layers) == len(layers)     # out of the obstacle's way
+    ends = list(plan.values()) + [aside]
+    assert min(math.dist(a, b) for i, a in enumerate(ends) for b in ends[i + 1:]) >= 0.3
+
+
+# Random worlds (3 static 2 x 2 obstacles and these moving ones, as
+# tools/measure_moving.py draws them, rounded) where an obstacle sweeps over packed robots:
+# before the flight plan a robot getting out of its way left its cell, and two robots came
+# 0.10 and 0.02 units close.
+SWEPT_CROWDS = [
+    (6, 1, [((7.6, 5.0, 8.6, 6.3), (0.54, -0.28)), ((6.8, 10.0, 8.4, 11.2), (-0.1, -0.49)),
+            ((11.0, 15.0, 12.6, 16.5), (0.23, -0.58)), ((5.8, 5.6, 7.9, 8.0), (0.31, -0.05))]),
+    (9, 2, [((9.1, 4.1, 10.6, 6.1), (-0.58, 0.13)), ((9.9, 13.8, 11.7, 15.7), (0.5, -0.37)),
+            ((10.4, 10.8, 12.8, 13.0), (0.06, 0.5)), ((13.3, 4.6, 14.7, 6.5), (0.14, -0.12))]),
+]
+
+
+@pytest.mark.parametrize('robots, seed, moving', SWEPT_CROWDS)
+def test_robots_under_a_sweeping_obstacle_keep_two_radii_apart(robots, seed, moving):
+    boxes = tuple(MovingObstacle(Rectangle(i, *bounds), velocity)
+                  for i, (bounds, velocity) in enumerate(moving))
+    scenario = Scenario(robots=robots, seed=seed, random_obstacles=(3, 2.0, 2.0),
+                        moving_obstacles=boxes, max_iterations=300).with_profile('safe')
+    result = result_dict(simulate(resolve(scenario)))
+    assert result['complete']
+    assert result['violations']['min_robot_distance'] >= 0.3 - 1e-9
+    assert result['violations']['inside_obstacle'] == 0
+    assert result['violations']['segment_crossings'] == 0
+    assert max(robot['max_step'] for robot in result['robots']) <= 1.0 + 1e-9

@@ -22,7 +22,8 @@ from swarm_route_coordinator.metrics import count_crossings, longest_step, min_r
 from swarm_route_coordinator.simulator import method_parameters, simulate
 from swarm_route_robot.particle import ParticleState, step
 from swarm_route_robot.safety import inflate
-from swarm_route_world.geometry import Rectangle
+from swarm_route_world.geometry import Rectangle, World
+from swarm_route_world.moving import MovingObstacle
 from swarm_route_world.scenario import resolve, Scenario
 
 RADIUS = 0.15
@@ -73,7 +74,26 @@ def test_one_lock_step_of_a_crowd_keeps_every_pair_apart(boxes, robots, seed):
     _check_one_lock_step(boxes, robots, seed)
 
 
-def _check_one_lock_step(boxes, robots, seed):
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(_crowded, _crowded, st.floats(0.05, 1.5), st.floats(0.05, 1.5)),
+                max_size=2),
+       st.tuples(st.floats(0.0, 3.0), st.floats(0.0, 3.0), st.floats(0.5, 2.5),
+                 st.floats(0.5, 2.5), st.floats(-0.6, 0.6), st.floats(-0.6, 0.6)),
+       st.lists(st.tuples(_crowded, _crowded, st.floats(-1, 1), st.floats(-1, 1)),
+                min_size=2, max_size=14),
+       st.integers(0, 2**31 - 1))
+def test_one_lock_step_of_a_crowd_under_a_moving_obstacle_keeps_every_pair_apart(
+        boxes, box, robots, seed):
+    # A moving obstacle anywhere over the crowd, where it will be at the step's end and the
+    # iterations after: the robots in its way flee by the flight plan, the others keep off.
+    x, y, w, h, vx, vy = box
+    moving = MovingObstacle(Rectangle(len(boxes), x, y, x + w, y + h), (vx, vy))
+    world = World(20.0, 20.0)
+    ahead = [[moving.at(k, world)] for k in range(2, 6)]
+    _check_one_lock_step(boxes, robots, seed, [moving.at(1, world)], ahead)
+
+
+def _check_one_lock_step(boxes, robots, seed, moving=(), ahead=()):
     obstacles = [Rectangle(i, x, y, x + w, y + h) for i, (x, y, w, h) in enumerate(boxes)]
     grown = inflate(obstacles, RADIUS)
     placed = []
@@ -89,8 +109,9 @@ def _check_one_lock_step(boxes, robots, seed):
     moved = []
     for i, (position, velocity) in enumerate(placed):
         state = ParticleState(i, 5, position, velocity, position, 30.0, 30.0)
-        new, _ = step(state, position, obstacles, params, np.random.default_rng([seed, i]),
-                      peers=positions[:i] + positions[i + 1:])
+        new, _ = step(state, position, obstacles + list(moving), params,
+                      np.random.default_rng([seed, i]), peers=positions[:i] + positions[i + 1:],
+                      ahead=ahead)
         assert math.dist(position, new.position) <= params.v_max
         assert not any(r.crossed_by(position, new.position) for r in grown)
         moved.append(new.position)

@@ -24,7 +24,9 @@ once, so each robot of a pair keeps to its own side of a line between them, at l
 time, they end at least ``2 radius`` apart. The line is the bisector shifted towards the
 robot nearer the target (see :func:`separation_constraints`), and moved along with robots
 that head the same way (see :func:`shifted_cell`): every robot computes every line from
-what all robots know alike, so the two robots of a pair always agree on it.
+what all robots know alike, so the two robots of a pair always agree on it. A robot whose
+peer's end is known to all (a robot fleeing a moving obstacle, :mod:`flight`) keeps off that
+end instead (see :func:`keep_off`).
 """
 
 import math
@@ -45,13 +47,10 @@ _FEASIBLE_TOLERANCE = 1e-10
 # How strongly the robot farther from the target gets the larger share of a gap [units]:
 # a difference of this much in distance to the target splits the gap about 88 : 12.
 PRIORITY_SCALE = 0.25
-# The share of a gap that goes to a robot in a moving obstacle's way when its peer is not.
-WAY_SHARE = 0.95
 
 
 def separation_constraints(position: Point, peers: Sequence[Point], radius: float,
                            reach: float, target: Point,
-                           in_the_way: Sequence[Rectangle] = (),
                            shifts: Sequence[float] = ()) -> List[HalfPlane]:
     """
     Return the buffered Voronoi cell of a robot at ``position`` as half-planes.
@@ -61,20 +60,18 @@ def separation_constraints(position: Point, peers: Sequence[Point], radius: floa
     at the same time they stay at least ``2 radius`` apart. Plain buffered Voronoi cells
     split it in halves; here the robot farther from ``target`` gets the larger share
     (weight ``(1 + tanh(delta / PRIORITY_SCALE)) / 2`` for a distance difference ``delta``),
-    because the last robot to arrive decides when the swarm completes; but a robot standing
-    in one of ``in_the_way`` (where a moving obstacle will come) and its peer not gets
-    :data:`WAY_SHARE` of the gap, so that it has room to get out (both robots know the same
-    obstacles, so both compute the same split); a share beyond
+    because the last robot to arrive decides when the swarm completes; a share beyond
     ``reach`` (the longest move) goes to the other robot. Both robots compute the same split
-    from the same iteration-``k - 1`` positions. A peer whose share for this robot is
-    ``reach`` or more cannot bind and gives no half-plane; a peer already closer than
-    ``2 radius`` (never, while the rule holds) only forbids getting closer; a peer at the
-    very same position is ignored.
+    from the same iteration-``k - 1`` positions; ``shifts[i]`` moves the line towards peer
+    ``i`` (:func:`shifted_cell`). A peer whose share for this robot is ``reach`` or more
+    cannot bind and gives no half-plane; a peer already closer than ``2 radius`` (never,
+    while the rule holds) only forbids getting closer; a peer at the very same position is
+    ignored.
     """
     planes = []
-    buffer = _buffer(radius)
+    buffer = buffer_width(radius)
     for index, peer in enumerate(peers):
-        split = _split(position, peer, buffer, reach, target, in_the_way)
+        split = _split(position, peer, buffer, reach, target)
         if split is None:
             continue
         nx, ny, share, _ = split
@@ -85,12 +82,34 @@ def separation_constraints(position: Point, peers: Sequence[Point], radius: floa
     return planes
 
 
-def _buffer(radius: float) -> float:
+def buffer_width(radius: float) -> float:
+    """Return how far apart two robots of ``radius`` are kept: two radii, rounded up."""
     return 2.0 * (radius * (1.0 + _BUFFER_SLACK) + _BUFFER_SLACK)
 
 
-def _split(position: Point, peer: Point, buffer: float, reach: float, target: Point,
-           in_the_way: Sequence[Rectangle] = ()) -> Optional[Tuple[float, float, float, float]]:
+def keep_off(position: Point, ends: Sequence[Point], radius: float,
+             reach: float) -> List[HalfPlane]:
+    """
+    Return half-planes that keep a robot at ``position`` two radii off each of ``ends``.
+
+    ``ends`` are where other robots will certainly be at the step's end (the fleeing
+    robots' planned ends, :mod:`flight`): this robot may take the whole free gap to each.
+    One that is farther than ``reach`` beyond the gap cannot bind and gives no half-plane;
+    one already closer than two radii only forbids getting closer.
+    """
+    planes = []
+    buffer = buffer_width(radius)
+    for end in ends:
+        gap = math.dist(position, end)
+        if gap == 0.0 or gap - buffer >= reach:
+            continue
+        nx, ny = (end[0] - position[0]) / gap, (end[1] - position[1]) / gap
+        planes.append((nx, ny, nx * position[0] + ny * position[1] + max(0.0, gap - buffer)))
+    return planes
+
+
+def _split(position: Point, peer: Point, buffer: float, reach: float,
+           target: Point) -> Optional[Tuple[float, float, float, float]]:
     # The unit normal towards ``peer`` and the two shares of the free gap (this robot's
     # first); None when the peer cannot bind (or stands on the very same point); shares
     # of zero when the robots are already closer than ``buffer``.
@@ -105,14 +124,9 @@ def _split(position: Point, peer: Point, buffer: float, reach: float, target: Po
         return nx, ny, 0.0, 0.0
     if free >= 2.0 * reach:
         return None
-    mine = bool(in_the_way) and first_containing(in_the_way, position) is not None
-    theirs = bool(in_the_way) and first_containing(in_the_way, peer) is not None
-    if mine != theirs:
-        weight = WAY_SHARE if mine else 1.0 - WAY_SHARE
-    else:
-        own = math.hypot(target[0] - px, target[1] - py)
-        other = math.hypot(target[0] - qx, target[1] - qy)
-        weight = 0.5 + 0.5 * math.tanh((own - other) / PRIORITY_SCALE)
+    own = math.hypot(target[0] - px, target[1] - py)
+    other = math.hypot(target[0] - qx, target[1] - qy)
+    weight = 0.5 + 0.5 * math.tanh((own - other) / PRIORITY_SCALE)
     share, rest = weight * free, (1.0 - weight) * free
     if share > reach:
         share, rest = reach, rest + share - reach
@@ -193,7 +207,7 @@ def shifted_cell(position: Point, peers: Sequence[Point], radius: float, reach: 
     everyone = [position] + list(peers)
     nominal = {}
     count = len(everyone)
-    buffer = _buffer(radius)
+    buffer = buffer_width(radius)
     pairs = {}
     judged = {}
 

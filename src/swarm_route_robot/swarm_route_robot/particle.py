@@ -27,16 +27,18 @@ Each option of the safe profile is one switch in :class:`MethodParameters`; see
 from dataclasses import dataclass
 import enum
 import math
-from typing import Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from swarm_route_world.geometry import first_containing, Point, Rectangle, World
 
-from .cells import (cap_step, cap_towards, keep_to_cell, last_within, obstacle_constraints,
-                    project_into_cell, separation_constraints, shifted_cell, violated)
+from .cells import (cap_step, cap_towards, HalfPlane, keep_off, keep_to_cell, last_within,
+                    obstacle_constraints, project_into_cell, separation_constraints,
+                    shifted_cell, violated)
 from .detour import (detour_waypoint, JIGGLE_FRACTION, JIGGLE_STEPS, line_of_sight,
                      PROGRESS_FRACTION, STALL_STEPS)
 from .drift import bounded_drift, circular_drift
+from .flight import flight_plan
 from .pso import (CLAMP_NORM, clamp_velocity, CONSTRICTION, CONSTRICTION_CHI,
                   CONSTRICTION_PULL, CONVERGENCE_NONE, fitness, initial_velocity,
                   update_velocity)
@@ -160,9 +162,10 @@ def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rec
     move at the world's edge, zero when blocked. ``peers`` are the other robots' positions
     at the previous iteration; only the robot radius uses them. ``ahead[j]`` are where the
     moving obstacles will be ``j + 1`` iterations after the step (``ObstacleMap.ahead``):
-    the safe step keeps clear of them like of the known obstacles. To step out of one the
-    robot keeps to its cell among its peers, unless the obstacle will be there at the step's
-    end or the iteration after: then the obstacle comes first.
+    the safe step keeps clear of them like of the known obstacles. A sized robot standing
+    where one of them is or will be flees it by the swarm's flight plan
+    (:func:`flight.flight_plan`), which every robot computes alike; the others keep off the
+    fleeing robots' ends.
 
     The safe profile's options, each on its own:
 
@@ -176,7 +179,7 @@ def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rec
     - ``robot_radius`` > 0: known obstacles count as grown by the radius, and the new
       position keeps to the robot's buffered Voronoi cell among ``peers``, whose lines move
       along with robots heading the same way (:func:`cells.shifted_cell`; not while moving
-      obstacles are in view, whose ways out come first);
+      obstacles are in view: then robots in their way flee by the flight plan);
     - ``convergence='constriction'``: Clerc and Kennedy's constriction replaces the inertia
       and correction factor, so the swarm settles instead of orbiting;
     - ``stagnation_escape``: after :data:`detour.STALL_STEPS` steps without progress the robot
@@ -222,12 +225,8 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
                params: MethodParameters, rng: np.random.Generator, peers: Sequence[Point],
                ahead: Sequence[Sequence[Rectangle]]) -> Tuple[ParticleState, StepOutcome]:
     position, world, v_max = state.position, params.world, params.v_max
-    obstacles = urgent = inflate(known_obstacles, params.robot_radius)
-    if ahead:
-        # What the robot must be out of by the step's end and the iteration after; then all.
-        urgent = obstacles + inflate(ahead[0], params.robot_radius)
-        obstacles = urgent + inflate([r for later in ahead[1:] for r in later],
-                                     params.robot_radius)
+    layers = _layers(known_obstacles, ahead, params.robot_radius)
+    obstacles = [rect for layer in layers for rect in layer]
     attractor = global_best
     if params.target_attraction:
         attractor = arrival_slot(params.target, params.completion_radius, params.robot_radius,
@@ -266,50 +265,31 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
                 new_position = last_free_point(position, candidate, obstacles)
             else:
                 avoidance, new_position = Avoidance.BLOCKED, position
-    planes, anchor = [], position
-    if params.robot_radius > 0 and peers:
-        shifts = ()
-        if not ahead:
-            shifts, anchor = shifted_cell(position, peers, params.robot_radius, v_max,
-                                          params.target, obstacles, world)
-        planes = separation_constraints(position, peers, params.robot_radius, v_max,
-                                        params.target, obstacles if ahead else (), shifts)
-        if violated(new_position, planes):
-            # The move leaves the robot's cell among its peers: go to the cell's point
-            # nearest the intended one, with the cell cut down to a convex piece free of
-            # the known obstacles too, so the robot slides along peers and walls alike.
-            cell = planes + obstacle_constraints(position, obstacles, v_max)
-            new_position = keep_to_cell(position, new_position, cell, world, anchor)
-            if (params.stagnation_escape and state.stalled_steps >= JIGGLE_STEPS
-                    and math.dist(position, new_position) < JIGGLE_FRACTION * v_max):
-                # Wedged among peers for a while (say at a corridor's mouth, each waiting
-                # for another): a random sidestep inside the cell breaks the lock.
-                heading = rng.uniform(0.0, 2.0 * math.pi)
-                sidestep = (position[0] + 0.5 * v_max * math.cos(heading),
-                            position[1] + 0.5 * v_max * math.sin(heading))
-                new_position = project_into_cell(anchor, sidestep, cell, world)
-            new_position = cap_towards(position, new_position, anchor, v_max)
-    arrived = params.completion_radius
-    if (params.target_attraction and anchor == position and state.fitness <= arrived
-            and fitness(new_position, params.target) > arrived):
-        # Arrived robots stay arrived: the move stops at the completion disk's edge.
-        new_position = last_within(position, new_position, params.target, arrived)
-    if params.drift_fallback:
-        new_position = cap_step(position, new_position, v_max)
-        if first_containing(obstacles, new_position) is not None:
-            # A moving obstacle comes onto the robot: never stay put inside one.
-            escape = evasion(position, obstacles, world, v_max, planes)
-            if escape is not None and violated(escape, planes):
-                # Keep to the cell when its way out clears where the obstacles will be at
-                # the step's end (what is only ahead leaves steps to flee); otherwise the
-                # obstacle comes first.
-                in_cell = project_into_cell(position, escape, planes, world)
-                if first_containing(urgent, in_cell) is None:
-                    escape = in_cell
-            if escape is None:
-                avoidance, new_position = Avoidance.BLOCKED, position
-            else:
-                avoidance, new_position = Avoidance.DRIFT, escape
+    flight = {}
+    if params.drift_fallback and params.robot_radius > 0 and ahead:
+        flight = flight_plan([position] + list(peers), layers, world, v_max,
+                             params.robot_radius)
+    if position in flight:
+        # In a moving obstacle's way: the swarm's flight plan says where to go.
+        avoidance, new_position = Avoidance.DRIFT, flight[position]
+    else:
+        planes, anchor, new_position = _among_peers(state, new_position, peers, flight,
+                                                    obstacles, bool(ahead), params, rng)
+        arrived = params.completion_radius
+        if (params.target_attraction and anchor == position and state.fitness <= arrived
+                and fitness(new_position, params.target) > arrived):
+            # Arrived robots stay arrived: the move stops at the completion disk's edge.
+            new_position = last_within(position, new_position, params.target, arrived)
+        if params.drift_fallback:
+            new_position = cap_step(position, new_position, v_max)
+            if first_containing(obstacles, new_position) is not None:
+                # A moving obstacle comes onto the robot: never stay put inside one.
+                escape = evasion(position, obstacles, world, v_max, planes)
+                if escape is None:
+                    avoidance, new_position = Avoidance.BLOCKED, position
+                else:
+                    avoidance = Avoidance.DRIFT
+                    new_position = project_into_cell(anchor, escape, planes, world)
     value = fitness(new_position, params.target)
     if value < state.personal_best_fitness:
         personal_best, personal_best_fitness = new_position, value
@@ -323,6 +303,56 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
         (new_position[0] - position[0], new_position[1] - position[1]),
         personal_best, personal_best_fitness, value, avoidance, **memory)
     return new_state, StepOutcome(avoidance, candidate, corner)
+
+
+def _layers(known_obstacles: Sequence[Rectangle], ahead: Sequence[Sequence[Rectangle]],
+            radius: float) -> Tuple[Tuple[Rectangle, ...], ...]:
+    # The obstacles grown by the radius, at the step's end and then each iteration after.
+    return tuple(tuple(inflate(layer, radius)) for layer in [known_obstacles, *ahead])
+
+
+def _among_peers(state: ParticleState, new_position: Point, peers: Sequence[Point],
+                 flight: Dict[Point, Point], obstacles: Sequence[Rectangle], moving: bool,
+                 params: MethodParameters,
+                 rng: np.random.Generator) -> Tuple[List[HalfPlane], Point, Point]:
+    """
+    Return the robot's cell among its peers, its anchor, and the move kept to the cell.
+
+    The cell is the buffered Voronoi cell among the peers that do not flee, whose lines move
+    along with robots heading the same way while no moving obstacle is in view
+    (``moving``), cut by half-planes off the fleeing peers' ends (``flight``). A robot of
+    radius zero, or without peers, has no cell: the move is kept as it is.
+    """
+    position, world, v_max = state.position, params.world, params.v_max
+    radius = params.robot_radius
+    if radius <= 0 or not peers:
+        return [], position, new_position
+    if moving:
+        anchor = position
+        staying = [peer for peer in peers if peer not in flight]
+        planes = (separation_constraints(position, staying, radius, v_max, params.target)
+                  + keep_off(position, [flight[p] for p in peers if p in flight], radius,
+                             v_max))
+    else:
+        shifts, anchor = shifted_cell(position, peers, radius, v_max, params.target,
+                                      obstacles, world)
+        planes = separation_constraints(position, peers, radius, v_max, params.target, shifts)
+    if not violated(new_position, planes):
+        return planes, anchor, new_position
+    # The move leaves the robot's cell among its peers: go to the cell's point nearest the
+    # intended one, with the cell cut down to a convex piece free of the known obstacles
+    # too, so the robot slides along peers and walls alike.
+    cell = planes + obstacle_constraints(position, obstacles, v_max)
+    kept = keep_to_cell(position, new_position, cell, world, anchor)
+    if (params.stagnation_escape and state.stalled_steps >= JIGGLE_STEPS
+            and math.dist(position, kept) < JIGGLE_FRACTION * v_max):
+        # Wedged among peers for a while (say at a corridor's mouth, each waiting for
+        # another): a random sidestep inside the cell breaks the lock.
+        heading = rng.uniform(0.0, 2.0 * math.pi)
+        sidestep = (position[0] + 0.5 * v_max * math.cos(heading),
+                    position[1] + 0.5 * v_max * math.sin(heading))
+        kept = project_into_cell(anchor, sidestep, cell, world)
+    return planes, anchor, cap_towards(position, kept, anchor, v_max)
 
 
 def _towards(position: Point, waypoint: Point, v_max: float) -> Point:

@@ -99,7 +99,7 @@ def evasion(position: Point, obstacles: Sequence[Rectangle], world: World, v_max
     robot to a point in the world and in no obstacle, on a segment through no other one. If
     the robot's cell among its peers (``planes``) holds the end of a way out, or of a way
     bent into the cell, the shortest such is taken; otherwise the shortest way out, at most
-    ``v_max`` of it (the caller decides whether leaving the cell is worth it), so a robot too
+    ``v_max`` of it (which the caller keeps to the cell as far as it goes), so a robot too
     deep inside gets as far out as one step goes.
     """
     inside = [rect for rect in obstacles if rect.contains(position)]
