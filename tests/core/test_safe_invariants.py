@@ -52,12 +52,20 @@ _coordinate = st.floats(0.5, 19.5)
 _crowded = st.floats(0.2, 3.2)
 
 
+def _boxes(coordinate, largest: float, count: int):
+    # Up to ``count`` obstacles (x, y, width, height) with corners drawn from ``coordinate``.
+    return st.lists(st.tuples(coordinate, coordinate, st.floats(0.05, largest),
+                              st.floats(0.05, largest)), max_size=count)
+
+
+def _robots(coordinate, count: int):
+    # Two to ``count`` robots (x, y, vx, vy) placed by ``coordinate``, any velocity.
+    return st.lists(st.tuples(coordinate, coordinate, st.floats(-1, 1), st.floats(-1, 1)),
+                    min_size=2, max_size=count)
+
+
 @settings(max_examples=200, deadline=None)
-@given(st.lists(st.tuples(_coordinate, _coordinate, st.floats(0.05, 3.0),
-                          st.floats(0.05, 3.0)), max_size=6),
-       st.lists(st.tuples(_coordinate, _coordinate, st.floats(-1, 1), st.floats(-1, 1)),
-                min_size=2, max_size=6),
-       st.integers(0, 2**31 - 1))
+@given(_boxes(_coordinate, 3.0, 6), _robots(_coordinate, 6), st.integers(0, 2**31 - 1))
 def test_one_lock_step_keeps_every_pair_apart_and_out_of_obstacles(boxes, robots, seed):
     # Robots placed anywhere legal (two radii apart, a radius off every obstacle), with any
     # velocity and their own best as the global best: one simultaneous step of all of them.
@@ -65,23 +73,16 @@ def test_one_lock_step_keeps_every_pair_apart_and_out_of_obstacles(boxes, robots
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.lists(st.tuples(_crowded, _crowded, st.floats(0.05, 1.5), st.floats(0.05, 1.5)),
-                max_size=3),
-       st.lists(st.tuples(_crowded, _crowded, st.floats(-1, 1), st.floats(-1, 1)),
-                min_size=2, max_size=14),
-       st.integers(0, 2**31 - 1))
+@given(_boxes(_crowded, 1.5, 3), _robots(_crowded, 14), st.integers(0, 2**31 - 1))
 def test_one_lock_step_of_a_crowd_keeps_every_pair_apart(boxes, robots, seed):
     _check_one_lock_step(boxes, robots, seed)
 
 
 @settings(max_examples=200, deadline=None)
-@given(st.lists(st.tuples(_crowded, _crowded, st.floats(0.05, 1.5), st.floats(0.05, 1.5)),
-                max_size=2),
+@given(_boxes(_crowded, 1.5, 2),
        st.tuples(st.floats(0.0, 3.0), st.floats(0.0, 3.0), st.floats(0.5, 2.5),
                  st.floats(0.5, 2.5), st.floats(-0.6, 0.6), st.floats(-0.6, 0.6)),
-       st.lists(st.tuples(_crowded, _crowded, st.floats(-1, 1), st.floats(-1, 1)),
-                min_size=2, max_size=14),
-       st.integers(0, 2**31 - 1))
+       _robots(_crowded, 14), st.integers(0, 2**31 - 1))
 def test_one_lock_step_of_a_crowd_under_a_moving_obstacle_keeps_every_pair_apart(
         boxes, box, robots, seed):
     # A moving obstacle anywhere over the crowd, where it will be at the step's end and the

@@ -34,7 +34,7 @@ from typing import List, Optional, Sequence, Tuple
 
 from swarm_route_world.geometry import first_containing, Point, Rectangle, World
 
-from .detour import detour_waypoint
+from .detour import detour_waypoint, towards
 
 # A half-plane ``a_x x + a_y y <= b`` with ``(a_x, a_y)`` a unit normal.
 HalfPlane = Tuple[float, float, float]
@@ -143,11 +143,7 @@ def nominal_move(position: Point, target: Point, reach: float,
         waypoint = detour_waypoint(position, target, obstacles, world, margin)
         if waypoint is not None:
             target = waypoint
-    dx, dy = target[0] - position[0], target[1] - position[1]
-    length = math.hypot(dx, dy)
-    if length <= reach:
-        return (dx, dy)
-    return (dx * reach / length, dy * reach / length)
+    return towards(position, target, reach)
 
 
 def pair_shift(position: Point, move: Point, peer: Point, peer_move: Point, buffer: float,

@@ -109,3 +109,12 @@ def detour_waypoint(position: Point, target: Point, obstacles: Sequence[Rectangl
         if best is not None:
             return best
     return None
+
+
+def towards(position: Point, waypoint: Point, reach: float) -> Point:
+    """Return the move from ``position`` straight towards ``waypoint``, at most ``reach``."""
+    dx, dy = waypoint[0] - position[0], waypoint[1] - position[1]
+    length = math.hypot(dx, dy)
+    if length <= reach:
+        return (dx, dy)
+    return (dx * reach / length, dy * reach / length)

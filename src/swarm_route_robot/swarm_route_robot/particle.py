@@ -36,7 +36,7 @@ from .cells import (cap_step, cap_towards, HalfPlane, keep_off, keep_to_cell, la
                     obstacle_constraints, project_into_cell, separation_constraints,
                     shifted_cell, violated)
 from .detour import (detour_waypoint, JIGGLE_FRACTION, JIGGLE_STEPS, line_of_sight,
-                     PROGRESS_FRACTION, STALL_STEPS)
+                     PROGRESS_FRACTION, STALL_STEPS, towards)
 from .drift import bounded_drift, circular_drift
 from .flight import flight_plan
 from .pso import (CLAMP_NORM, clamp_velocity, CONSTRICTION, CONSTRICTION_CHI,
@@ -242,7 +242,7 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
         waypoint = detour_waypoint(position, params.target, obstacles, world,
                                    passage_margin=params.robot_radius)
         if waypoint is not None:
-            velocity = _towards(position, waypoint, v_max)
+            velocity = towards(position, waypoint, v_max)
     candidate = world.clip((position[0] + velocity[0], position[1] + velocity[1]))
     avoidance, corner, new_position = Avoidance.NONE, None, candidate
     if params.drift_enabled:
@@ -353,14 +353,6 @@ def _among_peers(state: ParticleState, new_position: Point, peers: Sequence[Poin
                     position[1] + 0.5 * v_max * math.sin(heading))
         kept = project_into_cell(anchor, sidestep, cell, world)
     return planes, anchor, cap_towards(position, kept, anchor, v_max)
-
-
-def _towards(position: Point, waypoint: Point, v_max: float) -> Point:
-    dx, dy = waypoint[0] - position[0], waypoint[1] - position[1]
-    length = math.hypot(dx, dy)
-    if length <= v_max:
-        return (dx, dy)
-    return (dx * v_max / length, dy * v_max / length)
 
 
 def _stagnation_memory(state: ParticleState, position: Point, value: float,
