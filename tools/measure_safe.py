@@ -33,9 +33,9 @@ import math
 from multiprocessing import Pool
 import statistics
 
-from swarm_route_coordinator.result import result_dict
-from swarm_route_coordinator.simulator import simulate
-from swarm_route_world.scenario import load_scenario, PROFILE_OPTIONS, resolve
+from swarm_route_core.result import result_dict
+from swarm_route_core.scenario import load_scenario, PROFILE_OPTIONS, resolve
+from swarm_route_core.simulator import simulate
 
 WORLDS = ('scenarios/paper.yaml', 'scenarios/hard/clutter.yaml',
           'scenarios/hard/corridor.yaml', 'scenarios/hard/long_wall.yaml',

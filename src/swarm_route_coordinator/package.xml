@@ -3,21 +3,15 @@
 <package format="3">
   <name>swarm_route_coordinator</name>
   <version>0.1.0</version>
-  <description>Swarm bookkeeping, coordinator node, headless simulator, entry script and experiments of swarm_route.</description>
+  <description>The coordinator node of swarm_route: lock-step iterations, the global best and completion.</description>
   <maintainer email="swarm-route@example.com">The swarm_route Authors</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
-  <exec_depend>swarm_route_msgs</exec_depend>
-  <exec_depend>swarm_route_robot</exec_depend>
-  <exec_depend>swarm_route_world</exec_depend>
-  <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
-  <exec_depend>nav_msgs</exec_depend>
-  <exec_depend>visualization_msgs</exec_depend>
-  <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>swarm_route_msgs</exec_depend>
+  <exec_depend>swarm_route_core</exec_depend>
+  <exec_depend>swarm_route_util</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

@@ -30,8 +30,8 @@ setup(
     maintainer='The swarm_route Authors',
     maintainer_email='swarm-route@example.com',
     description=(
-        'Swarm bookkeeping, coordinator node, headless simulator, entry script and '
-        'experiments of swarm_route.'
+        'The coordinator node of swarm_route: lock-step iterations, the global best '
+        'and completion.'
     ),
     license='Apache-2.0',
     tests_require=['pytest'],

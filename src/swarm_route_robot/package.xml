@@ -3,15 +3,15 @@
 <package format="3">
   <name>swarm_route_robot</name>
   <version>0.1.0</version>
-  <description>Particle swarm optimisation step and circular drift (pure Python) and the robot node of swarm_route.</description>
+  <description>The robot node of swarm_route: one PSO particle.</description>
   <maintainer email="swarm-route@example.com">The swarm_route Authors</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
-  <exec_depend>swarm_route_msgs</exec_depend>
-  <exec_depend>swarm_route_world</exec_depend>
-  <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
+  <exec_depend>swarm_route_msgs</exec_depend>
+  <exec_depend>swarm_route_core</exec_depend>
+  <exec_depend>swarm_route_util</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
 
   <test_depend>ament_flake8</test_depend>

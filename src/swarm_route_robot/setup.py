@@ -30,8 +30,7 @@ setup(
     maintainer='The swarm_route Authors',
     maintainer_email='swarm-route@example.com',
     description=(
-        'Particle swarm optimisation step and circular drift (pure Python) and the robot '
-        'node of swarm_route.'
+        'The robot node of swarm_route: one PSO particle.'
     ),
     license='Apache-2.0',
     tests_require=['pytest'],

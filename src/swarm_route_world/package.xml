@@ -3,18 +3,19 @@
 <package format="3">
   <name>swarm_route_world</name>
   <version>0.1.0</version>
-  <description>Scenario and geometry of the swarm_route world (pure Python) and the world node that serves obstacle sensing.</description>
+  <description>The world node of swarm_route: obstacle sensing, ground truth and the RViz drawings.</description>
   <maintainer email="swarm-route@example.com">The swarm_route Authors</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rclpy</exec_depend>
-  <exec_depend>swarm_route_msgs</exec_depend>
+  <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
   <exec_depend>nav_msgs</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
-  <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>swarm_route_msgs</exec_depend>
+  <exec_depend>swarm_route_core</exec_depend>
+  <exec_depend>swarm_route_util</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>

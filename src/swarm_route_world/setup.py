@@ -24,7 +24,6 @@ setup(
         ('share/ament_index/resource_index/packages',
             ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        ('share/' + package_name + '/config', ['config/fastdds_discovery.xml']),
         ('share/' + package_name + '/rviz', ['rviz/swarm_route.rviz']),
     ],
     install_requires=['setuptools'],
@@ -32,8 +31,8 @@ setup(
     maintainer='The swarm_route Authors',
     maintainer_email='swarm-route@example.com',
     description=(
-        'Scenario and geometry of the swarm_route world (pure Python) and the world node '
-        'that serves obstacle sensing.'
+        'The world node of swarm_route: obstacle sensing, ground truth and the RViz '
+        'drawings.'
     ),
     license='Apache-2.0',
     tests_require=['pytest'],

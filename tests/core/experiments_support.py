@@ -17,7 +17,7 @@
 import argparse
 import csv
 
-from swarm_route_coordinator import experiments
+from swarm_route_tools import experiments
 
 
 class _Exit(Exception):

@@ -18,7 +18,7 @@
 import argparse
 import math
 
-from swarm_route_coordinator.bench import add_bench_parser, growth_exponent, table
+from swarm_route_tools.bench import add_bench_parser, growth_exponent, table
 
 
 def test_bench_parser_defaults_and_quick():

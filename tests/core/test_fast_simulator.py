@@ -15,12 +15,13 @@
 
 """The fast headless simulator gives exactly the routes of the per-robot reference loop."""
 
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import numpy as np
 import pytest
-from swarm_route_coordinator.simulator import DRAW_BLOCK, simulate, simulate_per_robot
-from swarm_route_robot.particle import Avoidance
-from swarm_route_world.scenario import load_scenario, resolve, Scenario
+from swarm_route_core.particle import Avoidance
+from swarm_route_core.scenario import load_scenario, resolve, Scenario
+from swarm_route_core.simulator import DRAW_BLOCK, simulate, simulate_per_robot
 
 
 def _outcome(record):

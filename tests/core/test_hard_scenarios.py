@@ -18,11 +18,10 @@ import glob
 import statistics
 
 import pytest
-from swarm_route_coordinator.metrics import (count_crossings, longest_step,
-                                             lower_bound_iterations, min_robot_distance,
-                                             path_length, shortest_route_length)
-from swarm_route_coordinator.simulator import simulate
-from swarm_route_world.scenario import load_scenario, resolve
+from swarm_route_core.metrics import (count_crossings, longest_step, lower_bound_iterations,
+                                      min_robot_distance, path_length, shortest_route_length)
+from swarm_route_core.scenario import load_scenario, resolve
+from swarm_route_core.simulator import simulate
 
 # The static hard worlds (moving obstacles have their own scenario and tests).
 KINDS = ('clutter', 'corridor', 'long_wall', 'thin_walls', 'u_trap')

@@ -16,18 +16,19 @@
 
 import math
 
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import pytest
-from swarm_route_coordinator.metrics import count_crossings, count_inside
-from swarm_route_coordinator.result import result_dict
-from swarm_route_coordinator.simulator import simulate
-from swarm_route_robot.flight import flight_plan, safe_until
-from swarm_route_robot.obstacle_map import LOOKAHEAD, ObstacleMap
-from swarm_route_robot.safety import evasion
-from swarm_route_world.geometry import Rectangle, World
-from swarm_route_world.moving import MovingObstacle, obstacles_at, Sighting
-from swarm_route_world.scenario import (load_scenario, parse_scenario, resolve, Scenario,
-                                        ScenarioError)
+from swarm_route_core.flight import flight_plan, safe_until
+from swarm_route_core.geometry import Rectangle, World
+from swarm_route_core.metrics import count_crossings, count_inside
+from swarm_route_core.moving import MovingObstacle, obstacles_at, Sighting
+from swarm_route_core.obstacle_map import LOOKAHEAD, ObstacleMap
+from swarm_route_core.result import result_dict
+from swarm_route_core.safety import evasion
+from swarm_route_core.scenario import (load_scenario, parse_scenario, resolve, Scenario,
+                                       ScenarioError)
+from swarm_route_core.simulator import simulate
 
 WORLD = World(10.0, 6.0)
 

@@ -16,12 +16,12 @@
 
 import numpy as np
 import pytest
-from swarm_route_coordinator.cli import build_parser, scenario_from_arguments
-from swarm_route_coordinator.simulator import method_parameters, simulate, simulate_per_robot
-from swarm_route_robot.particle import initial_state, MethodParameters, ParticleState, step
-from swarm_route_world.geometry import Rectangle, World
-from swarm_route_world.scenario import (parse_scenario, PROFILES, resolve, Scenario,
-                                        scenario_from_dict, ScenarioError)
+from swarm_route_core.geometry import Rectangle, World
+from swarm_route_core.particle import initial_state, MethodParameters, ParticleState, step
+from swarm_route_core.scenario import (parse_scenario, PROFILES, resolve, Scenario,
+                                       scenario_from_dict, ScenarioError)
+from swarm_route_core.simulator import method_parameters, simulate, simulate_per_robot
+from swarm_route_tools.cli import build_parser, scenario_from_arguments
 
 SAFE = {'swept_check': True, 'drift_fallback': True, 'robot_radius': 0.15,
         'convergence': 'constriction', 'stagnation_escape': True, 'target_attraction': True,

@@ -17,9 +17,9 @@
 import os
 
 import pytest
-from swarm_route_world.geometry import Rectangle
-from swarm_route_world.scenario import (load_scenario, parse_scenario, PLACEMENT_TRIES,
-                                        resolve, Scenario, ScenarioError)
+from swarm_route_core.geometry import Rectangle
+from swarm_route_core.scenario import (load_scenario, parse_scenario, PLACEMENT_TRIES, resolve,
+                                       Scenario, ScenarioError)
 
 SCENARIOS = os.path.join(os.path.dirname(__file__), '..', '..', 'scenarios')
 

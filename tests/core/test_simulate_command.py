@@ -22,7 +22,7 @@ import pytest
 
 
 def simulate(*args, cwd=None):
-    return subprocess.run([sys.executable, '-m', 'swarm_route_coordinator.cli', 'simulate',
+    return subprocess.run([sys.executable, '-m', 'swarm_route_tools.cli', 'simulate',
                            *args], capture_output=True, text=True, timeout=120, cwd=cwd)
 
 
@@ -88,7 +88,7 @@ def test_bad_scenario_file_is_one_line_and_exit_2(tmp_path):
 def test_every_class_of_bad_scenario_is_one_line_and_exit_2(tmp_path, command, text, message):
     path = tmp_path / 'bad.yaml'
     path.write_text(text)
-    done = subprocess.run([sys.executable, '-m', 'swarm_route_coordinator.cli', command,
+    done = subprocess.run([sys.executable, '-m', 'swarm_route_tools.cli', command,
                            '--scenario', str(path)], capture_output=True, text=True,
                           timeout=120, cwd=tmp_path)
     assert done.returncode == 2, done.stdout + done.stderr

@@ -32,7 +32,7 @@ import time
 import uuid
 
 HERE = Path(__file__).resolve().parent
-CLI = [sys.executable, '-m', 'swarm_route_coordinator.cli']
+CLI = [sys.executable, '-m', 'swarm_route_tools.cli']
 WATCHER = [sys.executable, str(HERE / 'watch_run.py')]
 SUBNET = '10.231.0'   # /24, only ever inside the test's own namespaces
 STOP_GRACE_S = 3.0

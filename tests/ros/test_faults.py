@@ -16,9 +16,9 @@
 
 import pytest
 from swarm_harness import SwarmProcesses
-from swarm_route_coordinator.launcher import Deadlines
+from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_msgs.msg import SwarmStatus
-from swarm_route_world.scenario import resolve, Scenario
+from swarm_route_tools.launcher import Deadlines
 
 pytestmark = pytest.mark.ros
 

@@ -21,12 +21,12 @@ from host_harness import host_command, Hosts
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from ros_support import spin_until
-from swarm_route_coordinator.discovery import server_tool
-from swarm_route_coordinator.launcher import swarm_nodes, use_discovery_profile
-from swarm_route_coordinator.monitor import RunMonitor
-from swarm_route_coordinator.run_log import broadcast_check_for
-from swarm_route_coordinator.simulator import simulate
-from swarm_route_world.scenario import resolve, Scenario
+from swarm_route_core.scenario import resolve, Scenario
+from swarm_route_core.simulator import simulate
+from swarm_route_tools.discovery import server_tool
+from swarm_route_tools.launcher import swarm_nodes, use_discovery_profile
+from swarm_route_tools.monitor import RunMonitor
+from swarm_route_tools.run_log import broadcast_check_for
 
 pytestmark = pytest.mark.ros
 

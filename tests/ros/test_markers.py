@@ -20,9 +20,9 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from ros_support import point, spin_until
+from swarm_route_core.geometry import sense
 from swarm_route_msgs.srv import Sense
-from swarm_route_world.geometry import sense
-from swarm_route_world.interfaces import LATCHED_QOS, robot_path_topic, SENSE_SERVICE
+from swarm_route_util.interfaces import LATCHED_QOS, robot_path_topic, SENSE_SERVICE
 from swarm_route_world.markers import DISCOVERED_COLOUR, UNKNOWN_COLOUR
 from swarm_route_world.world_node import WorldNode
 from visualization_msgs.msg import MarkerArray

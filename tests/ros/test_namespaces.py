@@ -28,9 +28,9 @@ import host_harness
 from host_harness import (host_command, Hosts, NamespaceError, NamespaceNet, read_watch,
                           watcher_command)
 import pytest
-from swarm_route_coordinator.discovery import server_tool
-from swarm_route_coordinator.simulator import simulate
-from swarm_route_world.scenario import resolve, Scenario
+from swarm_route_core.scenario import resolve, Scenario
+from swarm_route_core.simulator import simulate
+from swarm_route_tools.discovery import server_tool
 
 pytestmark = pytest.mark.ros
 

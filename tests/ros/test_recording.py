@@ -27,15 +27,15 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
-from swarm_route_coordinator import run_log
-from swarm_route_coordinator.monitor import every_message
 from swarm_route_msgs.msg import SwarmStatus
-from swarm_route_world.interfaces import LATCHED_QOS, STATUS_TOPIC
+from swarm_route_tools import run_log
+from swarm_route_tools.monitor import every_message
+from swarm_route_util.interfaces import LATCHED_QOS, STATUS_TOPIC
 import yaml
 
 pytestmark = pytest.mark.ros
 
-CLI = [sys.executable, '-m', 'swarm_route_coordinator.cli']
+CLI = [sys.executable, '-m', 'swarm_route_tools.cli']
 RUN_TIMEOUT = 120.0   # [s]
 ROBOTS, SEED = 4, 2   # completes in 26 iterations
 TOPICS = {'/swarm/broadcast', '/swarm/status', '/world/obstacles', '/world/markers'} | {

@@ -28,7 +28,7 @@ import pytest
 pytestmark = pytest.mark.ros
 
 ROOT = Path(__file__).resolve().parents[2]
-CLI = [sys.executable, '-m', 'swarm_route_coordinator.cli']
+CLI = [sys.executable, '-m', 'swarm_route_tools.cli']
 RUN_TIMEOUT = 120.0   # [s]
 
 

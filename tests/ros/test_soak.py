@@ -19,9 +19,9 @@ from pathlib import Path
 import resource
 
 import pytest
-from swarm_route_coordinator.launcher import run_swarm
-from swarm_route_coordinator.simulator import simulate
-from swarm_route_world.scenario import resolve, Scenario
+from swarm_route_core.scenario import resolve, Scenario
+from swarm_route_core.simulator import simulate
+from swarm_route_tools.launcher import run_swarm
 
 pytestmark = pytest.mark.ros
 

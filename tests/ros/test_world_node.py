@@ -20,7 +20,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from ros_support import point, spin_until
 from swarm_route_msgs.srv import Sense
-from swarm_route_world.interfaces import robot_sense_service, SENSE_SERVICE
+from swarm_route_util.interfaces import robot_sense_service, SENSE_SERVICE
 from swarm_route_world.world_node import WorldNode
 
 pytestmark = pytest.mark.ros

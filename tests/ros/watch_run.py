@@ -28,12 +28,12 @@ import sys
 import time
 
 import rclpy
-from swarm_route_coordinator.launcher import FINAL_GRACE_S, use_discovery_profile
-from swarm_route_coordinator.monitor import RunMonitor
-from swarm_route_coordinator.result import result_dict
-from swarm_route_coordinator.run_log import broadcast_check_for
-from swarm_route_world.node_main import create_executor
-from swarm_route_world.scenario import resolve, Scenario
+from swarm_route_core.result import result_dict
+from swarm_route_core.scenario import resolve, Scenario
+from swarm_route_tools.launcher import FINAL_GRACE_S, use_discovery_profile
+from swarm_route_tools.monitor import RunMonitor
+from swarm_route_tools.run_log import broadcast_check_for
+from swarm_route_util.node_main import create_executor
 
 
 def main(argv=None):

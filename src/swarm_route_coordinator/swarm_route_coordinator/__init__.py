@@ -12,4 +12,4 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Swarm coordination, headless simulation and experiments of swarm_route."""
+"""The coordinator node of swarm_route: lock-step iterations, global best, completion."""

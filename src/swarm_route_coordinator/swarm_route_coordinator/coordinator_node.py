@@ -31,21 +31,20 @@ from typing import Dict, List
 
 from rclpy.node import Node
 from std_msgs.msg import Header
+from swarm_route_core.obstacle_map import ObstacleMap
+from swarm_route_core.particle import ParticleState
+from swarm_route_core.simulator import completion_reason
+from swarm_route_core.swarm import global_best, has_reached, is_complete
 from swarm_route_msgs.msg import Fault, Obstacle, RobotState, SwarmStatus
-from swarm_route_robot.broadcast_judge import BroadcastJudge
-from swarm_route_robot.node_parameters import (declare_method, declare_scenario_digest,
-                                               declare_swarm_check)
-from swarm_route_robot.obstacle_map import ObstacleMap
-from swarm_route_robot.particle import ParticleState
-from swarm_route_world.conversions import obstacles_to_msgs, point_to_msg, split_obstacles
-from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDINATOR_NODE,
-                                          FAULT_QOS, FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
-                                          STATUS_TOPIC)
-from swarm_route_world.node_main import run_node
-from swarm_route_world.parameters import declare
-
-from .simulator import completion_reason
-from .swarm import global_best, has_reached, is_complete
+from swarm_route_util.broadcast_judge import BroadcastJudge
+from swarm_route_util.conversions import obstacles_to_msgs, point_to_msg, split_obstacles
+from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDINATOR_NODE,
+                                         FAULT_QOS, FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
+                                         STATUS_TOPIC)
+from swarm_route_util.node_main import run_node
+from swarm_route_util.node_parameters import (declare_method, declare_scenario_digest,
+                                              declare_swarm_check)
+from swarm_route_util.parameters import declare
 
 EXIT_FAILED = 1
 

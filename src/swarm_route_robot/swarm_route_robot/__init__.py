@@ -12,4 +12,4 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""PSO particle, circular drift and robot node of swarm_route."""
+"""The robot node of swarm_route: one PSO particle over ROS 2."""

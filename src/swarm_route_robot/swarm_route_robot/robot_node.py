@@ -32,20 +32,18 @@ from typing import Dict, Optional
 import numpy as np
 from rclpy.node import Node
 from std_msgs.msg import Header
+from swarm_route_core.obstacle_map import ObstacleMap
+from swarm_route_core.particle import initial_state, ParticleState, robot_generator, step
 from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_msgs.srv import Sense
-from swarm_route_world.conversions import msg_to_point, point_to_msg, split_obstacles
-from swarm_route_world.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_QOS,
-                                          FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
-                                          robot_namespace, ROBOT_NODE,
-                                          robot_sense_service, SENSE_QOS, STATUS_TOPIC)
-from swarm_route_world.node_main import run_node
-from swarm_route_world.parameters import declare, require
-
-from .conversions import state_to_msg
-from .node_parameters import declare_method, declare_robot_count, declare_scenario_digest
-from .obstacle_map import ObstacleMap
-from .particle import initial_state, ParticleState, robot_generator, step
+from swarm_route_util.conversions import msg_to_point, point_to_msg, split_obstacles, state_to_msg
+from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_QOS, FAULT_TOPIC,
+                                         FRAME_ID, LATCHED_QOS, robot_namespace, ROBOT_NODE,
+                                         robot_sense_service, SENSE_QOS, STATUS_TOPIC)
+from swarm_route_util.node_main import run_node
+from swarm_route_util.node_parameters import (declare_method, declare_robot_count,
+                                              declare_scenario_digest)
+from swarm_route_util.parameters import declare, require
 
 EXIT_FAILED = 1
 SENSE_RETRIES = 2           # a lost answer is asked for again this many times

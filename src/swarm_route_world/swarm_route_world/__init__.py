@@ -12,4 +12,4 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""Scenario, geometry and world node of swarm_route."""
+"""The world node of swarm_route: sensing, ground truth and drawings."""

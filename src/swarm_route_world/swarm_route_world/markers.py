@@ -26,14 +26,14 @@ route is a ``nav_msgs/Path`` on ``/robot_<id>/path``. Everything is in the frame
 from typing import Collection, Mapping, Optional, Sequence
 
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import Point as PointMsg, Pose, PoseStamped, Quaternion, Vector3
+from geometry_msgs.msg import Point as PointMsg
+from geometry_msgs.msg import Pose, PoseStamped, Quaternion, Vector3
 from nav_msgs.msg import Path
 from std_msgs.msg import ColorRGBA, Header
+from swarm_route_core.geometry import Point, Rectangle
+from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_util.interfaces import FRAME_ID
 from visualization_msgs.msg import Marker, MarkerArray
-
-from .geometry import Point, Rectangle
-from .interfaces import FRAME_ID
-from .scenario import ResolvedScenario
 
 OBSTACLE_HEIGHT = 0.5    # [units], drawn height of an obstacle box
 FLAT = 0.02              # [units], thickness of the disk and the start region

@@ -33,20 +33,21 @@ from typing import Dict, List, Optional, Set
 from nav_msgs.msg import Path
 from rclpy.node import Node
 from std_msgs.msg import Header
+from swarm_route_core.geometry import Point, Rectangle
+from swarm_route_core.moving import sightings_at
+from swarm_route_core.scenario import (load_scenario, resolve, ResolvedScenario, Scenario,
+                                       ScenarioError)
 from swarm_route_msgs.msg import ObstacleArray
 from swarm_route_msgs.srv import Sense
+from swarm_route_util.conversions import msg_to_point, obstacles_to_msgs
+from swarm_route_util.interfaces import (FRAME_ID, LATCHED_QOS, MARKERS_TOPIC, OBSTACLES_TOPIC,
+                                         robot_path_topic, robot_sense_service, SENSE_QOS,
+                                         SENSE_SERVICE, WORLD_NODE)
+from swarm_route_util.node_main import run_node
+from swarm_route_util.parameters import declare, ParameterError
 from visualization_msgs.msg import MarkerArray
 
-from .conversions import msg_to_point, obstacles_to_msgs
-from .geometry import Point, Rectangle
-from .interfaces import (FRAME_ID, LATCHED_QOS, MARKERS_TOPIC, OBSTACLES_TOPIC,
-                         robot_path_topic, robot_sense_service, SENSE_QOS, SENSE_SERVICE,
-                         WORLD_NODE)
 from .markers import route_path, route_pose, scene_markers
-from .moving import sightings_at
-from .node_main import run_node
-from .parameters import declare, ParameterError
-from .scenario import load_scenario, resolve, ResolvedScenario, Scenario, ScenarioError
 
 # Markers and paths are redrawn at most this often while requests arrive [s]: a redraw per
 # request would cost O(robots x iterations) per message for the paths alone.

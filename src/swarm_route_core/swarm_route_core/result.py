@@ -1,0 +1,143 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+A finished run as one record, and its JSON result and text summary.
+
+Pure module: standard library only. The headless simulator and the ROS 2 run both fill a
+:class:`RunRecord`, so both write the very same JSON.
+"""
+
+from dataclasses import dataclass, field
+import math
+from typing import Any, Dict, List
+
+from .geometry import Point
+from .metrics import (count_crossings, count_inside, longest_step, lower_bound_iterations,
+                      min_robot_distance, path_length, shortest_route_length)
+from .particle import Avoidance
+from .scenario import ResolvedScenario
+
+
+@dataclass
+class RunRecord:
+    """
+    What happened in a run.
+
+    ``routes[i]`` is robot ``i``'s positions from iteration 0; ``avoidance[i][k]`` is what
+    its step ``k + 1`` did; ``lost`` maps a dropped robot to ``(iteration, reason)``.
+    """
+
+    resolved: ResolvedScenario
+    complete: bool
+    iterations: int
+    reason: str
+    routes: List[List[Point]]
+    avoidance: List[List[int]]
+    lost: Dict[int, Any] = field(default_factory=dict)
+    wall_time_s: float = 0.0
+    timing: Dict[str, float] = field(default_factory=dict)
+    interrupted: bool = False
+
+
+def result_dict(record: RunRecord) -> Dict[str, Any]:
+    """Return the run's JSON result (the format of ``simulate`` and ``run``)."""
+    resolved = record.resolved
+    scenario = resolved.scenario
+    radius = scenario.completion_radius
+    obstacles = resolved.obstacles
+    robots = []
+    for robot_id, route in enumerate(record.routes):
+        steps = record.avoidance[robot_id]
+        robots.append({
+            'id': robot_id,
+            'route': [list(p) for p in route],
+            'path_length': path_length(route),
+            'reached': bool(route) and math.dist(route[-1], scenario.target) <= radius,
+            'drifts': sum(1 for a in steps if a == Avoidance.DRIFT),
+            'blocked': sum(1 for a in steps if a == Avoidance.BLOCKED),
+            'drift_steps': [k + 1 for k, a in enumerate(steps) if a == Avoidance.DRIFT],
+            'max_step': longest_step(route),
+        })
+    for robot_id, (iteration, reason) in sorted(record.lost.items()):
+        robots[robot_id]['lost'] = {'iteration': iteration, 'reason': reason}
+    min_distance = min_robot_distance(record.routes)
+    return {
+        'complete': record.complete,
+        'interrupted': record.interrupted,
+        'iterations': record.iterations,
+        'reason': record.reason,
+        'seed': scenario.seed,
+        'scenario': resolved.to_dict(),
+        'scenario_digest': resolved.digest(),
+        'target': list(scenario.target),
+        'obstacles': [{'id': r.id, 'min': [r.min_x, r.min_y], 'max': [r.max_x, r.max_y]}
+                      for r in obstacles],
+        'moving_obstacles': [{'id': m.id, 'min': [m.rect.min_x, m.rect.min_y],
+                              'max': [m.rect.max_x, m.rect.max_y],
+                              'velocity': list(m.velocity)} for m in resolved.moving],
+        'robots': robots,
+        'violations': {
+            # Ground truth over time: moving obstacles where they are at each iteration.
+            'inside_obstacle': count_inside(record.routes, resolved.obstacles_at),
+            'segment_crossings': count_crossings(record.routes, resolved.obstacles_at),
+            'min_robot_distance': None if math.isinf(min_distance) else min_distance,
+        },
+        'lower_bound_iterations': lower_bound_iterations(
+            resolved.starts, scenario.target, radius, scenario.v_max),
+        # Among the static obstacles (moving ones have no fixed optimum).
+        'optimal_path_length': [shortest_route_length(start, scenario.target, obstacles)
+                                for start in resolved.starts],
+        'wall_time_s': record.wall_time_s,
+        'timing': record.timing,
+    }
+
+
+def summary_text(result: Dict[str, Any]) -> str:
+    """Return a short human summary of a JSON result."""
+    scenario = result['scenario']
+    robots = result['robots']
+    drift = scenario['drift']
+    method = f"drift {drift['angle_deg']:g} deg" if drift['enabled'] else 'no drift'
+    outcome = 'COMPLETE' if result['complete'] else (
+        'INTERRUPTED' if result.get('interrupted') else 'NOT COMPLETE')
+    count = len(result.get('moving_obstacles', ()))
+    moving = f' and {count} moving' if count else ''
+    lines = [
+        f"{outcome} after {result['iterations']} iterations: {result['reason']}",
+        f"  {len(robots)} robots, {len(result['obstacles'])} obstacles{moving}, {method}, "
+        f"seed {result['seed']}, lower bound {result['lower_bound_iterations']} iterations",
+        f"  reached {sum(r['reached'] for r in robots)}/{len(robots)}, "
+        f"drifts {sum(r['drifts'] for r in robots)}, "
+        f"blocked {sum(r['blocked'] for r in robots)}, "
+        f"mean path {sum(r['path_length'] for r in robots) / len(robots):.2f} units",
+    ]
+    v = result['violations']
+    distance_text = 'n/a' if v['min_robot_distance'] is None else (
+        f"{v['min_robot_distance']:.3f}")
+    lines.append(f"  ground truth: {v['inside_obstacle']} positions inside obstacles, "
+                 f"{v['segment_crossings']} segments crossing obstacles, "
+                 f'min robot distance {distance_text}')
+    for robot in robots:
+        if 'lost' in robot:
+            lines.append(f"  robot {robot['id']} lost at iteration "
+                         f"{robot['lost']['iteration']}: {robot['lost']['reason']}")
+    timing = result.get('timing')
+    if timing:
+        lines.append(f"  wall time {result['wall_time_s']:.2f} s: start-up "
+                     f"{timing['startup_s']:.2f} s, iterations {timing['iterations_s']:.2f} s "
+                     f"({timing['per_iteration_s'] * 1000:.1f} ms each)")
+    else:
+        lines.append(f"  wall time {result['wall_time_s'] * 1000:.1f} ms")
+    return '\n'.join(lines)

@@ -1,0 +1,233 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The headless simulator: the lock-step iteration in one loop over the pure functions.
+
+Pure module: standard library and numpy. What a robot knows at step ``k`` is what was
+sensed or broadcast up to step ``k - 1``, exactly as in the distributed system: static
+obstacles once found, moving ones by their latest sighting (where last seen, or where that
+sighting predicts them at ``k`` with the safe profile's ``predict_motion``).
+
+:func:`simulate` is the fast loop: the arithmetic of :func:`particle.step` written out
+over plain floats (the same IEEE operations in the same order, ``math.hypot`` included),
+each robot's ``r1, r2`` drawn from its own generator in blocks (``Generator.random(n)``
+yields exactly the values of ``n`` calls of ``random()``), the circular drift by the very
+:func:`circular_drift` the robot node calls, and sensing only of obstacles not yet known.
+:func:`simulate_per_robot` is the plain loop over :func:`particle.step` and
+:func:`geometry.sense`, the reference the tests hold :func:`simulate` equal to, bit for bit.
+The fast loop is the paper's method in a static world only; a scenario with any
+safe-profile option on, or with moving obstacles, runs through :func:`simulate_per_robot`
+(the very steps the robot nodes take).
+"""
+
+import math
+import time
+from typing import List
+
+from .drift import circular_drift
+from .obstacle_map import ObstacleMap
+from .particle import (Avoidance, initial_state, MethodParameters, ParticleState, robot_generator,
+                       step)
+from .pso import CLAMP_NORM
+from .result import RunRecord
+from .scenario import ResolvedScenario, Scenario
+from .swarm import global_best, is_complete
+
+# Iterations of random draws taken from a robot's generator at a time.
+DRAW_BLOCK = 256
+
+
+def method_parameters(scenario: Scenario) -> MethodParameters:
+    """Return the robots' method parameters for ``scenario``."""
+    return MethodParameters(
+        target=scenario.target, world=scenario.world, v_max=scenario.v_max,
+        inertia=scenario.inertia, correction_factor=scenario.correction_factor,
+        velocity_clamp=scenario.velocity_clamp, drift_enabled=scenario.drift_enabled,
+        drift_angle_deg=scenario.drift_angle_deg, swept_check=scenario.swept_check,
+        drift_fallback=scenario.drift_fallback, robot_radius=scenario.robot_radius,
+        convergence=scenario.convergence, stagnation_escape=scenario.stagnation_escape,
+        target_attraction=scenario.target_attraction)
+
+
+def completion_reason(complete: bool, iterations: int, max_iterations: int) -> str:
+    """Return the one-line reason a run ended."""
+    if complete:
+        return f'every robot within the completion distance after {iterations} iterations'
+    return f'max_iterations ({max_iterations}) reached before every robot arrived'
+
+
+def simulate_per_robot(resolved: ResolvedScenario) -> RunRecord:
+    """Run the scenario robot by robot through ``particle.step`` (the reference loop)."""
+    began = time.perf_counter()
+    scenario = resolved.scenario
+    params = method_parameters(scenario)
+    radius = scenario.completion_radius
+    generators = [robot_generator(scenario.seed, i) for i in range(scenario.robots)]
+    states: List[ParticleState] = [initial_state(i, start, params, generators[i])
+                                   for i, start in enumerate(resolved.starts)]
+    known = ObstacleMap()
+    for state in states:
+        known.learn(*resolved.sense(state.position, 0))
+    routes = [[state.position] for state in states]
+    avoidance: List[List[int]] = [[] for _ in states]
+    iteration = 0
+    complete = is_complete(states, radius)
+    while not complete and iteration < scenario.max_iterations:
+        iteration += 1
+        best, _, _ = global_best(states)
+        obstacles = known.believed(iteration, scenario.world, scenario.predict_motion)
+        ahead = known.ahead(iteration, scenario.world, scenario.predict_motion)
+        # Every robot steps from the iteration k-1 positions of its peers (lock-step).
+        positions = [state.position for state in states]
+        states = [step(state, best, obstacles, params, generators[i],
+                       peers=positions[:i] + positions[i + 1:], ahead=ahead)[0]
+                  for i, state in enumerate(states)]
+        for state in states:
+            known.learn(*resolved.sense(state.position, iteration))
+            routes[state.robot_id].append(state.position)
+            avoidance[state.robot_id].append(int(state.avoidance))
+        complete = is_complete(states, radius)
+    return RunRecord(resolved, complete, iteration,
+                     completion_reason(complete, iteration, scenario.max_iterations),
+                     routes, avoidance, wall_time_s=time.perf_counter() - began)
+
+
+def simulate(resolved: ResolvedScenario) -> RunRecord:
+    """
+    Run the scenario to completion or ``max_iterations`` and record every route.
+
+    Gives exactly the routes of :func:`simulate_per_robot` (and of the nodes), faster; a
+    scenario with safe-profile options or moving obstacles is left to
+    :func:`simulate_per_robot`.
+    """
+    if not resolved.scenario.is_paper or resolved.moving:
+        return simulate_per_robot(resolved)
+    began = time.perf_counter()
+    scenario = resolved.scenario
+    params = method_parameters(scenario)
+    radius = scenario.completion_radius
+    sensor_range = scenario.sensor_range
+    world = params.world
+    width, height = world.width, world.height
+    target_x, target_y = params.target
+    inertia, pull = params.inertia, params.correction_factor
+    v_max, clamp_norm = params.v_max, params.velocity_clamp == CLAMP_NORM
+    low_v = -v_max
+    drift_enabled = params.drift_enabled
+    angle_rad = math.radians(params.drift_angle_deg)
+    hypot = math.hypot
+    drift_code, blocked_code = int(Avoidance.DRIFT), int(Avoidance.BLOCKED)
+
+    generators = [robot_generator(scenario.seed, i) for i in range(scenario.robots)]
+    initial = [initial_state(i, start, params, generators[i])
+               for i, start in enumerate(resolved.starts)]
+    # One tuple per robot: position, velocity, personal best and its fitness, fitness.
+    robots = [(s.position[0], s.position[1], s.velocity[0], s.velocity[1],
+               s.personal_best[0], s.personal_best[1], s.personal_best_fitness, s.fitness)
+              for s in initial]
+    routes = [[s.position] for s in initial]
+    avoidance: List[List[int]] = [[] for _ in initial]
+    records = list(zip(routes, avoidance))
+
+    # The known obstacles by id with their bounds, and the unknown ones with their box
+    # grown by a margin beyond the sensor range: a robot outside it certainly senses
+    # nothing there; inside it, geometry.sense's own test decides.
+    known = ObstacleMap()
+    margin = sensor_range * (1.0 + 1e-9) + 1e-9
+    unknown = [(rect, rect.min_x - margin, rect.min_y - margin, rect.max_x + margin,
+                rect.max_y + margin) for rect in resolved.obstacles]
+    bounds: list = []
+
+    def learn(found):
+        nonlocal unknown, bounds
+        if known.add(found):
+            unknown = [entry for entry in unknown if entry[0] not in found]
+            bounds = [(r.min_x, r.max_x, r.min_y, r.max_y, r) for r in known.known]
+
+    found = [entry[0] for entry in unknown for robot in robots
+             if entry[0].distance_to((robot[0], robot[1])) <= sensor_range]
+    if found:
+        learn(found)
+
+    iteration = 0
+    complete = all(robot[7] <= radius for robot in robots)
+    max_iterations = scenario.max_iterations
+    draws: list = []
+    draw_at = 2 * DRAW_BLOCK
+    best = min(range(len(robots)), key=lambda i: robots[i][6])
+    while not complete and iteration < max_iterations:
+        iteration += 1
+        if draw_at == 2 * DRAW_BLOCK:
+            block = min(DRAW_BLOCK, max_iterations - iteration + 1)
+            draws = [g.random(2 * block).tolist() for g in generators]
+            draw_at = 0
+        global_x, global_y = robots[best][4:6]
+        top = math.inf   # the lowest personal best so far this step (ties: lowest id)
+        obstacles = known.known
+        found = []
+        complete = True
+        moved = []
+        for index, ((x, y, vx, vy, best_x, best_y, best_value, _), robot_draws,
+                    (route, steps)) in enumerate(zip(robots, draws, records)):
+            pull_personal = pull * robot_draws[draw_at]
+            pull_global = pull * robot_draws[draw_at + 1]
+            vx = inertia * vx + pull_personal * (best_x - x) + pull_global * (global_x - x)
+            vy = inertia * vy + pull_personal * (best_y - y) + pull_global * (global_y - y)
+            if clamp_norm:
+                speed = hypot(vx, vy)
+                if speed > v_max:
+                    scale = v_max / speed
+                    vx, vy = vx * scale, vy * scale
+            else:
+                # min(max(v, -v_max), v_max), spelled out.
+                vx = low_v if low_v > vx else (v_max if v_max < vx else vx)
+                vy = low_v if low_v > vy else (v_max if v_max < vy else vy)
+            # World.clip, min(max(c, 0.0), size), spelled out.
+            new_x = x + vx
+            new_x = 0.0 if 0.0 > new_x else (width if width < new_x else new_x)
+            new_y = y + vy
+            new_y = 0.0 if 0.0 > new_y else (height if height < new_y else new_y)
+            code = 0
+            if drift_enabled:
+                for low_x, high_x, low_y, high_y, rect in bounds:
+                    if low_x < new_x < high_x and low_y < new_y < high_y:
+                        point = circular_drift((x, y), rect, obstacles, angle_rad, world).point
+                        if point is None:
+                            code, new_x, new_y = blocked_code, x, y
+                        else:
+                            code, (new_x, new_y) = drift_code, point
+                        break
+            value = hypot(target_x - new_x, target_y - new_y)
+            if value < best_value:
+                best_x, best_y, best_value = new_x, new_y, value
+            if best_value < top:
+                top, best = best_value, index
+            moved.append((new_x, new_y, new_x - x, new_y - y, best_x, best_y, best_value,
+                          value))
+            route.append((new_x, new_y))
+            steps.append(code)
+            if value > radius:
+                complete = False
+            for rect, low_x, low_y, high_x, high_y in unknown:
+                if (low_x <= new_x <= high_x and low_y <= new_y <= high_y
+                        and rect.distance_to((new_x, new_y)) <= sensor_range):
+                    found.append(rect)
+        robots = moved
+        draw_at += 2
+        if found:
+            learn(found)
+    return RunRecord(resolved, complete, iteration,
+                     completion_reason(complete, iteration, max_iterations),
+                     routes, avoidance, wall_time_s=time.perf_counter() - began)

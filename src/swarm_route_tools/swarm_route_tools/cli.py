@@ -1,0 +1,198 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Command-line front end of ``./swarm-route``: ``simulate``, ``run``, ``inspect`` and the rest.
+
+Exit status: 0 complete, 1 not complete (``max_iterations`` ran out, or the run failed),
+2 bad input (one line on stderr naming the problem, never a traceback).
+"""
+
+import argparse
+import os
+import shutil
+import sys
+import time
+from typing import List, Optional
+
+from swarm_route_core.cli import (add_simulate_arguments, dispatch, EXIT_INTERRUPTED,
+                                  EXIT_NOT_COMPLETE, exit_status, make_folder, Parser,
+                                  report as core_report, scenario_from_arguments, UsageError)
+from swarm_route_core.scenario import resolve
+
+from .bench import add_bench_parser
+from .experiments import add_experiments_parser
+from .hosts import add_host_parsers
+from .options import add_ros_arguments
+from .signals import interrupt_on_sigterm
+
+
+def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options shared by every command that runs a scenario, and its outputs."""
+    add_simulate_arguments(parser)
+    parser.add_argument('--plot', metavar='FILE', help='draw the routes into a PNG file')
+
+
+def _check_new_bag(path: str) -> str:
+    """Return ``path`` if a bag can be created there; rosbag2 never overwrites one."""
+    if os.path.exists(path):
+        raise UsageError(f'{path} exists already; a bag is never overwritten')
+    return path
+
+
+# What a bag folder written by our recorder holds; demo replaces such a folder only.
+_BAG_FILES = ('metadata.yaml', '.mcap')
+
+
+def _replace_old_bag(path: str) -> None:
+    """Remove the bag of an earlier demo at ``path``, refusing a folder that is not one."""
+    if not os.path.exists(path):
+        return
+    names = os.listdir(path) if os.path.isdir(path) else None
+    if names is None or not all(n.endswith(_BAG_FILES) for n in names):
+        raise UsageError(f'{path} exists and is not a bag; move it away or pass --no-record')
+    shutil.rmtree(path)
+
+
+def report(record, json_path: Optional[str], plot_path: Optional[str]) -> int:
+    """Print the summary, write the JSON and the plot; return the exit status."""
+    result = core_report(record, json_path)
+    if plot_path:
+        from .plots import plot_routes
+        make_folder(plot_path)
+        plot_routes(result, plot_path)
+    return exit_status(record)
+
+
+def simulate_command(args: argparse.Namespace) -> int:
+    """Run the headless simulator and report."""
+    from swarm_route_core.simulator import simulate
+    return report(simulate(resolve(scenario_from_arguments(args))), args.json, args.plot)
+
+
+def run_command(args: argparse.Namespace) -> int:
+    """Run the swarm through the real ROS 2 nodes and report."""
+    from swarm_route_util.parameters import ParameterError
+    from .launcher import Deadlines, LaunchError, run_swarm, RunInterrupted
+    resolved = resolve(scenario_from_arguments(args))
+    if args.record:
+        _check_new_bag(args.record)
+    log_dir = os.path.join('log', 'run', time.strftime('%Y%m%d-%H%M%S'))
+    mode = 'one process' if args.single_process else f'{resolved.scenario.robots + 2} processes'
+    print(f'starting world, coordinator and {resolved.scenario.robots} robots ({mode})'
+          + ('' if args.single_process else f', node logs in {log_dir}'), flush=True)
+    try:
+        record = run_swarm(resolved, args.scenario, args.single_process, log_dir,
+                           Deadlines(args.startup_timeout, args.step_deadline),
+                           record_dir=args.record,
+                           discovery_server=getattr(args, 'discovery_server', False))
+    except ParameterError as error:
+        raise UsageError(str(error)) from None
+    except LaunchError as error:
+        sys.stderr.write(f'swarm-route {args.command}: FAILED: {error}\n')
+        return EXIT_NOT_COMPLETE
+    except RunInterrupted as stop:
+        sys.stderr.write(f'swarm-route {args.command}: interrupted; every node is stopped\n')
+        if stop.record is not None:
+            report(stop.record, args.json, args.plot)   # the partial result, so marked
+        return EXIT_INTERRUPTED
+    finally:
+        if args.record and os.path.exists(os.path.join(args.record, 'metadata.yaml')):
+            print(f'recorded the run into {args.record}', flush=True)
+    return report(record, args.json, args.plot)
+
+
+def demo_command(args: argparse.Namespace) -> int:
+    """Run the paper's setup through the real nodes; write the picture, JSON and bag."""
+    args.json = os.path.join(args.out, 'result.json')
+    args.plot = os.path.join(args.out, 'routes.png')
+    args.record = None if args.no_record else os.path.join(args.out, 'bag')
+    if args.record:
+        _replace_old_bag(args.record)
+    status = run_command(args)
+    if os.path.exists(args.plot):
+        print(f'wrote {args.plot} and {args.json}')
+    return status
+
+
+def inspect_command(args: argparse.Namespace) -> int:
+    """Rebuild a recorded run from its bag and report it like ``run``."""
+    from .replay import BagError, read_run
+
+    def scenario_for(robot_count: int):
+        if args.robots is None:
+            args.robots = robot_count
+        return resolve(scenario_from_arguments(args))
+
+    if not os.path.isdir(args.bag):
+        raise UsageError(f'{args.bag}: no such bag folder')
+    try:
+        run = read_run(args.bag, scenario_for)
+    except BagError as error:
+        raise UsageError(str(error)) from None
+    counts = ', '.join(f'{n} on {topic}' for topic, n in sorted(run.message_counts.items()))
+    print(f'{args.bag}: {counts}; scenario from {run.scenario_source}')
+    return report(run.record, args.json, args.plot)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the parser of every subcommand."""
+    parser = Parser(prog='swarm-route', description=__doc__.strip().splitlines()[0])
+    commands = parser.add_subparsers(dest='command', metavar='COMMAND', parser_class=Parser)
+    commands.required = True
+    simulate = commands.add_parser(
+        'simulate', help="run the paper's method headless (no ROS), print a summary")
+    add_scenario_arguments(simulate)
+    simulate.set_defaults(handler=simulate_command)
+    run = commands.add_parser(
+        'run', help='run the swarm through the real ROS 2 nodes (world, coordinator, robots)')
+    add_scenario_arguments(run)
+    add_ros_arguments(run)
+    run.add_argument('--record', metavar='DIR',
+                     help='record every swarm topic into a new rosbag2 bag (MCAP) in DIR')
+    run.add_argument('--discovery-server', action='store_true',
+                     help='start a Fast DDS discovery server and point every node at it '
+                          '(ROS_DISCOVERY_SERVER) instead of multicast discovery')
+    run.set_defaults(handler=run_command)
+    demo = commands.add_parser(
+        'demo', help="the paper's setup (9 robots, 60 deg drift) through the real nodes")
+    add_scenario_arguments(demo)
+    add_ros_arguments(demo)
+    demo.add_argument('--out', metavar='DIR', default='demo',
+                      help='folder for routes.png, result.json and the bag (default: demo)')
+    demo.add_argument('--no-record', action='store_true',
+                      help='do not record the bag DIR/bag (replaced on every demo)')
+    demo.set_defaults(handler=demo_command)
+    inspect = commands.add_parser(
+        'inspect', help='rebuild a recorded run from its bag: summary, JSON, plot',
+        description='Rebuild a recorded run from its bag. The scenario options matter only '
+                    'for a bag without swarm_route metadata (say one of ros2 bag record): '
+                    "give those of the recorded run; the bag's obstacles and starts must match.")
+    inspect.add_argument('bag', metavar='DIR', help='the bag folder (ours or ros2 bag record)')
+    add_scenario_arguments(inspect)
+    inspect.set_defaults(handler=inspect_command)
+    add_experiments_parser(commands)
+    add_bench_parser(commands)
+    add_host_parsers(commands)
+    return parser
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    """Parse ``argv`` and run the subcommand; return the exit status."""
+    interrupt_on_sigterm()
+    return dispatch(build_parser().parse_args(argv), 'swarm-route')
+
+
+if __name__ == '__main__':
+    sys.exit(main())

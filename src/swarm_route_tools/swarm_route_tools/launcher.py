@@ -1,0 +1,382 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Starting the swarm: world, coordinator and N robots, as processes or in one process.
+
+:func:`swarm_nodes` says which nodes a scenario needs and with which parameters; the same
+description starts them as ``ros2 run``-style processes or as nodes on one executor.
+Whatever happens (completion, failure, Ctrl-C, SIGTERM, a crashed child), every process
+started here is stopped before :func:`run_swarm` returns.
+"""
+
+from dataclasses import dataclass
+import os
+import shutil
+import signal
+import subprocess
+import time
+from typing import Any, Dict, List, Optional
+
+from ament_index_python.packages import get_package_prefix, get_package_share_directory
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.parameter import Parameter
+from rclpy.signals import SignalHandlerOptions
+from swarm_route_core.result import RunRecord
+from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_robot.robot_node import SENSE_RETRIES
+from swarm_route_util.interfaces import robot_namespace
+from swarm_route_util.node_main import create_executor
+from swarm_route_util.parameters import ParameterError
+
+from .monitor import RunMonitor
+from .run_log import broadcast_check_for
+from .signals import DeferredInterrupt
+
+# After the outcome, how long the monitor may wait for the last broadcasts [s].
+FINAL_GRACE_S = 2.0
+# Ctrl-C, then SIGTERM, then SIGKILL: each gets this long to end a child [s].
+STOP_GRACE_S = 2.0
+
+
+class LaunchError(RuntimeError):
+    """The swarm could not be started or lost an essential node."""
+
+
+class RunInterrupted(KeyboardInterrupt):
+    """Ctrl-C or SIGTERM during a run; ``record`` holds what was gathered until then."""
+
+    def __init__(self, record: Optional[RunRecord]):
+        """Carry the partial record (None if the run had not started)."""
+        super().__init__('interrupted')
+        self.record = record
+
+
+@dataclass
+class NodeSpec:
+    """One node of the swarm: where its executable is and how it is configured."""
+
+    package: str
+    executable: str
+    label: str
+    parameters: Dict[str, Any]
+    namespace: Optional[str] = None
+    essential: bool = True   # the run cannot go on without it
+
+    def command(self) -> List[str]:
+        """Return the command line ``ros2 run`` would execute for this node."""
+        path = os.path.join(get_package_prefix(self.package), 'lib', self.package,
+                            self.executable)
+        args = [path, '--ros-args']
+        if self.namespace:
+            args += ['-r', f'__ns:=/{self.namespace}']
+        for name, value in self.parameters.items():
+            args += ['-p', f'{name}:={_param_text(value)}']
+        return args
+
+
+def _param_text(value: Any) -> str:
+    if isinstance(value, bool):
+        return 'true' if value else 'false'
+    if isinstance(value, (list, tuple)):
+        return '[' + ', '.join(_param_text(v) for v in value) + ']'
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, str):
+        return value if value else "''"
+    return str(value)
+
+
+@dataclass
+class Deadlines:
+    """Timeouts of a run [s]."""
+
+    startup_s: float = 60.0
+    step_s: float = 5.0
+
+    def __post_init__(self):
+        """Store seconds as floats: the nodes declare them as double parameters."""
+        self.startup_s, self.step_s = float(self.startup_s), float(self.step_s)
+
+
+def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
+                deadlines: Optional[Deadlines] = None, observers: int = 0) -> List[NodeSpec]:
+    """
+    Return the world, the coordinator and every robot configured for ``resolved``.
+
+    ``observers`` is the number of monitors the coordinator waits for before the first step.
+    """
+    s = resolved.scenario
+    deadlines = deadlines or Deadlines()
+    # The method the robots run and the coordinator judges their broadcasts by.
+    rules = {
+        'target': list(s.target), 'world_size': [s.width, s.height],
+        'sensor_range': s.sensor_range, 'inertia': s.inertia,
+        'correction_factor': s.correction_factor, 'velocity_clamp': s.velocity_clamp,
+        'drift_enabled': s.drift_enabled, 'drift_angle_deg': s.drift_angle_deg,
+        'swept_check': s.swept_check, 'drift_fallback': s.drift_fallback,
+        'robot_radius': s.robot_radius, 'convergence': s.convergence,
+        'stagnation_escape': s.stagnation_escape, 'target_attraction': s.target_attraction,
+        'robot_count': s.robots, 'scenario_digest': resolved.digest()}
+    nodes = [
+        NodeSpec('swarm_route_world', 'world', 'world', {
+            'scenario_file': os.path.abspath(scenario_file) if scenario_file else '',
+            'seed': s.seed, 'robots': s.robots}),
+        NodeSpec('swarm_route_coordinator', 'coordinator', 'coordinator', {
+            **rules, 'max_iterations': s.max_iterations,
+            'robot_starts': [float(v) for start in resolved.starts for v in start],
+            'startup_timeout_s': deadlines.startup_s, 'step_deadline_s': deadlines.step_s,
+            'observers': observers}),
+    ]
+    for robot, start in enumerate(resolved.starts):
+        nodes.append(NodeSpec('swarm_route_robot', 'robot', f'robot_{robot}', {
+            **rules, 'robot_id': robot, 'start': list(start), 'seed': s.seed,
+            'predict_motion': s.predict_motion,
+            'startup_timeout_s': deadlines.startup_s,
+            # A robot that cannot sense gives up (and says why) before its step is late.
+            'sense_timeout_s': deadlines.step_s / (SENSE_RETRIES + 2),
+            # The coordinator may wait a whole step deadline before its next status.
+            'coordinator_timeout_s': 2.0 * deadlines.step_s + 1.0},
+            robot_namespace(robot), essential=False))
+    return nodes
+
+
+def _die_with_parent(command: List[str]) -> List[str]:
+    """Prefix ``command`` so the child gets SIGTERM if this process dies, even by SIGKILL."""
+    setpriv = shutil.which('setpriv')
+    return [setpriv, '--pdeathsig', 'TERM', '--'] + command if setpriv else command
+
+
+@dataclass
+class Child:
+    """A started node process and its log file."""
+
+    spec: NodeSpec
+    process: subprocess.Popen
+    log_path: str
+
+
+def start_processes(nodes: List[NodeSpec], log_dir: str) -> List[Child]:
+    """Start every node as its own process, its output in ``log_dir/<label>.log``."""
+    os.makedirs(log_dir, exist_ok=True)
+    # Without -O, every field assignment of a generated message runs an import and a type
+    # check: deserialising one RobotState costs 76 us, 23 us with it (./swarm-route bench).
+    # The nodes have no asserts; the tests run them in-process without -O.
+    environment = dict(os.environ, PYTHONOPTIMIZE='1')
+    children = []
+    try:
+        for spec in nodes:
+            log_path = os.path.join(log_dir, f'{spec.label}.log')
+            with open(log_path, 'wb') as log:
+                process = subprocess.Popen(
+                    _die_with_parent(spec.command()), stdin=subprocess.DEVNULL, stdout=log,
+                    stderr=subprocess.STDOUT, start_new_session=True, env=environment)
+            children.append(Child(spec, process, log_path))
+    except BaseException:
+        stop_processes(children)
+        raise
+    return children
+
+
+def stop_processes(children: List[Child]) -> None:
+    """Stop every child still running: SIGINT, then SIGTERM, then SIGKILL."""
+    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+        alive = [c for c in children if c.process.poll() is None]
+        if not alive:
+            return
+        for child in alive:
+            try:
+                child.process.send_signal(sig)
+            except ProcessLookupError:
+                pass
+        deadline = time.monotonic() + STOP_GRACE_S
+        for child in alive:
+            try:
+                child.process.wait(max(0.0, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                pass
+
+
+def create_nodes(nodes: List[NodeSpec], context) -> list:
+    """Create every node in this process, bound to ``context``."""
+    from swarm_route_coordinator.coordinator_node import CoordinatorNode
+    from swarm_route_robot.robot_node import RobotNode
+    from swarm_route_world.world_node import WorldNode
+    classes = {'world': WorldNode, 'coordinator': CoordinatorNode, 'robot': RobotNode}
+    created = []
+    for spec in nodes:
+        overrides = [Parameter(name, value=value) for name, value in spec.parameters.items()]
+        created.append(classes[spec.executable](
+            context=context, namespace=spec.namespace, parameter_overrides=overrides))
+    return created
+
+
+PROFILES_VARIABLES = ('FASTRTPS_DEFAULT_PROFILES_FILE', 'FASTDDS_DEFAULT_PROFILES_FILE')
+
+
+def use_discovery_profile() -> None:
+    """
+    Point Fast DDS at the swarm's discovery profile unless the user chose a profile.
+
+    Set in this process's environment before its first participant, so that both this
+    process and every node process it starts announce themselves quickly.
+    """
+    if any(os.environ.get(name) for name in PROFILES_VARIABLES):
+        return
+    path = os.path.join(get_package_share_directory('swarm_route_tools'), 'config',
+                        'fastdds_discovery.xml')
+    for name in PROFILES_VARIABLES:
+        os.environ[name] = path
+
+
+def start_discovery_server(log_dir: str) -> Child:
+    """
+    Start a Fast DDS discovery server on a free local port; point this process at it.
+
+    Sets ``ROS_DISCOVERY_SERVER`` in this process's environment, so that the monitor and
+    every node process started afterwards are its clients.
+    """
+    from .discovery import free_udp_port, server_command, server_variable
+    os.makedirs(log_dir or '.', exist_ok=True)
+    port = free_udp_port()
+    log_path = os.path.join(log_dir, 'discovery_server.log')
+    with open(log_path, 'wb') as log:
+        process = subprocess.Popen(
+            _die_with_parent(server_command('127.0.0.1', port)), stdin=subprocess.DEVNULL,
+            stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    os.environ['ROS_DISCOVERY_SERVER'] = server_variable('127.0.0.1', port)
+    return Child(NodeSpec('fastdds', 'fast-discovery-server', 'discovery_server', {}),
+                 process, log_path)
+
+
+def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bool,
+              log_dir: str, deadlines: Optional[Deadlines] = None,
+              domain_id: Optional[int] = None, record_dir: Optional[str] = None,
+              discovery_server: bool = False) -> RunRecord:
+    """
+    Run the swarm until COMPLETE or FAILED and return what the monitor recorded.
+
+    With ``record_dir``, a :class:`BagRecorder` in this process writes every swarm topic
+    into a new bag there; it is closed on every way out, so the bag is readable after an
+    interruption too. Raises LaunchError if an essential node (world, coordinator) exits
+    before the end, ParameterError if a node refuses its parameters.
+    """
+    deadlines = deadlines or Deadlines()
+    # The coordinator waits for these /swarm/status subscribers: the monitor (and recorder).
+    observers = 1 + (record_dir is not None)
+    nodes = swarm_nodes(resolved, scenario_file, deadlines, observers=observers)
+    use_discovery_profile()
+    server = start_discovery_server(log_dir) if discovery_server else None
+    began = time.monotonic()
+    context = rclpy.Context()
+    # No rclpy signal handlers: Ctrl-C and SIGTERM are deferred to the loop below, which
+    # turns them into a KeyboardInterrupt at a safe point, so the finally stops the children.
+    rclpy.init(context=context, domain_id=domain_id,
+               signal_handler_options=SignalHandlerOptions.NO)
+    interrupt = DeferredInterrupt().arm()
+    # rclpy's EventsExecutor fails on the recorder's raw subscriptions ("SystemError: null
+    # argument to internal routine" from spin_once), so a recording run uses the classic one.
+    executor = create_executor(context) if record_dir is None else \
+        SingleThreadedExecutor(context=context)
+    children: List[Child] = []
+    created = []
+    monitor = None
+    recorder = None
+    try:
+        monitor = RunMonitor(resolved.scenario.robots, gate=True,
+                             check=broadcast_check_for(resolved), context=context)
+        executor.add_node(monitor)
+        if record_dir is not None:
+            from .recorder import BagRecorder
+            recorder = BagRecorder(record_dir, resolved, context=context)
+            executor.add_node(recorder)
+        if single_process:
+            created = create_nodes(nodes, context)
+            for node in created:
+                executor.add_node(node)
+        else:
+            children = start_processes(nodes, log_dir)
+        if server is not None:
+            children.append(server)   # essential: without it no node finds another
+        limit = began + deadlines.startup_s + deadlines.step_s * (
+            resolved.scenario.max_iterations + 2)
+        while not monitor.finished:
+            executor.spin_once(timeout_sec=0.05)
+            interrupt.check()
+            now = time.monotonic()
+            if monitor.final_since is not None and now - monitor.final_since > FINAL_GRACE_S:
+                break
+            if now > limit:
+                raise LaunchError(f'the run did not end within {limit - began:.0f} s')
+            if monitor.final is None:
+                _check_children(children, executor, monitor)
+        record = monitor.record(resolved, time.monotonic() - began)
+        record.timing = monitor.timing(began)
+        if recorder is not None:
+            _await_final_drawing(executor, recorder, record, monitor.final_active_robots)
+        interrupt.check()
+        return record
+    except KeyboardInterrupt:
+        # Keep what was gathered: the caller writes it as a partial result.
+        partial = None
+        if monitor is not None:
+            partial = monitor.record(resolved, time.monotonic() - began)
+            partial.interrupted = True
+        raise RunInterrupted(partial) from None
+    finally:
+        try:
+            stop_processes(children + ([server] if server and server not in children else []))
+            if server is not None:
+                os.environ.pop('ROS_DISCOVERY_SERVER', None)
+            for node in created + ([monitor] if monitor else []):
+                executor.remove_node(node)
+                node.destroy_node()
+            if recorder is not None:
+                # Take what the stopped nodes sent before they went, then finish the file.
+                executor.remove_node(recorder)
+                recorder.drain()
+        finally:
+            if recorder is not None:
+                recorder.close()
+                recorder.destroy_node()
+            executor.shutdown()
+            rclpy.try_shutdown(context=context)
+            interrupt.disarm()
+
+
+def _await_final_drawing(executor, recorder, record: RunRecord, active: List[int]) -> None:
+    """Spin until the recorder holds the world's drawing of the final routes (bounded)."""
+    routes = {r: record.routes[r] for r in active if r < len(record.routes)}
+    deadline = time.monotonic() + FINAL_GRACE_S
+    while not recorder.holds_final_drawing(routes) and time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.05)
+
+
+def _check_children(children: List[Child], executor, monitor: RunMonitor) -> None:
+    for child in children:
+        code = child.process.poll()
+        if code is not None and child.spec.essential:
+            # The coordinator ends itself after the outcome; give its last status the time
+            # to arrive before calling the exit a crash.
+            deadline = time.monotonic() + FINAL_GRACE_S
+            while monitor.final is None and time.monotonic() < deadline:
+                executor.spin_once(timeout_sec=0.05)
+            if monitor.final is not None:
+                return
+            raise LaunchError(f'{child.spec.label} exited with status {code} before the run '
+                              f'ended; see {child.log_path}')
+        if code == 2:
+            raise ParameterError(f'{child.spec.label} refused its parameters; see '
+                                 f'{child.log_path}')

@@ -1,0 +1,105 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The run monitor node: listens to the swarm and rebuilds the run from its messages.
+
+It reads only ``/swarm/broadcast`` and ``/swarm/status``, exactly what ``ros2 topic echo``
+or a bag would show, and turns them into the same :class:`RunRecord` as the headless
+simulator; the bookkeeping is :class:`RunLog`'s, which ``inspect`` uses on a bag.
+"""
+
+import copy
+import time
+from typing import Callable, Optional, Sequence, Tuple
+
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+from swarm_route_core.broadcast_check import BroadcastCheck
+from swarm_route_msgs.msg import RobotState, SwarmStatus
+from swarm_route_util.interfaces import (BROADCAST_DEPTH, BROADCAST_QOS, BROADCAST_TOPIC,
+                                         LATCHED_QOS, STATUS_TOPIC)
+
+from .run_log import RunLog
+
+MATCH_POLL_S = 0.02   # how often an observer checks its broadcast matches [s]
+
+
+def every_message(profile: QoSProfile) -> QoSProfile:
+    """
+    Return ``profile`` with a reader history deep enough to keep every message.
+
+    A latched topic's writer keeps one message (depth 1) for late joiners; a reader with
+    that depth too would let a new status overwrite one not yet taken when the executor is
+    busy, losing e.g. the status that dropped a robot. The depth is local to the reader, so
+    the profile stays compatible with the writer's.
+    """
+    deep = copy.copy(profile)
+    deep.depth = max(profile.depth, BROADCAST_DEPTH)
+    return deep
+
+
+def when_matched(node: Node, subscription, publishers: int, then: Callable[[], None],
+                 also: Sequence[Tuple[object, int]] = ()) -> None:
+    """
+    Call ``then()`` once ``subscription`` has matched ``publishers`` publishers.
+
+    ``also`` lists further ``(subscription, publishers)`` pairs that must have matched too.
+
+    An observer that the coordinator waits for (it counts ``/swarm/status`` subscribers)
+    subscribes to the status only after its broadcast subscription has matched every robot:
+    so the coordinator's wait also covers that matching. Otherwise a short run can end, and
+    its robots exit, before a slowly discovered robot's broadcasts ever reach the observer.
+    """
+    wanted = [(subscription, publishers), *also]
+
+    def check_callback():
+        if all(sub.get_publisher_count() >= count for sub, count in wanted):
+            node.destroy_timer(timer)
+            then()
+    timer = node.create_timer(MATCH_POLL_S, check_callback)
+
+
+class RunMonitor(RunLog, Node):
+    """Gathers every robot's route and the coordinator's statuses as they arrive."""
+
+    def __init__(self, robot_count: int, gate: bool = False,
+                 check: Optional[BroadcastCheck] = None, **kwargs):
+        """
+        Subscribe to the swarm's broadcast and status.
+
+        With ``gate``, the status subscription waits until every robot's broadcast writer
+        has matched (see :func:`when_matched`); with ``check``, only credible broadcasts
+        enter the record.
+        """
+        Node.__init__(self, 'run_monitor', **kwargs)
+        RunLog.__init__(self, robot_count, check)
+        broadcasts = self.create_subscription(RobotState, BROADCAST_TOPIC,
+                                              self.broadcast_callback, BROADCAST_QOS)
+
+        def subscribe_status():
+            self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback,
+                                     every_message(LATCHED_QOS))
+        if gate:
+            when_matched(self, broadcasts, robot_count, subscribe_status)
+        else:
+            subscribe_status()
+
+    def broadcast_callback(self, msg: RobotState):
+        """Record a robot's position at an iteration."""
+        self.add_broadcast(msg)
+
+    def status_callback(self, msg: SwarmStatus):
+        """Record the lock-step's progress, the robots it dropped and the outcome."""
+        self.add_status(msg, time.monotonic())

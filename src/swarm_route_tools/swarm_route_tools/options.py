@@ -1,0 +1,36 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The command-line options of the commands that start ROS 2 nodes (run, demo, per host)."""
+
+import argparse
+
+from swarm_route_core.cli import ranged
+
+
+def add_ros_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of the commands that start the ROS 2 nodes."""
+    parser.add_argument('--single-process', action='store_true',
+                        help='all nodes on one executor in this process')
+    add_deadline_options(parser)
+
+
+def add_deadline_options(parser: argparse.ArgumentParser) -> None:
+    """Add the swarm's deadlines (the same on every host)."""
+    parser.add_argument('--startup-timeout', metavar='SEC', default=60.0,
+                        type=ranged(float, 0.1, what='a number of seconds'),
+                        help='FAILED if the swarm has not gathered by then (default 60)')
+    parser.add_argument('--step-deadline', metavar='SEC', default=5.0,
+                        type=ranged(float, 0.01, what='a number of seconds'),
+                        help='drop a robot whose step takes longer (default 5)')
