@@ -25,7 +25,7 @@ setup(
             ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
     ],
-    install_requires=['numpy', 'pyyaml'],
+    install_requires=['numpy', 'pyyaml', 'scipy'],
     zip_safe=True,
     maintainer='The swarm_route Authors',
     maintainer_email='swarm-route@example.com',

@@ -15,7 +15,8 @@
 """
 The safe profile's stagnation escape: leave a trap along the known obstacles' boundary.
 
-Pure module: standard library only; the route is :mod:`visibility`'s.
+Pure module: standard library and numpy; the route is :mod:`visibility`'s (one graph per
+known map, and per robot only the legs from where it stands).
 
 A robot that has not come closer to the target for :data:`STALL_STEPS` steps (say at the
 bottom of a U facing it) follows the boundary of the obstacles it knows, tangent-bug style:
@@ -30,8 +31,10 @@ import functools
 import math
 from typing import List, Optional, Sequence, Tuple
 
+import numpy as np
+
 from .geometry import Point, Rectangle, World
-from .visibility import line_of_sight, route_lengths
+from .visibility import line_of_sight, rectangle_bounds, sight_lines, VisibilityGraph
 
 # Steps without progress before a robot escapes [iterations].
 STALL_STEPS = 2
@@ -48,7 +51,7 @@ ROUTE_CLEARANCE = 1e-6
 
 @functools.lru_cache(maxsize=128)
 def _corner_routes(obstacles: Tuple[Rectangle, ...], target: Point,
-                   world: World) -> Tuple[Tuple[Point, ...], Tuple[float, ...]]:
+                   world: World) -> Tuple[Tuple[Point, ...], Tuple[float, ...], np.ndarray]:
     # The visibility graph of the grown obstacles' corners and the target, solved once per
     # known map (the swarm shares it, and it changes only when an obstacle is discovered):
     # a pure function of its arguments, cached because every robot asks it every step.
@@ -59,8 +62,8 @@ def _corner_routes(obstacles: Tuple[Rectangle, ...], target: Point,
     corners = [c for rect in grown for c in rect.corners
                if world.contains(c) and not any(other.contains(c) for other in obstacles)]
     nodes: List[Point] = [target] + corners
-    remaining = route_lengths(nodes, 0, obstacles)
-    return tuple(nodes[1:]), tuple(remaining[1:])
+    remaining = VisibilityGraph(nodes, obstacles).route_lengths(0).tolist()
+    return tuple(nodes[1:]), tuple(remaining[1:]), np.array(corners, dtype=float).reshape(-1, 2)
 
 
 def detour_waypoint(position: Point, target: Point, obstacles: Sequence[Rectangle],
@@ -78,15 +81,16 @@ def detour_waypoint(position: Point, target: Point, obstacles: Sequence[Rectangl
         return target
     tries = [tuple(rect.inflated(passage_margin) for rect in obstacles)] if (
         passage_margin > 0) else []
+    bounds = rectangle_bounds(obstacles)
     for graph in tries + [tuple(obstacles)]:
-        corners, remaining = _corner_routes(graph, target, world)
+        corners, remaining, corner_array = _corner_routes(graph, target, world)
+        seen = sight_lines(position, corner_array, bounds)
         best, best_length = None, math.inf
-        for corner, rest in zip(corners, remaining):
+        for corner, rest, visible in zip(corners, remaining, seen.tolist()):
             leg = math.dist(position, corner)
-            if leg < 1e-6 or math.isinf(rest) or leg + rest >= best_length:
+            if not visible or leg < 1e-6 or math.isinf(rest) or leg + rest >= best_length:
                 continue
-            if line_of_sight(position, corner, obstacles):
-                best, best_length = corner, leg + rest
+            best, best_length = corner, leg + rest
         if best is not None:
             return best
     return None

@@ -15,33 +15,64 @@
 """
 Metrics of a run: path lengths, ground-truth violations, and optimal-route bounds.
 
-Pure module: standard library only. Violations are measured against the real obstacles,
-which the robots never see directly.
+Pure module: standard library, numpy and scipy. Violations are measured against the real
+obstacles, which the robots never see directly. The counts over every route and step are
+vectorised (:func:`visibility.crossings`, the closest pairs by ``scipy.spatial.cKDTree``),
+and the optimal routes of all robots share one visibility graph of the obstacles' corners
+(:func:`shortest_route_lengths`), so a run of 100 robots costs milliseconds, not seconds.
 """
 
+import functools
 import math
-from typing import Callable, List, Sequence, Union
+from typing import Callable, Iterator, List, Sequence, Tuple, Union
+
+import numpy as np
+from scipy.spatial import cKDTree
 
 from .geometry import distance, Point, Rectangle
-from .visibility import route_lengths
+from .visibility import crossings, rectangle_bounds, VisibilityGraph
 
 
 def path_length(route: Sequence[Point]) -> float:
     """Return the summed length of a route's segments [units]."""
-    return sum(distance(a, b) for a, b in zip(route, route[1:]))
+    # math.dist is geometry.distance's very arithmetic (CPython's hypot), without the call.
+    return sum(map(math.dist, route[:-1], route[1:]))
 
 
 def longest_step(route: Sequence[Point]) -> float:
     """Return the longest single move of a route [units] (0 for a route of one point)."""
-    return max((distance(a, b) for a, b in zip(route, route[1:])), default=0.0)
+    return max(map(math.dist, route[:-1], route[1:]), default=0.0)
 
 
 # The real obstacles: all of them, or where they are at each iteration (moving obstacles).
 Truth = Union[Sequence[Rectangle], Callable[[int], Sequence[Rectangle]]]
 
 
-def _at(obstacles: Truth) -> Callable[[int], Sequence[Rectangle]]:
-    return obstacles if callable(obstacles) else (lambda iteration: obstacles)
+def _positions(routes: Sequence[Sequence[Point]]) -> np.ndarray:
+    # Every route's positions as one (robots, iterations, 2) array, NaN after a route ends.
+    longest = max((len(route) for route in routes), default=0)
+    table = np.full((len(routes), longest, 2), np.nan)
+    for row, route in zip(table, routes):
+        if route:
+            row[:len(route)] = route
+    return table
+
+
+def _by_iteration(routes: Sequence[Sequence[Point]],
+                  first: int) -> Iterator[Tuple[int, np.ndarray, np.ndarray]]:
+    # For each iteration k from ``first`` on: k, the positions before it and at it, (n, 2),
+    # of the robots that have a position at k.
+    table = _positions(routes)
+    for k in range(first, table.shape[1]):
+        here = table[:, k]
+        present = ~np.isnan(here[:, 0])
+        yield k, table[present, max(k - 1, 0)], here[present]
+
+
+def _strictly_inside(points: np.ndarray, bounds: np.ndarray) -> np.ndarray:
+    # (n, R): Rectangle.contains of each point and obstacle.
+    x, y = points[:, 0:1], points[:, 1:2]
+    return (bounds[:, 0] < x) & (x < bounds[:, 2]) & (bounds[:, 1] < y) & (y < bounds[:, 3])
 
 
 def count_inside(routes: Sequence[Sequence[Point]], obstacles: Truth) -> int:
@@ -51,9 +82,11 @@ def count_inside(routes: Sequence[Sequence[Point]], obstacles: Truth) -> int:
     ``obstacles`` is a sequence, or a function of the iteration for moving obstacles: the
     position after step ``k`` counts against the obstacles at iteration ``k``.
     """
-    at = _at(obstacles)
-    return sum(1 for route in routes for k, p in enumerate(route)
-               if any(r.contains(p) for r in at(k)))
+    if not callable(obstacles):
+        points = _positions(routes).reshape(-1, 2)
+        return int(_strictly_inside(points, rectangle_bounds(obstacles)).any(axis=1).sum())
+    return sum(int(_strictly_inside(here, rectangle_bounds(obstacles(k))).any(axis=1).sum())
+               for k, _, here in _by_iteration(routes, 0))
 
 
 def count_crossings(routes: Sequence[Sequence[Point]], obstacles: Truth) -> int:
@@ -63,9 +96,19 @@ def count_crossings(routes: Sequence[Sequence[Point]], obstacles: Truth) -> int:
     With a function of the iteration, step ``k``'s segment counts against the obstacles at
     iteration ``k`` (where they are when the step ends).
     """
-    at = _at(obstacles)
-    return sum(1 for route in routes for k, (a, b) in enumerate(zip(route, route[1:]), 1)
-               if any(r.crossed_by(a, b) for r in at(k)))
+    if not callable(obstacles):
+        table = _positions(routes)
+        starts, ends = table[:, :-1].reshape(-1, 2), table[:, 1:].reshape(-1, 2)
+        present = ~np.isnan(ends[:, 0])
+        return int(crossings(starts[present], ends[present],
+                             rectangle_bounds(obstacles)).any(axis=1).sum())
+    return sum(int(crossings(before, here, rectangle_bounds(obstacles(k))).any(axis=1).sum())
+               for k, before, here in _by_iteration(routes, 1))
+
+
+# Nearest pairs whose distance from the k-d tree is this close (relative) to the least are
+# measured again with math.hypot, so the result is exactly the pairwise loop's.
+_NEAREST_SLACK = 1e-9
 
 
 def min_robot_distance(routes: Sequence[Sequence[Point]]) -> float:
@@ -76,11 +119,13 @@ def min_robot_distance(routes: Sequence[Sequence[Point]]) -> float:
     that have a position then. Infinity for a single robot.
     """
     best = math.inf
-    for k in range(max((len(r) for r in routes), default=0)):
-        here = [route[k] for route in routes if k < len(route)]
-        for i, a in enumerate(here):
-            for b in here[i + 1:]:
-                best = min(best, distance(a, b))
+    for _, _, here in _by_iteration(routes, 0):
+        if len(here) < 2:
+            continue
+        gaps, nearest = cKDTree(here).query(here, k=2)
+        least = gaps[:, 1].min()
+        for i in np.flatnonzero(gaps[:, 1] <= least * (1.0 + _NEAREST_SLACK)).tolist():
+            best = min(best, distance(tuple(here[i]), tuple(here[nearest[i, 1]])))
     return best
 
 
@@ -91,16 +136,38 @@ def lower_bound_iterations(starts: Sequence[Point], target: Point, completion_ra
     return math.ceil(farthest / v_max - 1e-12)
 
 
+@functools.lru_cache(maxsize=32)
+def corner_graph(obstacles: Tuple[Rectangle, ...], target: Point) -> VisibilityGraph:
+    """
+    Return the visibility graph of the obstacles' corners and ``target`` (the target last).
+
+    Corners inside another obstacle are left out. Computed once per obstacle set and target:
+    the runs of an experiment and every robot of a run share it.
+    """
+    corners = [c for rect in obstacles for c in rect.corners
+               if not any(other.contains(c) for other in obstacles)]
+    return VisibilityGraph(corners + [target], obstacles)
+
+
+def shortest_route_lengths(starts: Sequence[Point], target: Point,
+                           obstacles: Sequence[Rectangle]) -> List[float]:
+    """
+    Return the length [units] of the shortest obstacle-free route from each start to ``target``.
+
+    Over the visibility graph of the obstacles' corners (:func:`corner_graph`), to which each
+    start adds only its own legs, leading out of it (so no route runs through another
+    robot's start); a leg is free if it crosses no obstacle's interior. Infinity where the
+    target cannot be reached.
+    """
+    graph = corner_graph(tuple(obstacles), (float(target[0]), float(target[1])))
+    return graph.lengths_from(starts, len(graph.nodes) - 1).tolist()
+
+
 def shortest_route_length(start: Point, target: Point,
                           obstacles: Sequence[Rectangle]) -> float:
     """
     Return the length of the shortest obstacle-free route from ``start`` to ``target``.
 
-    Dijkstra over the visibility graph of the start, the target and the obstacles' corners
-    (corners inside another obstacle are left out); a segment is free if it crosses no
-    obstacle's interior. Infinity if the target cannot be reached.
+    See :func:`shortest_route_lengths`; infinity if the target cannot be reached.
     """
-    nodes: List[Point] = [start, target]
-    nodes += [c for rect in obstacles for c in rect.corners
-              if not any(other.contains(c) for other in obstacles)]
-    return route_lengths(nodes, 0, obstacles, stop=1)[1]
+    return shortest_route_lengths([start], target, obstacles)[0]

@@ -15,8 +15,8 @@
 """
 A finished run as one record, and its JSON result and text summary.
 
-Pure module: standard library only. The headless simulator and the ROS 2 run both fill a
-:class:`RunRecord`, so both write the very same JSON.
+Pure module: standard library (the metrics use numpy and scipy). The headless simulator and
+the ROS 2 run both fill a :class:`RunRecord`, so both write the very same JSON.
 """
 
 from dataclasses import dataclass, field
@@ -25,7 +25,7 @@ from typing import Any, Dict, List
 
 from .geometry import Point
 from .metrics import (count_crossings, count_inside, longest_step, lower_bound_iterations,
-                      min_robot_distance, path_length, shortest_route_length)
+                      min_robot_distance, path_length, shortest_route_lengths)
 from .particle import Avoidance
 from .scenario import ResolvedScenario
 
@@ -57,6 +57,8 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
     scenario = resolved.scenario
     radius = scenario.completion_radius
     obstacles = resolved.obstacles
+    # Ground truth over time: moving obstacles where they are at each iteration.
+    truth = resolved.obstacles_at if resolved.moving else obstacles
     robots = []
     for robot_id, route in enumerate(record.routes):
         steps = record.avoidance[robot_id]
@@ -89,16 +91,15 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
                               'velocity': list(m.velocity)} for m in resolved.moving],
         'robots': robots,
         'violations': {
-            # Ground truth over time: moving obstacles where they are at each iteration.
-            'inside_obstacle': count_inside(record.routes, resolved.obstacles_at),
-            'segment_crossings': count_crossings(record.routes, resolved.obstacles_at),
+            'inside_obstacle': count_inside(record.routes, truth),
+            'segment_crossings': count_crossings(record.routes, truth),
             'min_robot_distance': None if math.isinf(min_distance) else min_distance,
         },
         'lower_bound_iterations': lower_bound_iterations(
             resolved.starts, scenario.target, radius, scenario.v_max),
         # Among the static obstacles (moving ones have no fixed optimum).
-        'optimal_path_length': [shortest_route_length(start, scenario.target, obstacles)
-                                for start in resolved.starts],
+        'optimal_path_length': shortest_route_lengths(resolved.starts, scenario.target,
+                                                      obstacles),
         'wall_time_s': record.wall_time_s,
         'timing': record.timing,
     }
