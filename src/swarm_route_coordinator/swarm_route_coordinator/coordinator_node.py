@@ -61,7 +61,7 @@ class CoordinatorNode(Node):
         self.refused = self.judge.refused
         self.scenario_digest = declare_scenario_digest(self)
         self.robot_count = self.check.robot_count
-        self.completion_radius = self.params.completion_radius
+        self.completion_radius = self.params.arrival_radius
         self.max_iterations = declare(self, 'max_iterations', 500,
                                       'FAILED after this many steps [iterations]', 1)
         self.startup_timeout = declare(self, 'startup_timeout_s', 60.0,

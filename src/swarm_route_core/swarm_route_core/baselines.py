@@ -54,7 +54,7 @@ def simulate_potential_field(resolved: ResolvedScenario) -> RunRecord:
     began = time.perf_counter()
     scenario = resolved.scenario
     params = field_parameters(scenario)
-    radius = scenario.completion_radius
+    radius = scenario.arrival_radius
     target = scenario.target
     positions: List[Point] = [(float(p[0]), float(p[1])) for p in resolved.starts]
     known = ObstacleMap()

@@ -94,7 +94,8 @@ def robot_class(route: Sequence[Point], target: Point, completion_radius: float,
 def classify(result: Mapping[str, Any]) -> Failure:
     """Return the failure classes of a JSON result."""
     scenario = result['scenario']
-    radius = 0.5 * scenario['sensor_range']
+    # The arrival disk (older results without it: the paper's completion distance).
+    radius = result.get('arrival', {}).get('radius', 0.5 * scenario['sensor_range'])
     v_max = 0.5 * scenario['sensor_range']
     target = tuple(result['target'])
     crossings = result['violations']['segment_crossings']

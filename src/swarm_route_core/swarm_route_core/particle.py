@@ -31,6 +31,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from .arrival import arrival_radius
 from .cells import (cap_step, cap_towards, HalfPlane, keep_off, keep_to_cell, last_within,
                     obstacle_constraints, project_into_cell, separation_constraints, shifted_cell,
                     violated)
@@ -76,6 +77,7 @@ class MethodParameters:
     convergence: str = CONVERGENCE_NONE
     stagnation_escape: bool = False
     target_attraction: bool = False
+    swarm_size: int = 1
 
     def __post_init__(self):
         """Refuse parameters the method cannot run with."""
@@ -86,6 +88,8 @@ class MethodParameters:
                              f'(got {self.drift_angle_deg!r})')
         if not (self.robot_radius >= 0 and math.isfinite(self.robot_radius)):
             raise ValueError(f'robot radius must be a number >= 0 (got {self.robot_radius!r})')
+        if not (isinstance(self.swarm_size, int) and self.swarm_size >= 1):
+            raise ValueError(f'swarm size must be an integer >= 1 (got {self.swarm_size!r})')
         if self.convergence not in (CONVERGENCE_NONE, CONSTRICTION):
             raise ValueError(f'convergence must be {CONVERGENCE_NONE!r} or {CONSTRICTION!r} '
                              f'(got {self.convergence!r})')
@@ -101,6 +105,11 @@ class MethodParameters:
     def completion_radius(self) -> float:
         """Return the paper's completion distance [units]: half the sensor range = v_max."""
         return self.v_max
+
+    @property
+    def arrival_radius(self) -> float:
+        """Return the distance [units] of the target every robot must reach (:mod:`arrival`)."""
+        return arrival_radius(self.completion_radius, self.swarm_size, self.robot_radius)
 
 
 @dataclass(frozen=True)
@@ -229,7 +238,7 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
     obstacles = [rect for layer in layers for rect in layer]
     attractor = global_best
     if params.target_attraction:
-        attractor = arrival_slot(params.target, params.completion_radius, params.robot_radius,
+        attractor = arrival_slot(params.target, params.arrival_radius, params.robot_radius,
                                  state.robot_id)
     if params.convergence == CONSTRICTION:
         inertia, pull = CONSTRICTION_CHI, CONSTRICTION_CHI * CONSTRICTION_PULL
@@ -275,7 +284,7 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
     else:
         planes, anchor, new_position = _among_peers(state, new_position, peers, flight,
                                                     obstacles, bool(ahead), params, rng)
-        arrived = params.completion_radius
+        arrived = params.arrival_radius
         if (params.target_attraction and anchor == position and state.fitness <= arrived
                 and fitness(new_position, params.target) > arrived):
             # Arrived robots stay arrived: the move stops at the completion disk's edge.
@@ -365,7 +374,7 @@ def _stagnation_memory(state: ParticleState, position: Point, value: float,
         progress_fitness, stalled = state.progress_fitness, state.stalled_steps + 1
     escape = state.escape_fitness
     if escape is None:
-        if stalled >= STALL_STEPS and value > params.completion_radius:
+        if stalled >= STALL_STEPS and value > params.arrival_radius:
             escape = progress_fitness
     elif value < escape - progress and line_of_sight(position, params.target, obstacles):
         escape, progress_fitness, stalled = None, value, 0

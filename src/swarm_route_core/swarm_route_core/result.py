@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 import math
 from typing import Any, Dict, List
 
+from .arrival import ARRIVAL_RULE
 from .geometry import Point
 from .metrics import (count_crossings, count_inside, longest_step, lower_bound_iterations,
                       min_robot_distance, path_length, shortest_route_lengths)
@@ -55,7 +56,7 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
     """Return the run's JSON result (the format of ``simulate`` and ``run``)."""
     resolved = record.resolved
     scenario = resolved.scenario
-    radius = scenario.completion_radius
+    radius = scenario.arrival_radius
     obstacles = resolved.obstacles
     # Ground truth over time: moving obstacles where they are at each iteration.
     truth = resolved.obstacles_at if resolved.moving else obstacles
@@ -95,6 +96,8 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
             'segment_crossings': count_crossings(record.routes, truth),
             'min_robot_distance': None if math.isinf(min_distance) else min_distance,
         },
+        # Where every robot must be for the run to complete (arrival.ARRIVAL_RULE).
+        'arrival': {'radius': radius, 'rule': ARRIVAL_RULE},
         'lower_bound_iterations': lower_bound_iterations(
             resolved.starts, scenario.target, radius, scenario.v_max),
         # Among the static obstacles (moving ones have no fixed optimum).

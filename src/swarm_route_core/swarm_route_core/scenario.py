@@ -30,6 +30,7 @@ from typing import Any, Dict, List, Mapping, Optional, Tuple
 import numpy as np
 import yaml
 
+from .arrival import arrival_radius
 from .geometry import Point, Rectangle, sense, World
 from .moving import MovingObstacle, obstacles_at, Sighting, sightings_at
 
@@ -110,6 +111,16 @@ class Scenario:
     def completion_radius(self) -> float:
         """Return the paper's completion distance to the target [units]."""
         return 0.5 * self.sensor_range
+
+    @property
+    def arrival_radius(self) -> float:
+        """
+        Return the distance [units] of the target within which every robot must be.
+
+        The completion distance, or for robots of a radius that its disk cannot hold two
+        radii apart the smallest disk that packs them (:func:`arrival.arrival_radius`).
+        """
+        return arrival_radius(self.completion_radius, self.robots, self.robot_radius)
 
     def with_overrides(self, **changes: Any) -> 'Scenario':
         """Return a copy with the given fields replaced (None values are ignored)."""

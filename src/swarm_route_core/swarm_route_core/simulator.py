@@ -58,7 +58,7 @@ def method_parameters(scenario: Scenario) -> MethodParameters:
         drift_angle_deg=scenario.drift_angle_deg, swept_check=scenario.swept_check,
         drift_fallback=scenario.drift_fallback, robot_radius=scenario.robot_radius,
         convergence=scenario.convergence, stagnation_escape=scenario.stagnation_escape,
-        target_attraction=scenario.target_attraction)
+        target_attraction=scenario.target_attraction, swarm_size=scenario.robots)
 
 
 def completion_reason(complete: bool, iterations: int, max_iterations: int) -> str:
@@ -73,7 +73,7 @@ def simulate_per_robot(resolved: ResolvedScenario) -> RunRecord:
     began = time.perf_counter()
     scenario = resolved.scenario
     params = method_parameters(scenario)
-    radius = scenario.completion_radius
+    radius = scenario.arrival_radius
     generators = [robot_generator(scenario.seed, i) for i in range(scenario.robots)]
     states: List[ParticleState] = [initial_state(i, start, params, generators[i])
                                    for i, start in enumerate(resolved.starts)]
@@ -117,7 +117,7 @@ def simulate(resolved: ResolvedScenario) -> RunRecord:
     began = time.perf_counter()
     scenario = resolved.scenario
     params = method_parameters(scenario)
-    radius = scenario.completion_radius
+    radius = scenario.arrival_radius
     sensor_range = scenario.sensor_range
     world = params.world
     width, height = world.width, world.height

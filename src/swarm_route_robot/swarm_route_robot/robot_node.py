@@ -184,7 +184,7 @@ class RobotNode(Node):
             *split_obstacles(response.obstacles, self.state.iteration))
         header = Header(stamp=self.get_clock().now().to_msg(), frame_id=FRAME_ID)
         msg = state_to_msg(self.state, header, discovered,
-                           self.state.fitness <= self.params.completion_radius, seen)
+                           self.state.fitness <= self.params.arrival_radius, seen)
         self._sent[self.state.iteration] = msg
         if self._loss and self._loss_rng.random() < self._loss:
             self.get_logger().warning(f'fault injection: broadcast of iteration '

@@ -71,7 +71,8 @@ def draw_routes(axes, result: Dict[str, Any], title: Optional[str] = None,
         axes.annotate(str(obstacle['id']), ((x0 + x1) / 2, (y0 + y1) / 2), color='white',
                       ha='center', va='center', fontsize=8)
     target = result['target']
-    axes.add_patch(Circle(target, 0.5 * scenario['sensor_range'], fill=False,
+    radius = result.get('arrival', {}).get('radius', 0.5 * scenario['sensor_range'])
+    axes.add_patch(Circle(target, radius, fill=False,
                           edgecolor='tab:red', linestyle=':', label='completion disk'))
     axes.plot(*target, marker='*', markersize=16, color='tab:red', linestyle='none',
               label='target')

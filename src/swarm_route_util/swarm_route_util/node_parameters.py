@@ -79,7 +79,8 @@ def declare_method(node: Node) -> MethodParameters:
     return MethodParameters(target=(float(target[0]), float(target[1])), world=world,
                             v_max=0.5 * sensor_range, inertia=inertia,
                             correction_factor=correction, velocity_clamp=clamp,
-                            drift_enabled=drift, drift_angle_deg=angle, **safe)
+                            drift_enabled=drift, drift_angle_deg=angle,
+                            swarm_size=declare_robot_count(node), **safe)
 
 
 def declare_scenario_digest(node: Node) -> str:
@@ -90,7 +91,9 @@ def declare_scenario_digest(node: Node) -> str:
 
 
 def declare_robot_count(node: Node) -> int:
-    """Declare ``robot_count``: the swarm's size."""
+    """Declare ``robot_count``: the swarm's size (its value if declared already)."""
+    if node.has_parameter('robot_count'):
+        return node.get_parameter('robot_count').value
     return declare(node, 'robot_count', 9, 'robots in the swarm; ids 0..count-1 [-]', 1)
 
 

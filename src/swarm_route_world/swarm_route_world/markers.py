@@ -100,7 +100,7 @@ def scene_markers(resolved: ResolvedScenario, discovered: Collection[int],
                                 discovered, header)
     markers.append(_marker('target', 0, Marker.SPHERE, header, _pose(s.target),
                            Vector3(x=0.4, y=0.4, z=0.4), TARGET_COLOUR))
-    diameter = 2 * s.completion_radius
+    diameter = 2 * s.arrival_radius
     markers.append(_marker('completion_disk', 0, Marker.CYLINDER, header,
                            _pose(s.target, FLAT / 2), Vector3(x=diameter, y=diameter, z=FLAT),
                            DISK_COLOUR))

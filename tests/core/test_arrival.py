@@ -1,0 +1,74 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""Arrival at scale: the disk that packs robots of a radius, and where the rule applies."""
+
+import math
+
+import pytest
+from swarm_route_core.arrival import arrival_radius, ARRIVAL_RULE, packing_radius
+from swarm_route_core.geometry import World
+from swarm_route_core.particle import MethodParameters
+from swarm_route_core.result import result_dict
+from swarm_route_core.scenario import load_scenario, resolve
+from swarm_route_core.simulator import simulate
+
+
+@pytest.mark.parametrize('robots, rings', [(1, 0.0), (7, 1.0), (19, 2.0), (37, 3.0)])
+def test_packing_radius_of_full_hexagons(robots, rings):
+    # 1, 7, 19, 37 robots fill the hexagonal lattice's rings 0..k exactly: the disk reaches
+    # the k-th ring's corners, k spacings of two radii from the target.
+    assert packing_radius(robots, 0.15) == pytest.approx(rings * 0.3)
+
+
+def test_packing_radius_grows_like_the_area():
+    # Hexagonal density: N robots take N * (sqrt(3) / 2) (2 r)^2 of area.
+    for robots in (100, 200, 400):
+        area = robots * math.sqrt(3.0) / 2.0 * 0.3 ** 2
+        assert packing_radius(robots, 0.15) == pytest.approx(math.sqrt(area / math.pi),
+                                                             rel=0.15)
+    assert packing_radius(8, 0.15) > packing_radius(7, 0.15)
+
+
+def test_arrival_radius_rule():
+    # Point robots and swarms the completion disk holds keep the completion distance.
+    assert arrival_radius(1.0, 100, 0.0) == 1.0
+    assert arrival_radius(1.0, 12, 0.15) == 1.0
+    # 100 robots of radius 0.15 need a disk of about 1.59.
+    assert arrival_radius(1.0, 100, 0.15) == packing_radius(100, 0.15) > 1.5
+
+
+@pytest.mark.parametrize('robots, radius', [(0, 0.15), (5, 0.0), (5, -1.0), (5, math.nan)])
+def test_packing_radius_refuses_bad_values(robots, radius):
+    with pytest.raises(ValueError, match='robots|radius'):
+        packing_radius(robots, radius)
+
+
+def test_method_parameters_and_scenario_agree():
+    params = MethodParameters(target=(55.0, 55.0), world=World(60.0, 60.0), v_max=1.0,
+                              robot_radius=0.15, swarm_size=100)
+    assert params.completion_radius == 1.0
+    assert params.arrival_radius == packing_radius(100, 0.15)
+    with pytest.raises(ValueError, match='swarm size'):
+        MethodParameters(target=(1.0, 1.0), world=World(2.0, 2.0), v_max=1.0, swarm_size=0)
+    scenario = load_scenario('scenarios/scale/large.yaml')
+    assert scenario.robots == 100
+    assert scenario.with_profile('safe').arrival_radius == params.arrival_radius
+    assert scenario.with_profile('paper').arrival_radius == 1.0
+
+
+def test_result_states_the_rule():
+    result = result_dict(simulate(resolve(load_scenario('scenarios/paper.yaml'))))
+    assert result['arrival'] == {'radius': 1.0, 'rule': ARRIVAL_RULE}
+    assert all(r['reached'] for r in result['robots']) == result['complete']
