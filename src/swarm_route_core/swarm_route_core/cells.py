@@ -15,8 +15,11 @@
 """
 Buffered Voronoi cells: how each robot keeps its distance from its peers in one step.
 
-Pure module: standard library only (plus the detour's route). Points are ``(x, y)``
-tuples in world units.
+Pure module: standard library, numpy and scipy (plus the detour's route). Points are
+``(x, y)`` tuples in world units. Only peers that can bind within one step are looked at:
+:func:`near_peers` filters a robot's peers in one vectorised pass, and the commitments of
+:func:`shifted_cell` walk a ``scipy.spatial.cKDTree`` of the swarm (scipy is here for that
+spatial index), so the per-pair arithmetic grows with a robot's neighbours, not the swarm.
 
 In lock-step every robot moves from the iteration ``k - 1`` positions of all robots at
 once, so each robot of a pair keeps to its own side of a line between them, at least
@@ -29,8 +32,12 @@ peer's end is known to all (a robot fleeing a moving obstacle, :mod:`flight`) ke
 end instead (see :func:`keep_off`).
 """
 
+import functools
 import math
-from typing import List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+from scipy.spatial import cKDTree
 
 from .detour import detour_waypoint, towards
 from .geometry import first_containing, Point, Rectangle, World
@@ -43,6 +50,10 @@ HalfPlane = Tuple[float, float, float]
 # on the safe side of the exact bound.
 _BUFFER_SLACK = 1e-9
 _FEASIBLE_TOLERANCE = 1e-10
+# Two lines whose directions' cross product is below this are parallel.
+_PARALLEL = 1e-12
+# The peer filter keeps peers this much (relative and absolute) beyond its distance.
+_NEAR_SLACK = 1e-9
 # How strongly the robot farther from the target gets the larger share of a gap [units]:
 # a difference of this much in distance to the target splits the gap about 88 : 12.
 PRIORITY_SCALE = 0.25
@@ -69,8 +80,8 @@ def separation_constraints(position: Point, peers: Sequence[Point], radius: floa
     """
     planes = []
     buffer = buffer_width(radius)
-    for index, peer in enumerate(peers):
-        split = _split(position, peer, buffer, reach, target)
+    for index in near_peers(position, peers, buffer + 2.0 * reach):
+        split = _split(position, peers[index], buffer, reach, target)
         if split is None:
             continue
         nx, ny, share, _ = split
@@ -79,6 +90,21 @@ def separation_constraints(position: Point, peers: Sequence[Point], radius: floa
         if share < reach:
             planes.append((nx, ny, nx * position[0] + ny * position[1] + share))
     return planes
+
+
+def near_peers(position: Point, peers: Sequence[Point], distance: float) -> List[int]:
+    """
+    Return the indices of ``peers`` that may lie within ``distance`` [units] of ``position``.
+
+    Ascending; every peer within ``distance`` is among them (and perhaps one a rounding
+    error farther), so a caller that tests each one exactly misses none. One vectorised
+    pass: only the peers that can bind within one step reach the per-pair arithmetic.
+    """
+    if not len(peers):
+        return []
+    array = np.asarray(peers, dtype=float).reshape(-1, 2)
+    gaps = np.hypot(array[:, 0] - position[0], array[:, 1] - position[1])
+    return np.flatnonzero(gaps <= distance * (1.0 + _NEAR_SLACK) + _NEAR_SLACK).tolist()
 
 
 def buffer_width(radius: float) -> float:
@@ -138,6 +164,15 @@ def nominal_move(position: Point, target: Point, reach: float,
                  obstacles: Sequence[Rectangle] = (), world: Optional[World] = None,
                  margin: float = 0.0) -> Point:
     """Return the move along the shortest known route towards ``target``, at most ``reach``."""
+    return _nominal_move(position, target, reach, tuple(obstacles), world, margin)
+
+
+@functools.lru_cache(maxsize=4096)
+def _nominal_move(position: Point, target: Point, reach: float,
+                  obstacles: Tuple[Rectangle, ...], world: Optional[World],
+                  margin: float) -> Point:
+    # A pure function of its arguments, cached: in a step every robot near a peer asks for
+    # that peer's nominal move, from the same positions and known map.
     if obstacles and world is not None:
         waypoint = detour_waypoint(position, target, obstacles, world, margin)
         if waypoint is not None:
@@ -200,47 +235,89 @@ def shifted_cell(position: Point, peers: Sequence[Point], radius: float, reach: 
     point known to keep to the robot's shifted cell: its position, or when it commits the
     end of its nominal move (or the cell's point nearest to that end).
     """
-    everyone = [position] + list(peers)
-    nominal = {}
-    count = len(everyone)
-    buffer = buffer_width(radius)
-    pairs = {}
-    judged = {}
-
-    def move(i: int) -> Point:
-        if i not in nominal:
-            nominal[i] = nominal_move(everyone[i], target, reach, obstacles, world, radius)
-        return nominal[i]
-
-    def shift(i: int, j: int) -> float:
-        if (i, j) not in pairs:
-            if math.dist(everyone[i], everyone[j]) - buffer >= 2.0 * reach:
-                pairs[i, j] = 0.0   # too far apart to bind
-            else:
-                pairs[i, j] = pair_shift(everyone[i], move(i), everyone[j], move(j), buffer,
-                                         reach, target)
-        return pairs[i, j]
-
-    def shifts_of(i: int, depth: int) -> List[float]:
-        # Robot i's commitments in full, and the shifts its peers' commitments allow it.
-        return [t if t <= 0.0 or (depth >= 0 and commits(j, depth) is not None) else 0.0
-                for j, t in ((j, shift(i, j)) for j in range(count) if j != i)]
-
-    def commits(i: int, depth: int) -> Optional[Point]:
-        if (i, depth) not in judged:
-            judged[i, depth] = None
-            shifts = shifts_of(i, depth - 1)
-            if any(t < 0.0 for t in shifts):
-                judged[i, depth] = _nominal_end(everyone[i], move(i),
-                                                everyone[:i] + everyone[i + 1:], shifts,
-                                                radius, reach, target, obstacles, world)
-        return judged[i, depth]
-
-    shifts = shifts_of(0, COMMIT_DEPTH)
-    anchor = commits(0, COMMIT_DEPTH)
+    judgement = _judgement(tuple(sorted([position] + list(peers))), radius, reach, target,
+                           tuple(obstacles), world)
+    me = judgement.index[position]
+    shifts_by_peer = judgement.shifts_of(me, COMMIT_DEPTH)
+    shifts = [shifts_by_peer.get(judgement.index[peer], 0.0) if peer != position else 0.0
+              for peer in peers]
+    anchor = judgement.commits(me, COMMIT_DEPTH)
     if anchor is None:
         return [max(0.0, t) for t in shifts], position
     return shifts, anchor
+
+
+@functools.lru_cache(maxsize=2)
+def _judgement(everyone: Tuple[Point, ...], radius: float, reach: float, target: Point,
+               obstacles: Tuple[Rectangle, ...], world: World) -> '_Judgement':
+    # One judgement per step: every robot's shifted_cell asks it for its own part, from
+    # the same positions (sorted, so the order a robot lists its peers in does not matter).
+    return _Judgement(everyone, radius, reach, target, obstacles, world)
+
+
+class _Judgement:
+    """The commitments of a swarm at one step, each robot's judged once (memoised)."""
+
+    def __init__(self, everyone: Tuple[Point, ...], radius: float, reach: float,
+                 target: Point, obstacles: Tuple[Rectangle, ...], world: World):
+        self.everyone = everyone
+        self.index = {p: i for i, p in reversed(list(enumerate(everyone)))}
+        self.radius, self.reach, self.target = radius, reach, target
+        self.obstacles, self.world = obstacles, world
+        self.buffer = buffer_width(radius)
+        self.tree = cKDTree(np.array(everyone, dtype=float))
+        self.limit = (self.buffer + 2.0 * reach) * (1.0 + _NEAR_SLACK) + _NEAR_SLACK
+        self.neighbours: Dict[int, List[int]] = {}
+        self.nominal: Dict[int, Point] = {}
+        self.pairs: Dict[Tuple[int, int], float] = {}
+        self.judged: Dict[Tuple[int, int], Optional[Point]] = {}
+
+    def near(self, i: int) -> List[int]:
+        """Return robot i's peers that can bind within one step (others shift nothing)."""
+        if i not in self.neighbours:
+            self.neighbours[i] = sorted(
+                j for j in self.tree.query_ball_point(self.everyone[i], self.limit) if j != i)
+        return self.neighbours[i]
+
+    def move(self, i: int) -> Point:
+        """Return robot i's nominal move."""
+        if i not in self.nominal:
+            self.nominal[i] = nominal_move(self.everyone[i], self.target, self.reach,
+                                           self.obstacles, self.world, self.radius)
+        return self.nominal[i]
+
+    def shift(self, i: int, j: int) -> float:
+        """Return how far the line between robots i and j moves towards j."""
+        if (i, j) not in self.pairs:
+            a, b = self.everyone[i], self.everyone[j]
+            if math.dist(a, b) - self.buffer >= 2.0 * self.reach:
+                self.pairs[i, j] = 0.0   # too far apart to bind
+            else:
+                self.pairs[i, j] = pair_shift(a, self.move(i), b, self.move(j), self.buffer,
+                                              self.reach, self.target)
+        return self.pairs[i, j]
+
+    def shifts_of(self, i: int, depth: int) -> Dict[int, float]:
+        """Return robot i's commitments in full, and the shifts its peers' allow it, by peer."""
+        shifts = {}
+        for j in self.near(i):
+            t = self.shift(i, j)
+            if t <= 0.0 or (depth >= 0 and self.commits(j, depth) is not None):
+                shifts[j] = t
+        return shifts
+
+    def commits(self, i: int, depth: int) -> Optional[Point]:
+        """Return where robot i commits to (its anchor), or None if it does not."""
+        if (i, depth) not in self.judged:
+            self.judged[i, depth] = None
+            shifts = self.shifts_of(i, depth - 1)
+            if any(t < 0.0 for t in shifts.values()):
+                near = self.near(i)
+                self.judged[i, depth] = _nominal_end(
+                    self.everyone[i], self.move(i), [self.everyone[j] for j in near],
+                    [shifts.get(j, 0.0) for j in near], self.radius, self.reach, self.target,
+                    self.obstacles, self.world)
+        return self.judged[i, depth]
 
 
 def _nominal_end(position: Point, move: Point, others: Sequence[Point],
@@ -306,29 +383,56 @@ def project_into_cell(position: Point, point: Point, planes: Sequence[HalfPlane]
     """
     Return the point of the cell (and the world) nearest to ``point``.
 
-    The cell is the intersection of ``planes`` and the world; it holds ``position``. The
-    nearest point is ``point`` itself, its projection onto one boundary line, or a vertex
-    where two lines meet: all are tried, the nearest feasible one wins. ``position`` if
-    nothing is feasible (only through rounding).
+    The cell is the intersection of ``planes`` and the world; it holds ``position``. An
+    incremental two-dimensional program, as RVO2's ``linearProgram2``: the half-planes are
+    taken one by one (the world's four first, so every line is bounded), and when the best
+    point so far lies outside the next one, the new best point is the nearest one on that
+    half-plane's line within the half-planes before it (a one-dimensional program over an
+    interval). Expected linear time in the number of half-planes for a random order, at
+    worst quadratic, instead of trying every vertex. ``position`` if nothing is feasible
+    (only through rounding).
     """
-    planes = list(planes) + [(-1.0, 0.0, 0.0), (1.0, 0.0, world.width),
-                             (0.0, -1.0, 0.0), (0.0, 1.0, world.height)]
-    if _feasible(point, planes):
-        return point
+    # Sorted: the result is a function of the cell, whatever order its planes come in.
+    planes = [(-1.0, 0.0, 0.0), (1.0, 0.0, world.width), (0.0, -1.0, 0.0),
+              (0.0, 1.0, world.height)] + sorted(planes)
     x, y = point
-    options = []
-    for ax, ay, b in planes:
-        excess = ax * x + ay * y - b
-        options.append((x - excess * ax, y - excess * ay))
-    for i, (ax, ay, b) in enumerate(planes):
-        for cx, cy, d in planes[i + 1:]:
-            det = ax * cy - ay * cx
-            if abs(det) > 1e-12:
-                options.append(((b * cy - ay * d) / det, (ax * d - b * cx) / det))
-    feasible = [option for option in options if _feasible(option, planes)]
-    if not feasible:
-        return position
-    return min(feasible, key=lambda option: math.hypot(option[0] - x, option[1] - y))
+    best = point
+    for index, (ax, ay, b) in enumerate(planes):
+        if ax * best[0] + ay * best[1] <= b + _FEASIBLE_TOLERANCE:
+            continue
+        on_line = _nearest_on_line(x, y, ax, ay, b, planes[:index])
+        if on_line is None:
+            return position
+        best = on_line
+    return best if _feasible(best, planes) else position
+
+
+def _nearest_on_line(x: float, y: float, ax: float, ay: float, b: float,
+                     earlier: Sequence[HalfPlane]) -> Optional[Point]:
+    # The point of the line ax x + ay y = b nearest to (x, y) within the half-planes
+    # ``earlier``; None if they leave nothing of the line. The line is p(t) = base + t d.
+    norm = math.hypot(ax, ay)
+    ax, ay, b = ax / norm, ay / norm, b / norm
+    base_x, base_y = ax * b, ay * b
+    dx, dy = -ay, ax
+    low, high = -math.inf, math.inf
+    for cx, cy, d in earlier:
+        slope = cx * dx + cy * dy
+        room = d - (cx * base_x + cy * base_y)
+        if abs(slope) < _PARALLEL:
+            if room < -_FEASIBLE_TOLERANCE:
+                return None   # parallel to an earlier line, on its far side
+            continue
+        if slope > 0.0:
+            high = min(high, room / slope)
+        else:
+            low = max(low, room / slope)
+    if low > high:
+        if low - high > _FEASIBLE_TOLERANCE:
+            return None
+        high = low
+    t = min(max((x - base_x) * dx + (y - base_y) * dy, low), high)
+    return (base_x + t * dx, base_y + t * dy)
 
 
 # The right-hand rule: a move cut to less than this fraction inside the cell is tried
