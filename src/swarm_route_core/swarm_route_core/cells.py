@@ -271,6 +271,7 @@ class _Judgement:
         self.nominal: Dict[int, Point] = {}
         self.pairs: Dict[Tuple[int, int], float] = {}
         self.judged: Dict[Tuple[int, int], Optional[Point]] = {}
+        self.splits: Dict[Tuple[int, int], Optional[Tuple[float, float, float, float]]] = {}
 
     def near(self, i: int) -> List[int]:
         """Return robot i's peers that can bind within one step (others shift nothing)."""
@@ -312,24 +313,38 @@ class _Judgement:
             self.judged[i, depth] = None
             shifts = self.shifts_of(i, depth - 1)
             if any(t < 0.0 for t in shifts.values()):
-                near = self.near(i)
-                self.judged[i, depth] = _nominal_end(
-                    self.everyone[i], self.move(i), [self.everyone[j] for j in near],
-                    [shifts.get(j, 0.0) for j in near], self.radius, self.reach, self.target,
-                    self.obstacles, self.world)
+                self.judged[i, depth] = _nominal_end(self.everyone[i], self.move(i),
+                                                     self.cell(i, shifts), self.reach,
+                                                     self.obstacles, self.world)
         return self.judged[i, depth]
 
+    def cell(self, i: int, shifts: Dict[int, float]) -> List[HalfPlane]:
+        """Return robot i's cell among its peers with ``shifts`` (:func:`separation_constraints`)."""
+        planes = []
+        px, py = self.everyone[i]
+        for j in self.near(i):
+            if (i, j) not in self.splits:
+                self.splits[i, j] = _split(self.everyone[i], self.everyone[j], self.buffer,
+                                           self.reach, self.target)
+            split = self.splits[i, j]
+            if split is None:
+                continue
+            nx, ny, share, _ = split
+            share += shifts.get(j, 0.0)
+            if share < self.reach:
+                planes.append((nx, ny, nx * px + ny * py + share))
+        return planes
 
-def _nominal_end(position: Point, move: Point, others: Sequence[Point],
-                 shifts: Sequence[float], radius: float, reach: float, target: Point,
+
+def _nominal_end(position: Point, move: Point, planes: List[HalfPlane], reach: float,
                  obstacles: Sequence[Rectangle], world: World) -> Optional[Point]:
-    # The end of the robot's nominal move if it keeps to its cell with ``shifts``, else
-    # the cell's point nearest to it if that is within ``reach``; None if neither.
+    # The end of the robot's nominal move if it keeps to its cell among its peers
+    # (``planes``), else the cell's point nearest to it if that is within ``reach``; None
+    # if neither.
     if first_containing(obstacles, position) is not None:
         return None
     end = (position[0] + move[0], position[1] + move[1])
-    cell = (separation_constraints(position, others, radius, reach, target, shifts=shifts)
-            + obstacle_constraints(position, obstacles, reach))
+    cell = planes + obstacle_constraints(position, obstacles, reach)
     if world.contains(end) and _feasible(end, cell):
         return end
     nearest = project_into_cell(position, end, cell, world)
