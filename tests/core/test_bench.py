@@ -19,6 +19,8 @@ import argparse
 import math
 
 from swarm_route_tools.bench import add_bench_parser, growth_exponent, table
+from swarm_route_tools.scale_bench import (cost_growth, SCALE_ROBOTS, SCALE_SCENARIO, scale_run,
+                                           scale_table)
 
 
 def test_bench_parser_defaults_and_quick():
@@ -59,3 +61,29 @@ def test_table_shows_every_mode_and_the_floor():
     assert '| processes | 12 | 4.00 | 0.200 | 20.0 | 1.50 | 50.0 | 700 | - |' in text
     assert '| 12 | 204 | 1.42 | 4.00 | 20 |' in text
     assert 'failed: run --robots 48: exit 1: boom' in text
+
+
+def test_scale_growth_and_table():
+    rows = [{'profile': p, 'robots': n, 'runs': 1, 'max_iterations': None, 'complete': 1,
+             'crossings': 0, 'min_robot_distance': None if p == 'paper' else 0.3,
+             'longest_step': 1.0, 'whole_s': 2.0, 'simulation_s': 0.5,
+             'per_robot_step_s': 1e-5 * n ** (0.25 if p == 'paper' else 0.5),
+             'iterations': 100, 'whole_over_simulation': 4.0}
+            for p in ('paper', 'safe') for n in SCALE_ROBOTS]
+    assert math.isclose(cost_growth(rows, 'paper'), 0.25)
+    assert math.isclose(cost_growth(rows, 'safe'), 0.5)
+    assert cost_growth(rows[:1], 'paper') is None
+    section = {'scenario': SCALE_SCENARIO, 'repeats': 1, 'safe_iterations': 10, 'rows': rows,
+               'growth_exponent': {'paper': 0.25, 'safe': 0.5}}
+    text = scale_table(section)
+    assert '| paper | 200 | 100 | 1/1 | 0.500 | 38 | 2.00 | 4.0 | 0 | - | 1.000 |' in text
+    assert '| safe | 200 | 100 | 1/1 | 0.500 | 141 | 2.00 | 4.0 | 0 | 0.300 | 1.000 |' in text
+    assert text.endswith('robots^0.25 (paper), robots^0.50 (safe)')
+
+
+def test_scale_run_times_a_real_simulation():
+    run = scale_run(SCALE_SCENARIO, 25, 'paper', 1, 5)
+    assert run['iterations'] == 5 and not run['complete']
+    assert run['whole_s'] > run['simulation_s'] > 0.0
+    assert math.isclose(run['per_robot_step_s'], run['simulation_s'] / (25 * 5))
+    assert run['crossings'] >= 0 and run['longest_step'] > 0.0

@@ -27,7 +27,10 @@ It measures (medians of several repetitions, printed as a table and written as J
   one process and across processes (same message type, QoS and executor as the swarm),
   and the ratio of our time per iteration to the hops on an iteration's critical path
   times the one-way time (half the round trip);
-- the deliveries per iteration against the robot count (counted in one process).
+- the deliveries per iteration against the robot count (counted in one process);
+- scale: headless paper and safe runs of 25, 50, 100 and 200 robots in a 60 x 60 world
+  (:mod:`scale_bench`): cost per robot-step, whole-command time and the growth exponent
+  (``--scale-only`` runs this section alone).
 
 Every ROS measurement runs in a fresh worker process (``python3 -m
 swarm_route_tools.bench --worker ...``) on a domain id of its own, on localhost only,
@@ -47,6 +50,8 @@ import tempfile
 import threading
 import time
 from typing import Any, Dict, List, Optional
+
+from .scale_bench import run_scale, SCALE_SCENARIO, scale_table
 
 # An iteration's critical path in hops (one-way deliveries), which no robot can shorten:
 # status k -> robot, robot -> world (sense request), world -> robot (sense response),
@@ -81,6 +86,10 @@ def add_bench_parser(commands) -> None:
                        help='one repetition, shorter runs (under 2 minutes)')
     bench.add_argument('--out', metavar='FILE', default='bench.json',
                        help='where to write the measurements (default: bench.json)')
+    bench.add_argument('--scale-only', action='store_true',
+                       help='only the scale section (headless, no ROS)')
+    bench.add_argument('--scale-scenario', metavar='FILE', default=SCALE_SCENARIO,
+                       help=f'the scale section\'s world (default: {SCALE_SCENARIO})')
     bench.set_defaults(handler=bench_command)
 
 
@@ -362,7 +371,8 @@ def growth_exponent(points: List[Dict[str, Any]], key: str) -> Optional[float]:
     return math.log(b[key] / a[key]) / math.log(b['robots'] / a['robots'])
 
 
-def run_bench(quick: bool, progress=print) -> Dict[str, Any]:
+def run_bench(quick: bool, progress=print,
+              scale_scenario: str = SCALE_SCENARIO) -> Dict[str, Any]:
     """Run every measurement of the chosen profile; return the bench's JSON document."""
     from swarm_route_util.node_main import executor_kind
     profile = PROFILES['quick' if quick else 'full']
@@ -414,6 +424,7 @@ def run_bench(quick: bool, progress=print) -> Dict[str, Any]:
             # One thread handles every delivery in turn: a floor of its own.
             row['serial_floor_s'] = match['per_iteration'] * rtt / 2
             row['ratio_to_serial_floor'] = row['per_iteration_s'] / row['serial_floor_s']
+    result['scale'] = run_scale(quick, progress, scale_scenario)
     result['failures'] = bench.failures
     result['bench_s'] = time.monotonic() - began
     return result
@@ -472,6 +483,8 @@ def table(result: Dict[str, Any]) -> str:
     lines.append(f'growth between the two largest swarms: deliveries ~ robots^'
                  f'{_num(d["growth_exponent"], ".2f")}, one-process time ~ robots^'
                  f'{_num(d["time_growth_exponent_one_process"], ".2f")}')
+    if 'scale' in result:
+        lines += ['', scale_table(result['scale'])]
     for failure in result['failures']:
         lines.append(f'failed: {failure}')
     return '\n'.join(lines)
@@ -482,8 +495,14 @@ def bench_command(args) -> int:
     def progress(text):
         print(f'  {text}', file=sys.stderr, flush=True)
 
-    result = run_bench(args.quick, progress)
-    print(table(result))
+    if args.scale_only:
+        began = time.monotonic()
+        result = {'scale': run_scale(args.quick, progress, args.scale_scenario)}
+        result['bench_s'] = time.monotonic() - began
+        print(scale_table(result['scale']))
+    else:
+        result = run_bench(args.quick, progress, args.scale_scenario)
+        print(table(result))
     folder = os.path.dirname(os.path.abspath(args.out))
     os.makedirs(folder, exist_ok=True)
     with open(args.out, 'w') as out:
