@@ -19,7 +19,7 @@ import argparse
 import math
 
 from swarm_route_tools.bench import add_bench_parser, growth_exponent, table
-from swarm_route_tools.scale_bench import (cost_growth, SCALE_ROBOTS, SCALE_SCENARIO, scale_run,
+from swarm_route_tools.scale_bench import (cost_growth, SCALE_ROBOTS, scale_run, SCALE_SCENARIO,
                                            scale_table)
 
 

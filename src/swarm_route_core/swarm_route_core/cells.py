@@ -319,7 +319,7 @@ class _Judgement:
         return self.judged[i, depth]
 
     def cell(self, i: int, shifts: Dict[int, float]) -> List[HalfPlane]:
-        """Return robot i's cell among its peers with ``shifts`` (:func:`separation_constraints`)."""
+        """Return robot i's cell among its peers with ``shifts`` (separation_constraints)."""
         planes = []
         px, py = self.everyone[i]
         for j in self.near(i):

@@ -89,7 +89,7 @@ def add_bench_parser(commands) -> None:
     bench.add_argument('--scale-only', action='store_true',
                        help='only the scale section (headless, no ROS)')
     bench.add_argument('--scale-scenario', metavar='FILE', default=SCALE_SCENARIO,
-                       help=f'the scale section\'s world (default: {SCALE_SCENARIO})')
+                       help=f'the world of the scale section (default: {SCALE_SCENARIO})')
     bench.set_defaults(handler=bench_command)
 
 

@@ -121,8 +121,9 @@ def scale_table(section: Dict[str, Any]) -> str:
     lines = [f'scale: {section["scenario"]}, medians of {section["repeats"]} run(s) '
              f'(seeds 1..{section["repeats"]}), safe runs capped at '
              f'{section["safe_iterations"]} iterations', '',
-             '| profile | robots | iterations | complete | simulation [s] | per robot-step [us] '
-             '| whole command [s] | whole / simulation | crossings | closest pair | longest step |',
+             '| profile | robots | iterations | complete | simulation [s] '
+             '| per robot-step [us] | whole command [s] | whole / simulation | crossings '
+             '| closest pair | longest step |',
              '|---|---|---|---|---|---|---|---|---|---|---|']
     for r in section['rows']:
         pair = '-' if r['min_robot_distance'] is None else f'{r["min_robot_distance"]:.3f}'
