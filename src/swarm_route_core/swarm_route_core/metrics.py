@@ -118,14 +118,24 @@ def min_robot_distance(routes: Sequence[Sequence[Point]]) -> float:
     Routes may differ in length (a robot dropped midway); each iteration compares the robots
     that have a position then. Infinity for a single robot.
     """
+    table = _positions(routes)
+    present = ~np.isnan(table[..., 0])
+    if present.sum(axis=0).max(initial=0) < 2:
+        return math.inf
+    robot, iteration = np.nonzero(present)
+    points = table[robot, iteration]
+    # One k-d tree over (x, y, k * apart): iterations lie so far apart along the third axis
+    # that a point's nearest neighbour is in its own iteration whenever it has one.
+    span = float(np.ptp(points, axis=0).max())
+    apart = 4.0 * span + 1.0
+    tree = cKDTree(np.column_stack([points, iteration * apart]))
+    gaps, nearest = tree.query(np.column_stack([points, iteration * apart]), k=2)
+    gaps, nearest = gaps[:, 1], nearest[:, 1]
+    same = gaps < apart
+    least = gaps[same].min()
     best = math.inf
-    for _, _, here in _by_iteration(routes, 0):
-        if len(here) < 2:
-            continue
-        gaps, nearest = cKDTree(here).query(here, k=2)
-        least = gaps[:, 1].min()
-        for i in np.flatnonzero(gaps[:, 1] <= least * (1.0 + _NEAREST_SLACK)).tolist():
-            best = min(best, distance(tuple(here[i]), tuple(here[nearest[i, 1]])))
+    for i in np.flatnonzero(same & (gaps <= least * (1.0 + _NEAREST_SLACK))).tolist():
+        best = min(best, distance(tuple(points[i]), tuple(points[nearest[i]])))
     return best
 
 
