@@ -1,0 +1,83 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The vectorised tests and the incremental projection against their plain definitions."""
+
+import math
+
+from hypothesis import given, settings, strategies as st
+import numpy as np
+from swarm_route_core.cells import project_into_cell, violated
+from swarm_route_core.geometry import Rectangle, World
+from swarm_route_core.metrics import min_robot_distance
+from swarm_route_core.visibility import crossings, rectangle_bounds
+
+# Coordinates on a coarse grid, so segments often run along edges and through corners.
+COORD = st.integers(0, 16).map(lambda v: v * 0.5)
+POINT = st.tuples(COORD, COORD)
+
+
+@st.composite
+def rectangles(draw):
+    x, y = draw(COORD), draw(COORD)
+    return Rectangle(0, x, y, x + draw(st.integers(1, 6)) * 0.5, y + draw(st.integers(1, 6)) * 0.5)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(POINT, POINT), min_size=1, max_size=20),
+       st.lists(rectangles(), min_size=1, max_size=5))
+def test_crossings_equal_crossed_by(segments, obstacles):
+    starts = np.array([a for a, _ in segments])
+    ends = np.array([b for _, b in segments])
+    table = crossings(starts, ends, rectangle_bounds(obstacles))
+    assert table.tolist() == [[r.crossed_by(a, b) for r in obstacles] for a, b in segments]
+
+
+def _pairwise(routes):
+    best = math.inf
+    for k in range(max((len(r) for r in routes), default=0)):
+        here = [route[k] for route in routes if k < len(route)]
+        for i, a in enumerate(here):
+            for b in here[i + 1:]:
+                best = min(best, math.hypot(a[0] - b[0], a[1] - b[1]))
+    return best
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.lists(st.tuples(st.floats(0, 20), st.floats(0, 20)), max_size=6),
+                min_size=1, max_size=7))
+def test_min_robot_distance_equals_the_pairwise_loop(routes):
+    assert min_robot_distance(routes) == _pairwise(routes)
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(st.tuples(st.floats(0, 2 * math.pi), st.floats(0.05, 1.0)), max_size=8),
+       st.tuples(st.floats(-3, 3), st.floats(-3, 3)))
+def test_projection_is_the_cells_nearest_point(planes, offset):
+    # A cell around (5, 5) (each half-plane holds it) and a point to project.
+    world = World(10.0, 10.0)
+    position = (5.0, 5.0)
+    cell = [(math.cos(a), math.sin(a), math.cos(a) * 5.0 + math.sin(a) * 5.0 + gap)
+            for a, gap in planes]
+    point = (5.0 + offset[0], 5.0 + offset[1])
+    kept = project_into_cell(position, point, cell, world)
+    assert not violated(kept, cell) and world.contains(kept)
+    # No point of the cell on a fine ring around the result is nearer to the target point.
+    distance = math.dist(kept, point)
+    for k in range(72):
+        for step in (1e-3, 1e-2):
+            probe = (kept[0] + step * math.cos(k * math.pi / 36),
+                     kept[1] + step * math.sin(k * math.pi / 36))
+            if not violated(probe, cell) and world.contains(probe):
+                assert math.dist(probe, point) >= distance - 1e-9
