@@ -4,7 +4,8 @@
   <name>swarm_route_msgs</name>
   <version>0.1.0</version>
   <description>
-    Messages and services of swarm_route: robot broadcasts, swarm status and obstacle sensing
+    Messages, services and the action of swarm_route: robot broadcasts, swarm status, obstacle
+    sensing and the NavigateSwarm goal
     for multi-robot route planning with particle swarm optimisation.
   </description>
   <maintainer email="swarm-route@example.com">The swarm_route Authors</maintainer>
@@ -13,6 +14,7 @@
   <buildtool_depend>ament_cmake</buildtool_depend>
   <buildtool_depend>rosidl_default_generators</buildtool_depend>
 
+  <depend>action_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>std_msgs</depend>
 

@@ -24,33 +24,65 @@ robot receives one message an iteration rather than one per peer. Every broadcas
 before it is believed (robots trust the coordinator, which does the checking for them). A
 robot that misses the step deadline, or reports a fault on ``/swarm/faults``, is dropped from
 the active set with the reason in the status and the log.
+
+By default it runs one goal, the scenario's target, and exits when it ends. With ``serve``
+it keeps the swarm up and serves the ``NavigateSwarm`` action on ``/swarm/navigate``: once
+the swarm has gathered it is IDLE (robots hold still and keep their map) until a goal comes;
+each goal runs the same lock-step towards its target; a newer goal preempts the running one
+and a cancel ends it, both once the step in progress is done, so every robot stands where its
+last broadcast says.
 """
 
+from dataclasses import dataclass, field
+import math
 import sys
-from typing import Dict, List
+from typing import Dict, List, Optional
 
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.node import Node
+from rclpy.task import Future
 from std_msgs.msg import Header
 from swarm_route_core.obstacle_map import ObstacleMap
-from swarm_route_core.particle import ParticleState
+from swarm_route_core.geometry import first_containing, Point
+from swarm_route_core.particle import ParticleState, retarget
 from swarm_route_core.simulator import completion_reason
 from swarm_route_core.swarm import global_best, has_reached, is_complete
+from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import Fault, Obstacle, RobotState, SwarmStatus
 from swarm_route_util.broadcast_judge import BroadcastJudge
 from swarm_route_util.conversions import obstacles_to_msgs, point_to_msg, split_obstacles
 from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDINATOR_NODE,
                                          FAULT_QOS, FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
-                                         STATUS_TOPIC)
+                                         NAVIGATE_ACTION, STATUS_TOPIC)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import (declare_method, declare_scenario_digest,
                                               declare_swarm_check)
 from swarm_route_util.parameters import declare
 
 EXIT_FAILED = 1
+Result = NavigateSwarm.Result
+
+
+@dataclass
+class Goal:
+    """A goal of the swarm: its target, its iteration limit and how it ends."""
+
+    number: int
+    target: Point
+    limit: int                        # the most steps it may take [iterations]
+    handle: object = None             # the action's goal handle; None for the scenario's goal
+    start: int = 0                    # the lock-step iteration it starts from [iterations]
+    done: Future = field(default_factory=Future)   # its NavigateSwarm.Result
+    stop: Optional[str] = None        # why it is to end after the step in progress
+
+    def describe(self) -> str:
+        """Return e.g. ``goal 2 to (18, 3)`` (``the goal to (18, 3)`` before it starts)."""
+        name = f'goal {self.number}' if self.number else 'the goal'
+        return f'{name} to ({self.target[0]:g}, {self.target[1]:g})'
 
 
 class CoordinatorNode(Node):
-    """Drives the swarm's iterations and publishes the latched status."""
+    """Drives the swarm's iterations, publishes the latched status, serves the goals."""
 
     def __init__(self, **kwargs):
         """Declare parameters, publish WAITING and listen to the swarm."""
@@ -72,6 +104,10 @@ class CoordinatorNode(Node):
             self, 'observers', 0,
             'subscribers of /swarm/status besides the robots (monitors, recorders) to wait '
             'for before the first step, so they miss nothing [-]', 0)
+        self.serving = declare(
+            self, 'serve', False,
+            f'keep the swarm up between goals and serve {NAVIGATE_ACTION}; false: run the '
+            "scenario's target once and exit [-]")
 
         self.finished = False
         self.exit_code = 0
@@ -84,16 +120,36 @@ class CoordinatorNode(Node):
         self._notes: List[str] = []                    # drops to report with the next status
         self.known = ObstacleMap()                     # every obstacle the swarm discovered
         self._relay: List[Obstacle] = []               # discovered at k, sent in status k + 1
+        self.target: Point = self.params.target        # the target robots step towards
+        self.goal: Optional[Goal] = None               # the goal running
+        self._next: Optional[Goal] = None              # the goal that preempts it
+        self._accepted: Dict[bytes, Goal] = {}         # action goals not yet executed
+        self._goals = 0                                # goals started so far
         self._began = self._phase_began = self.get_clock().now()
         self._status_pub = self.create_publisher(SwarmStatus, STATUS_TOPIC, LATCHED_QOS)
         self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
                                  BROADCAST_QOS)
         self.create_subscription(Fault, FAULT_TOPIC, self.fault_callback, FAULT_QOS)
         self.create_timer(0.1, self.deadline_callback)
+        self._action = None
+        if self.serving:
+            self._action = ActionServer(
+                self, NavigateSwarm, NAVIGATE_ACTION, self.execute_callback,
+                goal_callback=self.goal_callback,
+                handle_accepted_callback=self.accepted_callback,
+                cancel_callback=self.cancel_callback)
         self._publish('waiting for the initial states')
         self.get_logger().info(
             f'coordinator ready: waiting for {self.robot_count} robots, at most '
-            f'{self.max_iterations} iterations, step deadline {self.step_deadline:g} s')
+            f'{self.max_iterations} iterations, step deadline {self.step_deadline:g} s'
+            + (f', serving {NAVIGATE_ACTION}' if self.serving else ''))
+
+    def destroy_node(self):
+        """Take the action server down with the node."""
+        if self._action is not None:
+            self._action.destroy()
+            self._action = None
+        super().destroy_node()
 
     # ------------------------------------------------------------ input
 
@@ -103,7 +159,8 @@ class CoordinatorNode(Node):
             return
         if self.judge.credible(msg) is None:
             return
-        if msg.robot_id not in self.active or msg.iteration != self.iteration:
+        if (msg.robot_id not in self.active or msg.iteration != self.iteration
+                or self.phase not in (SwarmStatus.PHASE_WAITING, SwarmStatus.PHASE_RUNNING)):
             return
         self._pending[msg.robot_id] = self.check.last_state(msg.robot_id)
         if msg.discovered_obstacles:
@@ -121,6 +178,9 @@ class CoordinatorNode(Node):
         if self.phase == SwarmStatus.PHASE_RUNNING:
             self._drop([msg.robot_id], f'robot {msg.robot_id} gave up at iteration '
                                        f'{msg.iteration}: {msg.reason}')
+        elif self.phase == SwarmStatus.PHASE_IDLE:
+            self.active = [r for r in self.active if r != msg.robot_id]
+            self._publish(f'robot {msg.robot_id} gave up while idle: {msg.reason}')
 
     def deadline_callback(self):
         """Fail a swarm that never gathers; drop robots that miss the step deadline."""
@@ -140,10 +200,83 @@ class CoordinatorNode(Node):
                               if r in self._faults))
             else:
                 self._advance_if_ready()
-        elif waited > self.step_deadline:
+        elif self.phase == SwarmStatus.PHASE_RUNNING and waited > self.step_deadline:
             missing = [r for r in self.active if r not in self._pending]
             self._drop(missing, f'robots {missing} dropped at iteration {self.iteration}: no '
                                 f'broadcast within the {self.step_deadline:g} s step deadline')
+
+    # ------------------------------------------------------------ goals
+
+    def goal_callback(self, request) -> GoalResponse:
+        """Accept every goal: one the swarm cannot take ends at once, with the reason."""
+        return GoalResponse.ACCEPT
+
+    def accepted_callback(self, handle):
+        """Start a goal now (IDLE), after the step in progress (preempting), or refuse it."""
+        request = handle.request
+        target = (float(request.target.x), float(request.target.y))
+        goal = Goal(0, target, request.max_iterations or self.max_iterations, handle)
+        self._accepted[bytes(handle.goal_id.uuid)] = goal
+        refusal = self._refusal(target)
+        if refusal is not None:
+            self.get_logger().warning(f'refused a goal to ({request.target.x:g}, '
+                                      f'{request.target.y:g}): {refusal}')
+            goal.done.set_result(Result(outcome=Result.OUTCOME_REJECTED, reason=refusal))
+        elif self.goal is None:
+            self._start(goal)
+        else:
+            if self._next is not None:
+                self._next.done.set_result(Result(
+                    outcome=Result.OUTCOME_CANCELED,
+                    reason=f'preempted by {goal.describe()} before it started'))
+            self._next = goal
+            self.goal.stop = f'preempted by {goal.describe()}'
+        handle.execute()
+
+    def cancel_callback(self, handle) -> CancelResponse:
+        """End the running goal after the step in progress; a waiting one at once."""
+        if self.goal is not None and self.goal.handle == handle:
+            self.goal.stop = self.goal.stop or 'canceled by the client'
+        elif self._next is not None and self._next.handle == handle:
+            self._next.done.set_result(Result(outcome=Result.OUTCOME_CANCELED,
+                                              reason='canceled by the client before it started'))
+            self._next = None
+        return CancelResponse.ACCEPT
+
+    async def execute_callback(self, handle):
+        """Wait (without blocking the executor) for the goal's end; report it."""
+        goal = self._accepted.pop(bytes(handle.goal_id.uuid))
+        result = await goal.done
+        if handle.is_cancel_requested and result.outcome == Result.OUTCOME_CANCELED:
+            handle.canceled()
+        elif result.outcome == Result.OUTCOME_COMPLETE:
+            handle.succeed()
+        else:
+            handle.abort()
+        return result
+
+    def _refusal(self, target: Point) -> Optional[str]:
+        """Return why the swarm cannot take a goal to ``target`` now (None: it can)."""
+        world = self.params.world
+        if not all(math.isfinite(v) for v in target):
+            return f'malformed goal: the target ({target[0]}, {target[1]}) is not a finite point'
+        if self.finished:
+            return 'the swarm has ended'
+        if self.phase == SwarmStatus.PHASE_WAITING:
+            missing = [r for r in self.active if r not in self._pending]
+            return ('the swarm has not gathered yet: waiting for '
+                    + (f'robots {missing}' if missing else 'its status subscribers'))
+        if not self.active:
+            return 'no robot is left in the swarm'
+        if not world.contains(target):
+            return (f'the target ({target[0]:g}, {target[1]:g}) lies outside the world '
+                    f'[0, {world.width:g}] x [0, {world.height:g}]')
+        inside = first_containing(self.known.believed(self.iteration, world, False), target)
+        if inside is not None:
+            return (f'the target ({target[0]:g}, {target[1]:g}) lies inside known obstacle '
+                    f'{inside.id} [{inside.min_x:g}, {inside.max_x:g}] x '
+                    f'[{inside.min_y:g}, {inside.max_y:g}]')
+        return None
 
     # ------------------------------------------------------------ lock-step
 
@@ -153,7 +286,7 @@ class CoordinatorNode(Node):
             self._pending.pop(robot, None)
         self.get_logger().warning(reason)
         if not self.active:
-            self._finish(SwarmStatus.PHASE_FAILED, f'every robot was lost: {reason}')
+            self._end(Result.OUTCOME_FAILED, f'every robot was lost: {reason}')
         elif len(self._pending) == len(self.active):
             self._advance(reason)
         else:
@@ -169,23 +302,89 @@ class CoordinatorNode(Node):
         self._advance()
 
     def _advance(self, note: str = ''):
-        """Close iteration ``k``: complete, fail, or start ``k + 1``."""
+        """Close iteration ``k``: end the goal or start ``k + 1``; go IDLE once gathered."""
         notes = self._notes + ([note] if note and note not in self._notes else [])
         self._notes = []
         self.states = dict(self._pending)
         self._pending = {}
+        if self.phase != SwarmStatus.PHASE_WAITING:
+            self._close(notes)
+        elif self.serving:
+            self.phase = SwarmStatus.PHASE_IDLE
+            self._publish('; '.join(notes + ['the swarm has gathered; waiting for a goal']))
+            self.get_logger().info(f'{len(self.active)} robots gathered; IDLE, waiting for a '
+                                   f'goal on {NAVIGATE_ACTION}')
+        else:
+            self._start(Goal(0, self.params.target, self.max_iterations), notes)
+
+    def _start(self, goal: Goal, notes: List[str] = ()):
+        """Aim the swarm at ``goal``'s target and close its iteration 0 (see retarget)."""
+        self._goals += 1
+        goal.number = self._goals
+        goal.start = self.iteration
+        self.goal = goal
+        self.target = goal.target
+        self.states = {r: retarget(s, goal.target, self.params)
+                       for r, s in self.states.items()}
+        self.check.retarget(goal.target)
+        self.get_logger().info(f'{goal.describe()}: at most {goal.limit} iterations')
+        self._close(list(notes))
+
+    def _close(self, notes: List[str]):
+        """Check the goal against the states of the iteration just closed."""
+        goal = self.goal
         states = [self.states[r] for r in self.active]
         prefix = ''.join(f'{n}; ' for n in notes)
+        taken = self.iteration - goal.start
         if is_complete(states, self.completion_radius):
-            self._finish(SwarmStatus.PHASE_COMPLETE, prefix + completion_reason(
-                True, self.iteration, self.max_iterations))
-        elif self.iteration >= self.max_iterations:
-            self._finish(SwarmStatus.PHASE_FAILED, prefix + completion_reason(
-                False, self.iteration, self.max_iterations))
+            self._end(Result.OUTCOME_COMPLETE,
+                      prefix + completion_reason(True, taken, goal.limit))
+        elif goal.stop is not None:
+            self._end(Result.OUTCOME_CANCELED,
+                      prefix + f'{goal.stop} after {taken} iterations')
+        elif taken >= goal.limit:
+            self._end(Result.OUTCOME_MAX_ITERATIONS,
+                      prefix + completion_reason(False, taken, goal.limit))
         else:
             self.phase = SwarmStatus.PHASE_RUNNING
             self.iteration += 1
-            self._publish('; '.join(notes))
+            status = self._publish('; '.join(notes))
+            if goal.handle is not None:
+                goal.handle.publish_feedback(NavigateSwarm.Feedback(
+                    iteration=taken, robots_arrived=status.robots_reached,
+                    robots_active=len(self.active), global_best=status.global_best,
+                    global_best_fitness=status.global_best_fitness))
+
+    def _end(self, outcome: int, reason: str):
+        """End the running goal with ``outcome``; then the next goal, IDLE, or the exit."""
+        goal = self.goal
+        complete = outcome == Result.OUTCOME_COMPLETE
+        arrived = sum(has_reached(self.states[r], self.completion_radius)
+                      for r in self.active if r in self.states)
+        if goal is None:   # every robot lost while idle
+            self._publish(reason)
+            return
+        self.goal = None
+        result = Result(outcome=outcome, iterations=self.iteration - goal.start,
+                        robots_arrived=arrived, reason=reason)
+        if not self.serving:
+            self._finish(SwarmStatus.PHASE_COMPLETE if complete else SwarmStatus.PHASE_FAILED,
+                         reason)
+            goal.done.set_result(result)
+            return
+        if outcome != Result.OUTCOME_CANCELED:
+            self.phase = SwarmStatus.PHASE_COMPLETE if complete else SwarmStatus.PHASE_FAILED
+            self._publish(reason)
+        log = self.get_logger().info if complete else self.get_logger().warning
+        log(f'{goal.describe()} ended at iteration {self.iteration} '
+            f'({result.iterations} of its own): {reason}')
+        goal.done.set_result(result)
+        following, self._next = self._next, None
+        if following is not None:
+            self._start(following, [f'{goal.describe()} {reason}'])
+        else:
+            self.phase = SwarmStatus.PHASE_IDLE
+            self._publish(f'{goal.describe()} ended: {reason}; waiting for a goal')
 
     def _finish(self, phase: int, reason: str):
         self.phase = phase
@@ -198,11 +397,12 @@ class CoordinatorNode(Node):
         self.finished = True
         self.exit_code = 0 if complete else EXIT_FAILED
 
-    def _publish(self, reason: str):
+    def _publish(self, reason: str) -> SwarmStatus:
         status = SwarmStatus(
             header=Header(stamp=self.get_clock().now().to_msg(), frame_id=FRAME_ID),
             iteration=self.iteration, phase=self.phase, active_robots=self.active,
-            reason=reason, scenario_digest=self.scenario_digest)
+            reason=reason, scenario_digest=self.scenario_digest,
+            target=point_to_msg(self.target), goal=self._goals, serving=self.serving)
         states = [self.states[r] for r in self.active if r in self.states]
         if self.phase == SwarmStatus.PHASE_RUNNING:
             status.positions_x = [s.position[0] for s in states]
@@ -218,6 +418,7 @@ class CoordinatorNode(Node):
                                         for s in states)
         self._phase_began = self.get_clock().now()
         self._status_pub.publish(status)
+        return status
 
 
 def main(args=None):

@@ -141,6 +141,18 @@ class BroadcastCheck:
         for rect in obstacles:
             self.obstacles.setdefault(rect.id, rect)
 
+    def retarget(self, target: Point) -> None:
+        """
+        Judge from now on against a new goal's ``target`` (see :func:`particle.retarget`).
+
+        Each robot's personal best restarts where it stands: only positions from its last
+        state on count as visited, and the best fitness is that position's towards ``target``.
+        """
+        self.target = target
+        for history in self._history.values():
+            history.visited = {history.last.position}
+            history.best_fitness = distance(history.last.position, target)
+
     def last_state(self, robot_id: int) -> ParticleState:
         """Return the last credible state of ``robot_id`` (KeyError if none)."""
         return self._history[robot_id].last

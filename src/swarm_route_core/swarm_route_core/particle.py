@@ -150,6 +150,25 @@ def initial_state(robot_id: int, start: Point, params: MethodParameters,
     return ParticleState(robot_id, 0, start, velocity, start, value, value)
 
 
+def retarget(state: ParticleState, target: Point, params: MethodParameters,
+             rng: Optional[np.random.Generator] = None) -> ParticleState:
+    """
+    Return ``state`` aimed at a new goal's ``target``, as the paper's run begins there.
+
+    The robot keeps its position, its iteration count and (outside this record) its map and
+    its random stream. Its personal best becomes where it stands, with the fitness towards
+    ``target``; the stagnation escape's memory starts afresh. With ``rng`` (a goal after the
+    first), it draws a new initial velocity from it exactly as :func:`initial_state` does;
+    without (the first goal, which starts from the initial state, or the coordinator, which
+    only needs the personal bests for the global best) the velocity is kept.
+    """
+    value = fitness(state.position, target)
+    velocity = (state.velocity if rng is None
+                else initial_velocity(params.v_max, params.velocity_clamp, rng))
+    return ParticleState(state.robot_id, state.iteration, state.position, velocity,
+                         state.position, value, value)
+
+
 def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rectangle],
          params: MethodParameters, rng: np.random.Generator,
          peers: Sequence[Point] = (),

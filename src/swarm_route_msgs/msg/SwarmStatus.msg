@@ -12,12 +12,14 @@ std_msgs/Header header
 # The step the robots compute next [iterations]; 0 while waiting for the initial states.
 uint32 iteration
 
-# Phase of the run [enum, one of PHASE_*].
+# Phase of the run [enum, one of PHASE_*]. A serving swarm (serving true) ends each goal with
+# COMPLETE or FAILED and then goes IDLE; otherwise COMPLETE and FAILED end the run.
 uint8 phase
 uint8 PHASE_WAITING=0   # waiting for every expected robot's initial state
 uint8 PHASE_RUNNING=1   # robots compute step `iteration`
 uint8 PHASE_COMPLETE=2  # every active robot reached the target; the run is over
 uint8 PHASE_FAILED=3    # the run ended without completion; see reason
+uint8 PHASE_IDLE=4      # serving: the swarm has gathered and waits for a goal; robots hold still
 
 # Best personal best over the active swarm [units]; z is always 0 [units].
 geometry_msgs/Point global_best
@@ -50,3 +52,13 @@ string reason
 # Digest of the coordinator's resolved scenario (file, seed, robot count, method options) [-];
 # a robot started with another scenario refuses to take part. Empty when unknown.
 string scenario_digest
+
+# The target of the goal being run [units]; z is always 0 [units]. Robots step towards it.
+geometry_msgs/Point target
+
+# Number of the goal being run or last run [-]: 1 for the first goal, 0 before any. Robots
+# reset their personal best (and, from goal 2 on, draw a new velocity) when it changes.
+uint32 goal
+
+# True when the coordinator serves /swarm/navigate and the swarm stays up between goals [-].
+bool serving

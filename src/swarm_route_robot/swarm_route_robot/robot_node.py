@@ -24,8 +24,14 @@ discovered then. The inputs of the step are exactly the headless simulator's, so
 is too, and a robot receives two messages an iteration instead of one from every peer. When
 it cannot go on it says why on
 ``/swarm/faults`` and stops.
+
+A serving swarm (the status says ``serving``) runs goal after goal: the robot holds still
+while the swarm is IDLE, keeps its map and its random stream, and when the status names a new
+goal it aims at that goal's target with :func:`retarget` (personal best where it stands; from
+its second goal on, a fresh initial velocity from its stream).
 """
 
+from dataclasses import replace
 import sys
 from typing import Dict, Optional
 
@@ -33,7 +39,8 @@ import numpy as np
 from rclpy.node import Node
 from std_msgs.msg import Header
 from swarm_route_core.obstacle_map import ObstacleMap
-from swarm_route_core.particle import initial_state, ParticleState, robot_generator, step
+from swarm_route_core.particle import (initial_state, ParticleState, retarget, robot_generator,
+                                       step)
 from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_msgs.srv import Sense
 from swarm_route_util.conversions import msg_to_point, point_to_msg, split_obstacles, state_to_msg
@@ -49,7 +56,8 @@ EXIT_FAILED = 1
 SENSE_RETRIES = 2           # a lost answer is asked for again this many times
 LOSS_STREAM = 2_000_000     # the fault injection's own random stream, apart from the PSO's
 PHASE_NAMES = {SwarmStatus.PHASE_WAITING: 'WAITING', SwarmStatus.PHASE_RUNNING: 'RUNNING',
-               SwarmStatus.PHASE_COMPLETE: 'COMPLETE', SwarmStatus.PHASE_FAILED: 'FAILED'}
+               SwarmStatus.PHASE_COMPLETE: 'COMPLETE', SwarmStatus.PHASE_FAILED: 'FAILED',
+               SwarmStatus.PHASE_IDLE: 'IDLE'}
 
 
 class RobotNode(Node):
@@ -98,6 +106,7 @@ class RobotNode(Node):
         self.state: ParticleState = initial_state(self.robot_id, tuple(start), self.params,
                                                   self._rng)
         self.known = ObstacleMap()
+        self._goal = 0                                 # the goal the robot last stepped for
         self._sent: Dict[int, RobotState] = {}         # iteration -> our own broadcast
         self._status: Optional[SwarmStatus] = None
         self._sense_future = None
@@ -220,9 +229,10 @@ class RobotNode(Node):
                        f'robot {self.robot_id} at {self.state.iteration})')
             return
         if msg.phase in (SwarmStatus.PHASE_COMPLETE, SwarmStatus.PHASE_FAILED):
+            what = 'goal' if msg.serving else 'run'
             self.get_logger().info(
-                f'run {PHASE_NAMES[msg.phase]} at iteration {msg.iteration}: {msg.reason}')
-            self.finished = True
+                f'{what} {PHASE_NAMES[msg.phase]} at iteration {msg.iteration}: {msg.reason}')
+            self.finished = not msg.serving
             return
         if msg.phase == SwarmStatus.PHASE_RUNNING and self.robot_id not in msg.active_robots:
             self._fail(f'dropped from the swarm at iteration {msg.iteration}: {msg.reason}')
@@ -244,6 +254,12 @@ class RobotNode(Node):
             peers = [(x, y) for robot, x, y in zip(status.active_robots, status.positions_x,
                                                    status.positions_y)
                      if robot != self.robot_id]
+        if status.goal != self._goal:
+            # A new goal: aim at its target; from the second on, with a fresh velocity.
+            self.params = replace(self.params, target=msg_to_point(status.target))
+            self.state = retarget(self.state, self.params.target, self.params,
+                                  self._rng if self._goal else None)
+            self._goal = status.goal
         world = self.params.world
         obstacles = self.known.believed(status.iteration, world, self.predict_motion)
         ahead = self.known.ahead(status.iteration, world, self.predict_motion)

@@ -36,11 +36,14 @@ from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 from swarm_route_core.result import RunRecord
 from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_msgs.action import NavigateSwarm
+from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_robot.robot_node import SENSE_RETRIES
 from swarm_route_util.interfaces import robot_namespace
 from swarm_route_util.node_main import create_executor
 from swarm_route_util.parameters import ParameterError
 
+from .goal_client import GoalClient
 from .monitor import RunMonitor
 from .run_log import broadcast_check_for
 from .signals import DeferredInterrupt
@@ -52,7 +55,17 @@ STOP_GRACE_S = 2.0
 
 
 class LaunchError(RuntimeError):
-    """The swarm could not be started or lost an essential node."""
+    """
+    The swarm could not be started or lost an essential node.
+
+    ``record`` holds what the run gathered until then (None if nothing), so that ``run
+    --json`` writes a result on this way out too.
+    """
+
+    def __init__(self, message: str, record: Optional[RunRecord] = None):
+        """Carry the message and the partial record."""
+        super().__init__(message)
+        self.record = record
 
 
 class RunInterrupted(KeyboardInterrupt):
@@ -112,11 +125,14 @@ class Deadlines:
 
 
 def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
-                deadlines: Optional[Deadlines] = None, observers: int = 0) -> List[NodeSpec]:
+                deadlines: Optional[Deadlines] = None, observers: int = 0,
+                serve: bool = False) -> List[NodeSpec]:
     """
     Return the world, the coordinator and every robot configured for ``resolved``.
 
     ``observers`` is the number of monitors the coordinator waits for before the first step.
+    With ``serve`` the coordinator keeps the swarm up and serves ``/swarm/navigate``;
+    without, it runs the scenario's target once and the swarm exits.
     """
     s = resolved.scenario
     deadlines = deadlines or Deadlines()
@@ -138,7 +154,7 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
             **rules, 'max_iterations': s.max_iterations,
             'robot_starts': [float(v) for start in resolved.starts for v in start],
             'startup_timeout_s': deadlines.startup_s, 'step_deadline_s': deadlines.step_s,
-            'observers': observers}),
+            'observers': observers, 'serve': serve}),
     ]
     for robot, start in enumerate(resolved.starts):
         nodes.append(NodeSpec('swarm_route_robot', 'robot', f'robot_{robot}', {
@@ -268,7 +284,10 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     """
     Run the swarm until COMPLETE or FAILED and return what the monitor recorded.
 
-    With ``record_dir``, a :class:`BagRecorder` in this process writes every swarm topic
+    The swarm is served (``serve``) and runs one goal, the scenario's target, sent through
+    ``/swarm/navigate`` once it is IDLE; its routes are exactly those of a swarm that runs
+    its target by itself, and of the headless simulator. A node process that dies before the
+    first step ends the run at once (LaunchError naming it and its signal). With ``record_dir``, a :class:`BagRecorder` in this process writes every swarm topic
     into a new bag there; it is closed on every way out, so the bag is readable after an
     interruption too. Raises LaunchError if an essential node (world, coordinator) exits
     before the end, ParameterError if a node refuses its parameters.
@@ -276,7 +295,7 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     deadlines = deadlines or Deadlines()
     # The coordinator waits for these /swarm/status subscribers: the monitor (and recorder).
     observers = 1 + (record_dir is not None)
-    nodes = swarm_nodes(resolved, scenario_file, deadlines, observers=observers)
+    nodes = swarm_nodes(resolved, scenario_file, deadlines, observers=observers, serve=True)
     use_discovery_profile()
     server = start_discovery_server(log_dir) if discovery_server else None
     began = time.monotonic()
@@ -294,6 +313,7 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     created = []
     monitor = None
     recorder = None
+    goal = None
     try:
         monitor = RunMonitor(resolved.scenario.robots, gate=True,
                              check=broadcast_check_for(resolved), context=context)
@@ -310,8 +330,10 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
             children = start_processes(nodes, log_dir)
         if server is not None:
             children.append(server)   # essential: without it no node finds another
+        goal = GoalClient(monitor)
         limit = began + deadlines.startup_s + deadlines.step_s * (
             resolved.scenario.max_iterations + 2)
+        sent = False
         while not monitor.finished:
             executor.spin_once(timeout_sec=0.05)
             interrupt.check()
@@ -320,6 +342,11 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
                 break
             if now > limit:
                 raise LaunchError(f'the run did not end within {limit - began:.0f} s')
+            if not sent and _idle(monitor) and goal.ready():
+                goal.send(resolved.scenario.target)
+                sent = True
+            if goal.done and goal.result.outcome == NavigateSwarm.Result.OUTCOME_REJECTED:
+                raise LaunchError(f'the coordinator refused the goal: {goal.result.reason}')
             if monitor.final is None:
                 _check_children(children, executor, monitor)
         record = monitor.record(resolved, time.monotonic() - began)
@@ -335,11 +362,19 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
             partial = monitor.record(resolved, time.monotonic() - began)
             partial.interrupted = True
         raise RunInterrupted(partial) from None
+    except LaunchError as error:
+        if monitor is not None and error.record is None:
+            error.record = monitor.record(resolved, time.monotonic() - began)
+            error.record.complete = False
+            error.record.reason = str(error)
+        raise
     finally:
         try:
             stop_processes(children + ([server] if server and server not in children else []))
             if server is not None:
                 os.environ.pop('ROS_DISCOVERY_SERVER', None)
+            if goal is not None:
+                goal.destroy()
             for node in created + ([monitor] if monitor else []):
                 executor.remove_node(node)
                 node.destroy_node()
@@ -364,10 +399,35 @@ def _await_final_drawing(executor, recorder, record: RunRecord, active: List[int
         executor.spin_once(timeout_sec=0.05)
 
 
+def _idle(monitor: RunMonitor) -> bool:
+    """Return True once the monitor has seen the gathered swarm IDLE."""
+    return any(phase == SwarmStatus.PHASE_IDLE for _, phase in monitor.statuses)
+
+
+def exit_text(code: int) -> str:
+    """Return how a process ended: ``exited with status -9 (SIGKILL)``, ``... status 1``."""
+    if code < 0:
+        try:
+            return f'exited with status {code} ({signal.Signals(-code).name})'
+        except ValueError:
+            return f'exited with status {code} (signal {-code})'
+    return f'exited with status {code}'
+
+
 def _check_children(children: List[Child], executor, monitor: RunMonitor) -> None:
     for child in children:
         code = child.process.poll()
-        if code is not None and child.spec.essential:
+        if code is None:
+            continue
+        if code == 2:
+            raise ParameterError(f'{child.spec.label} refused its parameters; see '
+                                 f'{child.log_path}')
+        if monitor.running_since is None:
+            # Before the first step every node is needed: the coordinator would wait for
+            # the dead one until its startup timeout.
+            raise LaunchError(f'{child.spec.label} {exit_text(code)} during start-up, before '
+                              f'the first step; see {child.log_path}')
+        if child.spec.essential:
             # The coordinator ends itself after the outcome; give its last status the time
             # to arrive before calling the exit a crash.
             deadline = time.monotonic() + FINAL_GRACE_S
@@ -375,8 +435,5 @@ def _check_children(children: List[Child], executor, monitor: RunMonitor) -> Non
                 executor.spin_once(timeout_sec=0.05)
             if monitor.final is not None:
                 return
-            raise LaunchError(f'{child.spec.label} exited with status {code} before the run '
+            raise LaunchError(f'{child.spec.label} {exit_text(code)} before the run '
                               f'ended; see {child.log_path}')
-        if code == 2:
-            raise ParameterError(f'{child.spec.label} refused its parameters; see '
-                                 f'{child.log_path}')

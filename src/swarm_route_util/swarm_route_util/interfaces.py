@@ -24,6 +24,8 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 BROADCAST_TOPIC = '/swarm/broadcast'
 STATUS_TOPIC = '/swarm/status'
 FAULT_TOPIC = '/swarm/faults'
+# The NavigateSwarm action of a serving coordinator: goals for the whole swarm.
+NAVIGATE_ACTION = '/swarm/navigate'
 OBSTACLES_TOPIC = '/world/obstacles'
 MARKERS_TOPIC = '/world/markers'
 SENSE_SERVICE = '/world/sense'
