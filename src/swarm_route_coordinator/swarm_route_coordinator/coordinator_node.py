@@ -375,9 +375,13 @@ class CoordinatorNode(Node):
         if outcome != Result.OUTCOME_CANCELED:
             self.phase = SwarmStatus.PHASE_COMPLETE if complete else SwarmStatus.PHASE_FAILED
             self._publish(reason)
-        log = self.get_logger().info if complete else self.get_logger().warning
-        log(f'{goal.describe()} ended at iteration {self.iteration} '
-            f'({result.iterations} of its own): {reason}')
+        # One call site per severity: rclpy refuses to change a call site's severity.
+        line = (f'{goal.describe()} ended at iteration {self.iteration} '
+                f'({result.iterations} of its own): {reason}')
+        if complete:
+            self.get_logger().info(line)
+        else:
+            self.get_logger().warning(line)
         goal.done.set_result(result)
         following, self._next = self._next, None
         if following is not None:

@@ -32,14 +32,16 @@ safe-profile option on, or with moving obstacles, runs through :func:`simulate_p
 (the very steps the robot nodes take).
 """
 
+from dataclasses import dataclass, replace
 import math
 import time
-from typing import List
+from typing import List, Sequence, Tuple
 
 from .drift import circular_drift
 from .obstacle_map import ObstacleMap
-from .particle import (Avoidance, initial_state, MethodParameters, ParticleState, robot_generator,
-                       step)
+from .geometry import Point
+from .particle import (Avoidance, initial_state, MethodParameters, ParticleState, retarget,
+                       robot_generator, step)
 from .pso import CLAMP_NORM
 from .result import RunRecord
 from .scenario import ResolvedScenario, Scenario
@@ -70,6 +72,30 @@ def completion_reason(complete: bool, iterations: int, max_iterations: int) -> s
 
 def simulate_per_robot(resolved: ResolvedScenario) -> RunRecord:
     """Run the scenario robot by robot through ``particle.step`` (the reference loop)."""
+    scenario = resolved.scenario
+    return simulate_goals(resolved, [(scenario.target, scenario.max_iterations)])[0]
+
+
+@dataclass(frozen=True)
+class GoalOutcome:
+    """How one goal of :func:`simulate_goals` ended."""
+
+    target: Point
+    complete: bool
+    iterations: int   # the goal's own steps [iterations]
+
+
+def simulate_goals(resolved: ResolvedScenario, goals: Sequence[Tuple[Point, int]]
+                   ) -> Tuple[RunRecord, List[GoalOutcome]]:
+    """
+    Run ``goals`` ``(target, max_iterations)`` one after the other, as a serving swarm does.
+
+    The swarm stays where each goal leaves it and keeps its map; at each goal every robot
+    is aimed at the goal's target by :func:`particle.retarget` (from the second goal on
+    with a fresh velocity from its own generator), so a run of goals is repeatable from the
+    seed, node for node. Return the record of the whole run (routes and iterations over
+    every goal; the completion and reason of the last goal) and each goal's outcome.
+    """
     began = time.perf_counter()
     scenario = resolved.scenario
     params = method_parameters(scenario)
@@ -83,25 +109,34 @@ def simulate_per_robot(resolved: ResolvedScenario) -> RunRecord:
     routes = [[state.position] for state in states]
     avoidance: List[List[int]] = [[] for _ in states]
     iteration = 0
-    complete = is_complete(states, radius)
-    while not complete and iteration < scenario.max_iterations:
-        iteration += 1
-        best, _, _ = global_best(states)
-        obstacles = known.believed(iteration, scenario.world, scenario.predict_motion)
-        ahead = known.ahead(iteration, scenario.world, scenario.predict_motion)
-        # Every robot steps from the iteration k-1 positions of its peers (lock-step).
-        positions = [state.position for state in states]
-        states = [step(state, best, obstacles, params, generators[i],
-                       peers=positions[:i] + positions[i + 1:], ahead=ahead)[0]
+    outcomes: List[GoalOutcome] = []
+    complete, limit = False, scenario.max_iterations
+    for number, (target, limit) in enumerate(goals):
+        params = replace(params, target=(float(target[0]), float(target[1])))
+        states = [retarget(state, params.target, params, generators[i] if number else None)
                   for i, state in enumerate(states)]
-        for state in states:
-            known.learn(*resolved.sense(state.position, iteration))
-            routes[state.robot_id].append(state.position)
-            avoidance[state.robot_id].append(int(state.avoidance))
+        first = iteration
         complete = is_complete(states, radius)
-    return RunRecord(resolved, complete, iteration,
-                     completion_reason(complete, iteration, scenario.max_iterations),
-                     routes, avoidance, wall_time_s=time.perf_counter() - began)
+        while not complete and iteration - first < limit:
+            iteration += 1
+            best, _, _ = global_best(states)
+            obstacles = known.believed(iteration, scenario.world, scenario.predict_motion)
+            ahead = known.ahead(iteration, scenario.world, scenario.predict_motion)
+            # Every robot steps from the iteration k-1 positions of its peers (lock-step).
+            positions = [state.position for state in states]
+            states = [step(state, best, obstacles, params, generators[i],
+                           peers=positions[:i] + positions[i + 1:], ahead=ahead)[0]
+                      for i, state in enumerate(states)]
+            for state in states:
+                known.learn(*resolved.sense(state.position, iteration))
+                routes[state.robot_id].append(state.position)
+                avoidance[state.robot_id].append(int(state.avoidance))
+            complete = is_complete(states, radius)
+        outcomes.append(GoalOutcome(params.target, complete, iteration - first))
+    taken = outcomes[-1].iterations if outcomes else 0
+    record = RunRecord(resolved, complete, iteration, completion_reason(complete, taken, limit),
+                       routes, avoidance, wall_time_s=time.perf_counter() - began)
+    return record, outcomes
 
 
 def simulate(resolved: ResolvedScenario) -> RunRecord:
