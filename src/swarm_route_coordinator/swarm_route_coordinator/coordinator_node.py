@@ -42,8 +42,8 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.node import Node
 from rclpy.task import Future
 from std_msgs.msg import Header
-from swarm_route_core.obstacle_map import ObstacleMap
 from swarm_route_core.geometry import first_containing, Point
+from swarm_route_core.obstacle_map import ObstacleMap
 from swarm_route_core.particle import ParticleState, retarget
 from swarm_route_core.simulator import completion_reason
 from swarm_route_core.swarm import global_best, has_reached, is_complete

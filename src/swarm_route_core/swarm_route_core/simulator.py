@@ -38,8 +38,8 @@ import time
 from typing import List, Sequence, Tuple
 
 from .drift import circular_drift
-from .obstacle_map import ObstacleMap
 from .geometry import Point
+from .obstacle_map import ObstacleMap
 from .particle import (Avoidance, initial_state, MethodParameters, ParticleState, retarget,
                        robot_generator, step)
 from .pso import CLAMP_NORM
