@@ -51,7 +51,8 @@ ROS_ROOTS = ('rclpy', 'rcl_interfaces', 'builtin_interfaces', 'ament_index_pytho
 # The rosdep key of each third-party import (keys for PyPI-only packages end in -pip).
 ROSDEP_KEYS = {'numpy': 'python3-numpy', 'yaml': 'python3-yaml',
                'matplotlib': 'python3-matplotlib', 'rosbags': 'python3-rosbags-pip',
-               'scipy': 'python3-scipy', 'networkx': 'python3-networkx'}
+               'scipy': 'python3-scipy', 'networkx': 'python3-networkx',
+               'tqdm': 'python3-tqdm'}
 
 
 def is_ros_import(name: str) -> bool:

@@ -191,3 +191,34 @@ def test_run_with_a_discovery_server_equals_headless(ros_domain_id, tmp_path):
     logs = list((tmp_path / 'log' / 'run').glob('*/discovery_server.log'))
     assert len(logs) == 1 and logs[0].stat().st_size > 0
     assert swarm_processes(ros_domain_id) == []   # the server is stopped too
+
+
+def test_a_robot_killed_during_start_up_fails_the_run_at_once_with_the_json(ros_domain_id,
+                                                                             tmp_path):
+    out = tmp_path / 'result.json'
+    process = subprocess.Popen(CLI + ['run', '--robots', '3', '--seed', '4', '--json', str(out)],
+                               cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True)
+
+    def last_robot():
+        return [pid for pid in swarm_processes(ros_domain_id)
+                if b'robot_id:=2' in Path(f'/proc/{pid}/cmdline').read_bytes()]
+    try:
+        # The last robot is killed as soon as it exists, long before it can have sent its
+        # initial state (it has not imported rclpy yet), so the swarm cannot have started.
+        wait_until(lambda: last_robot(), 60.0, 'robot 2 to start')
+        os.kill(last_robot()[0], signal.SIGKILL)
+        killed = time.monotonic()
+        stdout, stderr = process.communicate(timeout=60.0)
+        took = time.monotonic() - killed
+    finally:
+        if process.poll() is None:
+            process.kill()
+    assert process.returncode == 1, stdout + stderr
+    assert 'robot_2 exited with status -9 (SIGKILL) during start-up' in stderr
+    # At once, not after the 60 s startup timeout: the launcher polls every 50 ms, and
+    # stopping the others takes the rest (bounded generously for a loaded machine).
+    assert took < 10.0, took
+    result = json.loads(out.read_text())
+    assert not result['complete'] and 'robot_2 exited with status -9' in result['reason']
+    wait_until(lambda: swarm_processes(ros_domain_id) == [], 5.0, 'no process left')

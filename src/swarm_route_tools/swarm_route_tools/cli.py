@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Command-line front end of ``./swarm-route``: ``simulate``, ``run``, ``inspect`` and the rest.
+Command-line front end of ``./swarm-route``: ``simulate``, ``run``, ``serve``, ``goto``, ...
 
 Exit status: 0 complete, 1 not complete (``max_iterations`` ran out, or the run failed),
 2 bad input (one line on stderr naming the problem, never a traceback).
@@ -26,9 +26,10 @@ import sys
 import time
 from typing import List, Optional
 
-from swarm_route_core.cli import (add_simulate_arguments, dispatch, EXIT_INTERRUPTED,
-                                  EXIT_NOT_COMPLETE, exit_status, make_folder, Parser,
-                                  report as core_report, scenario_from_arguments, UsageError)
+from swarm_route_core.cli import (add_scenario_options, add_simulate_arguments, dispatch,
+                                  EXIT_INTERRUPTED, EXIT_NOT_COMPLETE, exit_status, make_folder,
+                                  Parser, ranged, report as core_report, scenario_from_arguments,
+                                  UsageError)
 from swarm_route_core.scenario import resolve
 
 from .bench import add_bench_parser
@@ -101,6 +102,8 @@ def run_command(args: argparse.Namespace) -> int:
         raise UsageError(str(error)) from None
     except LaunchError as error:
         sys.stderr.write(f'swarm-route {args.command}: FAILED: {error}\n')
+        if error.record is not None:
+            report(error.record, args.json, args.plot)   # what it gathered, and why it failed
         return EXIT_NOT_COMPLETE
     except RunInterrupted as stop:
         sys.stderr.write(f'swarm-route {args.command}: interrupted; every node is stopped\n')
@@ -111,6 +114,38 @@ def run_command(args: argparse.Namespace) -> int:
         if args.record and os.path.exists(os.path.join(args.record, 'metadata.yaml')):
             print(f'recorded the run into {args.record}', flush=True)
     return report(record, args.json, args.plot)
+
+
+def serve_command(args: argparse.Namespace) -> int:
+    """Start the swarm and keep it up, serving /swarm/navigate, until Ctrl-C."""
+    from swarm_route_util.parameters import ParameterError
+    from .launcher import Deadlines, LaunchError, serve_swarm
+    resolved = resolve(scenario_from_arguments(args))
+    log_dir = os.path.join('log', 'serve', time.strftime('%Y%m%d-%H%M%S'))
+    mode = 'one process' if args.single_process else f'{resolved.scenario.robots + 2} processes'
+    print(f'serving /swarm/navigate: world, coordinator and {resolved.scenario.robots} robots '
+          f'({mode})' + ('' if args.single_process else f', node logs in {log_dir}')
+          + '; send goals with ./swarm-route goto X Y, stop with Ctrl-C', flush=True)
+
+    def say(line: str) -> None:
+        print(line, flush=True)
+    try:
+        status = serve_swarm(resolved, args.scenario, args.single_process, log_dir,
+                             Deadlines(args.startup_timeout, args.step_deadline),
+                             discovery_server=args.discovery_server, say=say)
+    except ParameterError as error:
+        raise UsageError(str(error)) from None
+    except LaunchError as error:
+        sys.stderr.write(f'swarm-route serve: FAILED: {error}\n')
+        return EXIT_NOT_COMPLETE
+    print('stopped: every node is stopped', flush=True)
+    return status
+
+
+def goto_command(args: argparse.Namespace) -> int:
+    """Send the serving swarm to (X, Y); show the progress; print the result."""
+    from .goal_client import goto
+    return goto((args.x, args.y), args.max_iterations, args.timeout)
 
 
 def demo_command(args: argparse.Namespace) -> int:
@@ -165,6 +200,28 @@ def build_parser() -> argparse.ArgumentParser:
                      help='start a Fast DDS discovery server and point every node at it '
                           '(ROS_DISCOVERY_SERVER) instead of multicast discovery')
     run.set_defaults(handler=run_command)
+    serve = commands.add_parser(
+        'serve', help='start the swarm and keep it up, serving goals on /swarm/navigate, '
+                      'until Ctrl-C')
+    add_scenario_options(serve)
+    add_ros_arguments(serve)
+    serve.add_argument('--discovery-server', action='store_true',
+                       help='start a Fast DDS discovery server and point every node at it')
+    serve.set_defaults(handler=serve_command)
+    goto = commands.add_parser(
+        'goto', help='send the serving swarm to X Y; show the progress, print the result',
+        description='Send a NavigateSwarm goal to /swarm/navigate and follow it. Exit status: '
+                    '0 complete, 1 not complete (or no swarm serving), 2 refused (the reason '
+                    'is printed), 130 interrupted (the goal is canceled first).')
+    goto.add_argument('x', type=float, metavar='X', help='target x [units]')
+    goto.add_argument('y', type=float, metavar='Y', help='target y [units]')
+    goto.add_argument('--max-iterations', metavar='K', default=0,
+                      type=ranged(int, 0, what='an integer'),
+                      help="the goal's iteration limit (default 0: the swarm's max_iterations)")
+    goto.add_argument('--timeout', metavar='SEC', default=30.0,
+                      type=ranged(float, 0.1, what='a number of seconds'),
+                      help='wait this long for a serving swarm (default 30)')
+    goto.set_defaults(handler=goto_command)
     demo = commands.add_parser(
         'demo', help="the paper's setup (9 robots, 60 deg drift) through the real nodes")
     add_scenario_arguments(demo)

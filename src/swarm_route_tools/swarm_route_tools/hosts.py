@@ -59,6 +59,9 @@ def add_host_parsers(commands) -> None:
                              type=ranged(int, 0, what='an integer'),
                              help='monitors (status subscribers besides the robots) to wait '
                                   'for before the first step (default 0)')
+    coordinator.add_argument('--serve', action='store_true',
+                             help='keep the swarm up and serve /swarm/navigate (goals from '
+                                  '`./swarm-route goto`) instead of running the target once')
     coordinator.set_defaults(handler=host_command, node='coordinator')
     server = commands.add_parser(
         'discovery-server', help='start a Fast DDS discovery server (for large swarms)',
@@ -99,7 +102,8 @@ def node_command(args: argparse.Namespace):
                             f'(ids 0..{robots - 1})')
     specs = swarm_nodes(resolved, args.scenario or '',
                         Deadlines(args.startup_timeout, args.step_deadline),
-                        observers=getattr(args, 'observers', 0))
+                        observers=getattr(args, 'observers', 0),
+                        serve=getattr(args, 'serve', False))
     label = host_label(args)
     return next(spec for spec in specs if spec.label == label), resolved
 

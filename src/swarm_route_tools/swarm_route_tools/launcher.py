@@ -27,7 +27,7 @@ import shutil
 import signal
 import subprocess
 import time
-from typing import Any, Dict, List, Optional
+from typing import Any, Callable, Dict, List, Optional
 
 from ament_index_python.packages import get_package_prefix, get_package_share_directory
 import rclpy
@@ -44,7 +44,7 @@ from swarm_route_util.node_main import create_executor
 from swarm_route_util.parameters import ParameterError
 
 from .goal_client import GoalClient
-from .monitor import RunMonitor
+from .monitor import RunMonitor, StatusWatcher
 from .run_log import broadcast_check_for
 from .signals import DeferredInterrupt
 
@@ -324,12 +324,7 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
             from .recorder import BagRecorder
             recorder = BagRecorder(record_dir, resolved, context=context)
             executor.add_node(recorder)
-        if single_process:
-            created = create_nodes(nodes, context)
-            for node in created:
-                executor.add_node(node)
-        else:
-            children = start_processes(nodes, log_dir)
+        created, children = _launch(nodes, single_process, context, executor, log_dir)
         if server is not None:
             children.append(server)   # essential: without it no node finds another
         goal = GoalClient(monitor)
@@ -388,6 +383,79 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
             if recorder is not None:
                 recorder.close()
                 recorder.destroy_node()
+            executor.shutdown()
+            rclpy.try_shutdown(context=context)
+            interrupt.disarm()
+
+
+def _launch(nodes: List[NodeSpec], single_process: bool, context, executor,
+            log_dir: str):
+    """Start ``nodes`` here on ``executor`` or as processes; return (created, children)."""
+    if not single_process:
+        return [], start_processes(nodes, log_dir)
+    created = create_nodes(nodes, context)
+    for node in created:
+        executor.add_node(node)
+    return created, []
+
+
+def serve_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bool,
+                log_dir: str, deadlines: Optional[Deadlines] = None,
+                domain_id: Optional[int] = None, discovery_server: bool = False,
+                say: Callable[[str], None] = print) -> int:
+    """
+    Keep the swarm up, serving ``/swarm/navigate``, until Ctrl-C or SIGTERM; return 0.
+
+    ``say`` gets one line at every change of phase or goal (IDLE, a goal running, its
+    outcome) and for every robot process that ends. Raises LaunchError if an essential node
+    exits or the swarm cannot gather (the coordinator gives up after the startup timeout),
+    ParameterError if a node refuses its parameters.
+    """
+    nodes = swarm_nodes(resolved, scenario_file, deadlines or Deadlines(), serve=True)
+    use_discovery_profile()
+    server = start_discovery_server(log_dir) if discovery_server else None
+    context = rclpy.Context()
+    rclpy.init(context=context, domain_id=domain_id,
+               signal_handler_options=SignalHandlerOptions.NO)
+    interrupt = DeferredInterrupt().arm()
+    executor = create_executor(context)
+    watcher = StatusWatcher(say, context=context)
+    executor.add_node(watcher)
+    created: list = []
+    children: List[Child] = [server] if server is not None else []
+    try:
+        created, started = _launch(nodes, single_process, context, executor, log_dir)
+        children += started
+        ended = set()
+        while True:
+            executor.spin_once(timeout_sec=0.1)
+            interrupt.check()
+            if watcher.failed is not None:
+                raise LaunchError(f'the swarm could not gather: {watcher.failed}')
+            for child in children:
+                code = child.process.poll()
+                if code is None or child.spec.label in ended:
+                    continue
+                if code == 2:
+                    raise ParameterError(f'{child.spec.label} refused its parameters; see '
+                                         f'{child.log_path}')
+                if child.spec.essential:
+                    raise LaunchError(f'{child.spec.label} {exit_text(code)}; see '
+                                      f'{child.log_path}')
+                ended.add(child.spec.label)
+                say(f'{child.spec.label} {exit_text(code)}; the swarm goes on without it '
+                    f'(see {child.log_path})')
+    except KeyboardInterrupt:
+        return 0
+    finally:
+        try:
+            stop_processes(children)
+            if server is not None:
+                os.environ.pop('ROS_DISCOVERY_SERVER', None)
+            for node in created + [watcher]:
+                executor.remove_node(node)
+                node.destroy_node()
+        finally:
             executor.shutdown()
             rclpy.try_shutdown(context=context)
             interrupt.disarm()

@@ -103,3 +103,37 @@ class RunMonitor(RunLog, Node):
     def status_callback(self, msg: SwarmStatus):
         """Record the lock-step's progress, the robots it dropped and the outcome."""
         self.add_status(msg, time.monotonic())
+
+
+PHASE_NAMES = {SwarmStatus.PHASE_WAITING: 'WAITING', SwarmStatus.PHASE_RUNNING: 'RUNNING',
+               SwarmStatus.PHASE_COMPLETE: 'COMPLETE', SwarmStatus.PHASE_FAILED: 'FAILED',
+               SwarmStatus.PHASE_IDLE: 'IDLE'}
+
+
+class StatusWatcher(Node):
+    """Tells ``say`` one line whenever the swarm's phase or goal changes (``serve``)."""
+
+    def __init__(self, say: Callable[[str], None], **kwargs):
+        """Subscribe to the status; ``failed`` is set if the swarm never gathers."""
+        super().__init__('status_watcher', **kwargs)
+        self._say = say
+        self._last: Optional[Tuple[int, int]] = None
+        self.failed: Optional[str] = None
+        self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback,
+                                 every_message(LATCHED_QOS))
+
+    def status_callback(self, msg: SwarmStatus):
+        """Say what changed: IDLE, a goal running, a goal's outcome."""
+        phase, goal = int(msg.phase), int(msg.goal)
+        if (phase, goal) == self._last:
+            return
+        self._last = (phase, goal)
+        name = PHASE_NAMES.get(phase, f'phase {phase}')
+        if phase == SwarmStatus.PHASE_RUNNING:
+            self._say(f'goal {goal} to ({msg.target.x:g}, {msg.target.y:g}): RUNNING from '
+                      f'iteration {msg.iteration}')
+        else:
+            self._say(f'{name} at iteration {msg.iteration}'
+                      + (f': {msg.reason}' if msg.reason else ''))
+        if phase == SwarmStatus.PHASE_FAILED and goal == 0:
+            self.failed = msg.reason
