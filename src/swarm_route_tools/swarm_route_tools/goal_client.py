@@ -134,19 +134,27 @@ def goto(target: Sequence[float], max_iterations: int = 0, server_timeout_s: flo
     executor = create_executor(context)
     node = Node('swarm_goto', context=context)
     executor.add_node(node)
-    bar = tqdm(total=0, unit='robot', desc='arrived', file=sys.stderr, leave=True)
+    # Robots arrived of those active; the goal's iteration and best fitness beside.
+    bar = tqdm(total=0, desc='robots arrived', file=sys.stderr, leave=True,
+               bar_format='{desc}: {n}/{total} |{bar}| {elapsed} {postfix}')
 
     def feedback(message):
         bar.total = message.robots_active
         bar.n = message.robots_arrived
-        bar.set_postfix(iteration=message.iteration, best=f'{message.global_best_fitness:.2f}')
+        bar.set_postfix_str(f'iteration {message.iteration}, best fitness '
+                            f'{message.global_best_fitness:.2f}')
+
+    def close():
+        if client.done:
+            bar.n = client.result.robots_arrived
+        bar.close()
 
     client = GoalClient(node, feedback)
     try:
         deadline = time.monotonic() + server_timeout_s
         while not client.ready():
             if time.monotonic() > deadline:
-                bar.close()
+                close()
                 print(f'FAILED: no swarm serves {NAVIGATE_ACTION} (waited '
                       f'{server_timeout_s:g} s; start one with ./swarm-route serve)')
                 return EXIT_NOT_COMPLETE
@@ -162,18 +170,18 @@ def goto(target: Sequence[float], max_iterations: int = 0, server_timeout_s: flo
             deadline = time.monotonic() + cancel_timeout_s
             while not client.done and time.monotonic() < deadline:
                 executor.spin_once(timeout_sec=0.05)
-            bar.close()
+            close()
             print(result_line(client.result) if client.done
                   else 'interrupted; the cancel was not answered')
             return EXIT_INTERRUPTED
-        bar.close()
+        close()
         print(result_line(client.result))
         if client.result.outcome == Result.OUTCOME_REJECTED:
             return EXIT_BAD_INPUT
         return EXIT_COMPLETE if client.result.outcome == Result.OUTCOME_COMPLETE \
             else EXIT_NOT_COMPLETE
     except KeyboardInterrupt:
-        bar.close()
+        close()
         return EXIT_INTERRUPTED
     finally:
         client.destroy()

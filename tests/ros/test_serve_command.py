@@ -1,0 +1,108 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""``./swarm-route serve`` and ``goto`` as a user runs them: separate processes, real DDS."""
+
+import os
+import queue
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+from swarm_route_core.scenario import resolve, Scenario
+from swarm_route_core.simulator import simulate_goals
+
+pytestmark = pytest.mark.ros
+
+CLI = [sys.executable, '-m', 'swarm_route_tools.cli']
+GOTO_TIMEOUT = 120.0   # [s] one goal, from discovery to result, on a loaded machine
+
+
+class Lines:
+    """The stdout lines of a process, read in a thread, waited for with a deadline."""
+
+    def __init__(self, process):
+        self.seen = []
+        self._queue = queue.Queue()
+        threading.Thread(target=self._read, args=(process.stdout,), daemon=True).start()
+
+    def _read(self, stream):
+        for line in stream:
+            self._queue.put(line.rstrip('\n'))
+
+    def wait_for(self, text, timeout):
+        deadline = time.monotonic() + timeout
+        while not any(text in line for line in self.seen):
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                raise AssertionError(f'no line with {text!r} within {timeout} s: {self.seen}')
+            try:
+                self.seen.append(self._queue.get(timeout=remaining))
+            except queue.Empty:
+                pass
+
+
+def goto(*arguments):
+    return subprocess.run(CLI + ['goto', *arguments], capture_output=True, text=True,
+                          timeout=GOTO_TIMEOUT)
+
+
+@pytest.mark.parametrize('mode', [[], ['--single-process']], ids=['processes', 'one-process'])
+def test_serve_takes_goals_from_goto_until_ctrl_c(ros_domain_id, tmp_path, mode):
+    targets = [(18.0, 18.0), (10.0, 10.0)]
+    _, outcomes = simulate_goals(resolve(Scenario(robots=6, seed=2)),
+                                 [(t, 500) for t in targets])
+    serve = subprocess.Popen(CLI + ['serve', '--robots', '6', '--seed', '2', *mode],
+                             cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                             text=True)
+    try:
+        lines = Lines(serve)
+        lines.wait_for('IDLE at iteration 0', 90.0)
+        for (x, y), expected in zip(targets, outcomes):
+            done = goto(str(x), str(y))
+            assert done.returncode == 0, done.stdout + done.stderr
+            assert done.stdout.startswith(f'COMPLETE after {expected.iterations} iterations, '
+                                          '6 robots arrived'), done.stdout
+            assert 'robots arrived: 6/6' in done.stderr   # the progress bar's last state
+        refused = goto('25', '3')
+        assert refused.returncode == 2 and 'lies outside the world' in refused.stdout
+        limited = goto('3', '17', '--max-iterations', '3')
+        assert limited.returncode == 1 and limited.stdout.startswith('MAX_ITERATIONS after 3')
+        lines.wait_for('IDLE at iteration', 10.0)
+        assert serve.poll() is None   # still serving
+        serve.send_signal(signal.SIGINT)
+        serve.communicate(timeout=30.0)
+    finally:
+        if serve.poll() is None:
+            serve.kill()
+    assert serve.returncode == 0
+    assert not [pid for pid in os.listdir('/proc') if pid.isdigit() and _ours(pid, ros_domain_id)]
+
+
+def test_goto_without_a_swarm_says_so(ros_domain_id):
+    done = goto('18', '18', '--timeout', '1')
+    assert done.returncode == 1 and 'no swarm serves /swarm/navigate' in done.stdout
+
+
+def _ours(pid, domain_id):
+    """Tell whether process ``pid`` is one of our nodes on ``domain_id``."""
+    try:
+        command = open(f'/proc/{pid}/cmdline', 'rb').read()
+        environ = open(f'/proc/{pid}/environ', 'rb').read().split(b'\0')
+    except OSError:
+        return False
+    return b'/lib/swarm_route_' in command and f'ROS_DOMAIN_ID={domain_id}'.encode() in environ
