@@ -193,8 +193,8 @@ def test_run_with_a_discovery_server_equals_headless(ros_domain_id, tmp_path):
     assert swarm_processes(ros_domain_id) == []   # the server is stopped too
 
 
-def test_a_robot_killed_during_start_up_fails_the_run_at_once_with_the_json(ros_domain_id,
-                                                                             tmp_path):
+def test_a_robot_killed_during_start_up_fails_the_run_at_once_with_the_json(
+        ros_domain_id, tmp_path):
     out = tmp_path / 'result.json'
     process = subprocess.Popen(CLI + ['run', '--robots', '3', '--seed', '4', '--json', str(out)],
                                cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,

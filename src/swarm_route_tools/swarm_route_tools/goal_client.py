@@ -27,8 +27,8 @@ from typing import Callable, Optional, Sequence
 
 from action_msgs.msg import GoalStatus
 from geometry_msgs.msg import Point
-from rclpy.action import ActionClient
 import rclpy
+from rclpy.action import ActionClient
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from swarm_route_msgs.action import NavigateSwarm
