@@ -210,3 +210,25 @@ def test_a_new_goal_preempts_the_running_one_and_a_cancel_stops_the_robots(serve
     s.spin_until(lambda: time.monotonic() > quiet_until, 'a quiet second')
     assert all(max(s.monitor.positions[r]) == stopped for r in range(4))
     assert s.coordinator.phase == SwarmStatus.PHASE_IDLE
+
+
+def test_a_new_coordinator_takes_an_idle_swarm_over_and_runs_the_next_goal(served):
+    resolved = resolve(Scenario(robots=6, seed=2))
+    targets = [(18.0, 18.0), (10.0, 10.0)]
+    _, outcomes = simulate_goals(resolved, [(t, 500) for t in targets])
+    s = served(resolved)
+    s.wait_idle()
+    _, result = s.result(s.send(*targets[0]))
+    assert result.outcome == Result.OUTCOME_COMPLETE
+    s.wait_idle()
+    # The coordinator goes (robots and world stay up, IDLE); a new one starts.
+    old = s.nodes.pop('coordinator')
+    s.executor.remove_node(old)
+    old.destroy_node()
+    s.start('coordinator')
+    s.spin_until(lambda: s.coordinator.phase == SwarmStatus.PHASE_IDLE, 'the take-over')
+    assert s.coordinator.iteration == outcomes[0].iterations
+    status, result = s.result(s.send(*targets[1]))
+    assert result.outcome == Result.OUTCOME_COMPLETE, result.reason
+    # The same goal as if the first coordinator had stayed.
+    assert result.iterations == outcomes[1].iterations

@@ -106,3 +106,15 @@ def _ours(pid, domain_id):
     except OSError:
         return False
     return b'/lib/swarm_route_' in command and f'ROS_DOMAIN_ID={domain_id}'.encode() in environ
+
+
+def test_soak_runs_goals_in_a_row_as_headless_and_prints_the_growth(ros_domain_id, tmp_path):
+    done = subprocess.run(CLI + ['soak', '--goals', '3', '--every', '1', '--single-process'],
+                          cwd=tmp_path, capture_output=True, text=True, timeout=GOTO_TIMEOUT)
+    assert done.returncode == 0, done.stdout + done.stderr
+    lines = done.stdout.splitlines()
+    assert [line.split(':')[1].strip() for line in lines[:3]] == [
+        'COMPLETE after 39 iterations', 'COMPLETE after 92 iterations',
+        'COMPLETE after 15 iterations']
+    assert '3 goals in' in done.stdout and 'every goal as headless' in done.stdout
+    assert 'growth from the first sample to the last: processes +0' in done.stdout

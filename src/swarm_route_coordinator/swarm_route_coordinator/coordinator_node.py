@@ -61,6 +61,8 @@ from swarm_route_util.parameters import declare
 
 EXIT_FAILED = 1
 Result = NavigateSwarm.Result
+# Taking an idle swarm over: the robots' broadcast histories must have been quiet this long [s].
+TAKEOVER_QUIET_S = 0.5
 
 
 @dataclass
@@ -125,7 +127,7 @@ class CoordinatorNode(Node):
         self._next: Optional[Goal] = None              # the goal that preempts it
         self._accepted: Dict[bytes, Goal] = {}         # action goals not yet executed
         self._goals = 0                                # goals started so far
-        self._began = self._phase_began = self.get_clock().now()
+        self._began = self._phase_began = self._last_broadcast = self.get_clock().now()
         self._status_pub = self.create_publisher(SwarmStatus, STATUS_TOPIC, LATCHED_QOS)
         self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
                                  BROADCAST_QOS)
@@ -159,10 +161,16 @@ class CoordinatorNode(Node):
             return
         if self.judge.credible(msg) is None:
             return
-        if (msg.robot_id not in self.active or msg.iteration != self.iteration
-                or self.phase not in (SwarmStatus.PHASE_WAITING, SwarmStatus.PHASE_RUNNING)):
+        if self.phase == SwarmStatus.PHASE_WAITING:
+            # A robot's latest state: its initial one, or (taking a swarm over) the last
+            # of the history its broadcasts keep for late subscribers.
+            if msg.robot_id not in self.active:
+                return
+        elif (msg.robot_id not in self.active or msg.iteration != self.iteration
+                or self.phase != SwarmStatus.PHASE_RUNNING):
             return
         self._pending[msg.robot_id] = self.check.last_state(msg.robot_id)
+        self._last_broadcast = self.get_clock().now()
         if msg.discovered_obstacles:
             static, sightings = self.known.learn(
                 *split_obstacles(msg.discovered_obstacles, msg.iteration))
@@ -295,10 +303,20 @@ class CoordinatorNode(Node):
     def _advance_if_ready(self):
         if len(self._pending) < len(self.active):
             return
-        if (self.phase == SwarmStatus.PHASE_WAITING
-                and self._status_pub.get_subscription_count()
-                < self.robot_count + self.observers):
-            return   # the deadline timer checks again
+        if self.phase == SwarmStatus.PHASE_WAITING:
+            if self._status_pub.get_subscription_count() < self.robot_count + self.observers:
+                return   # the deadline timer checks again
+            reached = {state.iteration for state in self._pending.values()}
+            if len(reached) > 1:
+                return   # a robot's history is still coming in
+            # 0 for a new swarm; the swarm's iteration when taking over an idle one, once
+            # the robots' histories have stopped coming in (all at one iteration mid-way
+            # through the burst is not yet the end).
+            iteration = min(reached)
+            quiet = (self.get_clock().now() - self._last_broadcast).nanoseconds * 1e-9
+            if iteration > 0 and quiet < TAKEOVER_QUIET_S:
+                return   # the deadline timer checks again
+            self.iteration = iteration
         self._advance()
 
     def _advance(self, note: str = ''):
@@ -311,7 +329,10 @@ class CoordinatorNode(Node):
             self._close(notes)
         elif self.serving:
             self.phase = SwarmStatus.PHASE_IDLE
-            self._publish('; '.join(notes + ['the swarm has gathered; waiting for a goal']))
+            self._publish('; '.join(notes + ['the swarm has gathered; waiting for a goal']
+                                    if not self.iteration else
+                                    notes + [f'took the swarm over at iteration '
+                                             f'{self.iteration}; waiting for a goal']))
             self.get_logger().info(f'{len(self.active)} robots gathered; IDLE, waiting for a '
                                    f'goal on {NAVIGATE_ACTION}')
         else:

@@ -107,6 +107,9 @@ class RobotNode(Node):
                                                   self._rng)
         self.known = ObstacleMap()
         self._goal = 0                                 # the goal the robot last stepped for
+        self._aimed = False                            # aimed at that goal's target
+        self._goals_run = 0                            # goals it has stepped for
+        self._joined = False                           # it has seen its swarm gathered
         self._sent: Dict[int, RobotState] = {}         # iteration -> our own broadcast
         self._status: Optional[SwarmStatus] = None
         self._sense_future = None
@@ -141,7 +144,7 @@ class RobotNode(Node):
             self._fail(f'no new status from the coordinator for {self.coordinator_timeout:g} s '
                        f'(last: iteration {status.iteration})')
             return
-        if ((status is None or status.phase == SwarmStatus.PHASE_WAITING)
+        if (not self._joined and (status is None or status.phase == SwarmStatus.PHASE_WAITING)
                 and self._seconds_since(self._began) > self.startup_timeout):
             self._fail(f'refused: no swarm to join, the coordinator did not start a run within '
                        f'{self.startup_timeout:g} s '
@@ -228,6 +231,12 @@ class RobotNode(Node):
             self._fail(f'{what} ({PHASE_NAMES[msg.phase]} at iteration {msg.iteration}, '
                        f'robot {self.robot_id} at {self.state.iteration})')
             return
+        if msg.phase != SwarmStatus.PHASE_RUNNING or msg.goal != self._goal:
+            # Between goals (or under a coordinator that took the swarm over): the next
+            # step aims at its goal's target afresh.
+            self._aimed = False
+        if msg.phase in (SwarmStatus.PHASE_IDLE, SwarmStatus.PHASE_RUNNING):
+            self._joined = True
         if msg.phase in (SwarmStatus.PHASE_COMPLETE, SwarmStatus.PHASE_FAILED):
             what = 'goal' if msg.serving else 'run'
             self.get_logger().info(
@@ -254,12 +263,13 @@ class RobotNode(Node):
             peers = [(x, y) for robot, x, y in zip(status.active_robots, status.positions_x,
                                                    status.positions_y)
                      if robot != self.robot_id]
-        if status.goal != self._goal:
+        if not self._aimed:
             # A new goal: aim at its target; from the second on, with a fresh velocity.
             self.params = replace(self.params, target=msg_to_point(status.target))
             self.state = retarget(self.state, self.params.target, self.params,
-                                  self._rng if self._goal else None)
-            self._goal = status.goal
+                                  self._rng if self._goals_run else None)
+            self._goal, self._aimed = status.goal, True
+            self._goals_run += 1
         world = self.params.world
         obstacles = self.known.believed(status.iteration, world, self.predict_motion)
         ahead = self.known.ahead(status.iteration, world, self.predict_motion)

@@ -37,6 +37,7 @@ from .experiments import add_experiments_parser
 from .hosts import add_host_parsers
 from .options import add_ros_arguments
 from .signals import interrupt_on_sigterm
+from .soak import add_soak_parser
 
 
 def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
@@ -241,6 +242,7 @@ def build_parser() -> argparse.ArgumentParser:
     inspect.set_defaults(handler=inspect_command)
     add_experiments_parser(commands)
     add_bench_parser(commands)
+    add_soak_parser(commands)
     add_host_parsers(commands)
     return parser
 

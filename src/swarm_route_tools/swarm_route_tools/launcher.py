@@ -402,14 +402,16 @@ def _launch(nodes: List[NodeSpec], single_process: bool, context, executor,
 def serve_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bool,
                 log_dir: str, deadlines: Optional[Deadlines] = None,
                 domain_id: Optional[int] = None, discovery_server: bool = False,
-                say: Callable[[str], None] = print) -> int:
+                say: Callable[[str], None] = print, driver=None) -> int:
     """
     Keep the swarm up, serving ``/swarm/navigate``, until Ctrl-C or SIGTERM; return 0.
 
     ``say`` gets one line at every change of phase or goal (IDLE, a goal running, its
-    outcome) and for every robot process that ends. Raises LaunchError if an essential node
-    exits or the swarm cannot gather (the coordinator gives up after the startup timeout),
-    ParameterError if a node refuses its parameters.
+    outcome) and for every robot process that ends. A ``driver`` (the soak benchmark) is
+    given ``start(watcher, children)`` once the nodes are started, ``tick()`` on every turn
+    of the loop (serving ends when it returns True) and ``stop()`` on the way out. Raises
+    LaunchError if an essential node exits or the swarm cannot gather (the coordinator gives
+    up after the startup timeout), ParameterError if a node refuses its parameters.
     """
     nodes = swarm_nodes(resolved, scenario_file, deadlines or Deadlines(), serve=True)
     use_discovery_profile()
@@ -426,9 +428,11 @@ def serve_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: 
     try:
         created, started = _launch(nodes, single_process, context, executor, log_dir)
         children += started
+        if driver is not None:
+            driver.start(watcher, children)
         ended = set()
-        while True:
-            executor.spin_once(timeout_sec=0.1)
+        while driver is None or not driver.tick():
+            executor.spin_once(timeout_sec=0.05 if driver else 0.1)
             interrupt.check()
             if watcher.failed is not None:
                 raise LaunchError(f'the swarm could not gather: {watcher.failed}')
@@ -445,6 +449,7 @@ def serve_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: 
                 ended.add(child.spec.label)
                 say(f'{child.spec.label} {exit_text(code)}; the swarm goes on without it '
                     f'(see {child.log_path})')
+        return 0
     except KeyboardInterrupt:
         return 0
     finally:
@@ -452,6 +457,8 @@ def serve_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: 
             stop_processes(children)
             if server is not None:
                 os.environ.pop('ROS_DISCOVERY_SERVER', None)
+            if driver is not None:
+                driver.stop()
             for node in created + [watcher]:
                 executor.remove_node(node)
                 node.destroy_node()

@@ -118,6 +118,7 @@ class StatusWatcher(Node):
         super().__init__('status_watcher', **kwargs)
         self._say = say
         self._last: Optional[Tuple[int, int]] = None
+        self.phase: Optional[int] = None
         self.failed: Optional[str] = None
         self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback,
                                  every_message(LATCHED_QOS))
@@ -125,6 +126,7 @@ class StatusWatcher(Node):
     def status_callback(self, msg: SwarmStatus):
         """Say what changed: IDLE, a goal running, a goal's outcome."""
         phase, goal = int(msg.phase), int(msg.goal)
+        self.phase = phase
         if (phase, goal) == self._last:
             return
         self._last = (phase, goal)
