@@ -110,6 +110,10 @@ class CoordinatorNode(Node):
             self, 'serve', False,
             f'keep the swarm up between goals and serve {NAVIGATE_ACTION}; false: run the '
             "scenario's target once and exit [-]")
+        self.goal_count = declare(
+            self, 'goals', 0,
+            'serving: end the swarm (like a run without serve) when this many goals have '
+            'ended; 0 serves until stopped [goals]', 0)
 
         self.finished = False
         self.exit_code = 0
@@ -388,7 +392,9 @@ class CoordinatorNode(Node):
         self.goal = None
         result = Result(outcome=outcome, iterations=self.iteration - goal.start,
                         robots_arrived=arrived, reason=reason)
-        if not self.serving:
+        if not self.serving or (self.goal_count and goal.number >= self.goal_count):
+            # The run's end: robots exit with it, as without serve (``run`` serves one goal).
+            self.serving = False
             self._finish(SwarmStatus.PHASE_COMPLETE if complete else SwarmStatus.PHASE_FAILED,
                          reason)
             goal.done.set_result(result)

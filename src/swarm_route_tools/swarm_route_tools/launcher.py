@@ -126,13 +126,14 @@ class Deadlines:
 
 def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
                 deadlines: Optional[Deadlines] = None, observers: int = 0,
-                serve: bool = False) -> List[NodeSpec]:
+                serve: bool = False, goals: int = 0) -> List[NodeSpec]:
     """
     Return the world, the coordinator and every robot configured for ``resolved``.
 
     ``observers`` is the number of monitors the coordinator waits for before the first step.
-    With ``serve`` the coordinator keeps the swarm up and serves ``/swarm/navigate``;
-    without, it runs the scenario's target once and the swarm exits.
+    With ``serve`` the coordinator keeps the swarm up and serves ``/swarm/navigate`` (until
+    ``goals`` goals have ended, if not 0); without, it runs the scenario's target once and
+    the swarm exits.
     """
     s = resolved.scenario
     deadlines = deadlines or Deadlines()
@@ -154,7 +155,7 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
             **rules, 'max_iterations': s.max_iterations,
             'robot_starts': [float(v) for start in resolved.starts for v in start],
             'startup_timeout_s': deadlines.startup_s, 'step_deadline_s': deadlines.step_s,
-            'observers': observers, 'serve': serve}),
+            'observers': observers, 'serve': serve, 'goals': goals}),
     ]
     for robot, start in enumerate(resolved.starts):
         nodes.append(NodeSpec('swarm_route_robot', 'robot', f'robot_{robot}', {
@@ -284,8 +285,8 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     """
     Run the swarm until COMPLETE or FAILED and return what the monitor recorded.
 
-    The swarm is served (``serve``) and runs one goal, the scenario's target, sent through
-    ``/swarm/navigate`` once it is IDLE; its routes are exactly those of a swarm that runs
+    The swarm is served for one goal (``serve``, ``goals`` 1), the scenario's target, sent
+    through ``/swarm/navigate`` once it is IDLE, and ends with it as before; its routes are exactly those of a swarm that runs
     its target by itself, and of the headless simulator. A node process that dies before the
     first step ends the run at once (LaunchError naming it and its signal).
 
@@ -297,7 +298,8 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     deadlines = deadlines or Deadlines()
     # The coordinator waits for these /swarm/status subscribers: the monitor (and recorder).
     observers = 1 + (record_dir is not None)
-    nodes = swarm_nodes(resolved, scenario_file, deadlines, observers=observers, serve=True)
+    nodes = swarm_nodes(resolved, scenario_file, deadlines, observers=observers, serve=True,
+                        goals=1)
     use_discovery_profile()
     server = start_discovery_server(log_dir) if discovery_server else None
     began = time.monotonic()
