@@ -118,3 +118,11 @@ def test_soak_runs_goals_in_a_row_as_headless_and_prints_the_growth(ros_domain_i
         'COMPLETE after 15 iterations']
     assert '3 goals in' in done.stdout and 'every goal as headless' in done.stdout
     assert 'growth from the first sample to the last: processes +0' in done.stdout
+
+
+@pytest.mark.parametrize('flag, value', [(['--serve'], 'true'), ([], 'false')])
+def test_the_coordinator_host_command_passes_serve(flag, value):
+    done = subprocess.run(CLI + ['coordinator', *flag, '--dry-run'], capture_output=True,
+                          text=True, timeout=60.0)
+    assert done.returncode == 0, done.stderr
+    assert f'serve:={value}' in done.stderr and 'goals:=0' in done.stderr
