@@ -287,8 +287,9 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
 
     The swarm is served for one goal (``serve``, ``goals`` 1), the scenario's target, sent
     through ``/swarm/navigate`` once it is IDLE, and ends with it as before; its routes are
-    exactly those of a swarm that runs its target by itself, and of the headless simulator. A node process that dies before the
-    first step ends the run at once (LaunchError naming it and its signal).
+    exactly those of a swarm that runs its target by itself, and of the headless simulator.
+    A node process that dies before the first step ends the run at once (LaunchError naming
+    it and its signal).
 
     With ``record_dir``, a :class:`BagRecorder` in this process writes every swarm topic
     into a new bag there; it is closed on every way out, so the bag is readable after an
