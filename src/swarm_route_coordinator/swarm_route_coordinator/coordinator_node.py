@@ -61,8 +61,9 @@ from swarm_route_util.parameters import declare
 
 EXIT_FAILED = 1
 Result = NavigateSwarm.Result
-# Taking an idle swarm over: the robots' broadcast histories must have been quiet this long [s].
-TAKEOVER_QUIET_S = 0.5
+# The swarm gathers once the robots' broadcasts (taking an idle swarm over: their kept
+# histories) have been quiet this long [s].
+GATHER_QUIET_S = 0.5
 
 
 @dataclass
@@ -314,11 +315,12 @@ class CoordinatorNode(Node):
             if len(reached) > 1:
                 return   # a robot's history is still coming in
             # 0 for a new swarm; the swarm's iteration when taking over an idle one, once
-            # the robots' histories have stopped coming in (all at one iteration mid-way
-            # through the burst is not yet the end).
+            # the robots' histories have stopped coming in: all at one iteration mid-way
+            # through the burst (at 0, say) is not yet the end, and a coordinator cannot
+            # tell a new swarm's initial states from the start of such a burst.
             iteration = min(reached)
             quiet = (self.get_clock().now() - self._last_broadcast).nanoseconds * 1e-9
-            if iteration > 0 and quiet < TAKEOVER_QUIET_S:
+            if quiet < GATHER_QUIET_S:
                 return   # the deadline timer checks again
             self.iteration = iteration
         self._advance()
