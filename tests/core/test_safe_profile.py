@@ -12,15 +12,19 @@
 # See the License for the specific language governing permissions and
 # limitations under the License.
 
-"""The profiles: scenario fields and YAML, the CLI option, and the simulator's two loops."""
+"""The profiles: scenario fields and YAML, the CLI option, and the lock-step of a safe run."""
 
 import numpy as np
 import pytest
 from swarm_route_core.geometry import Rectangle, World
-from swarm_route_core.particle import initial_state, MethodParameters, ParticleState, step
+from swarm_route_core.moving import MovingObstacle
+from swarm_route_core.obstacle_map import ObstacleMap
+from swarm_route_core.particle import (initial_state, MethodParameters, ParticleState,
+                                       robot_generator, step)
 from swarm_route_core.scenario import (parse_scenario, PROFILES, resolve, Scenario,
                                        scenario_from_dict, ScenarioError)
-from swarm_route_core.simulator import method_parameters, simulate, simulate_per_robot
+from swarm_route_core.simulator import method_parameters, simulate
+from swarm_route_core.swarm import global_best
 from swarm_route_tools.cli import build_parser, scenario_from_arguments
 
 SAFE = {'swept_check': True, 'drift_fallback': True, 'robot_radius': 0.15,
@@ -102,11 +106,49 @@ def test_method_parameters_carry_the_options():
     assert method_parameters(Scenario()).is_paper
 
 
-def test_safe_simulate_is_the_per_robot_loop():
-    resolved = resolve(Scenario(robots=6, seed=4, max_iterations=80).with_profile('safe'))
-    fast, reference = simulate(resolved), simulate_per_robot(resolved)
-    assert (fast.complete, fast.iterations, fast.routes, fast.avoidance) == (
-        reference.complete, reference.iterations, reference.routes, reference.avoidance)
+def _replay_lock_step(resolved, record):
+    # Every recorded step k against particle.step from the record's iteration k - 1 alone:
+    # each robot's own state carried on, the global best of the k - 1 states, what anyone
+    # sensed at the k - 1 positions, and the peers' k - 1 positions (the lock-step's inputs
+    # as docs/nodes-and-topics.md states them); returns the steps checked.
+    scenario = resolved.scenario
+    params = method_parameters(scenario)
+    streams = [robot_generator(scenario.seed, i) for i in range(scenario.robots)]
+    states = [initial_state(i, start, params, streams[i])
+              for i, start in enumerate(resolved.starts)]
+    known = ObstacleMap()
+    for k in range(1, record.iterations + 1):
+        before = [route[k - 1] for route in record.routes]
+        for position in before:
+            known.learn(*resolved.sense(position, k - 1))
+        best = global_best(states)[0]
+        obstacles = known.believed(k, scenario.world, scenario.predict_motion)
+        ahead = known.ahead(k, scenario.world, scenario.predict_motion)
+        states = [step(state, best, obstacles, params, streams[i],
+                       peers=before[:i] + before[i + 1:], ahead=ahead)[0]
+                  for i, state in enumerate(states)]
+        assert [s.position for s in states] == [route[k] for route in record.routes], k
+        assert [int(s.avoidance) for s in states] == [a[k - 1] for a in record.avoidance], k
+    return record.iterations * scenario.robots
+
+
+@pytest.mark.parametrize('option', STEP_OPTIONS + ('all', 'moving'))
+def test_every_step_of_a_safe_run_follows_from_the_iteration_before(option):
+    # Each safe option alone, all of them, and all of them among moving obstacles.
+    scenario = Scenario(robots=6, seed=4, max_iterations=80)
+    if option in ('all', 'moving'):
+        scenario = scenario.with_profile('safe')
+    else:
+        scenario = scenario.with_overrides(**{option: SAFE[option]})
+    if option == 'moving':
+        scenario = scenario.with_overrides(moving_obstacles=(
+            MovingObstacle(Rectangle(0, 2.0, 6.0, 4.0, 7.5), (0.5, 0.25)),))
+    resolved = resolve(scenario)
+    record = simulate(resolved)
+    assert _replay_lock_step(resolved, record) > 0
+    if option in ('all', 'moving'):
+        # The profile shapes the routes: this is not the paper's run under another name.
+        assert simulate(resolve(scenario.with_profile('paper'))).routes != record.routes
 
 
 def test_paper_step_ignores_peers_and_draws_as_before():

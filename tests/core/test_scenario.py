@@ -14,12 +14,14 @@
 
 """Scenario loading, validation messages and seeded resolution."""
 
+import glob
 import os
 
 import pytest
 from swarm_route_core.geometry import Rectangle
 from swarm_route_core.scenario import (load_scenario, parse_scenario, PLACEMENT_TRIES, resolve,
                                        Scenario, ScenarioError)
+from swarm_route_core.simulator import simulate
 
 SCENARIOS = os.path.join(os.path.dirname(__file__), '..', '..', 'scenarios')
 
@@ -36,12 +38,34 @@ def test_paper_yaml_equals_defaults():
     assert load_scenario(os.path.join(SCENARIOS, 'paper.yaml')) == Scenario()
 
 
-@pytest.mark.parametrize('name', sorted(os.listdir(SCENARIOS)))
-def test_shipped_scenarios_load_and_resolve(name):
-    if not name.endswith('.yaml'):
-        pytest.skip('not a scenario file')
-    resolved = resolve(load_scenario(os.path.join(SCENARIOS, name)))
-    assert len(resolved.starts) == resolved.scenario.robots
+# Every scenario shipped, the hard worlds of scenarios/hard/ included.
+SHIPPED = sorted(os.path.relpath(path, SCENARIOS) for path in glob.glob(
+    os.path.join(SCENARIOS, '**', '*.yaml'), recursive=True))
+
+
+def test_every_shipped_scenario_is_tested():
+    assert set(SHIPPED) >= {'paper.yaml', 'blocking.yaml', 'staggered.yaml', 'open.yaml',
+                            'hard/clutter.yaml', 'hard/corridor.yaml', 'hard/long_wall.yaml',
+                            'hard/moving.yaml', 'hard/thin_walls.yaml', 'hard/u_trap.yaml'}
+
+
+@pytest.mark.parametrize('name', SHIPPED)
+def test_shipped_scenarios_load_and_resolve_by_the_placement_rules(name):
+    scenario = load_scenario(os.path.join(SCENARIOS, name))
+    resolved = resolve(scenario)
+    assert len(resolved.starts) == scenario.robots
+    world = scenario.world
+    at_start = resolved.obstacles_at(0)
+    for x, y in resolved.starts:
+        assert scenario.start_min[0] <= x <= scenario.start_max[0]
+        assert scenario.start_min[1] <= y <= scenario.start_max[1]
+        assert not any(rect.contains((x, y)) for rect in at_start)
+    assert all(world.contains_rectangle(rect) for rect in at_start)
+    assert not any(rect.contains(scenario.target) for rect in at_start)
+    # Headless, the run goes and its routes stay in the world.
+    record = simulate(resolved)
+    assert record.iterations > 0
+    assert all(world.contains(p) for route in record.routes for p in route)
 
 
 def test_blocking_scenario_has_an_obstacle_on_the_straight_line():

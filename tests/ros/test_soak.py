@@ -50,27 +50,36 @@ def child_processes():
     return children
 
 
+def _outcome(record):
+    return (record.complete, record.iterations, record.reason, record.routes,
+            record.avoidance)
+
+
 def test_fifty_runs_leak_nothing(ros_domain_id, tmp_path):
     sizes = [3, 6, 4, 9, 5]
     before = set(child_processes())   # earlier tests' children are not this test's leak
     fds_after_warmup = rss_after_warmup = None
-    outcomes = []
+    # The first headless outcome of each (robots, seed): every later run of it, headless in
+    # the same process or through the nodes, must give exactly that (nothing carries over
+    # from one run to the next).
+    expected = {}
     for run in range(RUNS):
-        robots = sizes[run % len(sizes)]
-        resolved = resolve(Scenario(robots=robots, seed=1 + run % 7, max_iterations=40))
+        robots, seed = sizes[run % len(sizes)], 1 + run % 7
+        resolved = resolve(Scenario(robots=robots, seed=seed, max_iterations=40))
+        reference = expected.setdefault((robots, seed), _outcome(simulate(resolved)))
         if run % 2:
             record = simulate(resolved)
         else:
             record = run_swarm(resolved, '', single_process=run % 10 != 4,
                                log_dir=str(tmp_path / f'run{run}'), domain_id=ros_domain_id)
-            assert record.routes == simulate(resolved).routes
-        outcomes.append(record.iterations)
+        assert _outcome(record) == reference, f'run {run} ({robots} robots, seed {seed})'
         left = set(child_processes()) - before
         assert not left, f'run {run} left processes behind: {sorted(left)}'
         if run == 0:
             fds_after_warmup = open_fds()
             rss_after_warmup = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    assert len(outcomes) == RUNS
+    # Both outcomes came up: some runs complete within 40 iterations, some do not.
+    assert {outcome[0] for outcome in expected.values()} == {True, False}
     assert open_fds() <= fds_after_warmup + FD_SLACK
     growth = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss_after_warmup
     assert growth <= RSS_GROWTH_KIB, f'peak memory grew by {growth} KiB over {RUNS} runs'
