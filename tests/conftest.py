@@ -22,19 +22,44 @@ import pytest
 # Domain ids handed out to tests, one per test and never reused within a session, so no two
 # tests (nor a lingering participant of an earlier test) ever share a DDS domain. Ids 0..101
 # are the ones valid on every host; set SWARM_ROUTE_TEST_DOMAIN_BASE to shift the range when
-# two test sessions run on one machine at once.
+# two test sessions run on one machine at once. An id whose ports some process on this host
+# holds (another session's test, a run of ./swarm-route) is skipped as well.
 _DOMAIN_BASE = int(os.environ.get('SWARM_ROUTE_TEST_DOMAIN_BASE', '30'))
 _DOMAIN_LIMIT = 101
 _domain_ids = itertools.count(_DOMAIN_BASE)
+# RTPS's well-known ports: domain d's participants bind UDP ports in
+# [PORT_BASE + DOMAIN_GAIN d, PORT_BASE + DOMAIN_GAIN (d + 1)).
+_PORT_BASE, _DOMAIN_GAIN = 7400, 250
+
+
+def _bound_udp_ports():
+    """Return the local UDP ports bound on this host (from /proc/net/udp and udp6)."""
+    ports = set()
+    for table in ('/proc/net/udp', '/proc/net/udp6'):
+        try:
+            with open(table, encoding='ascii') as stream:
+                lines = stream.readlines()[1:]
+        except OSError:
+            continue
+        ports.update(int(line.split()[1].rsplit(':', 1)[1], 16) for line in lines)
+    return ports
+
+
+def _in_use(domain_id, ports):
+    low = _PORT_BASE + _DOMAIN_GAIN * domain_id
+    return any(low <= port < low + _DOMAIN_GAIN for port in ports)
 
 
 @pytest.fixture
 def ros_domain_id(monkeypatch):
     """Return a domain id no other test uses; discovery stays on this host."""
+    ports = _bound_udp_ports()
     domain_id = next(_domain_ids)
+    while domain_id <= _DOMAIN_LIMIT and _in_use(domain_id, ports):
+        domain_id = next(_domain_ids)
     if domain_id > _DOMAIN_LIMIT:
-        pytest.fail(f'ran out of ROS domain ids (>{_DOMAIN_LIMIT}); lower '
-                    f'SWARM_ROUTE_TEST_DOMAIN_BASE={_DOMAIN_BASE}')
+        pytest.fail(f'ran out of ROS domain ids (>{_DOMAIN_LIMIT}, those in use on this host '
+                    f'skipped); lower SWARM_ROUTE_TEST_DOMAIN_BASE={_DOMAIN_BASE}')
     # Subprocesses inherit both; the parent passes domain_id to rclpy.init explicitly.
     monkeypatch.setenv('ROS_DOMAIN_ID', str(domain_id))
     monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')

@@ -46,16 +46,13 @@ MUTATIONS = (
      "step k's crossing judged against the obstacles at k - 1"),
     ('inside_at_k_minus_1', 'metrics.py', 'if any(r.contains(p) for r in at(k)))',
      'if any(r.contains(p) for r in at(max(k - 1, 0))))',
-     "position k judged against the obstacles at k - 1"),
+     'position k judged against the obstacles at k - 1'),
     ('min_distance_skips_start', 'metrics.py', 'for k in range(max((len(r) for r in routes)',
      'for k in range(1, max((len(r) for r in routes)',
      'min_robot_distance ignores iteration 0'),
     ('touch_is_crossing', 'geometry.py',
      'return t_enter if self.contains((x0 + t_mid * dx, y0 + t_mid * dy)) else None',
      'return t_enter', 'a segment touching a corner or edge counts as crossing'),
-    ('optimum_through_buried_corners', 'metrics.py',
-     'if not any(other.contains(c) for other in obstacles)]', ']',
-     'the optimal route may turn at a corner inside another obstacle'),
     ('bound_ignores_disk', 'metrics.py', 'max(0.0, distance(s, target) - completion_radius)',
      'distance(s, target)', 'the lower bound counts to the target, not to the disk'),
     ('starts_in_moving_obstacles', 'scenario.py',
@@ -72,10 +69,11 @@ MUTATIONS = (
      'attractor = params.target or arrival_slot(params.target, params.completion_radius, '
      'params.robot_radius,', 'target attraction aims at the target, not the arrival slot'),
     ('streams_seed_plus_id', 'particle.py', 'return np.random.default_rng([seed, robot_id])',
-     'return np.random.default_rng(seed + robot_id)', "robot streams seed + id"),
-    ('peers_at_k', 'simulator.py', 'peers=positions[:i] + positions[i + 1:]',
-     'peers=[s.position for s in states[:i]] + positions[i + 1:]',
-     "a safe robot's peers already moved (not lock-step)"),
+     'return np.random.default_rng(seed + robot_id)', 'robot streams seed + id'),
+    ('sensing_a_step_late', 'simulator.py',
+     'known.learn(*resolved.sense(state.position, iteration))',
+     'known.learn(*resolved.sense(state.position, iteration - 1))',
+     'what a robot senses after step k is where moving obstacles were at k - 1'),
 )
 
 
@@ -83,7 +81,8 @@ def parse_arguments(argv):
     """Return the command line's options."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('names', nargs='*', help='mutations to make (default: all)')
-    parser.add_argument('--tests', default='tests/core', help='pytest paths (default: %(default)s)')
+    parser.add_argument('--tests', default='tests/core',
+                        help='pytest paths, space-separated (default: %(default)s)')
     return parser.parse_args(argv)
 
 

@@ -285,10 +285,10 @@ def test_a_simulated_runs_violations_equal_the_brute_force(seed, swarm, count, m
     profile, robots = swarm
     movers = tuple(MovingObstacle(Rectangle(i, x, y, x + w, y + h), (vx, vy))
                    for i, (x, y, w, h, vx, vy) in enumerate(moving))
-    scenario = Scenario(seed=seed, robots=robots, random_obstacles=(count, 2.0, 2.0),
-                        moving_obstacles=movers, max_iterations=40).with_profile(profile)
     try:
-        resolved = resolve(scenario)
+        resolved = resolve(Scenario(
+            seed=seed, robots=robots, random_obstacles=(count, 2.0, 2.0),
+            moving_obstacles=movers, max_iterations=40).with_profile(profile))
     except ScenarioError:
         return   # no room for that many obstacles, or a mover on the target: nothing to run
     record = simulate(resolved)

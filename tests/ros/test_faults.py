@@ -53,6 +53,7 @@ def test_killed_robot_is_dropped_and_the_rest_finish(swarm):
     s.wait_exit(['coordinator', 'robot_0', 'robot_1', 'robot_2'], 10.0)
 
 
+@pytest.mark.node_log_errors(r'sensing failed', r'FAILED at iteration \d+: every robot was lost')
 def test_killed_world_fails_the_run_with_the_sensing_error(swarm):
     # Three asks of a quarter of the step deadline each, timed by a 0.1 s watchdog, end
     # just before the deadline; a 4 s deadline leaves the robots' reports room to arrive
@@ -66,6 +67,7 @@ def test_killed_world_fails_the_run_with_the_sensing_error(swarm):
     s.wait_exit(['coordinator', 'robot_0', 'robot_1', 'robot_2'], 10.0)
 
 
+@pytest.mark.node_log_errors(r'no new status from the coordinator for 7 s')
 def test_killed_coordinator_makes_robots_give_up_cleanly(swarm):
     s = swarm()
     s.start_and_kill('coordinator', at_iteration=3)
@@ -87,6 +89,8 @@ def test_late_robot_joins_within_the_startup_deadline(swarm):
     assert s.monitor.final.active_robots.tolist() == [0, 1, 2] and not s.monitor.lost
 
 
+@pytest.mark.node_log_errors(r'FAILED at iteration 0: startup timeout',
+                             r'refused: no swarm to join')
 def test_robot_after_the_startup_deadline_is_refused(swarm):
     s = swarm(Scenario(robots=3, seed=1), deadlines=Deadlines(startup_s=2.0, step_s=3.0))
     s.start('world', 'coordinator', 'robot_0', 'robot_1')
@@ -102,6 +106,8 @@ def test_robot_after_the_startup_deadline_is_refused(swarm):
     assert 'refused: no swarm to join' in s.log('robot_2')
 
 
+@pytest.mark.node_log_errors(r'dropped from the swarm at iteration',
+                             r'FAILED at iteration \d+: every robot was lost')
 def test_lost_broadcasts_end_the_run_with_what_was_lost(swarm):
     s = swarm(Scenario(robots=4, seed=1, max_iterations=60),
               robot_parameters={'fault_broadcast_loss': 0.05})

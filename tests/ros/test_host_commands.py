@@ -110,20 +110,23 @@ def test_per_host_commands_run_the_swarm_equal_to_headless(ros_context, hosts):
     assert 'ros2 run swarm_route_coordinator coordinator' in hosts.log('coordinator')
 
 
+@pytest.mark.node_log_errors(r'refused: scenario digest [0-9a-f]+ differs from the')
 def test_a_robot_of_another_seed_is_refused_with_the_reason(hosts):
-    common = ['--robots', '1', '--startup-timeout', '4', '--step-deadline', '1']
+    # The startup timeout is far beyond the run: the coordinator ends on the robot's fault
+    # report, not on a clock (a 4 s timeout once ended the run before the report came).
+    common = ['--robots', '1', '--startup-timeout', '60', '--step-deadline', '1']
     hosts.start('world', host_command('world', *common, '--seed', '1'))
     hosts.start('coordinator', host_command('coordinator', *common, '--seed', '1'))
     hosts.start('robot_0', host_command('robot', '--id', '0', *common, '--seed', '2'))
     assert hosts.wait('coordinator', 60.0) != 0
     log = hosts.log('coordinator')
-    assert 'FAILED' in log and 'startup timeout: robots [0] sent no initial state' in log, log
     # The robot sees that its scenario is not the coordinator's, says so on /swarm/faults
-    # and stops; the coordinator's reason names it. (If its initial state went out first,
-    # the coordinator refused it: not at robot 0's start.)
+    # and stops; the coordinator fails at once with its reason. (Had its initial state gone
+    # out first, the coordinator would have refused it: not at robot 0's start.)
+    assert 'FAILED at iteration 0: robot 0 gave up before the start: refused: scenario ' \
+        'digest' in log and 'differs from the' in log, log
     assert hosts.wait('robot_0', 30.0) == 1
     assert 'refused: scenario digest' in hosts.log('robot_0')
-    assert 'robot 0: refused: scenario digest' in log and 'differs from the' in log, log
 
 
 def test_the_discovery_server_command_names_the_variable_to_set():

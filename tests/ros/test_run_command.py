@@ -169,6 +169,7 @@ def test_ros2_run_layout_installs_one_executable_per_node():
         assert path.is_file() and os.access(path, os.X_OK), path
 
 
+@pytest.mark.node_log_errors(r'parameter drift_angle_deg: Invalid parameter value \(200\.0\)')
 def test_node_with_bad_parameters_exits_2_with_one_reason(ros_domain_id):
     from ament_index_python.packages import get_package_prefix
     robot = Path(get_package_prefix('swarm_route_robot')) / 'lib/swarm_route_robot/robot'

@@ -259,6 +259,7 @@ def test_runtime_parameter_change_is_refused(ros_context):
         robot.destroy_node()
 
 
+@pytest.mark.node_log_errors(r'robot 3: sensing failed at iteration 0: another robot uses id 3')
 def test_robot_id_clash_is_detected(ros_context):
     scenario = parse_scenario('robots: 4')
     world = WorldNode(context=ros_context, parameter_overrides=[

@@ -121,6 +121,11 @@ class CoordinatorNode(Node):
         if self.phase == SwarmStatus.PHASE_RUNNING:
             self._drop([msg.robot_id], f'robot {msg.robot_id} gave up at iteration '
                                        f'{msg.iteration}: {msg.reason}')
+        elif self.phase == SwarmStatus.PHASE_WAITING and msg.robot_id not in self._pending:
+            # It stopped before its initial state: the swarm can no longer gather, and
+            # waiting out the startup timeout would only risk losing the reason.
+            self._finish(SwarmStatus.PHASE_FAILED, f'robot {msg.robot_id} gave up before the '
+                                                   f'start: {msg.reason}')
 
     def deadline_callback(self):
         """Fail a swarm that never gathers; drop robots that miss the step deadline."""
@@ -181,17 +186,20 @@ class CoordinatorNode(Node):
                 True, self.iteration, self.max_iterations))
         elif self.iteration >= self.max_iterations:
             self._finish(SwarmStatus.PHASE_FAILED, prefix + completion_reason(
-                False, self.iteration, self.max_iterations))
+                False, self.iteration, self.max_iterations), fault=False)
         else:
             self.phase = SwarmStatus.PHASE_RUNNING
             self.iteration += 1
             self._publish('; '.join(notes))
 
-    def _finish(self, phase: int, reason: str):
+    def _finish(self, phase: int, reason: str, fault: bool = True):
+        # Running out of iterations is an outcome (a warning); a swarm that never gathered
+        # or lost every robot is a fault (an error).
         self.phase = phase
         self._publish(reason)
         complete = phase == SwarmStatus.PHASE_COMPLETE
-        log = self.get_logger().info if complete else self.get_logger().error
+        log = self.get_logger().info if complete else (
+            self.get_logger().error if fault else self.get_logger().warning)
         log(f'{"COMPLETE" if complete else "FAILED"} at iteration {self.iteration}: {reason}')
         if sum(self.refused.counts.values()):
             self.get_logger().warning(f'refused broadcasts by reason: {self.refused.counts}')

@@ -30,12 +30,12 @@ from swarm_route_core.cli import (add_simulate_arguments, dispatch, EXIT_INTERRU
                                   EXIT_NOT_COMPLETE, exit_status, make_folder, Parser,
                                   report as core_report, scenario_from_arguments, UsageError)
 from swarm_route_core.scenario import resolve
+from swarm_route_util.signals import interrupt_on_sigterm
 
 from .bench import add_bench_parser
 from .experiments import add_experiments_parser
 from .hosts import add_host_parsers
 from .options import add_ros_arguments
-from .signals import interrupt_on_sigterm
 
 
 def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:

@@ -38,17 +38,21 @@ from swarm_route_core.result import RunRecord
 from swarm_route_core.scenario import ResolvedScenario
 from swarm_route_robot.robot_node import SENSE_RETRIES
 from swarm_route_util.interfaces import robot_namespace
-from swarm_route_util.node_main import create_executor
+from swarm_route_util.node_main import create_executor, FLUSH_TIMEOUT_S
 from swarm_route_util.parameters import ParameterError
+from swarm_route_util.signals import DeferredInterrupt
 
 from .monitor import RunMonitor
 from .run_log import broadcast_check_for
-from .signals import DeferredInterrupt
 
 # After the outcome, how long the monitor may wait for the last broadcasts [s].
 FINAL_GRACE_S = 2.0
-# Ctrl-C, then SIGTERM, then SIGKILL: each gets this long to end a child [s].
+# SIGTERM, then SIGKILL: each gets this long to end a child [s].
 STOP_GRACE_S = 2.0
+# After the outcome, how long the robots and the coordinator may take to exit by themselves
+# (they hear the final status, then wait up to node_main.FLUSH_TIMEOUT_S for their last
+# messages to be acknowledged) before they are stopped like the world [s].
+OWN_EXIT_GRACE_S = FLUSH_TIMEOUT_S + 1.0
 
 
 class LaunchError(RuntimeError):
@@ -74,6 +78,7 @@ class NodeSpec:
     parameters: Dict[str, Any]
     namespace: Optional[str] = None
     essential: bool = True   # the run cannot go on without it
+    ends_with_run: bool = True   # exits by itself once the run is COMPLETE or FAILED
 
     def command(self) -> List[str]:
         """Return the command line ``ros2 run`` would execute for this node."""
@@ -133,7 +138,7 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
     nodes = [
         NodeSpec('swarm_route_world', 'world', 'world', {
             'scenario_file': os.path.abspath(scenario_file) if scenario_file else '',
-            'seed': s.seed, 'robots': s.robots}),
+            'seed': s.seed, 'robots': s.robots}, ends_with_run=False),
         NodeSpec('swarm_route_coordinator', 'coordinator', 'coordinator', {
             **rules, 'max_iterations': s.max_iterations,
             'robot_starts': [float(v) for start in resolved.starts for v in start],
@@ -191,8 +196,14 @@ def start_processes(nodes: List[NodeSpec], log_dir: str) -> List[Child]:
 
 
 def stop_processes(children: List[Child]) -> None:
-    """Stop every child still running: SIGINT, then SIGTERM, then SIGKILL."""
-    for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
+    """
+    Stop every child still running: SIGTERM, then SIGKILL.
+
+    A node handles SIGTERM like Ctrl-C (``node_main.run_node``); one still starting, before
+    its handlers are installed, just ends, where SIGINT would raise KeyboardInterrupt in the
+    middle of its imports and print a traceback.
+    """
+    for sig in (signal.SIGTERM, signal.SIGKILL):
         alive = [c for c in children if c.process.poll() is None]
         if not alive:
             return
@@ -257,8 +268,8 @@ def start_discovery_server(log_dir: str) -> Child:
             _die_with_parent(server_command('127.0.0.1', port)), stdin=subprocess.DEVNULL,
             stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     os.environ['ROS_DISCOVERY_SERVER'] = server_variable('127.0.0.1', port)
-    return Child(NodeSpec('fastdds', 'fast-discovery-server', 'discovery_server', {}),
-                 process, log_path)
+    return Child(NodeSpec('fastdds', 'fast-discovery-server', 'discovery_server', {},
+                          ends_with_run=False), process, log_path)
 
 
 def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bool,
@@ -326,6 +337,7 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
         record.timing = monitor.timing(began)
         if recorder is not None:
             _await_final_drawing(executor, recorder, record, monitor.final_active_robots)
+        _await_own_exits(children, executor, interrupt)
         interrupt.check()
         return record
     except KeyboardInterrupt:
@@ -362,6 +374,20 @@ def _await_final_drawing(executor, recorder, record: RunRecord, active: List[int
     deadline = time.monotonic() + FINAL_GRACE_S
     while not recorder.holds_final_drawing(routes) and time.monotonic() < deadline:
         executor.spin_once(timeout_sec=0.05)
+
+
+def _await_own_exits(children: List[Child], executor, interrupt: DeferredInterrupt) -> None:
+    """
+    Spin until every child that ends with the run has exited by itself (bounded).
+
+    Signalled at once, a robot could be stopped before the final status reached it, or the
+    coordinator while its last status is still being delivered.
+    """
+    deadline = time.monotonic() + OWN_EXIT_GRACE_S
+    while (any(c.spec.ends_with_run and c.process.poll() is None for c in children)
+           and time.monotonic() < deadline):
+        executor.spin_once(timeout_sec=0.05)
+        interrupt.check()
 
 
 def _check_children(children: List[Child], executor, monitor: RunMonitor) -> None:

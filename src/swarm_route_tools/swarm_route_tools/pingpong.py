@@ -149,7 +149,7 @@ def measure_rtt(rounds: int, across_processes: bool, domain_id: int,
 
 def pong_main() -> int:
     """Answer pings until terminated (the child of a cross-process ping-pong)."""
-    from .signals import interrupt_on_sigterm
+    from swarm_route_util.signals import interrupt_on_sigterm
     interrupt_on_sigterm()
     rclpy.init()
     executor = create_executor()

@@ -17,13 +17,18 @@ The ``main()`` shared by the swarm's node executables.
 
 Spins a node until it reports ``finished`` (robots and the coordinator end with the run; the
 world runs until shutdown), turns bad parameters into one error line and exit status 2,
-and shuts down cleanly on Ctrl-C or SIGTERM.
+and shuts down cleanly on Ctrl-C or SIGTERM: the signal only sets a flag that the spin loop
+reads between two ``spin_once`` calls, never an exception raised inside a callback or a
+context shut down under one, and the node's timers, subscriptions, services and clients are
+gone before its context is.
 
 Every node of the swarm spins on :func:`create_executor`'s executor, in its own process or
 all together in one.
 """
 
 import os
+import signal
+import time
 from typing import Callable, List, Optional
 
 import rclpy
@@ -31,11 +36,18 @@ from rclpy.duration import Duration
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.logging import get_logger
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 
 from .parameters import ParameterError
+from .signals import DeferredInterrupt
 
 EXIT_BAD_PARAMETERS = 2
-FLUSH_TIMEOUT = Duration(seconds=2.0)
+# How long a finished node waits for its last messages to be acknowledged [s], and how
+# often it looks whether a stop signal came meanwhile [s].
+FLUSH_TIMEOUT_S = 2.0
+FLUSH_POLL = Duration(seconds=0.1)
+# The longest a spin_once blocks, so a stop signal is acted on within this [s].
+SPIN_PERIOD_S = 0.1
 
 # Which executor the nodes spin on: 'events' (rclpy.experimental.EventsExecutor, the
 # default) or 'single' (rclpy's SingleThreadedExecutor), e.g. to compare the two.
@@ -72,29 +84,66 @@ def run_node(factory: Callable[[], Node], name: str,
     """
     Create the node with ``factory`` and spin it; return the process exit status.
 
-    rclpy's own handlers turn SIGINT and SIGTERM into a shutdown of the context, which ends
-    the loop cleanly (no KeyboardInterrupt raised in the middle of a C++ call).
+    The node's own exit code once it is finished (0 if it has none), 0 when Ctrl-C or
+    SIGTERM stopped it first, :data:`EXIT_BAD_PARAMETERS` for a refused parameter. rclpy's
+    signal handlers are not installed: they would raise KeyboardInterrupt wherever Python
+    happens to be (inside a callback, or inside ``destroy_node``) and shut the context down
+    from another thread while a callback still publishes or logs.
     """
-    rclpy.init(args=args)
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    interrupt = DeferredInterrupt().arm()
     node = None
     executor = create_executor()
     try:
         node = factory()
         executor.add_node(node)
-        while rclpy.ok() and not getattr(node, 'finished', False):
-            executor.spin_once(timeout_sec=0.25)
-        # The last messages (a final status, a final state) must reach the others before
-        # this process takes its writers away.
-        for publisher in node.publishers:
-            publisher.wait_for_all_acked(FLUSH_TIMEOUT)
-        return getattr(node, 'exit_code', 0)
+        while (interrupt.signal is None and rclpy.ok()
+               and not getattr(node, 'finished', False)):
+            executor.spin_once(timeout_sec=SPIN_PERIOD_S)
+        executor.remove_node(node)
+        stop_callbacks(node)
+        if interrupt.signal is not None:
+            node.get_logger().info(f'stopping on {signal.Signals(interrupt.signal).name}')
+        if getattr(node, 'finished', False):
+            # The last messages (a final status, a final state) must reach the others before
+            # this process takes its writers away; a stop signal cuts the wait short.
+            flush(node, interrupt)
+            return getattr(node, 'exit_code', 0)
+        return 0
     except ParameterError as error:
         get_logger(name).error(str(error))
         return EXIT_BAD_PARAMETERS
-    except (KeyboardInterrupt, ExternalShutdownException):
+    except ExternalShutdownException:
         return 0
     finally:
         executor.shutdown()
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+        interrupt.disarm()
+
+
+def stop_callbacks(node: Node) -> None:
+    """Destroy the node's timers, subscriptions, services and clients: no callback is left."""
+    for timer in list(node.timers):
+        node.destroy_timer(timer)
+    for subscription in list(node.subscriptions):
+        node.destroy_subscription(subscription)
+    for service in list(node.services):
+        node.destroy_service(service)
+    for client in list(node.clients):
+        node.destroy_client(client)
+
+
+def flush(node: Node, interrupt: DeferredInterrupt) -> None:
+    """
+    Wait until every reader acknowledged the node's messages, a timeout, or a signal.
+
+    A robot's last state may have reached the coordinator but not yet a monitor or a
+    recorder: the writer must outlive the delivery (a reliable sample lost on the way is
+    sent again only by a writer that is still there).
+    """
+    deadline = time.monotonic() + FLUSH_TIMEOUT_S
+    pending = list(node.publishers)
+    while pending and interrupt.signal is None and time.monotonic() < deadline:
+        pending = [p for p in pending if not p.wait_for_all_acked(FLUSH_POLL)]

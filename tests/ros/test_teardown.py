@@ -1,0 +1,98 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Every node process ends cleanly: COMPLETE, FAILED, Ctrl-C and SIGTERM.
+
+Each test checks the exit statuses of the node processes themselves; the post-shutdown
+check of ``conftest.py`` then finds no FATAL, ERROR or traceback in any of their logs.
+"""
+
+import signal
+
+import pytest
+from swarm_harness import SwarmProcesses
+from swarm_route_coordinator.coordinator_node import EXIT_FAILED
+from swarm_route_core.scenario import resolve, Scenario
+from swarm_route_msgs.msg import SwarmStatus
+
+pytestmark = pytest.mark.ros
+
+ROBOTS = ['robot_0', 'robot_1', 'robot_2']
+# The run's own nodes exit by themselves within this of the outcome: the final status
+# reaches them, then each waits at most 2 s for its last messages to be acknowledged [s].
+OWN_EXIT_S = 20.0
+
+
+@pytest.fixture
+def swarm(ros_context, tmp_path):
+    made = []
+
+    def make(scenario):
+        made.append(SwarmProcesses(ros_context, resolve(scenario), tmp_path))
+        return made[-1]
+    yield make
+    for swarm in made:
+        swarm.close()
+
+
+def _stop(swarm, label, sig):
+    swarm.kill(label, sig)
+    swarm.wait_exit([label], 10.0)
+    assert f'stopping on {sig.name}' in swarm.log(label)
+    return swarm.children[label].process.returncode
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
+def test_a_complete_run_ends_every_node_with_status_0(swarm, sig):
+    s = swarm(Scenario(robots=3, seed=2, max_iterations=150))   # COMPLETE headless
+    s.start()
+    s.spin_until(lambda: s.monitor.finished, 60.0, 'the end of the run')
+    assert s.monitor.final.phase == SwarmStatus.PHASE_COMPLETE
+    s.wait_exit(['coordinator'] + ROBOTS, OWN_EXIT_S)
+    assert [s.children[label].process.returncode for label in ['coordinator'] + ROBOTS] == [
+        0, 0, 0, 0]
+    for robot in ROBOTS:
+        assert 'run COMPLETE at iteration' in s.log(robot)
+    # The world runs until it is stopped.
+    assert _stop(s, 'world', sig) == 0
+
+
+def test_a_failed_run_ends_the_coordinator_with_status_1_and_the_robots_with_0(swarm):
+    s = swarm(Scenario(robots=3, seed=4, max_iterations=5))   # not complete in 5 steps
+    s.start()
+    s.spin_until(lambda: s.monitor.finished, 60.0, 'the end of the run')
+    assert s.monitor.final.phase == SwarmStatus.PHASE_FAILED
+    s.wait_exit(['coordinator'] + ROBOTS, OWN_EXIT_S)
+    assert s.children['coordinator'].process.returncode == EXIT_FAILED
+    assert [s.children[robot].process.returncode for robot in ROBOTS] == [0, 0, 0]
+    # Out of iterations is an outcome, logged as a warning, not an error.
+    assert '[WARN]' in s.log('coordinator') and 'FAILED at iteration 5' in s.log('coordinator')
+    assert _stop(s, 'world', signal.SIGINT) == 0
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
+def test_a_stop_signal_mid_run_ends_every_node_with_status_0(swarm, sig):
+    # As Ctrl-C in a terminal does: every node gets the signal at once, in the middle of
+    # its callbacks and of its peers' messages.
+    s = swarm(Scenario(robots=3, seed=4))   # not complete within 500 iterations
+    s.start()
+    s.spin_until(lambda: s.iteration() >= 5, 60.0, 'iteration 5')
+    labels = ['world', 'coordinator'] + ROBOTS
+    for label in labels:
+        s.kill(label, sig)
+    s.wait_exit(labels, 10.0)
+    for label in labels:
+        assert s.children[label].process.returncode == 0, s.log(label)
+        assert f'stopping on {sig.name}' in s.log(label)
