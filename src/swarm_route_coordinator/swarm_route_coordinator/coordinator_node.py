@@ -194,6 +194,11 @@ class CoordinatorNode(Node):
         elif self.phase == SwarmStatus.PHASE_IDLE:
             self.active = [r for r in self.active if r != msg.robot_id]
             self._publish(f'robot {msg.robot_id} gave up while idle: {msg.reason}')
+        elif self.phase == SwarmStatus.PHASE_WAITING and msg.robot_id not in self._pending:
+            # It stopped before its initial state: the swarm can no longer gather, and
+            # waiting out the startup timeout would only risk losing the reason.
+            self._finish(SwarmStatus.PHASE_FAILED, f'robot {msg.robot_id} gave up before the '
+                                                   f'start: {msg.reason}')
 
     def deadline_callback(self):
         """Fail a swarm that never gathers; drop robots that miss the step deadline."""
@@ -398,7 +403,7 @@ class CoordinatorNode(Node):
             # The run's end: robots exit with it, as without serve (``run`` serves one goal).
             self.serving = False
             self._finish(SwarmStatus.PHASE_COMPLETE if complete else SwarmStatus.PHASE_FAILED,
-                         reason)
+                         reason, fault=outcome == Result.OUTCOME_FAILED)
             goal.done.set_result(result)
             return
         if outcome != Result.OUTCOME_CANCELED:
@@ -419,12 +424,20 @@ class CoordinatorNode(Node):
             self.phase = SwarmStatus.PHASE_IDLE
             self._publish(f'{goal.describe()} ended: {reason}; waiting for a goal')
 
-    def _finish(self, phase: int, reason: str):
+    def _finish(self, phase: int, reason: str, fault: bool = True):
+        # Running out of iterations is an outcome (a warning); a swarm that never gathered
+        # or lost every robot is a fault (an error).
         self.phase = phase
         self._publish(reason)
         complete = phase == SwarmStatus.PHASE_COMPLETE
-        log = self.get_logger().info if complete else self.get_logger().error
-        log(f'{"COMPLETE" if complete else "FAILED"} at iteration {self.iteration}: {reason}')
+        line = f'{"COMPLETE" if complete else "FAILED"} at iteration {self.iteration}: {reason}'
+        # One call site per severity: rclpy refuses to change a call site's severity.
+        if complete:
+            self.get_logger().info(line)
+        elif fault:
+            self.get_logger().error(line)
+        else:
+            self.get_logger().warning(line)
         if sum(self.refused.counts.values()):
             self.get_logger().warning(f'refused broadcasts by reason: {self.refused.counts}')
         self.finished = True

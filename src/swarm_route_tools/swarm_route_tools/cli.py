@@ -31,12 +31,12 @@ from swarm_route_core.cli import (add_scenario_options, add_simulate_arguments, 
                                   Parser, ranged, report as core_report, scenario_from_arguments,
                                   UsageError)
 from swarm_route_core.scenario import resolve
+from swarm_route_util.signals import interrupt_on_sigterm
 
 from .bench import add_bench_parser
 from .experiments import add_experiments_parser
 from .hosts import add_host_parsers
 from .options import add_ros_arguments
-from .signals import interrupt_on_sigterm
 from .soak import add_soak_parser
 
 

@@ -36,7 +36,7 @@ from swarm_route_util.interfaces import NAVIGATE_ACTION
 from swarm_route_util.node_main import create_executor
 from tqdm import tqdm
 
-from .signals import DeferredInterrupt
+from swarm_route_util.signals import DeferredInterrupt
 
 EXIT_COMPLETE, EXIT_NOT_COMPLETE, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
