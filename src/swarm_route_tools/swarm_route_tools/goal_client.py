@@ -34,9 +34,8 @@ from rclpy.signals import SignalHandlerOptions
 from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_util.interfaces import NAVIGATE_ACTION
 from swarm_route_util.node_main import create_executor
-from tqdm import tqdm
-
 from swarm_route_util.signals import DeferredInterrupt
+from tqdm import tqdm
 
 EXIT_COMPLETE, EXIT_NOT_COMPLETE, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
