@@ -36,7 +36,7 @@ from swarm_route_util.signals import interrupt_on_sigterm
 from .bench import add_bench_parser
 from .experiments import add_experiments_parser
 from .hosts import add_host_parsers
-from .options import add_ros_arguments
+from .options import add_discovery_server_option, add_ros_arguments
 from .soak import add_soak_parser
 
 
@@ -197,17 +197,14 @@ def build_parser() -> argparse.ArgumentParser:
     add_ros_arguments(run)
     run.add_argument('--record', metavar='DIR',
                      help='record every swarm topic into a new rosbag2 bag (MCAP) in DIR')
-    run.add_argument('--discovery-server', action='store_true',
-                     help='start a Fast DDS discovery server and point every node at it '
-                          '(ROS_DISCOVERY_SERVER) instead of multicast discovery')
+    add_discovery_server_option(run)
     run.set_defaults(handler=run_command)
     serve = commands.add_parser(
         'serve', help='start the swarm and keep it up, serving goals on /swarm/navigate, '
                       'until Ctrl-C')
     add_scenario_options(serve)
     add_ros_arguments(serve)
-    serve.add_argument('--discovery-server', action='store_true',
-                       help='start a Fast DDS discovery server and point every node at it')
+    add_discovery_server_option(serve)
     serve.set_defaults(handler=serve_command)
     goto = commands.add_parser(
         'goto', help='send the serving swarm to X Y; show the progress, print the result',

@@ -34,3 +34,10 @@ def add_deadline_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--step-deadline', metavar='SEC', default=5.0,
                         type=ranged(float, 0.01, what='a number of seconds'),
                         help='drop a robot whose step takes longer (default 5)')
+
+
+def add_discovery_server_option(parser: argparse.ArgumentParser) -> None:
+    """Add ``--discovery-server`` of the commands that start the whole swarm (run, serve)."""
+    parser.add_argument('--discovery-server', action='store_true',
+                        help='start a Fast DDS discovery server and point every node at it '
+                             '(ROS_DISCOVERY_SERVER) instead of multicast discovery')
