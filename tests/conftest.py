@@ -19,14 +19,14 @@ import os
 
 import pytest
 
-# Domain ids handed out to tests, one per test and never reused within a session, so no two
-# tests (nor a lingering participant of an earlier test) ever share a DDS domain. Ids 0..101
-# are the ones valid on every host; set SWARM_ROUTE_TEST_DOMAIN_BASE to shift the range when
-# two test sessions run on one machine at once. An id whose ports some process on this host
-# holds (another session's test, a run of ./swarm-route) is skipped as well.
+# Domain ids handed out to tests, one per test, in turn from SWARM_ROUTE_TEST_DOMAIN_BASE up to
+# 101 (ids 0..101 are the ones valid on every host), so that no two tests share a DDS domain.
+# An id whose ports some process on this host holds (a lingering participant of an earlier
+# test, another session's test, a run of ./swarm-route) is skipped; so once the range is used
+# up, it starts again from its base: the suite needs more ids than the range holds.
 _DOMAIN_BASE = int(os.environ.get('SWARM_ROUTE_TEST_DOMAIN_BASE', '30'))
 _DOMAIN_LIMIT = 101
-_domain_ids = itertools.count(_DOMAIN_BASE)
+_domain_ids = itertools.cycle(range(_DOMAIN_BASE, _DOMAIN_LIMIT + 1))
 # RTPS's well-known ports: domain d's participants bind UDP ports in
 # [PORT_BASE + DOMAIN_GAIN d, PORT_BASE + DOMAIN_GAIN (d + 1)).
 _PORT_BASE, _DOMAIN_GAIN = 7400, 250
@@ -54,12 +54,12 @@ def _in_use(domain_id, ports):
 def ros_domain_id(monkeypatch):
     """Return a domain id no other test uses; discovery stays on this host."""
     ports = _bound_udp_ports()
-    domain_id = next(_domain_ids)
-    while domain_id <= _DOMAIN_LIMIT and _in_use(domain_id, ports):
-        domain_id = next(_domain_ids)
-    if domain_id > _DOMAIN_LIMIT:
-        pytest.fail(f'ran out of ROS domain ids (>{_DOMAIN_LIMIT}, those in use on this host '
-                    f'skipped); lower SWARM_ROUTE_TEST_DOMAIN_BASE={_DOMAIN_BASE}')
+    free = (d for d in itertools.islice(_domain_ids, max(0, _DOMAIN_LIMIT + 1 - _DOMAIN_BASE))
+            if not _in_use(d, ports))
+    domain_id = next(free, None)
+    if domain_id is None:
+        pytest.fail(f'every ROS domain id {_DOMAIN_BASE}..{_DOMAIN_LIMIT} is in use on this '
+                    f'host; set SWARM_ROUTE_TEST_DOMAIN_BASE lower (now {_DOMAIN_BASE})')
     # Subprocesses inherit both; the parent passes domain_id to rclpy.init explicitly.
     monkeypatch.setenv('ROS_DOMAIN_ID', str(domain_id))
     monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')

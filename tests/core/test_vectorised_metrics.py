@@ -16,7 +16,7 @@
 
 import math
 
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 import numpy as np
 from swarm_route_core.cells import project_into_cell, violated
 from swarm_route_core.geometry import Rectangle, World
@@ -57,6 +57,8 @@ def _pairwise(routes):
 @settings(max_examples=200, deadline=None)
 @given(st.lists(st.lists(st.tuples(st.floats(0, 20), st.floats(0, 20)), max_size=6),
                 min_size=1, max_size=7))
+# Found by hypothesis: a gap whose square underflows ties at 0 with the point itself.
+@example([[(0.0, 0.0)], [(0.0, 2.936979386394897e-213)]])
 def test_min_robot_distance_equals_the_pairwise_loop(routes):
     assert min_robot_distance(routes) == _pairwise(routes)
 

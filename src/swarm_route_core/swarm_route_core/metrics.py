@@ -130,7 +130,11 @@ def min_robot_distance(routes: Sequence[Sequence[Point]]) -> float:
     apart = 4.0 * span + 1.0
     tree = cKDTree(np.column_stack([points, iteration * apart]))
     gaps, nearest = tree.query(np.column_stack([points, iteration * apart]), k=2)
-    gaps, nearest = gaps[:, 1], nearest[:, 1]
+    # At a tie of gap 0 (coincident points, or a gap whose square underflows) the query may
+    # list a point itself second: the other point is then the first.
+    own = np.arange(len(points))
+    nearest = np.where(nearest[:, 1] == own, nearest[:, 0], nearest[:, 1])
+    gaps = gaps[:, 1]
     same = gaps < apart
     least = gaps[same].min()
     best = math.inf
