@@ -106,7 +106,9 @@ def test_robot_after_the_startup_deadline_is_refused(swarm):
     assert 'refused: no swarm to join' in s.log('robot_2')
 
 
-@pytest.mark.node_log_errors(r'dropped from the swarm at iteration',
+# A robot whose broadcast is lost is dropped: it hears so, or (the status having moved on
+# before it looks) finds it fell behind; either is the loss this test injects.
+@pytest.mark.node_log_errors(r'dropped from the swarm at iteration', r'fell behind the swarm',
                              r'FAILED at iteration \d+: every robot was lost')
 def test_lost_broadcasts_end_the_run_with_what_was_lost(swarm):
     s = swarm(Scenario(robots=4, seed=1, max_iterations=60),
