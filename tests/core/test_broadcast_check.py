@@ -163,6 +163,19 @@ def test_a_wrong_start_is_refused():
                        )[0] == bc.BAD_START
 
 
+def test_a_wrong_start_heard_after_the_genuine_one_is_still_a_wrong_start():
+    scenario = Scenario(seed=1)
+    check = checker(scenario, resolve(scenario).starts)
+    first = next(genuine_broadcasts(scenario))
+    assert check.check(first)[0] is None
+    moved = (first.state.position[0] + 0.01, first.state.position[1])
+    forged = forge(first, position=moved, personal_best=moved,
+                   fitness=math.dist(moved, scenario.target),
+                   personal_best_fitness=math.dist(moved, scenario.target))
+    assert check.check(forged) == (bc.BAD_START, [])
+    assert check.check(first) == (bc.REPEAT, [])   # the genuine start stays recorded
+
+
 def test_a_drift_is_credible_only_around_a_known_corner():
     scenario = Scenario(seed=1)
     resolved = resolve(scenario)

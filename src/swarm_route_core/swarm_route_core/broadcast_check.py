@@ -188,6 +188,10 @@ class BroadcastCheck:
             return OBSTACLE_CONFLICT, []
         if not self._close(s.fitness, distance(s.position, self.target)):
             return FITNESS_MISMATCH, []
+        if s.iteration == 0 and self._check_start(s) is not None:
+            # Judged before the sequence: a false start is a false start whether it is heard
+            # before the genuine one or after it (discovery decides which comes first).
+            return BAD_START, []
         history = self._history.get(s.robot_id)
         expected = 0 if history is None else history.last.iteration + 1
         if history is not None and s.iteration == history.last.iteration:
@@ -195,8 +199,7 @@ class BroadcastCheck:
             return (REPEAT if same else DUPLICATE), []
         if s.iteration != expected:
             return (DUPLICATE if s.iteration < expected else OUT_OF_SEQUENCE), []
-        reason = (self._check_start(s) if history is None
-                  else self._check_move(history.last, s))
+        reason = None if history is None else self._check_move(history.last, s)
         if reason is None:
             reason = self._check_personal_best(history, s)
         if reason is not None:
