@@ -39,7 +39,7 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .detour import detour_waypoint, towards
+from .detour import detour_waypoints, towards
 from .geometry import first_containing, Point, Rectangle, World
 
 # A half-plane ``a_x x + a_y y <= b`` with ``(a_x, a_y)`` a unit normal.
@@ -60,8 +60,7 @@ PRIORITY_SCALE = 0.25
 
 
 def separation_constraints(position: Point, peers: Sequence[Point], radius: float,
-                           reach: float, target: Point,
-                           shifts: Sequence[float] = ()) -> List[HalfPlane]:
+                           reach: float, target: Point) -> List[HalfPlane]:
     """
     Return the buffered Voronoi cell of a robot at ``position`` as half-planes.
 
@@ -72,8 +71,9 @@ def separation_constraints(position: Point, peers: Sequence[Point], radius: floa
     (weight ``(1 + tanh(delta / PRIORITY_SCALE)) / 2`` for a distance difference ``delta``),
     because the last robot to arrive decides when the swarm completes; a share beyond
     ``reach`` (the longest move) goes to the other robot. Both robots compute the same split
-    from the same iteration-``k - 1`` positions; ``shifts[i]`` moves the line towards peer
-    ``i`` (:func:`shifted_cell`). A peer whose share for this robot is ``reach`` or more
+    from the same iteration-``k - 1`` positions (:func:`shifted_cell` moves the lines along
+    with robots heading the same way; :class:`_Splits` is this split for a whole swarm's
+    pairs at once). A peer whose share for this robot is ``reach`` or more
     cannot bind and gives no half-plane; a peer already closer than ``2 radius`` (never,
     while the rule holds) only forbids getting closer; a peer at the very same position is
     ignored.
@@ -85,8 +85,6 @@ def separation_constraints(position: Point, peers: Sequence[Point], radius: floa
         if split is None:
             continue
         nx, ny, share, _ = split
-        if shifts:
-            share += shifts[index]
         if share < reach:
             planes.append((nx, ny, nx * position[0] + ny * position[1] + share))
     return planes
@@ -160,56 +158,79 @@ def _split(position: Point, peer: Point, buffer: float, reach: float,
     return nx, ny, share, rest
 
 
-def nominal_move(position: Point, target: Point, reach: float,
-                 obstacles: Sequence[Rectangle] = (), world: Optional[World] = None,
-                 margin: float = 0.0) -> Point:
-    """Return the move along the shortest known route towards ``target``, at most ``reach``."""
-    return _nominal_move(position, target, reach, tuple(obstacles), world, margin)
+def nominal_moves(positions: Sequence[Point], target: Point, reach: float,
+                  obstacles: Sequence[Rectangle] = (), world: Optional[World] = None,
+                  margin: float = 0.0) -> List[Point]:
+    """
+    Return each robot's move along the shortest known route towards ``target``, at most ``reach``.
 
-
-@functools.lru_cache(maxsize=4096)
-def _nominal_move(position: Point, target: Point, reach: float,
-                  obstacles: Tuple[Rectangle, ...], world: Optional[World],
-                  margin: float) -> Point:
-    # A pure function of its arguments, cached: in a step every robot near a peer asks for
-    # that peer's nominal move, from the same positions and known map.
+    The waypoints of all of ``positions`` at once (:func:`detour.detour_waypoints`).
+    """
+    waypoints: Sequence[Optional[Point]] = [target] * len(positions)
     if obstacles and world is not None:
-        waypoint = detour_waypoint(position, target, obstacles, world, margin)
-        if waypoint is not None:
-            target = waypoint
-    return towards(position, target, reach)
+        waypoints = detour_waypoints(positions, target, obstacles, world, margin)
+    return [towards(position, target if waypoint is None else waypoint, reach)
+            for position, waypoint in zip(positions, waypoints)]
 
 
-def pair_shift(position: Point, move: Point, peer: Point, peer_move: Point, buffer: float,
-               reach: float, target: Point) -> float:
+def pair_shifts(splits: '_Splits', moves: np.ndarray) -> np.ndarray:
     """
-    Return how far the line between two robots moves towards ``peer`` [units].
+    Return how far each pair's line moves towards its second robot [units], all at once.
 
-    Each robot's nominal move (:func:`nominal_move`) must keep to its side of the line:
-    that holds for the shifts from ``n . m - s`` to ``n . m' + s'`` (``n`` the unit normal
-    towards the peer, ``m`` and ``m'`` the two nominal moves, ``s`` and ``s'`` the two
-    shares of the free gap). The shift of that range nearest zero is taken (zero when the
-    plain split already allows both nominal moves, or when no shift allows both). Both
-    robots compute it from the same orientation, so the peer's answer is exactly the
-    negative of this one.
+    ``splits`` are the pairs ``(i, j)`` with ``i`` first in sorted order and their splits
+    from ``i``'s side; ``moves`` the swarm's nominal moves (:func:`nominal_moves`), one row
+    per robot. Each robot's nominal move must keep to its side of the line: that holds for
+    the shifts from ``n . m - s`` to ``n . m' + s'`` (``n`` the unit normal towards ``j``,
+    ``m`` and ``m'`` the two nominal moves, ``s`` and ``s'`` the two shares of the free gap).
+    The shift of that range nearest zero is taken (zero when the plain split already allows
+    both nominal moves, or when no shift allows both). The line moves towards ``i`` by the
+    negative of it: both robots of a pair compute it from the same orientation.
     """
-    if peer < position:
-        return -pair_shift(peer, peer_move, position, move, buffer, reach, target)
-    split = _split(position, peer, buffer, reach, target)
-    if split is None or split[2] + split[3] == 0.0:
-        return 0.0
-    nx, ny, share, rest = split
-    mx, my = move
-    ox, oy = peer_move
-    mine, theirs = nx * mx + ny * my, nx * ox + ny * oy
-    low, high = mine - share, theirs + rest
-    if low <= high:
-        return min(max(0.0, low), high)
-    if mine > 0.0 and theirs > 0.0:
-        return high
-    if mine < 0.0 and theirs < 0.0:
-        return low
-    return 0.0
+    first, second = splits.first, splits.second
+    mine = splits.nx * moves[first, 0] + splits.ny * moves[first, 1]
+    theirs = splits.nx * moves[second, 0] + splits.ny * moves[second, 1]
+    low, high = mine - splits.share, theirs + splits.rest
+    apart = np.where((mine > 0.0) & (theirs > 0.0), high,
+                     np.where((mine < 0.0) & (theirs < 0.0), low, 0.0))
+    shift = np.where(low <= high, np.minimum(np.maximum(0.0, low), high), apart)
+    return np.where(splits.binds & (splits.share + splits.rest != 0.0), shift, 0.0)
+
+
+class _Splits:
+    """Every directed pair of robots that can bind within one step, and its split."""
+
+    def __init__(self, points: np.ndarray, first: np.ndarray, second: np.ndarray,
+                 buffer: float, reach: float, target: Point):
+        # The split of the free gap between robots ``first[k]`` and ``second[k]`` from
+        # ``first[k]``'s side, as _split computes it for one pair, operation for operation.
+        self.first, self.second = first, second
+        dx = points[second, 0] - points[first, 0]
+        dy = points[second, 1] - points[first, 1]
+        gap = np.hypot(dx, dy)
+        apart = gap > 0.0
+        safe_gap = np.where(apart, gap, 1.0)
+        self.nx, self.ny = dx / safe_gap, dy / safe_gap
+        free = gap - buffer
+        to_target = np.hypot(target[0] - points[:, 0], target[1] - points[:, 1])
+        weight = 0.5 + 0.5 * np.tanh((to_target[first] - to_target[second]) / PRIORITY_SCALE)
+        share, rest = weight * free, (1.0 - weight) * free
+        over, under = share > reach, (share <= reach) & (rest > reach)
+        share, rest = (np.where(over, reach, np.where(under, share + rest - reach, share)),
+                       np.where(over, rest + share - reach, np.where(under, reach, rest)))
+        closer = free <= 0.0
+        self.share = np.where(closer, 0.0, share)
+        self.rest = np.where(closer, 0.0, rest)
+        # A pair too far apart to bind (or on the very same point) gives no half-plane.
+        self.binds = apart & (closer | (free < 2.0 * reach))
+
+
+def _inside(points: np.ndarray, bounds: np.ndarray) -> np.ndarray:
+    # Which points lie strictly inside one of the rectangles (Rectangle.contains).
+    if not len(bounds):
+        return np.zeros(len(points), dtype=bool)
+    x, y = points[:, :1], points[:, 1:]
+    return ((bounds[:, 0] < x) & (x < bounds[:, 2]) & (bounds[:, 1] < y)
+            & (y < bounds[:, 3])).any(axis=1)
 
 
 # How many levels of the peers' own commitments a robot's commitment looks through.
@@ -218,33 +239,27 @@ COMMIT_DEPTH = 6
 
 def shifted_cell(position: Point, peers: Sequence[Point], radius: float, reach: float,
                  target: Point, obstacles: Sequence[Rectangle],
-                 world: World) -> Tuple[List[float], Point]:
+                 world: World) -> Tuple[List[HalfPlane], Point]:
     """
-    Return the shifts of a robot's cell planes towards its peers, and its anchor.
+    Return a robot's cell among its peers, its lines moved with the commitments, and its anchor.
 
-    A pair of robots whose nominal moves the plain split forbids moves its separating line
-    (:func:`pair_shift`): the robot it moves towards commits to move out of the way, and
-    the line moves only if that robot can keep every commitment at once, that is if its
-    own nominal move keeps to its shifted cell (and to the world, out of the known
+    The cell is :func:`separation_constraints`' with each pair's line moved along with the
+    robots. A pair of robots whose nominal moves the plain split forbids moves its
+    separating line (:func:`pair_shifts`): the robot it moves towards commits to move out of
+    the way, and the line moves only if that robot can keep every commitment at once, that
+    is if its own nominal move keeps to its shifted cell (and to the world, out of the known
     obstacles), or else a point of that cell within ``reach``. Every robot judges this
-    alike from what all know (the positions of
-    iteration ``k - 1``, the target and the known obstacles), so both robots of a pair
-    decide the same. A robot's judgement counts the shifts towards it that its peers'
-    commitments allow, :data:`COMMIT_DEPTH` levels deep; each level only widens cells, so
-    a shallower judgement never promises what a deeper one takes back. The anchor is a
-    point known to keep to the robot's shifted cell: its position, or when it commits the
-    end of its nominal move (or the cell's point nearest to that end).
+    alike from what all know (the positions of iteration ``k - 1``, the target and the known
+    obstacles), so both robots of a pair decide the same. A robot's judgement counts the
+    shifts towards it that its peers' commitments allow, :data:`COMMIT_DEPTH` levels deep;
+    each level only widens cells, so a shallower judgement never promises what a deeper one
+    takes back. A robot that does not commit keeps the lines moved towards its peers only.
+    The anchor is a point known to keep to the robot's cell: its position, or when it
+    commits the end of its nominal move (or the cell's point nearest to that end).
     """
     judgement = _judgement(tuple(sorted([position] + list(peers))), radius, reach, target,
                            tuple(obstacles), world)
-    me = judgement.index[position]
-    shifts_by_peer = judgement.shifts_of(me, COMMIT_DEPTH)
-    shifts = [shifts_by_peer.get(judgement.index[peer], 0.0) if peer != position else 0.0
-              for peer in peers]
-    anchor = judgement.commits(me, COMMIT_DEPTH)
-    if anchor is None:
-        return [max(0.0, t) for t in shifts], position
-    return shifts, anchor
+    return judgement.cell_of(judgement.index[position])
 
 
 @functools.lru_cache(maxsize=2)
@@ -256,102 +271,130 @@ def _judgement(everyone: Tuple[Point, ...], radius: float, reach: float, target:
 
 
 class _Judgement:
-    """The commitments of a swarm at one step, each robot's judged once (memoised)."""
+    """
+    The commitments of a swarm at one step, judged for every robot at once.
+
+    Level by level: at level 0 a robot that a peer's line moves towards commits if it can
+    with the lines moved towards it alone; at level ``d`` it counts too the lines moved
+    towards its peers that committed at level ``d - 1``. The pairs, their splits and shifts
+    and the test of each nominal end against its cell are numpy arrays over the swarm's
+    pairs (a ``cKDTree`` finds the pairs that can bind); a robot's level is judged again
+    only when a peer it moves towards changed its commitment, and the levels stop early
+    when none did (every later level would be the same).
+    """
 
     def __init__(self, everyone: Tuple[Point, ...], radius: float, reach: float,
                  target: Point, obstacles: Tuple[Rectangle, ...], world: World):
         self.everyone = everyone
         self.index = {p: i for i, p in reversed(list(enumerate(everyone)))}
-        self.radius, self.reach, self.target = radius, reach, target
-        self.obstacles, self.world = obstacles, world
-        self.buffer = buffer_width(radius)
-        self.tree = cKDTree(np.array(everyone, dtype=float))
-        self.limit = (self.buffer + 2.0 * reach) * (1.0 + _NEAR_SLACK) + _NEAR_SLACK
-        self.neighbours: Dict[int, List[int]] = {}
-        self.nominal: Dict[int, Point] = {}
-        self.pairs: Dict[Tuple[int, int], float] = {}
-        self.judged: Dict[Tuple[int, int], Optional[Point]] = {}
-        self.splits: Dict[Tuple[int, int], Optional[Tuple[float, float, float, float]]] = {}
+        self.reach, self.obstacles, self.world = reach, obstacles, world
+        points = np.array(everyone, dtype=float).reshape(-1, 2)
+        self.points = points
+        buffer = buffer_width(radius)
+        limit = (buffer + 2.0 * reach) * (1.0 + _NEAR_SLACK) + _NEAR_SLACK
+        pairs = cKDTree(points).query_pairs(limit, output_type='ndarray').reshape(-1, 2)
+        pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
+        # Directed pairs, each robot's together: (src, dst) in both orders.
+        src = np.concatenate([pairs[:, 0], pairs[:, 1]])
+        dst = np.concatenate([pairs[:, 1], pairs[:, 0]])
+        order = np.lexsort((dst, src))
+        self.src, self.dst = src[order], dst[order]
+        self.starts = np.searchsorted(self.src, np.arange(len(points) + 1))
+        self.splits = _Splits(points, self.src, self.dst, buffer, reach, target)
+        # The shifts from the sorted side of each pair, negated for the other side.
+        forward = _Splits(points, pairs[:, 0], pairs[:, 1], buffer, reach, target)
+        moving = np.unique(pairs[forward.binds & (forward.share + forward.rest != 0.0)])
+        self.moves = np.zeros_like(points)
+        if len(moving):
+            self.moves[moving] = nominal_moves([everyone[i] for i in moving.tolist()], target,
+                                               reach, obstacles, world, radius)
+        forward_shift = pair_shifts(forward, self.moves)
+        self.shift = np.concatenate([forward_shift, -forward_shift])[order]
+        self.bases = (self.splits.nx * points[self.src, 0]
+                      + self.splits.ny * points[self.src, 1])
+        self.anchors: List[Optional[Point]] = [None] * len(points)
+        self.committed = self._judge()
+        self.cells: Dict[int, Tuple[List[HalfPlane], Point]] = {}
 
-    def near(self, i: int) -> List[int]:
-        """Return robot i's peers that can bind within one step (others shift nothing)."""
-        if i not in self.neighbours:
-            self.neighbours[i] = sorted(
-                j for j in self.tree.query_ball_point(self.everyone[i], self.limit) if j != i)
-        return self.neighbours[i]
-
-    def move(self, i: int) -> Point:
-        """Return robot i's nominal move."""
-        if i not in self.nominal:
-            self.nominal[i] = nominal_move(self.everyone[i], self.target, self.reach,
-                                           self.obstacles, self.world, self.radius)
-        return self.nominal[i]
-
-    def shift(self, i: int, j: int) -> float:
-        """Return how far the line between robots i and j moves towards j."""
-        if (i, j) not in self.pairs:
-            a, b = self.everyone[i], self.everyone[j]
-            if math.dist(a, b) - self.buffer >= 2.0 * self.reach:
-                self.pairs[i, j] = 0.0   # too far apart to bind
+    def _judge(self) -> np.ndarray:
+        # Every robot's commitment COMMIT_DEPTH levels deep; returns who commits.
+        positive = self.shift > 0.0
+        candidates = np.zeros(len(self.points), dtype=bool)
+        candidates[self.src[self.shift < 0.0]] = True
+        if not candidates.any():
+            return candidates
+        bounds = np.array([(r.min_x, r.min_y, r.max_x, r.max_y) for r in self.obstacles],
+                          dtype=float).reshape(-1, 4)
+        candidates &= ~_inside(self.points, bounds)
+        ends = self.points + self.moves
+        world = self.world
+        in_world = ((ends[:, 0] >= 0.0) & (ends[:, 0] <= world.width) & (ends[:, 1] >= 0.0)
+                    & (ends[:, 1] <= world.height))
+        walls: Dict[int, List[HalfPlane]] = {}
+        committed = np.zeros(len(self.points), dtype=bool)
+        included = None
+        for _ in range(COMMIT_DEPTH + 1):
+            now = ~positive | committed[self.dst]
+            if included is None:
+                todo = candidates
             else:
-                self.pairs[i, j] = pair_shift(a, self.move(i), b, self.move(j), self.buffer,
-                                              self.reach, self.target)
-        return self.pairs[i, j]
+                todo = np.zeros_like(candidates)
+                todo[self.src[now != included]] = True
+                todo &= candidates
+                if not todo.any():
+                    break   # no commitment changed: every deeper level is this one
+            included = now
+            offsets = self.splits.share + np.where(now, self.shift, 0.0)
+            active = self.splits.binds & (offsets < self.reach)
+            outside = active & (self.splits.nx * ends[self.src, 0]
+                                + self.splits.ny * ends[self.src, 1]
+                                > self.bases + offsets + _FEASIBLE_TOLERANCE)
+            clear = in_world & (np.bincount(self.src[outside], minlength=len(ends)) == 0)
+            cut: List[Tuple[int, Point, List[HalfPlane]]] = []
+            fresh = [i for i in np.flatnonzero(todo).tolist() if i not in walls]
+            walls.update(zip(fresh, obstacle_constraints_many(
+                [self.everyone[i] for i in fresh], self.obstacles, self.reach)))
+            for i in np.flatnonzero(todo).tolist():
+                end = (float(ends[i, 0]), float(ends[i, 1]))
+                if clear[i] and _feasible(end, walls[i]):
+                    self.anchors[i] = end
+                    continue
+                edges = slice(self.starts[i], self.starts[i + 1])
+                cut.append((i, end, self._planes(i, offsets[edges], active[edges]) + walls[i]))
+            # The nominal end leaves the cell: the cell's nearest point, if within reach.
+            nearest = project_many([self.everyone[i] for i, _, _ in cut],
+                                   [end for _, end, _ in cut], [cell for _, _, cell in cut],
+                                   world)
+            for (i, _, cell), point in zip(cut, nearest):
+                position = self.everyone[i]
+                self.anchors[i] = point if (math.dist(position, point) <= self.reach
+                                            and world.contains(point)
+                                            and _feasible(point, cell)) else None
+            committed = np.array([anchor is not None for anchor in self.anchors])
+        return committed
 
-    def shifts_of(self, i: int, depth: int) -> Dict[int, float]:
-        """Return robot i's commitments in full, and the shifts its peers' allow it, by peer."""
-        shifts = {}
-        for j in self.near(i):
-            t = self.shift(i, j)
-            if t <= 0.0 or (depth >= 0 and self.commits(j, depth) is not None):
-                shifts[j] = t
-        return shifts
+    def _planes(self, i: int, offsets: np.ndarray, active: np.ndarray) -> List[HalfPlane]:
+        # Robot i's half-planes among its peers: its pairs' shares moved by ``offsets``,
+        # those ``active`` only.
+        edges = slice(self.starts[i], self.starts[i + 1])
+        bounds = self.bases[edges] + offsets
+        return list(zip(self.splits.nx[edges][active].tolist(),
+                        self.splits.ny[edges][active].tolist(), bounds[active].tolist()))
 
-    def commits(self, i: int, depth: int) -> Optional[Point]:
-        """Return where robot i commits to (its anchor), or None if it does not."""
-        if (i, depth) not in self.judged:
-            self.judged[i, depth] = None
-            shifts = self.shifts_of(i, depth - 1)
-            if any(t < 0.0 for t in shifts.values()):
-                self.judged[i, depth] = _nominal_end(self.everyone[i], self.move(i),
-                                                     self.cell(i, shifts), self.reach,
-                                                     self.obstacles, self.world)
-        return self.judged[i, depth]
-
-    def cell(self, i: int, shifts: Dict[int, float]) -> List[HalfPlane]:
-        """Return robot i's cell among its peers with ``shifts`` (separation_constraints)."""
-        planes = []
-        px, py = self.everyone[i]
-        for j in self.near(i):
-            if (i, j) not in self.splits:
-                self.splits[i, j] = _split(self.everyone[i], self.everyone[j], self.buffer,
-                                           self.reach, self.target)
-            split = self.splits[i, j]
-            if split is None:
-                continue
-            nx, ny, share, _ = split
-            share += shifts.get(j, 0.0)
-            if share < self.reach:
-                planes.append((nx, ny, nx * px + ny * py + share))
-        return planes
-
-
-def _nominal_end(position: Point, move: Point, planes: List[HalfPlane], reach: float,
-                 obstacles: Sequence[Rectangle], world: World) -> Optional[Point]:
-    # The end of the robot's nominal move if it keeps to its cell among its peers
-    # (``planes``), else the cell's point nearest to it if that is within ``reach``; None
-    # if neither.
-    if first_containing(obstacles, position) is not None:
-        return None
-    end = (position[0] + move[0], position[1] + move[1])
-    cell = planes + obstacle_constraints(position, obstacles, reach)
-    if world.contains(end) and _feasible(end, cell):
-        return end
-    nearest = project_into_cell(position, end, cell, world)
-    if (math.dist(position, nearest) <= reach and world.contains(nearest)
-            and _feasible(nearest, cell)):
-        return nearest
-    return None
+    def cell_of(self, i: int) -> Tuple[List[HalfPlane], Point]:
+        """Return robot i's cell among its peers and its anchor (see shifted_cell)."""
+        if i not in self.cells:
+            anchor = self.anchors[i] if self.committed[i] else None
+            edges = slice(self.starts[i], self.starts[i + 1])
+            shift = self.shift[edges]
+            counted = (shift <= 0.0) | self.committed[self.dst[edges]]
+            if anchor is None:
+                shift = np.maximum(0.0, shift)
+            offsets = self.splits.share[edges] + np.where(counted, shift, 0.0)
+            active = self.splits.binds[edges] & (offsets < self.reach)
+            self.cells[i] = (self._planes(i, offsets, active),
+                             self.everyone[i] if anchor is None else anchor)
+        return self.cells[i]
 
 
 def obstacle_constraints(position: Point, obstacles: Sequence[Rectangle],
@@ -364,23 +407,37 @@ def obstacle_constraints(position: Point, obstacles: Sequence[Rectangle],
     line), so the cell the half-planes cut out is convex, holds the robot, and every move
     inside it keeps out of the obstacles.
     """
-    planes = []
-    px, py = position
-    for rect in obstacles:
-        qx = min(max(px, rect.min_x), rect.max_x)
-        qy = min(max(py, rect.min_y), rect.max_y)
-        gap = math.hypot(px - qx, py - qy)
-        if gap > reach:
-            continue
-        if gap > 0.0:
-            nx, ny = (px - qx) / gap, (py - qy) / gap
-        else:
-            # On the edge (or a rounding error inside): the nearest edge's outward normal.
-            _, nx, ny = min((px - rect.min_x, -1.0, 0.0), (rect.max_x - px, 1.0, 0.0),
-                            (py - rect.min_y, 0.0, -1.0), (rect.max_y - py, 0.0, 1.0))
-            qx = rect.min_x if nx < 0 else (rect.max_x if nx > 0 else px)
-            qy = rect.min_y if ny < 0 else (rect.max_y if ny > 0 else py)
-        planes.append((-nx, -ny, -(nx * qx + ny * qy) - _BUFFER_SLACK))
+    return obstacle_constraints_many([position], obstacles, reach)[0]
+
+
+def obstacle_constraints_many(positions: Sequence[Point], obstacles: Sequence[Rectangle],
+                              reach: float) -> List[List[HalfPlane]]:
+    """Return :func:`obstacle_constraints` of each of ``positions``, all at once (numpy)."""
+    if not len(positions) or not len(obstacles):
+        return [[] for _ in positions]
+    bounds = np.array([(r.min_x, r.min_y, r.max_x, r.max_y) for r in obstacles], dtype=float)
+    low_x, low_y, high_x, high_y = bounds.T
+    points = np.asarray(positions, dtype=float).reshape(-1, 2)
+    px, py = points[:, :1], points[:, 1:]
+    qx = np.minimum(np.maximum(px, low_x), high_x)
+    qy = np.minimum(np.maximum(py, low_y), high_y)
+    gap = np.hypot(px - qx, py - qy)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        nx, ny = (px - qx) / gap, (py - qy) / gap
+    # On the edge (or a rounding error inside): the nearest edge's outward normal, ties
+    # to the left, bottom, top and right edge in that order.
+    edge = np.argmin(np.stack([px - low_x, py - low_y, high_y - py, high_x - px]), axis=0)
+    on_edge = gap == 0.0
+    nx = np.where(on_edge, np.array([-1.0, 0.0, 0.0, 1.0])[edge], nx)
+    ny = np.where(on_edge, np.array([0.0, -1.0, 1.0, 0.0])[edge], ny)
+    qx = np.where(on_edge, np.where(nx < 0, low_x, np.where(nx > 0, high_x, px)), qx)
+    qy = np.where(on_edge, np.where(ny < 0, low_y, np.where(ny > 0, high_y, py)), qy)
+    offsets = -(nx * qx + ny * qy) - _BUFFER_SLACK
+    rows, columns = np.nonzero(gap <= reach)
+    planes = [[] for _ in positions]
+    for row, a, b, c in zip(rows.tolist(), (-nx[rows, columns]).tolist(),
+                            (-ny[rows, columns]).tolist(), offsets[rows, columns].tolist()):
+        planes[row].append((a, b, c))
     return planes
 
 
@@ -400,26 +457,106 @@ def project_into_cell(position: Point, point: Point, planes: Sequence[HalfPlane]
 
     The cell is the intersection of ``planes`` and the world; it holds ``position``. An
     incremental two-dimensional program, as RVO2's ``linearProgram2``: the half-planes are
-    taken one by one (the world's four first, so every line is bounded), and when the best
-    point so far lies outside the next one, the new best point is the nearest one on that
-    half-plane's line within the half-planes before it (a one-dimensional program over an
-    interval). Expected linear time in the number of half-planes for a random order, at
-    worst quadratic, instead of trying every vertex. ``position`` if nothing is feasible
-    (only through rounding).
+    taken one by one, and when the best point so far lies outside the next one, the new
+    best point is the nearest one on that half-plane's line within the half-planes before it
+    (a one-dimensional program over an interval). Expected linear time in the number of
+    half-planes for a random order, at worst quadratic, instead of trying every vertex.
+    ``position`` if nothing is feasible (only through rounding).
+
+    The nearest point is no farther from ``point`` than ``position`` is, so a half-plane
+    holding the whole disk of that radius about ``point`` cannot bind: the program runs
+    over the others (the world's sides included), and the result is tested against all.
     """
-    # Sorted: the result is a function of the cell, whatever order its planes come in.
-    planes = [(-1.0, 0.0, 0.0), (1.0, 0.0, world.width), (0.0, -1.0, 0.0),
-              (0.0, 1.0, world.height)] + sorted(planes)
+    cell, binding = _program(position, point, planes, world)
     x, y = point
     best = point
-    for index, (ax, ay, b) in enumerate(planes):
+    for index, (ax, ay, b) in enumerate(binding):
         if ax * best[0] + ay * best[1] <= b + _FEASIBLE_TOLERANCE:
             continue
-        on_line = _nearest_on_line(x, y, ax, ay, b, planes[:index])
+        on_line = _nearest_on_line(x, y, ax, ay, b, binding[:index])
         if on_line is None:
             return position
         best = on_line
-    return best if _feasible(best, planes) else position
+    return best if _feasible(best, cell) else position
+
+
+def _program(position: Point, point: Point, planes: Sequence[HalfPlane],
+             world: World) -> Tuple[List[HalfPlane], List[HalfPlane]]:
+    # The whole cell (the world's sides first) and, sorted (so the result is a function of
+    # the cell, whatever order its planes come in), the half-planes that can bind.
+    x, y = point
+    cell = [(-1.0, 0.0, 0.0), (1.0, 0.0, world.width), (0.0, -1.0, 0.0),
+            (0.0, 1.0, world.height)] + list(planes)
+    near = math.dist(position, point) * (1.0 + _NEAR_SLACK) + _NEAR_SLACK
+    return cell, sorted(plane for plane in cell
+                        if plane[0] * x + plane[1] * y > plane[2] - near * math.hypot(*plane[:2]))
+
+
+def project_many(positions: Sequence[Point], points: Sequence[Point],
+                 cells: Sequence[Sequence[HalfPlane]], world: World) -> List[Point]:
+    """
+    Return :func:`project_into_cell` of each ``(position, point, cell)``, all at once.
+
+    The same incremental program, run in lock-step for every robot on numpy arrays (the
+    ``k``-th half-plane of each robot's program at the ``k``-th step), so its Python cost
+    grows with the longest program, not with the number of robots. The answers agree with
+    :func:`project_into_cell`'s up to rounding.
+    """
+    count = len(points)
+    if not count:
+        return []
+    programs = [_program(p, q, planes, world) for p, q, planes in zip(positions, points, cells)]
+    longest = max(len(binding) for _, binding in programs)
+    table = np.zeros((count, longest, 3))
+    valid = np.zeros((count, longest), dtype=bool)
+    for row, (_, binding) in enumerate(programs):
+        if binding:
+            table[row, :len(binding)] = binding
+            valid[row, :len(binding)] = True
+    x, y = np.array(points, dtype=float).reshape(-1, 2).T
+    best_x, best_y = x.copy(), y.copy()
+    failed = np.zeros(count, dtype=bool)
+    with np.errstate(divide='ignore', invalid='ignore'):
+        for k in range(longest):
+            ax, ay, b = table[:, k, 0], table[:, k, 1], table[:, k, 2]
+            rows = np.flatnonzero(valid[:, k] & ~failed
+                                  & (ax * best_x + ay * best_y > b + _FEASIBLE_TOLERANCE))
+            if not len(rows):
+                continue
+            on_x, on_y, dead = _nearest_on_lines(x[rows], y[rows], table[rows, k],
+                                                 table[rows, :k], valid[rows, :k])
+            failed[rows[dead]] = True
+            best_x[rows], best_y[rows] = on_x, on_y
+    results = []
+    for row, (position, (cell, _)) in enumerate(zip(positions, programs)):
+        best = (float(best_x[row]), float(best_y[row]))
+        results.append(best if not failed[row] and _feasible(best, cell) else position)
+    return results
+
+
+def _nearest_on_lines(x: np.ndarray, y: np.ndarray, line: np.ndarray, earlier: np.ndarray,
+                      valid: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # _nearest_on_line for many robots: robot r's point (x[r], y[r]), its line line[r] and
+    # its earlier half-planes earlier[r, valid[r]]; the nearest points and which are dead
+    # (no point of the line within the earlier half-planes).
+    norm = np.hypot(line[:, 0], line[:, 1])
+    ax, ay, b = line[:, 0] / norm, line[:, 1] / norm, line[:, 2] / norm
+    base_x, base_y = ax * b, ay * b
+    dx, dy = -ay, ax
+    cx, cy, d = earlier[:, :, 0], earlier[:, :, 1], earlier[:, :, 2]
+    slope = cx * dx[:, None] + cy * dy[:, None]
+    room = d - (cx * base_x[:, None] + cy * base_y[:, None])
+    parallel = np.abs(slope) < _PARALLEL
+    dead = (valid & parallel & (room < -_FEASIBLE_TOLERANCE)).any(axis=1)
+    ratio = room / slope
+    high = np.where(valid & ~parallel & (slope > 0.0), ratio, np.inf).min(axis=1, initial=np.inf)
+    low = np.where(valid & ~parallel & (slope < 0.0), ratio, -np.inf).max(axis=1,
+                                                                          initial=-np.inf)
+    crossed = low > high
+    dead |= crossed & (low - high > _FEASIBLE_TOLERANCE)
+    high = np.where(crossed, low, high)
+    t = np.minimum(np.maximum((x - base_x) * dx + (y - base_y) * dy, low), high)
+    return base_x + t * dx, base_y + t * dy, dead
 
 
 def _nearest_on_line(x: float, y: float, ax: float, ay: float, b: float,

@@ -34,7 +34,7 @@ from typing import List, Optional, Sequence, Tuple
 import numpy as np
 
 from .geometry import Point, Rectangle, World
-from .visibility import line_of_sight, rectangle_bounds, sight_lines, VisibilityGraph
+from .visibility import crossings, rectangle_bounds, VisibilityGraph
 
 # Steps without progress before a robot escapes [iterations].
 STALL_STEPS = 2
@@ -77,23 +77,96 @@ def detour_waypoint(position: Point, target: Point, obstacles: Sequence[Rectangl
     a time, if there is another way; else it takes them. None if no route is known (the
     target is walled in).
     """
-    if line_of_sight(position, target, obstacles):
-        return target
-    tries = [tuple(rect.inflated(passage_margin) for rect in obstacles)] if (
-        passage_margin > 0) else []
+    return detour_waypoints([position], target, obstacles, world, passage_margin)[0]
+
+
+def detour_waypoints(positions: Sequence[Point], target: Point, obstacles: Sequence[Rectangle],
+                     world: World, passage_margin: float = 0.0) -> List[Optional[Point]]:
+    """
+    Return :func:`detour_waypoint` of each of ``positions``, all at once.
+
+    The sight lines of every robot to the target and to every corner are one
+    :func:`visibility.crossings` call each; among a robot's visible corners the nearest
+    route is found on numpy's leg lengths, and the corners within rounding of it are
+    measured again with ``math.dist`` and taken in order as one robot's loop takes them, so
+    the answer is the one-robot answer exactly.
+    """
+    points = np.asarray(positions, dtype=float).reshape(-1, 2)
+    obstacles = tuple(obstacles)
     bounds = rectangle_bounds(obstacles)
-    for graph in tries + [tuple(obstacles)]:
+    goal = np.broadcast_to(np.asarray(target, dtype=float), points.shape)
+    blocked = crossings(points, goal, bounds).any(axis=1)
+    waypoints: List[Optional[Point]] = [None if cut else target for cut in blocked.tolist()]
+    todo = np.flatnonzero(blocked)
+    tries = [_grown(obstacles, passage_margin)] if passage_margin > 0 else []
+    for graph in tries + [obstacles]:
         corners, remaining, corner_array = _corner_routes(graph, target, world)
-        seen = sight_lines(position, corner_array, bounds)
-        best, best_length = None, math.inf
-        for corner, rest, visible in zip(corners, remaining, seen.tolist()):
-            leg = math.dist(position, corner)
-            if not visible or leg < 1e-6 or math.isinf(rest) or leg + rest >= best_length:
-                continue
-            best, best_length = corner, leg + rest
-        if best is not None:
-            return best
-    return None
+        if not len(todo) or not corners:
+            continue
+        here = points[todo]
+        rest = np.array(remaining)
+        legs = np.hypot(corner_array[:, 0] - here[:, :1], corner_array[:, 1] - here[:, 1:])
+        totals = np.where((legs >= 1e-6 * (1.0 - 1e-9)) & np.isfinite(rest), legs + rest,
+                          math.inf)
+        # The shortest routes first: most robots see one of their few best corners, so
+        # only those sight lines are tested, and all of them only for the others.
+        first = np.argsort(totals, axis=1, kind='stable')[:, :_FIRST_CORNERS]
+        seen = _sees(here, corner_array, first, bounds)
+        lowest = np.where(seen, np.take_along_axis(totals, first, axis=1), math.inf).min(axis=1)
+        settled = np.isfinite(lowest) & (
+            (first.shape[1] == len(corners))
+            | (lowest * (1.0 + _TIE) < np.take_along_axis(totals, first[:, -1:], axis=1)[:, 0]))
+        unsettled = np.flatnonzero(~settled)
+        if len(unsettled):
+            every = np.broadcast_to(np.arange(len(corners)), (len(unsettled), len(corners)))
+            seen_all = _sees(here[unsettled], corner_array, every, bounds)
+            for row, seen_row in zip(unsettled.tolist(), seen_all):
+                waypoints[todo[row]] = _nearest_route(
+                    here[row], corners, remaining, totals[row], np.flatnonzero(seen_row),
+                    np.where(seen_row, totals[row], math.inf).min())
+        for row in np.flatnonzero(settled).tolist():
+            waypoints[todo[row]] = _nearest_route(here[row], corners, remaining, totals[row],
+                                                  first[row][seen[row]], lowest[row])
+        todo = np.array([robot for robot in todo.tolist() if waypoints[robot] is None],
+                        dtype=int)
+    return waypoints
+
+
+# How many of a robot's best corners detour_waypoints tries first, and the relative
+# rounding within which two route lengths are measured again with math.dist.
+_FIRST_CORNERS = 6
+_TIE = 1e-12
+
+
+def _sees(here: np.ndarray, corner_array: np.ndarray, chosen: np.ndarray,
+          bounds: np.ndarray) -> np.ndarray:
+    # Whether robot r (at here[r]) sees corner chosen[r, k] past every obstacle.
+    count = chosen.shape[1]
+    ends = corner_array[chosen].reshape(-1, 2)
+    return ~crossings(np.repeat(here, count, axis=0), ends,
+                      bounds).any(axis=1).reshape(len(here), count)
+
+
+def _nearest_route(here: np.ndarray, corners: Tuple[Point, ...], remaining: Tuple[float, ...],
+                   totals: np.ndarray, visible: np.ndarray, lowest: float) -> Optional[Point]:
+    # The first visible corner of the shortest route, as one robot's loop over its corners
+    # in order finds it: the corners within rounding of the lowest total, measured again.
+    if math.isinf(lowest):
+        return None
+    position = (float(here[0]), float(here[1]))
+    best, best_length = None, math.inf
+    for k in sorted(k for k in visible.tolist() if totals[k] <= lowest * (1.0 + _TIE)):
+        leg = math.dist(position, corners[k])
+        if leg < 1e-6 or leg + remaining[k] >= best_length:
+            continue
+        best, best_length = corners[k], leg + remaining[k]
+    return best
+
+
+@functools.lru_cache(maxsize=16)
+def _grown(obstacles: Tuple[Rectangle, ...], margin: float) -> Tuple[Rectangle, ...]:
+    # The obstacles grown by a passage margin, once per known map.
+    return tuple(rect.inflated(margin) for rect in obstacles)
 
 
 def towards(position: Point, waypoint: Point, reach: float) -> Point:

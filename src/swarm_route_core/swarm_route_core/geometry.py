@@ -148,5 +148,11 @@ def first_containing(obstacles: Iterable[Rectangle], point: Point) -> Optional[R
 def sense(position: Point, obstacles: Sequence[Rectangle],
           sensor_range: float) -> List[Rectangle]:
     """Return the obstacles whose boundary comes within ``sensor_range`` [units], by id."""
-    return sorted((rect for rect in obstacles if rect.distance_to(position) <= sensor_range),
+    # A box test a little wider than the range first (every rectangle within range passes
+    # it), so that only the near ones pay for the exact distance.
+    x, y = position
+    box = sensor_range * (1.0 + 1e-9) + 1e-9
+    return sorted((rect for rect in obstacles
+                   if rect.min_x - x <= box and x - rect.max_x <= box and rect.min_y - y <= box
+                   and y - rect.max_y <= box and rect.distance_to(position) <= sensor_range),
                   key=lambda rect: rect.id)

@@ -26,6 +26,7 @@ Each option of the safe profile is one switch in :class:`MethodParameters`; see
 
 from dataclasses import dataclass
 import enum
+import functools
 import math
 from typing import Dict, List, Optional, Sequence, Tuple
 
@@ -336,7 +337,14 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
 def _layers(known_obstacles: Sequence[Rectangle], ahead: Sequence[Sequence[Rectangle]],
             radius: float) -> Tuple[Tuple[Rectangle, ...], ...]:
     # The obstacles grown by the radius, at the step's end and then each iteration after.
-    return tuple(tuple(inflate(layer, radius)) for layer in [known_obstacles, *ahead])
+    return _grown(tuple(tuple(layer) for layer in [known_obstacles, *ahead]), radius)
+
+
+@functools.lru_cache(maxsize=8)
+def _grown(layers: Tuple[Tuple[Rectangle, ...], ...],
+           radius: float) -> Tuple[Tuple[Rectangle, ...], ...]:
+    # Cached: every robot of a step grows the same known obstacles.
+    return tuple(tuple(inflate(layer, radius)) for layer in layers)
 
 
 def _among_peers(state: ParticleState, new_position: Point, peers: Sequence[Point],
@@ -362,9 +370,8 @@ def _among_peers(state: ParticleState, new_position: Point, peers: Sequence[Poin
                   + keep_off(position, [flight[p] for p in peers if p in flight], radius,
                              v_max))
     else:
-        shifts, anchor = shifted_cell(position, peers, radius, v_max, params.target,
-                                      obstacles, world)
-        planes = separation_constraints(position, peers, radius, v_max, params.target, shifts)
+        planes, anchor = shifted_cell(position, peers, radius, v_max, params.target, obstacles,
+                                      world)
     if not violated(new_position, planes):
         return planes, anchor, new_position
     # The move leaves the robot's cell among its peers: go to the cell's point nearest the
