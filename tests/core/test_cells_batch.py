@@ -144,8 +144,8 @@ def _reference_cell(everyone, target, obstacles):
 
 
 def _same_planes(a, b):
-    return len(a) == len(b) and all(
-        x == pytest.approx(y, abs=1e-9) for p, q in zip(sorted(a), sorted(b)) for x, y in zip(p, q))
+    return len(a) == len(b) and all(x == pytest.approx(y, abs=1e-9)
+                                    for p, q in zip(sorted(a), sorted(b)) for x, y in zip(p, q))
 
 
 _crowd = st.lists(st.tuples(st.floats(1.0, 5.0), st.floats(1.0, 5.0)), min_size=2, max_size=30,

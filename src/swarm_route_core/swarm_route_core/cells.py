@@ -40,7 +40,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from .detour import detour_waypoints, towards
-from .geometry import first_containing, Point, Rectangle, World
+from .geometry import Point, Rectangle, World
 
 # A half-plane ``a_x x + a_y y <= b`` with ``(a_x, a_y)`` a unit normal.
 HalfPlane = Tuple[float, float, float]

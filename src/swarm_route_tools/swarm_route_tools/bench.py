@@ -51,7 +51,7 @@ import threading
 import time
 from typing import Any, Dict, List, Optional
 
-from .scale_bench import run_scale, SCALE_SCENARIO, scale_table
+from .scale_bench import run_scale, scale_load_table, SCALE_SCENARIO, scale_table
 
 # An iteration's critical path in hops (one-way deliveries), which no robot can shorten:
 # status k -> robot, robot -> world (sense request), world -> robot (sense response),
@@ -484,7 +484,7 @@ def table(result: Dict[str, Any]) -> str:
                  f'{_num(d["growth_exponent"], ".2f")}, one-process time ~ robots^'
                  f'{_num(d["time_growth_exponent_one_process"], ".2f")}')
     if 'scale' in result:
-        lines += ['', scale_table(result['scale'])]
+        lines += ['', scale_table(result['scale']), '', scale_load_table(result['scale'])]
     for failure in result['failures']:
         lines.append(f'failed: {failure}')
     return '\n'.join(lines)
@@ -500,6 +500,8 @@ def bench_command(args) -> int:
         result = {'scale': run_scale(args.quick, progress, args.scale_scenario)}
         result['bench_s'] = time.monotonic() - began
         print(scale_table(result['scale']))
+        print()
+        print(scale_load_table(result['scale']))
     else:
         result = run_bench(args.quick, progress, args.scale_scenario)
         print(table(result))

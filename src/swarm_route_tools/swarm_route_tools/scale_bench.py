@@ -23,12 +23,16 @@ simulation's own ``wall_time_s``); the cost per robot-step is the simulation's t
 robots x iterations. Safe runs are capped at a number of iterations (a full safe run of 200
 robots takes minutes), paper runs go to completion or ``max_iterations``. Medians of the
 repetitions (seeds 1, 2, ...); the growth exponent is the log-log slope of the cost per
-robot-step from the smallest to the largest swarm. It prints; it asserts nothing.
+robot-step from the smallest to the largest swarm. On a shared machine the wall times
+carry the other processes' load, so each row also gives the whole command's CPU time (user
+plus system, of the child process) and the load average when it ended
+(:func:`scale_load_table`). It prints; it asserts nothing.
 """
 
 import json
 import math
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -54,9 +58,9 @@ def scale_run(scenario: str, robots: int, profile: str, seed: int,
                    str(seed), '--json', path]
         if max_iterations is not None:
             command += ['--max-iterations', str(max_iterations)]
-        began = time.perf_counter()
+        began, used = time.perf_counter(), _children_cpu()
         done = subprocess.run(command, capture_output=True, text=True, timeout=RUN_TIMEOUT_S)
-        whole = time.perf_counter() - began
+        whole, cpu = time.perf_counter() - began, _children_cpu() - used
         if done.returncode not in (0, 1):
             raise RuntimeError(f'{" ".join(command)}: exit {done.returncode}: '
                                f'{done.stderr.strip()[-300:]}')
@@ -64,11 +68,17 @@ def scale_run(scenario: str, robots: int, profile: str, seed: int,
             result = json.load(stream)
     v = result['violations']
     steps = robots * result['iterations']
-    return {'whole_s': whole, 'simulation_s': result['wall_time_s'],
+    return {'whole_s': whole, 'whole_cpu_s': cpu, 'simulation_s': result['wall_time_s'],
             'per_robot_step_s': result['wall_time_s'] / steps if steps else None,
             'iterations': result['iterations'], 'complete': result['complete'],
             'crossings': v['segment_crossings'], 'min_robot_distance': v['min_robot_distance'],
             'longest_step': max(r['max_step'] for r in result['robots'])}
+
+
+def _children_cpu() -> float:
+    # The CPU time [s] (user and system) of this process's finished children so far.
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
 
 
 def scale_rows(scenario: str, profile: Dict[str, Any], progress) -> List[Dict[str, Any]]:
@@ -87,8 +97,10 @@ def scale_rows(scenario: str, profile: Dict[str, Any], progress) -> List[Dict[st
                                               if r['min_robot_distance'] is not None),
                                              default=None),
                    'longest_step': max(r['longest_step'] for r in runs)}
-            for key in ('whole_s', 'simulation_s', 'per_robot_step_s', 'iterations'):
+            for key in ('whole_s', 'whole_cpu_s', 'simulation_s', 'per_robot_step_s',
+                        'iterations'):
                 row[key] = statistics.median(r[key] for r in runs)
+            row['load_average'] = os.getloadavg()[0]
             row['whole_over_simulation'] = row['whole_s'] / row['simulation_s']
             rows.append(row)
             progress(f'scale {method} {robots} robots: {row["per_robot_step_s"] * 1e6:.0f} us '
@@ -136,4 +148,18 @@ def scale_table(section: Dict[str, Any]) -> str:
     growth = section['growth_exponent']
     lines.append('cost per robot-step ~ robots^' + ', robots^'.join(
         '-' if growth[m] is None else f'{growth[m]:.2f} ({m})' for m in ('paper', 'safe')))
+    return '\n'.join(lines)
+
+
+def scale_load_table(section: Dict[str, Any]) -> str:
+    """Return each row's whole command in CPU time beside its wall time, and the load."""
+    lines = ['| profile | robots | whole command [s] | whole command CPU [s] '
+             '| whole command CPU per robot-step [us] | load average |',
+             '|---|---|---|---|---|---|']
+    for r in section['rows']:
+        cpu, steps = r.get('whole_cpu_s'), r['robots'] * r['iterations']
+        per = '-' if cpu is None or not steps else f'{cpu / steps * 1e6:.0f}'
+        lines.append(f'| {r["profile"]} | {r["robots"]} | {r["whole_s"]:.2f} | '
+                     f'{"-" if cpu is None else f"{cpu:.2f}"} | {per} | '
+                     f'{r.get("load_average", math.nan):.1f} |')
     return '\n'.join(lines)

@@ -27,14 +27,16 @@ exits 1 if any goal's outcome or iterations differ from the headless ones.
 import argparse
 import os
 import time
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, TYPE_CHECKING, Tuple
 
 from swarm_route_core.cli import add_scenario_options, ranged, scenario_from_arguments
 from swarm_route_core.scenario import resolve
 from swarm_route_core.simulator import simulate_goals
 
-from .goal_client import GoalClient, outcome_name, Result
 from .options import add_ros_arguments
+
+if TYPE_CHECKING:   # rclpy and the action client only once a soak runs
+    from .goal_client import GoalClient, Result
 
 # Ten targets that each complete, in this order, for the paper's 9 robots with seed 1
 # (simulate_goals: 39, 92, 15, 18, 31, 16, 16, 18, 20 and 9 iterations).
@@ -80,10 +82,10 @@ class GoalSoak:
         """Send ``goals`` in order; sample every ``every`` goals."""
         self.goals = list(goals)
         self.every = every
-        self.results: List[Result] = []
+        self.results: List['Result'] = []
         self.samples: List[Tuple[int, Dict[str, int]]] = []
         self.began = time.monotonic()
-        self._client: Optional[GoalClient] = None
+        self._client: Optional['GoalClient'] = None
         self._watcher = None
         self._children = []
         self._sent = False
@@ -91,6 +93,7 @@ class GoalSoak:
     def start(self, watcher, children) -> None:
         """Create the goal client on the serve loop's watcher node."""
         from swarm_route_msgs.msg import SwarmStatus
+        from .goal_client import GoalClient
         self._idle = SwarmStatus.PHASE_IDLE
         self._watcher = watcher
         self._children = children
@@ -101,6 +104,7 @@ class GoalSoak:
 
     def tick(self) -> bool:
         """Collect a finished goal, sample, send the next; return True after the last."""
+        from .goal_client import outcome_name
         client = self._client
         if self._sent and client.done:
             self.results.append(client.result)
@@ -127,6 +131,7 @@ class GoalSoak:
 
 def soak_command(args: argparse.Namespace) -> int:
     """Run the soak; print the goals, the resource samples and the growth."""
+    from .goal_client import Result
     from .launcher import Deadlines, serve_swarm
     resolved = resolve(scenario_from_arguments(args))
     goals = [TARGETS[k % len(TARGETS)] for k in range(args.goals)]
