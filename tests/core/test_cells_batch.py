@@ -237,24 +237,7 @@ def test_batched_obstacle_planes_are_each_robots_loop(points, boxes):
     # Robots on an obstacle's edge or corner too (the sampled coordinates): the edge's line.
     obstacles = [Rectangle(i, x, y, x + w, y + h) for i, (x, y, w, h) in enumerate(boxes)]
     for point, planes in zip(points, obstacle_constraints_many(points, obstacles, REACH)):
-        want = []
-        for rect in obstacles:
-            qx = min(max(point[0], rect.min_x), rect.max_x)
-            qy = min(max(point[1], rect.min_y), rect.max_y)
-            gap = math.hypot(point[0] - qx, point[1] - qy)
-            if gap > REACH:
-                continue
-            if gap > 0.0:
-                nx, ny = (point[0] - qx) / gap, (point[1] - qy) / gap
-            else:
-                _, nx, ny = min((point[0] - rect.min_x, -1.0, 0.0),
-                                (rect.max_x - point[0], 1.0, 0.0),
-                                (point[1] - rect.min_y, 0.0, -1.0),
-                                (rect.max_y - point[1], 0.0, 1.0))
-                qx = rect.min_x if nx < 0 else (rect.max_x if nx > 0 else point[0])
-                qy = rect.min_y if ny < 0 else (rect.max_y if ny > 0 else point[1])
-            want.append((-nx, -ny, -(nx * qx + ny * qy) - 1e-9))
+        want = obstacle_constraints(point, obstacles, REACH)
         assert len(planes) == len(want)
         for got, expected in zip(planes, want):
             assert got == pytest.approx(expected, abs=1e-12)
-        assert planes == obstacle_constraints(point, obstacles, REACH)

@@ -405,14 +405,36 @@ def obstacle_constraints(position: Point, obstacles: Sequence[Rectangle],
     Each holds ``position`` and no point of its obstacle; its boundary touches the
     obstacle's point nearest to ``position`` (for a robot on the obstacle's edge: that edge's
     line), so the cell the half-planes cut out is convex, holds the robot, and every move
-    inside it keeps out of the obstacles.
+    inside it keeps out of the obstacles. One robot's loop (:func:`obstacle_constraints_many`
+    is the same for many robots at once, on numpy arrays).
     """
-    return obstacle_constraints_many([position], obstacles, reach)[0]
+    planes = []
+    px, py = position
+    for rect in obstacles:
+        qx = min(max(px, rect.min_x), rect.max_x)
+        qy = min(max(py, rect.min_y), rect.max_y)
+        gap = math.hypot(px - qx, py - qy)
+        if gap > reach:
+            continue
+        if gap > 0.0:
+            nx, ny = (px - qx) / gap, (py - qy) / gap
+        else:
+            # On the edge (or a rounding error inside): the nearest edge's outward normal.
+            _, nx, ny = min((px - rect.min_x, -1.0, 0.0), (rect.max_x - px, 1.0, 0.0),
+                            (py - rect.min_y, 0.0, -1.0), (rect.max_y - py, 0.0, 1.0))
+            qx = rect.min_x if nx < 0 else (rect.max_x if nx > 0 else px)
+            qy = rect.min_y if ny < 0 else (rect.max_y if ny > 0 else py)
+        planes.append((-nx, -ny, -(nx * qx + ny * qy) - _BUFFER_SLACK))
+    return planes
 
 
 def obstacle_constraints_many(positions: Sequence[Point], obstacles: Sequence[Rectangle],
                               reach: float) -> List[List[HalfPlane]]:
-    """Return :func:`obstacle_constraints` of each of ``positions``, all at once (numpy)."""
+    """Return :func:`obstacle_constraints` of each of ``positions``, all at once (numpy).
+
+    The same operations on arrays; numpy's ``hypot`` may round a gap one unit in the last
+    place off ``math.hypot``'s.
+    """
     if not len(positions) or not len(obstacles):
         return [[] for _ in positions]
     bounds = np.array([(r.min_x, r.min_y, r.max_x, r.max_y) for r in obstacles], dtype=float)

@@ -27,7 +27,7 @@ exits 1 if any goal's outcome or iterations differ from the headless ones.
 import argparse
 import os
 import time
-from typing import Dict, List, Optional, Sequence, TYPE_CHECKING, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple, TYPE_CHECKING
 
 from swarm_route_core.cli import add_scenario_options, ranged, scenario_from_arguments
 from swarm_route_core.scenario import resolve
