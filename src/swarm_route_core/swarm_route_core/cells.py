@@ -430,7 +430,8 @@ def obstacle_constraints(position: Point, obstacles: Sequence[Rectangle],
 
 def obstacle_constraints_many(positions: Sequence[Point], obstacles: Sequence[Rectangle],
                               reach: float) -> List[List[HalfPlane]]:
-    """Return :func:`obstacle_constraints` of each of ``positions``, all at once (numpy).
+    """
+    Return :func:`obstacle_constraints` of each of ``positions``, all at once (numpy).
 
     The same operations on arrays; numpy's ``hypot`` may round a gap one unit in the last
     place off ``math.hypot``'s.
