@@ -23,7 +23,6 @@ import argparse
 import os
 import shutil
 import sys
-import time
 from typing import List, Optional
 
 from swarm_route_core.cli import (add_scenario_options, add_simulate_arguments, dispatch,
@@ -36,6 +35,7 @@ from swarm_route_util.signals import interrupt_on_sigterm
 from .bench import add_bench_parser
 from .experiments import add_experiments_parser
 from .hosts import add_host_parsers
+from .log_folder import new_log_folder
 from .options import add_discovery_server_option, add_ros_arguments
 from .soak import add_soak_parser
 
@@ -90,7 +90,7 @@ def run_command(args: argparse.Namespace) -> int:
     resolved = resolve(scenario_from_arguments(args))
     if args.record:
         _check_new_bag(args.record)
-    log_dir = os.path.join('log', 'run', time.strftime('%Y%m%d-%H%M%S'))
+    log_dir = new_log_folder('run')
     mode = 'one process' if args.single_process else f'{resolved.scenario.robots + 2} processes'
     print(f'starting world, coordinator and {resolved.scenario.robots} robots ({mode})'
           + ('' if args.single_process else f', node logs in {log_dir}'), flush=True)
@@ -122,7 +122,7 @@ def serve_command(args: argparse.Namespace) -> int:
     from swarm_route_util.parameters import ParameterError
     from .launcher import Deadlines, LaunchError, serve_swarm
     resolved = resolve(scenario_from_arguments(args))
-    log_dir = os.path.join('log', 'serve', time.strftime('%Y%m%d-%H%M%S'))
+    log_dir = new_log_folder('serve')
     mode = 'one process' if args.single_process else f'{resolved.scenario.robots + 2} processes'
     print(f'serving /swarm/navigate: world, coordinator and {resolved.scenario.robots} robots '
           f'({mode})' + ('' if args.single_process else f', node logs in {log_dir}')

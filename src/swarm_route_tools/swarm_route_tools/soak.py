@@ -34,6 +34,7 @@ from swarm_route_core.scenario import resolve
 from swarm_route_core.simulator import simulate_goals
 
 from .goal_client import GoalClient, outcome_name, Result
+from .log_folder import new_log_folder
 from .options import add_ros_arguments
 
 # Ten targets that each complete, in this order, for the paper's 9 robots with seed 1
@@ -132,7 +133,7 @@ def soak_command(args: argparse.Namespace) -> int:
     goals = [TARGETS[k % len(TARGETS)] for k in range(args.goals)]
     _, expected = simulate_goals(resolved, [(g, resolved.scenario.max_iterations)
                                             for g in goals])
-    log_dir = os.path.join('log', 'soak', time.strftime('%Y%m%d-%H%M%S'))
+    log_dir = new_log_folder('soak')
     soak = GoalSoak(goals, args.every)
     began = time.monotonic()
     serve_swarm(resolved, args.scenario, args.single_process, log_dir,
