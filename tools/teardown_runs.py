@@ -19,9 +19,12 @@ Run in the project's environment: ``eval "$(./swarm-route env)"; python3
 tools/teardown_runs.py [--runs 100] [--out DIR] [--domain 100]``. Run ``i`` has
 ``3 + i % 4`` robots and seed ``1 + i % 13`` (at most 60 iterations) and ends by itself
 (COMPLETE or FAILED), by Ctrl-C or SIGTERM to the command while the swarm runs, or with one
-robot killed (SIGKILL) mid-run, in turn. Every node log of every run goes through
-:mod:`swarm_route_tools.node_logs`; prints the exit statuses per kind and every problem line,
-and exits 1 if any log has one.
+robot killed (SIGKILL) mid-run, in turn. The strike comes when ``/swarm/status`` says the
+swarm runs iteration ``2 + i % 7`` (a subscription on the runs' domain, not a guess of time:
+a run killed before its swarm gathered fails by its start-up rules, not by the kind under
+test). Every node log of every run goes through :mod:`swarm_route_tools.node_logs`; prints
+the exit statuses per kind, how many strikes landed while the swarm ran, and every problem
+line, and exits 1 if any log has one.
 """
 
 import argparse
@@ -32,8 +35,14 @@ import signal
 import subprocess
 import sys
 import time
+from typing import Tuple
 
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from swarm_route_msgs.msg import SwarmStatus
+from swarm_route_tools.monitor import every_message
 from swarm_route_tools.node_logs import problems_in_folder
+from swarm_route_util.interfaces import LATCHED_QOS, STATUS_TOPIC
 
 KINDS = ('ends', 'ends', 'ctrl-c', 'sigterm', 'kill-robot')
 RUN_TIMEOUT_S = 180.0
@@ -56,29 +65,64 @@ def node_pids(domain_id: int, fragment: bytes):
     return found
 
 
-def one_run(index: int, folder: Path, domain_id: int) -> int:
-    """Make run ``index`` in ``folder``; return the command's exit status."""
+class StatusWatch:
+    """The latest ``/swarm/status`` of the runs' domain, heard by a node of this process."""
+
+    def __init__(self, domain_id: int):
+        self.domain_id = domain_id
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = rclpy.create_node('teardown_runs_watch', context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.status = None
+        self.subscription = None
+
+    def begin(self) -> None:
+        """Listen afresh: nothing of an earlier run (queued, unread) counts for this one."""
+        if self.subscription is not None:
+            self.node.destroy_subscription(self.subscription)
+        self.status = None
+        self.subscription = self.node.create_subscription(
+            SwarmStatus, STATUS_TOPIC, self._heard, every_message(LATCHED_QOS))
+
+    def _heard(self, msg: SwarmStatus) -> None:
+        self.status = msg
+
+    def running_at(self, iteration: int) -> bool:
+        """Tell whether the swarm runs ``iteration`` or a later one."""
+        s = self.status
+        return s is not None and s.phase == SwarmStatus.PHASE_RUNNING and s.iteration >= iteration
+
+    def spin(self, seconds: float) -> None:
+        self.executor.spin_once(timeout_sec=seconds)
+
+    def close(self) -> None:
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+def one_run(index: int, folder: Path, watch: StatusWatch) -> Tuple[int, bool]:
+    """Make run ``index`` in ``folder``; return its exit status and whether a strike landed."""
     kind = KINDS[index % len(KINDS)]
     folder.mkdir(parents=True, exist_ok=True)
     command = [sys.executable, '-m', 'swarm_route_tools.cli', 'run', '--robots',
                str(3 + index % 4), '--seed', str(1 + index % 13), '--max-iterations', '60']
-    environment = dict(os.environ, ROS_DOMAIN_ID=str(domain_id),
-                       ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
-    process = subprocess.Popen(command, cwd=folder, env=environment, stdout=subprocess.PIPE,
+    process = subprocess.Popen(command, cwd=folder, stdout=subprocess.PIPE,
                                stderr=subprocess.STDOUT)
+    watch.begin()
+    struck = False
     try:
         if kind != 'ends':
-            # Strike once the coordinator runs the lock-step (its log says so at the start).
-            deadline = time.monotonic() + 60.0
-            while process.poll() is None and time.monotonic() < deadline:
-                logs = list(folder.glob('log/run/*/robot_0.log'))
-                if logs and node_pids(domain_id, b'robot_0') and 'ready' in logs[0].read_text():
-                    break
-                time.sleep(0.1)
-            time.sleep(0.5 + 0.1 * (index % 7))   # somewhere in the first iterations
-            if process.poll() is None:
+            deadline = time.monotonic() + RUN_TIMEOUT_S
+            while (process.poll() is None and time.monotonic() < deadline
+                   and not watch.running_at(2 + index % 7)):
+                watch.spin(0.01)
+            if process.poll() is None and watch.running_at(2 + index % 7):
+                struck = True
                 if kind == 'kill-robot':
-                    for pid in node_pids(domain_id, b'__ns:=/robot_1'):
+                    for pid in node_pids(watch.domain_id, b'__ns:=/robot_1'):
                         os.kill(pid, signal.SIGKILL)
                 else:
                     process.send_signal(signal.SIGINT if kind == 'ctrl-c' else signal.SIGTERM)
@@ -87,7 +131,7 @@ def one_run(index: int, folder: Path, domain_id: int) -> int:
         if process.poll() is None:
             process.kill()
             process.communicate()
-    return process.returncode
+    return process.returncode, struck
 
 
 def main(argv=None) -> int:
@@ -97,19 +141,30 @@ def main(argv=None) -> int:
     parser.add_argument('--out', default='log/teardown_runs')
     parser.add_argument('--domain', type=int, default=100, help='ROS domain id of the runs')
     args = parser.parse_args(argv)
+    os.environ.update(ROS_DOMAIN_ID=str(args.domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
     statuses = collections.defaultdict(collections.Counter)
+    strikes = collections.Counter()
     found = {}
     began = time.monotonic()
-    for index in range(args.runs):
-        folder = Path(args.out) / f'run{index:03d}'
-        status = one_run(index, folder, args.domain)
-        statuses[KINDS[index % len(KINDS)]][status] += 1
-        these = problems_in_folder(folder)
-        found.update(these)
-        print(f'run {index}: {KINDS[index % len(KINDS)]}, exit {status}, '
-              f'{len(these)} logs with problems', flush=True)
+    watch = StatusWatch(args.domain)
+    try:
+        for index in range(args.runs):
+            folder = Path(args.out) / f'run{index:03d}'
+            kind = KINDS[index % len(KINDS)]
+            status, struck = one_run(index, folder, watch)
+            statuses[kind][status] += 1
+            strikes[kind] += struck
+            these = problems_in_folder(folder)
+            found.update(these)
+            print(f'run {index}: {kind}, exit {status}'
+                  + (', struck while running' if struck else '')
+                  + f', {len(these)} logs with problems', flush=True)
+    finally:
+        watch.close()
     print(f'{args.runs} runs in {time.monotonic() - began:.0f} s; exit statuses by kind: '
           + '; '.join(f'{kind} {dict(counter)}' for kind, counter in statuses.items()))
+    print('strikes that landed while the swarm ran: '
+          + '; '.join(f'{kind} {strikes[kind]}' for kind in statuses if kind != 'ends'))
     print(f'node logs with a FATAL, ERROR or traceback line: {len(found)}')
     for path, lines in found.items():
         print(f'  {path}: {lines[:3]}')
