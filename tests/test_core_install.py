@@ -21,6 +21,7 @@ simulator writes the same JSON result as this workspace's.
 import json
 import os
 from pathlib import Path
+import shutil
 import subprocess
 import sys
 
@@ -46,9 +47,12 @@ def core_python(tmp_path_factory):
     subprocess.run([BASE_PYTHON, '-m', 'venv', str(folder / 'venv')], check=True, env=env,
                    timeout=300)
     python = folder / 'venv' / 'bin' / 'python'
+    # From a copy: pip builds in the source folder, and a build/ left there (with modules since
+    # removed from src) would go into every later wheel.
+    source = shutil.copytree(ROOT / 'src' / 'swarm_route_core', folder / 'swarm_route_core',
+                             ignore=shutil.ignore_patterns('build', '*.egg-info', '__pycache__'))
     installed = subprocess.run(
-        [str(python), '-m', 'pip', 'install', '--progress-bar', 'off',
-         str(ROOT / 'src' / 'swarm_route_core')],
+        [str(python), '-m', 'pip', 'install', '--progress-bar', 'off', str(source)],
         capture_output=True, text=True, env=env, cwd=folder, timeout=600)
     assert installed.returncode == 0, installed.stdout[-2000:] + installed.stderr[-2000:]
     return python, env, folder
