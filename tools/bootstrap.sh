@@ -89,11 +89,13 @@ sr_check_python() {
   local python="$1" version
   command -v "$python" >/dev/null 2>&1 \
     || sr_fail "'$python' was not found." \
-      "Install Python 3.10 to 3.13 (with its headers) or set SWARM_ROUTE_PYTHON to one."
+      "Install Python 3.11 to 3.13 (with its headers) or set SWARM_ROUTE_PYTHON to one."
   version="$("$python" -c 'import sys; print("%d.%d" % sys.version_info[:2])')"
   case "$version" in
-    3.10|3.11|3.12|3.13) ;;
-    *) sr_fail "$python is Python $version; ROS 2 Jazzy needs Python 3.10 to 3.13." \
+    3.11|3.12|3.13) ;;
+    # ROS 2 Jazzy runs on 3.10 to 3.13, but requirements.txt pins numpy 2.4 and scipy 1.17,
+    # which need 3.11 or newer: on 3.10 pip would fail only after minutes of downloads.
+    *) sr_fail "$python is Python $version; swarm_route needs Python 3.11 to 3.13 (ROS 2 Jazzy's 3.10 to 3.13, less 3.10: numpy 2.4 and scipy 1.17 need 3.11)." \
          "Install one of those and run: SWARM_ROUTE_PYTHON=python3.12 ./swarm-route bootstrap" ;;
   esac
   "$python" -c 'import venv, ensurepip' 2>/dev/null \
