@@ -24,7 +24,7 @@ Each option of the safe profile is one switch in :class:`MethodParameters`; see
 :func:`step` for what each one changes.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 import enum
 import math
 from typing import Dict, List, Optional, Sequence, Tuple
@@ -35,6 +35,8 @@ from .arrival import arrival_radius
 from .cells import (cap_step, cap_towards, HalfPlane, keep_off, keep_to_cell, last_within,
                     obstacle_constraints, project_into_cell, separation_constraints, shifted_cell,
                     violated)
+from .choices import (CHOICES_BY_FIELD, FIRST_STEP, KEEP_VELOCITY, NEARER_TARGET,
+                      PER_DIMENSION, RANDOM, SCALAR, SPREAD, START, STOP, ZERO)
 from .detour import (detour_waypoint, JIGGLE_FRACTION, JIGGLE_STEPS, PROGRESS_FRACTION,
                      STALL_STEPS, towards)
 from .drift import bounded_drift, circular_drift
@@ -44,6 +46,11 @@ from .pso import (CLAMP_NORM, clamp_velocity, CONSTRICTION, CONSTRICTION_CHI, CO
                   CONVERGENCE_NONE, fitness, initial_velocity, update_velocity)
 from .safety import arrival_slot, blocking_obstacle, evasion, inflate, last_free_point
 from .visibility import line_of_sight
+
+
+# The open choices (:mod:`choices`) one robot's step follows; ``arrival`` is the swarm's.
+STEP_READINGS = ('random_coefficients', 'initial_velocity', 'first_personal_best',
+                 'drift_choice', 'blocked')
 
 
 class Avoidance(enum.IntEnum):
@@ -78,6 +85,12 @@ class MethodParameters:
     stagnation_escape: bool = False
     target_attraction: bool = False
     swarm_size: int = 1
+    # The paper's open choices of one robot's step (:mod:`choices`); defaults: today's.
+    random_coefficients: str = SCALAR
+    initial_velocity: str = RANDOM
+    first_personal_best: str = START
+    drift_choice: str = SPREAD
+    blocked: str = STOP
 
     def __post_init__(self):
         """Refuse parameters the method cannot run with."""
@@ -90,6 +103,11 @@ class MethodParameters:
             raise ValueError(f'robot radius must be a number >= 0 (got {self.robot_radius!r})')
         if not (isinstance(self.swarm_size, int) and self.swarm_size >= 1):
             raise ValueError(f'swarm size must be an integer >= 1 (got {self.swarm_size!r})')
+        for name in STEP_READINGS:
+            values = CHOICES_BY_FIELD[name].values
+            if getattr(self, name) not in values:
+                raise ValueError(f'{name} must be one of {", ".join(values)} '
+                                 f'(got {getattr(self, name)!r})')
         if self.convergence not in (CONVERGENCE_NONE, CONSTRICTION):
             raise ValueError(f'convergence must be {CONVERGENCE_NONE!r} or {CONSTRICTION!r} '
                              f'(got {self.convergence!r})')
@@ -152,11 +170,28 @@ def robot_generator(seed: int, robot_id: int) -> np.random.Generator:
 
 def initial_state(robot_id: int, start: Point, params: MethodParameters,
                   rng: np.random.Generator) -> ParticleState:
-    """Return iteration 0: at ``start``, random velocity, personal best = start."""
+    """
+    Return iteration 0: at ``start``, random velocity, personal best = start.
+
+    The readings ``initial_velocity: zero`` (nothing drawn) and ``first_personal_best:
+    first_step`` (a personal best of fitness infinity at the start, so the first step has no
+    cognitive pull) change that (:mod:`choices`).
+    """
     start = (float(start[0]), float(start[1]))
-    velocity = initial_velocity(params.v_max, params.velocity_clamp, rng)
+    velocity = _first_velocity(params, rng)
     value = fitness(start, params.target)
-    return ParticleState(robot_id, 0, start, velocity, start, value, value)
+    return ParticleState(robot_id, 0, start, velocity, start, _first_best(params, value), value)
+
+
+def _first_velocity(params: MethodParameters, rng: np.random.Generator) -> Tuple[float, float]:
+    if params.initial_velocity == ZERO:
+        return (0.0, 0.0)
+    return initial_velocity(params.v_max, params.velocity_clamp, rng)
+
+
+def _first_best(params: MethodParameters, value: float) -> float:
+    # Fitness infinity: the start is no personal best, and the first step replaces it.
+    return math.inf if params.first_personal_best == FIRST_STEP else value
 
 
 def retarget(state: ParticleState, target: Point, params: MethodParameters,
@@ -172,13 +207,23 @@ def retarget(state: ParticleState, target: Point, params: MethodParameters,
     only needs the personal bests for the global best) the velocity is kept.
     """
     value = fitness(state.position, target)
-    velocity = (state.velocity if rng is None
-                else initial_velocity(params.v_max, params.velocity_clamp, rng))
+    velocity = state.velocity if rng is None else _first_velocity(params, rng)
     return ParticleState(state.robot_id, state.iteration, state.position, velocity,
-                         state.position, value, value)
+                         state.position, _first_best(params, value), value)
 
 
-def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rectangle],
+def hold(state: ParticleState) -> ParticleState:
+    """
+    Return an arrived robot one step later, standing where it is (reading ``after_move``).
+
+    It draws nothing, and its velocity is zero.
+    """
+    return replace(state, iteration=state.iteration + 1, velocity=(0.0, 0.0),
+                   avoidance=Avoidance.NONE)
+
+
+def step(state: ParticleState, global_best: Optional[Point],
+         known_obstacles: Sequence[Rectangle],
          params: MethodParameters, rng: np.random.Generator,
          peers: Sequence[Point] = (),
          ahead: Sequence[Sequence[Rectangle]] = ()) -> Tuple[ParticleState, StepOutcome]:
@@ -217,21 +262,29 @@ def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rec
       optimum) instead of the swarm's global best, a drift prefers the point on its circle
       nearer the target, and a robot in the completion disk does not step out of it.
 
-    With all of them off, ``rng`` is drawn from exactly as in the paper's step.
+    With all of them off, ``rng`` is drawn from exactly as in the paper's step. The paper's
+    step follows the open choices of ``params`` (:mod:`choices`): ``random_coefficients``,
+    ``drift_choice`` and ``blocked``. ``global_best`` None (no robot has a personal best yet,
+    reading ``first_personal_best: first_step``) means no social pull.
     """
+    if global_best is None:
+        global_best = state.position
     if not params.is_paper:
         return _safe_step(state, global_best, known_obstacles, params, rng, peers, ahead)
     position = state.position
     velocity = update_velocity(state.velocity, position, state.personal_best, global_best,
-                               params.inertia, params.correction_factor, rng)
+                               params.inertia, params.correction_factor, rng,
+                               params.random_coefficients == PER_DIMENSION)
     velocity = clamp_velocity(velocity, params.v_max, params.velocity_clamp)
     candidate = params.world.clip((position[0] + velocity[0], position[1] + velocity[1]))
     avoidance, corner, new_position = Avoidance.NONE, None, candidate
     if params.drift_enabled:
         obstacle = first_containing(known_obstacles, candidate)
         if obstacle is not None:
+            toward = params.target if params.drift_choice == NEARER_TARGET else None
             choice = circular_drift(position, obstacle, known_obstacles,
-                                    math.radians(params.drift_angle_deg), params.world)
+                                    math.radians(params.drift_angle_deg), params.world,
+                                    toward=toward)
             corner = choice.corner
             if choice.point is None:
                 avoidance, new_position = Avoidance.BLOCKED, position
@@ -242,10 +295,11 @@ def step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rec
         personal_best, personal_best_fitness = new_position, value
     else:
         personal_best, personal_best_fitness = state.personal_best, state.personal_best_fitness
-    new_state = ParticleState(
-        state.robot_id, state.iteration + 1, new_position,
-        (new_position[0] - position[0], new_position[1] - position[1]),
-        personal_best, personal_best_fitness, value, avoidance)
+    moved = (new_position[0] - position[0], new_position[1] - position[1])
+    if avoidance == Avoidance.BLOCKED and params.blocked == KEEP_VELOCITY:
+        moved = velocity
+    new_state = ParticleState(state.robot_id, state.iteration + 1, new_position, moved,
+                              personal_best, personal_best_fitness, value, avoidance)
     return new_state, StepOutcome(avoidance, candidate, corner)
 
 

@@ -78,17 +78,24 @@ def initial_velocity(v_max: float, mode: str, rng: np.random.Generator) -> Vecto
 
 def update_velocity(velocity: Vector, position: Vector, personal_best: Vector,
                     global_best: Vector, inertia: float, correction_factor: float,
-                    rng: np.random.Generator) -> Vector:
+                    rng: np.random.Generator, per_dimension: bool = False) -> Vector:
     """
     Return eq. 2's next velocity, unclamped.
 
     ``v' = w v + cf r1 (pbest - P) + cf r2 (gbest - P)`` with ``r1, r2 ~ U(0, 1)`` drawn
-    in that order from ``rng``, one scalar each (the paper's ``rand()``).
+    in that order from ``rng``, one scalar each (the paper's ``rand()``), or with
+    ``per_dimension`` one each per axis, drawn ``r1x, r1y, r2x, r2y``.
     """
-    pull_personal = correction_factor * rng.random()
-    pull_global = correction_factor * rng.random()
+    if per_dimension:
+        personal_x = correction_factor * rng.random()
+        personal_y = correction_factor * rng.random()
+        global_x = correction_factor * rng.random()
+        global_y = correction_factor * rng.random()
+    else:
+        personal_x = personal_y = correction_factor * rng.random()
+        global_x = global_y = correction_factor * rng.random()
     px, py = position
-    return (inertia * velocity[0] + pull_personal * (personal_best[0] - px)
-            + pull_global * (global_best[0] - px),
-            inertia * velocity[1] + pull_personal * (personal_best[1] - py)
-            + pull_global * (global_best[1] - py))
+    return (inertia * velocity[0] + personal_x * (personal_best[0] - px)
+            + global_x * (global_best[0] - px),
+            inertia * velocity[1] + personal_y * (personal_best[1] - py)
+            + global_y * (global_best[1] - py))

@@ -31,6 +31,7 @@ import numpy as np
 import yaml
 
 from .arrival import arrival_radius
+from .choices import CHOICES_BY_FIELD, DEFAULT_READING, READING_KEYS
 from .geometry import Point, Rectangle, sense, World
 from .moving import MovingObstacle, obstacles_at, Sighting, sightings_at
 
@@ -89,6 +90,13 @@ class Scenario:
     stagnation_escape: bool = False
     target_attraction: bool = False
     predict_motion: bool = False
+    # The paper's open choices (:mod:`choices`, YAML section ``reading``); defaults: today's.
+    random_coefficients: str = 'scalar'
+    initial_velocity: str = 'random'
+    first_personal_best: str = 'start'
+    drift_choice: str = 'spread'
+    arrival: str = 'swarm_check'
+    blocked: str = 'stop'
     max_iterations: int = 500
     seed: int = 1
     source: str = field(default='<paper defaults>', compare=False)
@@ -150,6 +158,16 @@ class Scenario:
         return replace(self, **{field_name: PROFILE_OPTIONS[name][key]
                                 for key, field_name in _SAFETY_KEYS})
 
+    @property
+    def reading(self) -> Dict[str, str]:
+        """Return the open choices of the YAML section ``reading`` (:mod:`choices`)."""
+        return {key: getattr(self, key) for key in READING_KEYS}
+
+    @property
+    def is_default_reading(self) -> bool:
+        """Return True if every choice of the section ``reading`` is today's default."""
+        return self.reading == DEFAULT_READING
+
 
 @dataclass(frozen=True)
 class ResolvedScenario:
@@ -205,6 +223,9 @@ class ResolvedScenario:
             data['safety'] = s.safety_options
         if self.moving:
             data['moving_obstacles'] = [_moving_dict(m) for m in self.moving]
+        if not s.is_default_reading:
+            # Only then, like the safety section: the default reading keeps its digest.
+            data['reading'] = s.reading
         return data
 
     def digest(self) -> str:
@@ -260,6 +281,13 @@ def _validate(s: Scenario) -> None:
     for key in ('swept_check', 'drift_fallback', 'stagnation_escape', 'target_attraction'):
         if not isinstance(getattr(s, key), bool):
             _fail(s, f'safety.{key}', 'must be true or false', getattr(s, key))
+    for key in READING_KEYS:
+        values = CHOICES_BY_FIELD[key].values
+        if getattr(s, key) not in values:
+            _fail(s, f'reading.{key}', f'must be one of {", ".join(values)}', getattr(s, key))
+    if not s.is_default_reading and not s.is_paper:
+        _fail(s, 'reading', "the open choices are readings of the paper's method; the safe "
+              'profile fixes them its own way (use the paper profile)', s.reading)
     if s.max_iterations < 1:
         _fail(s, 'max_iterations', 'must be at least 1', s.max_iterations)
     if s.seed < 0:
@@ -380,7 +408,7 @@ def numbered_moving(scenario: Scenario, static_count: int) -> Tuple[MovingObstac
 # ---------------------------------------------------------------- YAML
 
 _TOP_KEYS = ('world', 'target', 'start_region', 'robots', 'sensor_range', 'obstacles',
-             'random_obstacles', 'moving_obstacles', 'pso', 'drift', 'safety',
+             'random_obstacles', 'moving_obstacles', 'pso', 'drift', 'safety', 'reading',
              'max_iterations', 'seed')
 # The plain values: (YAML section or None for the top level, key, Scenario field, kind).
 _FIELDS = (
@@ -403,6 +431,7 @@ _FIELDS = (
     ('safety', 'stagnation_escape', 'stagnation_escape', 'boolean'),
     ('safety', 'target_attraction', 'target_attraction', 'boolean'),
     ('safety', 'predict_motion', 'predict_motion', 'boolean'),
+    *(('reading', key, key, 'string') for key in READING_KEYS),
     (None, 'max_iterations', 'max_iterations', 'integer'),
     (None, 'seed', 'seed', 'integer'),
 )
@@ -413,6 +442,7 @@ _SUB_KEYS = {
     'pso': ('inertia', 'correction_factor', 'velocity_clamp'),
     'drift': ('enabled', 'angle_deg'),
     'safety': tuple(key for section, key, _, _ in _FIELDS if section == 'safety'),
+    'reading': READING_KEYS,
 }
 # The safety section's (YAML key, Scenario field) pairs, in the table's order.
 _SAFETY_KEYS = tuple((key, name) for section, key, name, _ in _FIELDS if section == 'safety')

@@ -40,8 +40,9 @@ from typing import List, Sequence, Tuple
 from .drift import circular_drift
 from .geometry import Point
 from .obstacle_map import ObstacleMap
-from .particle import (Avoidance, initial_state, MethodParameters, ParticleState, retarget,
-                       robot_generator, step)
+from .choices import AFTER_MOVE, KEEP_VELOCITY, NEARER_TARGET, PER_DIMENSION
+from .particle import (Avoidance, hold, initial_state, MethodParameters, ParticleState,
+                       retarget, robot_generator, step, STEP_READINGS)
 from .pso import CLAMP_NORM
 from .result import RunRecord
 from .scenario import ResolvedScenario, Scenario
@@ -60,7 +61,8 @@ def method_parameters(scenario: Scenario) -> MethodParameters:
         drift_angle_deg=scenario.drift_angle_deg, swept_check=scenario.swept_check,
         drift_fallback=scenario.drift_fallback, robot_radius=scenario.robot_radius,
         convergence=scenario.convergence, stagnation_escape=scenario.stagnation_escape,
-        target_attraction=scenario.target_attraction, swarm_size=scenario.robots)
+        target_attraction=scenario.target_attraction, swarm_size=scenario.robots,
+        **{name: getattr(scenario, name) for name in STEP_READINGS})
 
 
 def completion_reason(complete: bool, iterations: int, max_iterations: int) -> str:
@@ -100,6 +102,8 @@ def simulate_goals(resolved: ResolvedScenario, goals: Sequence[Tuple[Point, int]
     scenario = resolved.scenario
     params = method_parameters(scenario)
     radius = scenario.arrival_radius
+    # Reading arrival: after_move: a robot whose move ended in the disk stays there.
+    holding = scenario.arrival == AFTER_MOVE
     generators = [robot_generator(scenario.seed, i) for i in range(scenario.robots)]
     states: List[ParticleState] = [initial_state(i, start, params, generators[i])
                                    for i, start in enumerate(resolved.starts)]
@@ -119,13 +123,16 @@ def simulate_goals(resolved: ResolvedScenario, goals: Sequence[Tuple[Point, int]
         complete = is_complete(states, radius)
         while not complete and iteration - first < limit:
             iteration += 1
-            best, _, _ = global_best(states)
+            best, value, _ = global_best(states)
+            if math.isinf(value):
+                best = None   # no personal best yet (reading first_personal_best: first_step)
             obstacles = known.believed(iteration, scenario.world, scenario.predict_motion)
             ahead = known.ahead(iteration, scenario.world, scenario.predict_motion)
             # Every robot steps from the iteration k-1 positions of its peers (lock-step).
             positions = [state.position for state in states]
-            states = [step(state, best, obstacles, params, generators[i],
-                           peers=positions[:i] + positions[i + 1:], ahead=ahead)[0]
+            states = [hold(state) if holding and state.fitness <= radius
+                      else step(state, best, obstacles, params, generators[i],
+                                peers=positions[:i] + positions[i + 1:], ahead=ahead)[0]
                       for i, state in enumerate(states)]
             for state in states:
                 known.learn(*resolved.sense(state.position, iteration))
@@ -164,6 +171,12 @@ def simulate(resolved: ResolvedScenario) -> RunRecord:
     angle_rad = math.radians(params.drift_angle_deg)
     hypot = math.hypot
     drift_code, blocked_code = int(Avoidance.DRIFT), int(Avoidance.BLOCKED)
+    # The open choices (:mod:`choices`): per step a robot draws 2 numbers, or 4 per axis.
+    per_dimension = params.random_coefficients == PER_DIMENSION
+    draws_per_step = 4 if per_dimension else 2
+    toward = params.target if params.drift_choice == NEARER_TARGET else None
+    keep_blocked = params.blocked == KEEP_VELOCITY
+    holding = scenario.arrival == AFTER_MOVE
 
     generators = [robot_generator(scenario.seed, i) for i in range(scenario.robots)]
     initial = [initial_state(i, start, params, generators[i])
@@ -200,26 +213,43 @@ def simulate(resolved: ResolvedScenario) -> RunRecord:
     complete = all(robot[7] <= radius for robot in robots)
     max_iterations = scenario.max_iterations
     draws: list = []
-    draw_at = 2 * DRAW_BLOCK
+    draw_at = draws_per_step * DRAW_BLOCK
     best = min(range(len(robots)), key=lambda i: robots[i][6])
     while not complete and iteration < max_iterations:
         iteration += 1
-        if draw_at == 2 * DRAW_BLOCK:
+        if draw_at == draws_per_step * DRAW_BLOCK:
             block = min(DRAW_BLOCK, max_iterations - iteration + 1)
-            draws = [g.random(2 * block).tolist() for g in generators]
+            draws = [g.random(draws_per_step * block).tolist() for g in generators]
             draw_at = 0
         global_x, global_y = robots[best][4:6]
+        # No personal best yet (first_personal_best: first_step): no social pull.
+        no_best = robots[best][6] == math.inf
         top = math.inf   # the lowest personal best so far this step (ties: lowest id)
         obstacles = known.known
         found = []
         complete = True
         moved = []
-        for index, ((x, y, vx, vy, best_x, best_y, best_value, _), robot_draws,
+        for index, ((x, y, vx, vy, best_x, best_y, best_value, value), robot_draws,
                     (route, steps)) in enumerate(zip(robots, draws, records)):
-            pull_personal = pull * robot_draws[draw_at]
-            pull_global = pull * robot_draws[draw_at + 1]
+            if holding and value <= radius:
+                # particle.hold: an arrived robot stays, draws nothing, velocity zero.
+                if best_value < top:
+                    top, best = best_value, index
+                moved.append((x, y, 0.0, 0.0, best_x, best_y, best_value, value))
+                route.append((x, y))
+                steps.append(0)
+                continue
+            if no_best:
+                global_x, global_y = x, y
+            pull_personal = pull_personal_y = pull * robot_draws[draw_at]
+            pull_global = pull_global_y = pull * robot_draws[draw_at + 1]
+            if per_dimension:
+                pull_personal_y = pull_global
+                pull_global = pull * robot_draws[draw_at + 2]
+                pull_global_y = pull * robot_draws[draw_at + 3]
             vx = inertia * vx + pull_personal * (best_x - x) + pull_global * (global_x - x)
-            vy = inertia * vy + pull_personal * (best_y - y) + pull_global * (global_y - y)
+            vy = (inertia * vy + pull_personal_y * (best_y - y)
+                  + pull_global_y * (global_y - y))
             if clamp_norm:
                 speed = hypot(vx, vy)
                 if speed > v_max:
@@ -238,7 +268,8 @@ def simulate(resolved: ResolvedScenario) -> RunRecord:
             if drift_enabled:
                 for low_x, high_x, low_y, high_y, rect in bounds:
                     if low_x < new_x < high_x and low_y < new_y < high_y:
-                        point = circular_drift((x, y), rect, obstacles, angle_rad, world).point
+                        point = circular_drift((x, y), rect, obstacles, angle_rad, world,
+                                               toward=toward).point
                         if point is None:
                             code, new_x, new_y = blocked_code, x, y
                         else:
@@ -249,8 +280,11 @@ def simulate(resolved: ResolvedScenario) -> RunRecord:
                 best_x, best_y, best_value = new_x, new_y, value
             if best_value < top:
                 top, best = best_value, index
-            moved.append((new_x, new_y, new_x - x, new_y - y, best_x, best_y, best_value,
-                          value))
+            if code == blocked_code and keep_blocked:
+                moved.append((new_x, new_y, vx, vy, best_x, best_y, best_value, value))
+            else:
+                moved.append((new_x, new_y, new_x - x, new_y - y, best_x, best_y, best_value,
+                              value))
             route.append((new_x, new_y))
             steps.append(code)
             if value > radius:
@@ -260,7 +294,7 @@ def simulate(resolved: ResolvedScenario) -> RunRecord:
                         and rect.distance_to((new_x, new_y)) <= sensor_range):
                     found.append(rect)
         robots = moved
-        draw_at += 2
+        draw_at += draws_per_step
         if found:
             learn(found)
     return RunRecord(resolved, complete, iteration,

@@ -42,9 +42,11 @@ import time
 from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, TextIO, Tuple
 
 from swarm_route_core.baselines import PLANNERS, PSO_PLANNERS, run_planner
+from swarm_route_core.choices import OPEN_CHOICES
 from swarm_route_core.scenario import (load_scenario, resolve, Scenario, scenario_summary,
                                        ScenarioError)
 
+from .cluster import ClusterError
 from .report import (angle_key, angle_text, DEFAULT_SCENARIO, format_row, NO_DRIFT, parse_row,
                      planner_order, report_markdown, RUN_COLUMNS, run_key, run_row)
 
@@ -83,7 +85,10 @@ class ExperimentPlan:
     ``angles`` holds drift angles in degrees and :data:`NO_DRIFT` for the baseline; ``base``
     is the scenario every run derives from (robots, seed and drift are set per run), named
     ``default`` and read from ``scenario_file``; ``scenarios``, when given, replaces it with
-    several. ``planners`` are names in :data:`baselines.PLANNERS`.
+    several. ``planners`` are names in :data:`baselines.PLANNERS`. ``scheduler`` is the
+    address of a dask.distributed scheduler to send the headless runs to (None: ``jobs``
+    local processes). ``readings`` names the open choices of a readings study
+    (:mod:`readings`; then ``scenarios`` holds one scenario per reading).
     """
 
     base: Scenario
@@ -100,6 +105,8 @@ class ExperimentPlan:
     command: Optional[str] = None
     planners: Tuple[str, ...] = ('paper',)
     scenarios: Tuple[NamedScenario, ...] = field(default=())
+    scheduler: Optional[str] = None
+    readings: Tuple[str, ...] = ()
 
     @property
     def mode(self) -> str:
@@ -310,15 +317,21 @@ def _worker_init() -> None:
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
-def _headless_rows(tasks: List[Task], jobs: int) -> Iterable[Dict[str, Any]]:
+def _headless_rows(tasks: List[Task], jobs: int, scheduler: Optional[str] = None,
+                   row: Callable[[Task], Dict[str, Any]] = _task_row
+                   ) -> Iterable[Dict[str, Any]]:
+    if scheduler is not None:
+        from .cluster import cluster_rows
+        yield from cluster_rows(row, tasks, scheduler)
+        return
     if jobs <= 1 or len(tasks) <= 1:
-        for name, planner, scenario in tasks:
-            yield headless_row(scenario, planner, name)
+        for task in tasks:
+            yield row(task)
         return
     pool = multiprocessing.get_context('spawn').Pool(min(jobs, len(tasks)),
                                                      initializer=_worker_init)
     try:
-        yield from pool.imap_unordered(_task_row, tasks, chunksize=1)
+        yield from pool.imap_unordered(row, tasks, chunksize=1)
         pool.close()
     finally:
         pool.terminate()
@@ -466,8 +479,13 @@ def run_experiments(plan: ExperimentPlan, stderr: TextIO = sys.stderr) -> Outcom
     failures: List[str] = []
     runs_now = 0
     interrupted = False
+    if plan.readings:
+        from .readings import reading_row
+        row_of: Callable[[Task], Dict[str, Any]] = reading_row
+    else:
+        row_of = _task_row
     produced = (_ros_rows(plan, todo, failures) if plan.ros
-                else _headless_rows(todo, plan.jobs))
+                else _headless_rows(todo, plan.jobs, plan.scheduler, row_of))
     try:
         for row in produced:
             stream.write(_csv_line(format_row(row)))
@@ -486,8 +504,20 @@ def run_experiments(plan: ExperimentPlan, stderr: TextIO = sys.stderr) -> Outcom
         stderr.write(f'interrupted: {runs_now} new runs kept in {stream.name} '
                      f'({len(rows)} in all); rerun the same command to resume\n')
         return Outcome(runs_now, reused, failures, True, [])
-    files = write_outputs(plan, rows, time.monotonic() - began, runs_now)
+    writer = write_readings_outputs if plan.readings else write_outputs
+    files = writer(plan, rows, time.monotonic() - began, runs_now)
     return Outcome(runs_now, reused, failures, False, files)
+
+
+def write_readings_outputs(plan: ExperimentPlan, rows: List[Dict[str, Any]],
+                           duration_s: float, runs_now: int) -> List[str]:
+    """Write a readings study's readings.md, readings.csv and figure; return the paths."""
+    from .readings import score_readings, write_readings
+    scenarios = {named.name: named.scenario for named in plan.named}
+    scores = score_readings([r for r in rows if r['planner'] == 'paper'], scenarios,
+                            plan.robots, plan.seeds)
+    settings = {'command': plan.command, 'duration_s': duration_s, 'runs_now': runs_now}
+    return write_readings(scores, plan.robots, plan.seeds, plan.out, settings, plan.figures)
 
 
 def write_outputs(plan: ExperimentPlan, rows: List[Dict[str, Any]], duration_s: float,
@@ -665,8 +695,17 @@ def add_experiments_parser(commands) -> argparse.ArgumentParser:
     parser.add_argument('--jobs', metavar='N', type=_positive_int,
                         default=os.cpu_count() or 1,
                         help='parallel processes for headless runs (default: the CPU count)')
-    parser.add_argument('--out', metavar='DIR', default='experiments',
-                        help='output folder (default: experiments); a rerun resumes there')
+    parser.add_argument('--scheduler', metavar='ADDRESS',
+                        help='send the headless runs to the workers of this dask.distributed '
+                        'scheduler (tcp://host:8786) instead of --jobs local processes')
+    parser.add_argument('--readings', metavar='CHOICE,...', nargs='?', const='all',
+                        help="run the grid under every combination of the paper's open "
+                        'choices (all, or the named ones: '
+                        + ', '.join(choice.field for choice in OPEN_CHOICES)
+                        + '); writes readings.md, readings.csv and a figure')
+    parser.add_argument('--out', metavar='DIR',
+                        help='output folder (default: experiments, or readings with '
+                        '--readings); a rerun resumes there')
     parser.add_argument('--no-figures', action='store_true',
                         help='write runs.csv and report.md only')
     parser.set_defaults(handler=experiments_command)
@@ -677,6 +716,22 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
     """Return the plan the parsed command line asks for."""
     if args.single_process and not args.ros:
         raise ExperimentError('--single-process needs --ros')
+    if args.scheduler is not None and args.ros:
+        raise ExperimentError('--scheduler sends headless runs; it cannot run with --ros')
+    readings: Tuple[str, ...] = ()
+    if args.readings is not None:
+        from .readings import choice_fields
+        try:
+            readings = choice_fields(args.readings)
+        except ValueError as error:
+            raise ExperimentError(str(error)) from None
+        if args.ros or tuple(args.planner) != ('paper',):
+            raise ExperimentError("--readings runs the paper's method headless: it takes "
+                                  'neither --ros nor --planner')
+        if args.scenario and len(scenario_files(args.scenario)) > 1:
+            raise ExperimentError('--readings takes one --scenario (the base of every '
+                                  'reading)')
+    out = args.out or ('readings' if readings else 'experiments')
     planners = planner_order(args.planner)
     if args.ros:
         _refuse_planners_without_nodes(planners)
@@ -693,6 +748,14 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
         # largest swarm of the first seed; other seeds may still fail, and are reported
         # then).
         resolve(n.scenario.with_overrides(robots=max(args.robots), seed=1))
+    if readings:
+        from .readings import all_readings, reading_label
+        first = named[0]
+        if not first.scenario.is_paper:
+            raise ExperimentError(f'--readings: {first.name} turns safe-profile options on; '
+                                  "the readings are of the paper's method")
+        named = [NamedScenario(reading_label(r), first.scenario.with_overrides(**r), first.file)
+                 for r in all_readings(readings)]
     base = named[0].scenario
     angles = tuple(args.angles) + ((NO_DRIFT,) if args.no_drift_baseline else ())
     command = ['./swarm-route experiments', '--robots', ','.join(map(str, args.robots)),
@@ -706,18 +769,20 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
         if value:
             command.append(flag)
     for flag, value in (('--scenario', args.scenario),
-                        ('--max-iterations', args.max_iterations)):
+                        ('--max-iterations', args.max_iterations),
+                        ('--readings', args.readings), ('--scheduler', args.scheduler)):
         if value is not None:
             command += [flag, str(value)]
-    if not args.ros:
+    if not args.ros and args.scheduler is None:
         command += ['--jobs', str(args.jobs)]
-    command += ['--out', args.out]
+    command += ['--out', out]
     return ExperimentPlan(base=base, robots=tuple(args.robots), angles=angles,
-                          seeds=args.seeds, out=args.out, ros=args.ros,
+                          seeds=args.seeds, out=out, ros=args.ros,
                           single_process=args.single_process, jobs=args.jobs,
                           scenario_file=named[0].file, figures=not args.no_figures,
                           command=' '.join(command), planners=planners,
-                          scenarios=tuple(named))
+                          scenarios=tuple(named), scheduler=args.scheduler,
+                          readings=readings)
 
 
 def experiments_command(args: argparse.Namespace) -> int:
@@ -730,7 +795,7 @@ def experiments_command(args: argparse.Namespace) -> int:
     try:
         plan = plan_from_arguments(args)
         outcome = run_experiments(plan)
-    except (ExperimentError, ScenarioError) as error:
+    except (ExperimentError, ScenarioError, ClusterError) as error:
         sys.stderr.write(f'swarm-route experiments: error: {error}\n')
         return EXIT_BAD_INPUT
     except KeyboardInterrupt:

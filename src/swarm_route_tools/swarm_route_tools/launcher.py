@@ -138,9 +138,15 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
     ``observers`` is the number of monitors the coordinator waits for before the first step.
     With ``serve`` the coordinator keeps the swarm up and serves ``/swarm/navigate`` (until
     ``goals`` goals have ended, if not 0); without, it runs the scenario's target once and
-    the swarm exits.
+    the swarm exits. A scenario of another reading than the default (:mod:`choices`) raises
+    ParameterError: the nodes run the default reading only.
     """
     s = resolved.scenario
+    if not s.is_default_reading:
+        # The nodes take no reading parameters: refuse rather than run another method.
+        raise ParameterError(f'{s.source}: reading: the open choices other than the defaults '
+                             f'run headless only (got {s.reading!r}); use simulate or '
+                             'experiments without --ros')
     deadlines = deadlines or Deadlines()
     # The method the robots run and the coordinator judges their broadcasts by.
     rules = {
