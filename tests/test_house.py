@@ -52,7 +52,7 @@ ROS_ROOTS = ('rclpy', 'rcl_interfaces', 'builtin_interfaces', 'ament_index_pytho
 ROSDEP_KEYS = {'numpy': 'python3-numpy', 'yaml': 'python3-yaml',
                'matplotlib': 'python3-matplotlib', 'rosbags': 'python3-rosbags-pip',
                'scipy': 'python3-scipy', 'networkx': 'python3-networkx',
-               'tqdm': 'python3-tqdm'}
+               'tqdm': 'python3-tqdm', 'distributed': 'python3-distributed'}
 
 
 def is_ros_import(name: str) -> bool:

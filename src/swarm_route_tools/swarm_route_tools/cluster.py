@@ -25,7 +25,7 @@ on some worker, so a killed worker loses no row and, since every run is one futu
 duplicates none.
 """
 
-from typing import Any, Callable, Dict, Iterator, Sequence
+from typing import Any, Callable, Dict, Iterator, Optional, Sequence
 
 # How long to wait for the scheduler to answer [s].
 CONNECT_TIMEOUT_S = 20
@@ -36,16 +36,17 @@ class ClusterError(ValueError):
 
 
 def cluster_rows(run: Callable[[Any], Dict[str, Any]], tasks: Sequence[Any], address: str,
-                 timeout_s: float = CONNECT_TIMEOUT_S) -> Iterator[Dict[str, Any]]:
+                 timeout_s: Optional[float] = None) -> Iterator[Dict[str, Any]]:
     """
     Run ``run(task)`` for every task on the workers of the scheduler at ``address``.
 
     Yield each result as its run finishes. The workers must import ``run``'s module (the
     same swarm_route install as here). Raises ClusterError when the scheduler does not
-    answer within ``timeout_s``; an exception of a run is raised here, as with ``--jobs``.
+    answer within ``timeout_s`` (default :data:`CONNECT_TIMEOUT_S`); an exception of a run is raised here, as with ``--jobs``.
     Closing the generator (Ctrl-C, an error) cancels the runs not yet finished.
     """
     from distributed import as_completed, Client
+    timeout_s = CONNECT_TIMEOUT_S if timeout_s is None else timeout_s
     try:
         client = Client(address, timeout=f'{timeout_s}s', set_as_default=False)
     except (OSError, TimeoutError, ValueError) as error:
@@ -56,7 +57,9 @@ def cluster_rows(run: Callable[[Any], Dict[str, Any]], tasks: Sequence[Any], add
     futures = []
     try:
         futures = client.map(run, list(tasks), pure=False)
-        for _, row in as_completed(futures, with_results=True):
+        with client.as_current():   # as_completed finds its client there, not globally
+            finished = as_completed(futures, with_results=True)
+        for _, row in finished:
             yield row
     finally:
         if futures:
