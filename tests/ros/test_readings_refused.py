@@ -1,0 +1,29 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The nodes run the default reading only: another reading is refused before any launch."""
+
+import pytest
+from swarm_route_core.scenario import resolve, Scenario
+from swarm_route_tools.launcher import swarm_nodes
+from swarm_route_util.parameters import ParameterError
+
+
+def test_a_scenario_of_another_reading_is_refused_by_the_launcher():
+    with pytest.raises(ParameterError, match=r"reading: .*run headless only .*'arrival': "
+                       r"'after_move'"):
+        swarm_nodes(resolve(Scenario(arrival='after_move')), '')
+    # The default reading launches as before; the clamp is a node parameter of its own.
+    nodes = swarm_nodes(resolve(Scenario(velocity_clamp='component')), '')
+    assert len(nodes) == 2 + 9
