@@ -91,7 +91,7 @@ def test_the_readings_study_writes_its_files_and_resumes(tmp_path, capsys):
     assert (out / 'readings_best_of_20.png').stat().st_size > 10_000
     text = (out / 'readings.md').read_text(encoding='utf-8')
     assert '4 readings' in text and '## The ranking' in text
-    assert '| when a robot\'s arrival is judged |' in text
+    assert "| when a robot's arrival is judged |" in text
     # The rows are those of the single runs.
     default = [r for r in rows if r['scenario'] == 'zero' and r['seed'] == '2'
                and r['robots'] == '8' and r['angle_deg'] == '60'][0]

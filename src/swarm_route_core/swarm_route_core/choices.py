@@ -83,4 +83,3 @@ READING_KEYS: Tuple[str, ...] = tuple(choice.field for choice in OPEN_CHOICES
                                       if choice.field != 'velocity_clamp')
 DEFAULT_READING: Dict[str, str] = {field: CHOICES_BY_FIELD[field].default
                                    for field in READING_KEYS}
-

@@ -37,10 +37,10 @@ import math
 import time
 from typing import List, Sequence, Tuple
 
+from .choices import AFTER_MOVE, KEEP_VELOCITY, NEARER_TARGET, PER_DIMENSION
 from .drift import circular_drift
 from .geometry import Point
 from .obstacle_map import ObstacleMap
-from .choices import AFTER_MOVE, KEEP_VELOCITY, NEARER_TARGET, PER_DIMENSION
 from .particle import (Avoidance, hold, initial_state, MethodParameters, ParticleState,
                        retarget, robot_generator, step, STEP_READINGS)
 from .pso import CLAMP_NORM

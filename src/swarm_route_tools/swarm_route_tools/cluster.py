@@ -42,7 +42,8 @@ def cluster_rows(run: Callable[[Any], Dict[str, Any]], tasks: Sequence[Any], add
 
     Yield each result as its run finishes. The workers must import ``run``'s module (the
     same swarm_route install as here). Raises ClusterError when the scheduler does not
-    answer within ``timeout_s`` (default :data:`CONNECT_TIMEOUT_S`); an exception of a run is raised here, as with ``--jobs``.
+    answer within ``timeout_s`` (default :data:`CONNECT_TIMEOUT_S`); an exception of a
+    run is raised here, as with ``--jobs``.
     Closing the generator (Ctrl-C, an error) cancels the runs not yet finished.
     """
     from distributed import as_completed, Client

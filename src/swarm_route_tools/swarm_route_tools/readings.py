@@ -268,8 +268,8 @@ def readings_markdown(scores: Sequence[ReadingScore], robots: Sequence[int], see
              '(`default`: none). *distance* is the mean absolute difference of best-of-'
              f'{seeds} from Tables I and II over the ten cells, a cell where no run completes '
              'counting as max_iterations; *slope* the least-squares slope of best-of-'
-             f'{seeds} against robot count [iterations per robot] (the paper\'s: '
-             f"{_paper_slope(90.0):+.2f} at 90°, {_paper_slope(60.0):+.2f} at 60°); *success* "
+             f"{seeds} against robot count [iterations per robot] (the paper's: "
+             f'{_paper_slope(90.0):+.2f} at 90°, {_paper_slope(60.0):+.2f} at 60°); *success* '
              'the share of all its runs that completed.', '', '## What the readings reproduce',
              '']
     for key, text, test in CLAIMS:
@@ -322,7 +322,7 @@ def readings_markdown(scores: Sequence[ReadingScore], robots: Sequence[int], see
                              f'{_cell_text(cell.best)} | {_cell_text(cell.median)} | '
                              f'{cell.complete}/{cell.runs} |')
         lines.append('')
-    lines += [f'`{READINGS_CSV}` holds every reading\'s cells (columns: '
+    lines += [f"`{READINGS_CSV}` holds every reading's cells (columns: "
               f"{', '.join(CSV_COLUMNS)}); `runs.csv` every run.", '']
     return '\n'.join(lines)
 
