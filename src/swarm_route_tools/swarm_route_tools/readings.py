@@ -294,9 +294,10 @@ def readings_markdown(scores: Sequence[ReadingScore], robots: Sequence[int], see
                      f'{_slope_text(closest.slopes[60.0])} (60°), '
                      f'{closest.success_rate:.0%} of its runs complete.')
     lines += ['', '## Each choice, measured', '',
-              'Means over the readings with each value (the other choices varied alike): '
-              'success, distance to the tables, and how many readings have best-of-20 '
-              'falling with robot count at both angles.', '',
+              'Means over the readings with each value (the other choices varied alike), '
+              "the default's -> the other reading's: the share of runs that complete, "
+              'the distance to the tables, and how many readings have best-of-20 falling '
+              'with robot count at both angles.', '',
               '| choice | default | other reading | success | distance | falling |',
               '|---|---|---|---|---|---|']
     lines += _choice_effects(scores)
