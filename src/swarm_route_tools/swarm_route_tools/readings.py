@@ -368,8 +368,9 @@ def readings_figure(scores: Sequence[ReadingScore], robots: Sequence[int], seeds
             points = [(n, s.cells[(angle, n)].best) for n in counts
                       if s.cells[(angle, n)].best is not None]
             if points:
-                axes.plot(*zip(*points), 'o-', color=colours(index),
-                          label=f'#{index + 1} {s.label}')
+                # Markers and dashes of their own: readings often share a curve.
+                axes.plot(*zip(*points), ('o-', 's--', '^:')[index % 3], color=colours(index),
+                          markersize=8 - 2 * index, label=f'#{index + 1} {s.label}')
         axes.set_title(f'{TABLE_NAMES[angle]}: {angle:g}° drift')
         axes.set_xlabel('robots')
         axes.set_xticks(counts)
