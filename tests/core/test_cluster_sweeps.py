@@ -108,3 +108,16 @@ def test_an_unreachable_scheduler_is_named(tmp_path, monkeypatch, capfd):
     assert run([*GRID, '--scheduler', 'tcp://127.0.0.1:9', '--out', str(tmp_path)]) == 2
     err = capfd.readouterr().err
     assert 'error: --scheduler tcp://127.0.0.1:9: no dask scheduler answered there' in err
+
+
+def test_a_readings_study_through_the_scheduler_has_the_local_rows(cluster, tmp_path):
+    study = ['--readings', 'arrival,blocked', '--robots', '6', '--angles', '90', '--seeds', '2',
+             '--max-iterations', '150', '--no-figures']
+    assert run([*study, '--jobs', '2', '--out', str(tmp_path / 'jobs')]) == 0
+    assert run([*study, '--scheduler', cluster.scheduler_address,
+                '--out', str(tmp_path / 'dask')]) == 0
+    assert len(csv_rows(tmp_path / 'dask' / 'runs.csv')) == 4 * 2
+    assert _without_time(tmp_path / 'dask' / 'runs.csv') == _without_time(
+        tmp_path / 'jobs' / 'runs.csv')
+    assert csv_rows(tmp_path / 'dask' / 'readings.csv') == csv_rows(
+        tmp_path / 'jobs' / 'readings.csv')
