@@ -118,3 +118,12 @@ def test_the_default_output_folder_of_a_study_is_readings():
     from swarm_route_tools import experiments
     assert experiments.plan_from_arguments(parse(['--readings', 'arrival'])).out == 'readings'
     assert experiments.plan_from_arguments(parse([])).out == 'experiments'
+
+
+def test_a_folder_of_the_default_reading_keeps_its_manifest():
+    # Folders made before the readings existed resume: their manifest names no reading.
+    from swarm_route_tools import experiments
+    plan = experiments.plan_from_arguments(parse([]))
+    assert 'arrival' not in experiments.manifest(plan)['scenarios']['default']
+    study = experiments.plan_from_arguments(parse(['--readings', 'arrival']))
+    assert experiments.manifest(study)['scenarios']['after_move']['arrival'] == 'after_move'

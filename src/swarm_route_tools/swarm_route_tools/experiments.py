@@ -42,7 +42,7 @@ import time
 from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, TextIO, Tuple
 
 from swarm_route_core.baselines import PLANNERS, PSO_PLANNERS, run_planner
-from swarm_route_core.choices import OPEN_CHOICES
+from swarm_route_core.choices import OPEN_CHOICES, READING_KEYS
 from swarm_route_core.scenario import (load_scenario, resolve, Scenario, scenario_summary,
                                        ScenarioError)
 
@@ -160,6 +160,10 @@ def _summary(scenario: Scenario) -> Dict[str, Any]:
     summary = scenario_summary(scenario)
     for per_run in ('robots', 'seed', 'drift_enabled', 'drift_angle_deg', 'source'):
         summary.pop(per_run)
+    if scenario.is_default_reading:
+        # The default reading: a folder of runs made before the readings resumes as it did.
+        for choice in READING_KEYS:
+            summary.pop(choice)
     return summary
 
 
