@@ -25,7 +25,7 @@ import functools
 import itertools
 import math
 
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 import pytest
 from swarm_route_core import cells
@@ -195,6 +195,8 @@ _cell = st.lists(st.tuples(st.floats(0.0, 2.0 * math.pi), st.floats(0.0, 1.0)), 
 
 
 @settings(max_examples=150, deadline=None)
+# Found by hypothesis: the program met the world's side at x = -1.1e-16, outside the world.
+@example([(2.0, 2.0, 0.0, 0.0, []), (2.00001, 7.0, -2.0, -1.0, [(4.873554659758304, 0.40625)])])
 @given(st.lists(st.tuples(st.floats(2.0, 18.0), st.floats(2.0, 18.0), st.floats(-3.0, 3.0),
                           st.floats(-3.0, 3.0), _cell), min_size=1, max_size=8))
 def test_batched_projection_agrees_with_one_program_and_with_the_nearest_vertex(problems):

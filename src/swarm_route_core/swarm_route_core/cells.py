@@ -500,7 +500,15 @@ def project_into_cell(position: Point, point: Point, planes: Sequence[HalfPlane]
         if on_line is None:
             return position
         best = on_line
+    best = _into_world(best, world)
     return best if _feasible(best, cell) else position
+
+
+def _into_world(point: Point, world: World) -> Point:
+    # The program meets the world's sides within _FEASIBLE_TOLERANCE; a point a rounding
+    # error outside (x = -1.1e-16) would be refused as outside the world (World.contains is
+    # exact), so it is put on the side.
+    return (min(max(point[0], 0.0), world.width), min(max(point[1], 0.0), world.height))
 
 
 def _program(position: Point, point: Point, planes: Sequence[HalfPlane],
@@ -552,7 +560,7 @@ def project_many(positions: Sequence[Point], points: Sequence[Point],
             best_x[rows], best_y[rows] = on_x, on_y
     results = []
     for row, (position, (cell, _)) in enumerate(zip(positions, programs)):
-        best = (float(best_x[row]), float(best_y[row]))
+        best = _into_world((float(best_x[row]), float(best_y[row])), world)
         results.append(best if not failed[row] and _feasible(best, cell) else position)
     return results
 
