@@ -42,10 +42,12 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.node import Node
 from rclpy.task import Future
 from std_msgs.msg import Header
+from swarm_route_core.episode import broadcast_check_for
 from swarm_route_core.geometry import first_containing, Point
 from swarm_route_core.obstacle_map import ObstacleMap
 from swarm_route_core.particle import ParticleState, retarget
-from swarm_route_core.simulator import completion_reason
+from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_core.simulator import completion_reason, method_parameters
 from swarm_route_core.swarm import global_best, has_reached, is_complete
 from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import Fault, Obstacle, RobotState, SwarmStatus
@@ -58,6 +60,8 @@ from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import (declare_method, declare_scenario_digest,
                                               declare_swarm_check)
 from swarm_route_util.parameters import declare
+
+from .episodes import EpisodeReset
 
 EXIT_FAILED = 1
 Result = NavigateSwarm.Result
@@ -133,6 +137,8 @@ class CoordinatorNode(Node):
         self._accepted: Dict[bytes, Goal] = {}         # action goals not yet executed
         self._goals = 0                                # goals started so far
         self._began = self._phase_began = self._last_broadcast = self.get_clock().now()
+        self._episode: Optional[str] = None            # the reset episode being begun
+        self._fresh = False                            # a reset swarm, at its start
         self._status_pub = self.create_publisher(SwarmStatus, STATUS_TOPIC, LATCHED_QOS)
         self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
                                  BROADCAST_QOS)
@@ -145,6 +151,9 @@ class CoordinatorNode(Node):
                 goal_callback=self.goal_callback,
                 handle_accepted_callback=self.accepted_callback,
                 cancel_callback=self.cancel_callback)
+            self._reset = EpisodeReset(
+                self, self.robot_count, self.step_deadline, self._episode_refusal,
+                self.begin_episode, self.release_episode)
         self._publish('waiting for the initial states')
         self.get_logger().info(
             f'coordinator ready: waiting for {self.robot_count} robots, at most '
@@ -202,7 +211,7 @@ class CoordinatorNode(Node):
 
     def deadline_callback(self):
         """Fail a swarm that never gathers; drop robots that miss the step deadline."""
-        if self.finished:
+        if self.finished or self._episode is not None:
             return
         waited = (self.get_clock().now() - self._phase_began).nanoseconds * 1e-9
         if self.phase == SwarmStatus.PHASE_WAITING:
@@ -296,6 +305,44 @@ class CoordinatorNode(Node):
                     f'[{inside.min_y:g}, {inside.max_y:g}]')
         return None
 
+    # ------------------------------------------------------------ episodes
+
+    def _episode_refusal(self) -> Optional[str]:
+        """Return why the swarm cannot begin a new episode now (None: it can)."""
+        if self.finished:
+            return 'refused: the swarm has ended'
+        if self.goal is not None or self._next is not None:
+            return f'refused: {self.goal.describe()} is running; cancel it first'
+        if self.phase == SwarmStatus.PHASE_WAITING:
+            return 'refused: the swarm has not gathered yet'
+        lost = [r for r in range(self.robot_count) if r not in self.active]
+        if lost:
+            return (f'refused: robots {lost} left the swarm; an episode needs all '
+                    f'{self.robot_count}: restart the swarm')
+        return None
+
+    def begin_episode(self, resolved: ResolvedScenario) -> None:
+        """Begin ``resolved`` at iteration 0, WAITING, but publish nothing until released."""
+        s = resolved.scenario
+        self._episode = resolved.digest()
+        self.params = method_parameters(s)
+        self.judge = BroadcastJudge(self, broadcast_check_for(resolved))
+        self.check, self.refused = self.judge.check, self.judge.refused
+        self.scenario_digest = resolved.digest()
+        self.completion_radius = s.arrival_radius
+        self.max_iterations = s.max_iterations
+        self.phase, self.iteration = SwarmStatus.PHASE_WAITING, 0
+        self.active = list(range(self.robot_count))
+        self.states, self._pending, self._faults, self._notes = {}, {}, {}, []
+        self.known, self._relay = ObstacleMap(), []
+        self.target, self._goals = s.target, 0
+
+    def release_episode(self, reason: str) -> None:
+        """Publish the episode begun: WAITING at iteration 0 for the initial states."""
+        self._episode, self._fresh = None, True
+        self._publish(reason)
+        self._advance_if_ready()
+
     # ------------------------------------------------------------ lock-step
 
     def _drop(self, robots: List[int], reason: str):
@@ -325,8 +372,9 @@ class CoordinatorNode(Node):
             # tell a new swarm's initial states from the start of such a burst.
             iteration = min(reached)
             quiet = (self.get_clock().now() - self._last_broadcast).nanoseconds * 1e-9
-            if quiet < GATHER_QUIET_S:
-                return   # the deadline timer checks again
+            if self._episode is not None or (quiet < GATHER_QUIET_S and not self._fresh):
+                return   # the deadline timer (or the episode's release) checks again
+            self._fresh = False
             self.iteration = iteration
         self._advance()
 

@@ -89,6 +89,7 @@ class Scenario:
     stagnation_escape: bool = False
     target_attraction: bool = False
     predict_motion: bool = False
+    base: str = 'ideal'
     max_iterations: int = 500
     seed: int = 1
     source: str = field(default='<paper defaults>', compare=False)
@@ -557,6 +558,25 @@ class _Reader:
                 self.fail(f'moving_obstacles[{index}]', 'needs a velocity [vx, vy]', item)
             moving.append(MovingObstacle(rect, self.point(key, item['velocity'])))
         return tuple(moving)
+
+
+def scenario_to_dict(scenario: Scenario) -> Dict[str, Any]:
+    """
+    Return ``scenario`` in the YAML format: :func:`scenario_from_dict` of it is ``scenario``.
+
+    Unlike :meth:`ResolvedScenario.to_dict` the random obstacles stay random: the dict
+    describes the scenario, not one seed's layout (the seed is in it).
+    """
+    data: Dict[str, Any] = {}
+    for section, key, name, _ in _FIELDS:
+        value = getattr(scenario, name)
+        value = list(value) if isinstance(value, tuple) else value
+        (data.setdefault(section, {}) if section else data)[key] = value
+    count, size_x, size_y = scenario.random_obstacles
+    data['random_obstacles'] = {'count': count, 'size': [size_x, size_y]}
+    data['obstacles'] = [_rect_dict(rect) for rect in scenario.obstacles]
+    data['moving_obstacles'] = [_moving_dict(m) for m in scenario.moving_obstacles]
+    return data
 
 
 def scenario_summary(scenario: Scenario) -> Dict[str, Any]:

@@ -41,12 +41,16 @@ from std_msgs.msg import Header
 from swarm_route_core.obstacle_map import ObstacleMap
 from swarm_route_core.particle import (initial_state, ParticleState, retarget, robot_generator,
                                        step)
+from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_core.simulator import method_parameters
 from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_msgs.srv import Sense
 from swarm_route_util.conversions import msg_to_point, point_to_msg, split_obstacles, state_to_msg
+from swarm_route_util.episode_service import serve_episode_reset
 from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_QOS, FAULT_TOPIC,
                                          FRAME_ID, LATCHED_QOS, robot_namespace, ROBOT_NODE,
-                                         robot_sense_service, SENSE_QOS, STATUS_TOPIC)
+                                         robot_reset_service, robot_sense_service, SENSE_QOS,
+                                         STATUS_TOPIC)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import (declare_method, declare_robot_count,
                                               declare_scenario_digest)
@@ -124,6 +128,8 @@ class RobotNode(Node):
         self._sense_client = self.create_client(Sense, self._sense_service,
                                                 qos_profile=SENSE_QOS)
         self._timer = self.create_timer(0.1, self.watchdog_callback)
+        serve_episode_reset(self, robot_reset_service(self.robot_id), self.robot_count,
+                            self.begin_episode)
         drift = f'{self.params.drift_angle_deg:g} deg' if self.params.drift_enabled else 'off'
         self.get_logger().info(
             f'robot {self.robot_id} ready at ({start[0]:.3f}, {start[1]:.3f}), drift {drift}, '
@@ -204,6 +210,25 @@ class RobotNode(Node):
         else:
             self._broadcast_pub.publish(msg)
         self._try_step()
+
+    def begin_episode(self, resolved: ResolvedScenario):
+        """Start ``resolved`` afresh: at its start, no map, fresh streams, then sense."""
+        s = resolved.scenario
+        self.params, self.predict_motion = method_parameters(s), s.predict_motion
+        self.scenario_digest = resolved.digest()
+        self._rng = robot_generator(s.seed, self.robot_id)
+        self._loss_rng = np.random.default_rng([s.seed, self.robot_id, LOSS_STREAM])
+        self.state = initial_state(self.robot_id, resolved.starts[self.robot_id], self.params,
+                                   self._rng)
+        self.known = ObstacleMap()
+        self._goal, self._aimed, self._goals_run = 0, False, 0
+        self._sent, self._status = {}, None
+        if self._sense_future is not None:
+            self._sense_client.remove_pending_request(self._sense_future)
+            self._sense_future = None
+        self.get_logger().info(f'robot {self.robot_id}: new episode {self.scenario_digest} at '
+                               f'({self.state.position[0]:.3f}, {self.state.position[1]:.3f})')
+        self._sense()
 
     # ------------------------------------------------------------ the swarm
 

@@ -336,25 +336,45 @@ def _refuse_planners_without_nodes(planners: Sequence[str]) -> None:
 
 def _ros_rows(plan: ExperimentPlan, tasks: List[Task],
               failures: List[str]) -> Iterable[Dict[str, Any]]:
+    """
+    Run ``tasks`` through the nodes: one swarm per robot count, every run an episode of it.
+
+    The runs go robot count by robot count (so one swarm is up at a time); a run that fails
+    is recorded in ``failures`` and its swarm started afresh for the next.
+    """
     from swarm_route_core.result import result_dict
     from swarm_route_util.parameters import ParameterError
 
-    from .launcher import LaunchError, run_swarm
-    files = {named.name: named.file for named in plan.named}
+    from .episodes import EpisodeSwarm
+    from .launcher import LaunchError
     several = len(plan.named) > 1
-    for name, planner, scenario in tasks:
-        label = ((f'{name}_' if several else '') + f'{planner}_'
-                 + f'{scenario.robots}_{_angle_of(scenario)}_{scenario.seed}')
-        log_dir = os.path.join(plan.out, 'ros_logs', label)
-        try:
-            record = run_swarm(resolve(scenario.with_profile(planner)), files[name],
-                               plan.single_process, log_dir, domain_id=plan.domain_id)
-        except ParameterError as error:
-            raise ExperimentError(str(error)) from None
-        except LaunchError as error:
-            failures.append(f'{label}: {error}')
-            continue
-        yield run_row(result_dict(record), planner, name)
+    swarm = None
+    try:
+        for name, planner, scenario in sorted(tasks, key=lambda task: task[2].robots):
+            label = ((f'{name}_' if several else '') + f'{planner}_'
+                     + f'{scenario.robots}_{_angle_of(scenario)}_{scenario.seed}')
+            resolved = resolve(scenario.with_profile(planner))
+            try:
+                if swarm is not None and swarm.robots != scenario.robots:
+                    swarm.close()
+                    swarm = None
+                if swarm is None:
+                    swarm = EpisodeSwarm(resolved, plan.single_process,
+                                         os.path.join(plan.out, 'ros_logs', label),
+                                         domain_id=plan.domain_id)
+                record = swarm.run(resolved)
+            except ParameterError as error:
+                raise ExperimentError(str(error)) from None
+            except LaunchError as error:
+                failures.append(f'{label}: {error}')
+                if swarm is not None:
+                    swarm.close()
+                    swarm = None
+                continue
+            yield run_row(result_dict(record), planner, name)
+    finally:
+        if swarm is not None:
+            swarm.close()
 
 
 def _angle_of(scenario: Scenario) -> str:

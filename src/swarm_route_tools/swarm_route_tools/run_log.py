@@ -23,20 +23,12 @@ therefore produce the same :class:`RunRecord`.
 
 from typing import Dict, List, Optional, Tuple
 
-from swarm_route_core.broadcast_check import (BroadcastCheck, claim_of, profile_moves_of,
-                                              RefusalTally, REPEAT)
+from swarm_route_core.broadcast_check import BroadcastCheck, claim_of, RefusalTally, REPEAT
+# The launcher, replay and tests import broadcast_check_for from here (it moved to the core).
+from swarm_route_core.episode import broadcast_check_for  # noqa: F401
 from swarm_route_core.geometry import Point
 from swarm_route_core.result import RunRecord
 from swarm_route_core.scenario import ResolvedScenario
-from swarm_route_core.simulator import method_parameters
-
-
-def broadcast_check_for(resolved: ResolvedScenario) -> BroadcastCheck:
-    """Return the check that a run of ``resolved`` holds every broadcast to."""
-    s = resolved.scenario
-    return BroadcastCheck(s.robots, s.world, s.target, s.v_max, s.velocity_clamp,
-                          s.drift_angle_deg, resolved.starts,
-                          profile_moves_of(method_parameters(s)))
 
 
 # SwarmStatus.PHASE_* (swarm_route_msgs/msg/SwarmStatus.msg); a test checks they agree.
@@ -67,6 +59,10 @@ class RunLog:
         self.final_since: Optional[float] = None           # [s], the caller's clock
         self._active: Optional[List[int]] = None
         self._iteration = 0
+
+    def restart(self, check: Optional[BroadcastCheck] = None) -> None:
+        """Forget everything gathered: a new episode of the same swarm, judged by ``check``."""
+        RunLog.__init__(self, self.robot_count, check)
 
     def add_broadcast(self, msg) -> None:
         """Record a robot's position (and how its step avoided obstacles) at an iteration."""

@@ -26,6 +26,11 @@ STATUS_TOPIC = '/swarm/status'
 FAULT_TOPIC = '/swarm/faults'
 # The NavigateSwarm action of a serving coordinator: goals for the whole swarm.
 NAVIGATE_ACTION = '/swarm/navigate'
+# Episodes (swarm_route_msgs/srv/Reset): the coordinator's, which the user calls, and those it
+# calls in turn on the world and on every robot.
+RESET_SERVICE = '/swarm/reset'
+WORLD_RESET_SERVICE = '/world/reset'
+RESET_SERVICE_OF_ROBOT = 'reset'
 OBSTACLES_TOPIC = '/world/obstacles'
 MARKERS_TOPIC = '/world/markers'
 SENSE_SERVICE = '/world/sense'
@@ -58,6 +63,11 @@ def robot_sense_service(robot_id: int) -> str:
     wakes only the robot asked for.
     """
     return f'/{robot_namespace(robot_id)}/{SENSE_SERVICE_OF_ROBOT}'
+
+
+def robot_reset_service(robot_id: int) -> str:
+    """Return the absolute name of robot ``robot_id``'s reset service: ``/robot_<id>/reset``."""
+    return f'/{robot_namespace(robot_id)}/{RESET_SERVICE_OF_ROBOT}'
 
 
 # Latched: the last message reaches late subscribers (status, ground truth, markers).

@@ -84,25 +84,28 @@ def obstacle_markers(obstacles: Sequence[Rectangle], discovered: Collection[int]
 
 def scene_markers(resolved: ResolvedScenario, discovered: Collection[int],
                   positions: Mapping[int, Point], stamp: Time,
-                  obstacles: Optional[Sequence[Rectangle]] = None) -> MarkerArray:
+                  obstacles: Optional[Sequence[Rectangle]] = None,
+                  target: Optional[Point] = None) -> MarkerArray:
     """
     Return the whole scene: obstacles, target, completion disk, start region and robots.
 
     ``discovered`` holds the ids of the obstacles some robot has sensed; ``positions`` maps a
     robot id to its latest position [units]; ``obstacles`` are where every obstacle is now
-    (default: the resolved scenario's static ones). The array opens with a DELETEALL so that
+    (default: the resolved scenario's static ones); ``target`` is the current goal's target,
+    drawn with its completion disk (default: the scenario's). The array opens with a DELETEALL so that
     a viewer drops whatever an earlier world drew.
     """
     s = resolved.scenario
+    target = s.target if target is None else target
     header = Header(stamp=stamp, frame_id=FRAME_ID)
     markers = [Marker(header=header, action=Marker.DELETEALL)]
     markers += obstacle_markers(resolved.obstacles if obstacles is None else obstacles,
                                 discovered, header)
-    markers.append(_marker('target', 0, Marker.SPHERE, header, _pose(s.target),
+    markers.append(_marker('target', 0, Marker.SPHERE, header, _pose(target),
                            Vector3(x=0.4, y=0.4, z=0.4), TARGET_COLOUR))
     diameter = 2 * s.arrival_radius
     markers.append(_marker('completion_disk', 0, Marker.CYLINDER, header,
-                           _pose(s.target, FLAT / 2), Vector3(x=diameter, y=diameter, z=FLAT),
+                           _pose(target, FLAT / 2), Vector3(x=diameter, y=diameter, z=FLAT),
                            DISK_COLOUR))
     centre = ((s.start_min[0] + s.start_max[0]) / 2, (s.start_min[1] + s.start_max[1]) / 2)
     markers.append(_marker('start_region', 0, Marker.CUBE, header, _pose(centre, FLAT / 2),

@@ -37,12 +37,14 @@ from swarm_route_core.geometry import Point, Rectangle
 from swarm_route_core.moving import sightings_at
 from swarm_route_core.scenario import (load_scenario, resolve, ResolvedScenario, Scenario,
                                        ScenarioError)
-from swarm_route_msgs.msg import ObstacleArray
+from swarm_route_msgs.msg import ObstacleArray, SwarmStatus
 from swarm_route_msgs.srv import Sense
 from swarm_route_util.conversions import msg_to_point, obstacles_to_msgs
+from swarm_route_util.episode_service import serve_episode_reset
 from swarm_route_util.interfaces import (FRAME_ID, LATCHED_QOS, MARKERS_TOPIC, OBSTACLES_TOPIC,
                                          robot_path_topic, robot_sense_service, SENSE_QOS,
-                                         SENSE_SERVICE, WORLD_NODE)
+                                         SENSE_SERVICE, STATUS_TOPIC, WORLD_NODE,
+                                         WORLD_RESET_SERVICE)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.parameters import declare, ParameterError
 from visualization_msgs.msg import MarkerArray
@@ -87,6 +89,8 @@ class WorldNode(Node):
         self._poses: Dict[int, dict] = {r: {} for r in range(self.scenario.robots)}
         self._routes: Dict[int, List] = {r: [] for r in range(self.scenario.robots)}
         self._changed_routes: Set[int] = set(self._routes)
+        self._target: Point = self.scenario.target   # the current goal's
+        self._goal = (0, 0)        # the episode's goal drawn (status goal, iteration it began)
         self._scene_changed = True
         self._obstacles_pub = self.create_publisher(ObstacleArray, OBSTACLES_TOPIC,
                                                     LATCHED_QOS)
@@ -100,6 +104,8 @@ class WorldNode(Node):
                 lambda request, response, robot=robot: self.sense_callback(request, response,
                                                                            robot),
                 qos_profile=SENSE_QOS)
+        serve_episode_reset(self, WORLD_RESET_SERVICE, self.scenario.robots, self.begin_episode)
+        self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback, LATCHED_QOS)
         self._publish_truth()
         self.draw_callback()
         self.create_timer(DRAW_PERIOD_S, self.draw_callback)
@@ -107,6 +113,47 @@ class WorldNode(Node):
             f'world ready: {self.scenario.source}, seed {self.scenario.seed}, '
             f'{len(self.resolved.obstacles)} obstacles, {self.scenario.robots} robots, '
             f'sensor range {self.scenario.sensor_range:g}, digest {self.resolved.digest()}')
+
+    def begin_episode(self, resolved: ResolvedScenario) -> None:
+        """Hold ``resolved`` from now on: no robot has sensed, nothing is drawn yet."""
+        self.resolved, self.scenario = resolved, resolved.scenario
+        self.violations = dict.fromkeys(self.violations, 0)
+        self._last_position.clear()
+        self._discovered.clear()
+        self._iteration, self._goal, self._target = 0, (0, 0), self.scenario.target
+        for robot in self._routes:
+            self._positions[robot].clear()
+            self._poses[robot].clear()
+            self._routes[robot].clear()
+        self._changed_routes.update(self._routes)
+        self._scene_changed = self._truth_changed = True
+        self.get_logger().info(f'world: new episode, seed {self.scenario.seed}, '
+                               f'{len(resolved.obstacles)} obstacles, digest {resolved.digest()}')
+
+    def status_callback(self, msg: SwarmStatus) -> None:
+        """Draw the current goal: its target, and each route from where the goal began."""
+        target = msg_to_point(msg.target)
+        if msg.phase == SwarmStatus.PHASE_RUNNING and msg.goal != self._goal[0]:
+            # A goal's route starts at the iteration before its first step; what came before
+            # is not drawn again (redrawing every goal's route made each redraw longer).
+            self._goal = (msg.goal, max(int(msg.iteration) - 1, 0))
+            for robot, route in self._routes.items():
+                begin = self._goal[1]
+                self._positions[robot] = {k: p for k, p in self._positions[robot].items()
+                                          if k >= begin - 1}
+                self._poses[robot] = {k: p for k, p in self._poses[robot].items()
+                                      if k >= begin}
+                route[:] = []
+                self._extend_route(robot)
+                self._changed_routes.add(robot)
+        if target != self._target:
+            self._target, self._scene_changed = target, True
+
+    def _extend_route(self, robot: int) -> None:
+        poses, route = self._poses[robot], self._routes[robot]
+        while self._goal[1] + len(route) in poses:
+            route.append(poses[self._goal[1] + len(route)])
+            self._changed_routes.add(robot)
 
     def _header(self) -> Header:
         return Header(stamp=self.get_clock().now().to_msg(), frame_id=FRAME_ID)
@@ -189,10 +236,7 @@ class WorldNode(Node):
         self._scene_changed = True
         poses = self._poses[robot]
         poses[iteration] = route_pose(position, self.get_clock().now().to_msg())
-        route = self._routes[robot]
-        while len(route) in poses:
-            route.append(poses[len(route)])
-            self._changed_routes.add(robot)
+        self._extend_route(robot)
 
     def draw_callback(self):
         """Publish the scene and every route that changed since the last call."""
@@ -206,7 +250,7 @@ class WorldNode(Node):
         if self._scene_changed:
             self._markers_pub.publish(scene_markers(
                 self.resolved, self._discovered, self._last_position, stamp,
-                self.resolved.obstacles_at(self._iteration)))
+                self.resolved.obstacles_at(self._iteration), self._target))
             self._scene_changed = False
 
 
