@@ -23,7 +23,11 @@ requests tell the world where each robot is: from them it counts ground-truth vi
 refuses a second robot sensing under an id already sensed elsewhere for that iteration, and
 draws the run: the scene on ``/world/markers`` and each robot's route on
 ``/robot_<id>/path``, both latched, republished at most every :data:`DRAW_PERIOD_S` while
-requests come in (so the last state is out within that period of the last request).
+requests come in (so the last state is out within that period of the last request). It
+follows ``/swarm/status`` to draw the current goal: its target, each route from where the
+goal began, the routes at most every :data:`PATH_PERIOD_S` while the goal runs. A reset
+(``/world/reset``, from the coordinator) begins a new episode: the world holds the new
+scenario and forgets every position, route and count.
 """
 
 import math
@@ -54,6 +58,10 @@ from .markers import route_path, route_pose, scene_markers
 # Markers and paths are redrawn at most this often while requests arrive [s]: a redraw per
 # request would cost O(robots x iterations) per message for the paths alone.
 DRAW_PERIOD_S = 0.1
+# While a goal runs, the paths are redrawn at most this often [s], and at once when it ends:
+# each redraw converts every pose of the goal's routes, so at DRAW_PERIOD_S a long goal spent
+# most of the world's time (and the host's) redrawing them (docs/performance.md).
+PATH_PERIOD_S = 1.0
 
 
 def declare_scenario(node: Node) -> ResolvedScenario:
@@ -91,6 +99,8 @@ class WorldNode(Node):
         self._changed_routes: Set[int] = set(self._routes)
         self._target: Point = self.scenario.target   # the current goal's
         self._goal = (0, 0)        # the episode's goal drawn (status goal, iteration it began)
+        self._running = False      # a goal runs (the last status said RUNNING)
+        self._paths_drawn = self.get_clock().now()
         self._scene_changed = True
         self._obstacles_pub = self.create_publisher(ObstacleArray, OBSTACLES_TOPIC,
                                                     LATCHED_QOS)
@@ -133,6 +143,7 @@ class WorldNode(Node):
     def status_callback(self, msg: SwarmStatus) -> None:
         """Draw the current goal: its target, and each route from where the goal began."""
         target = msg_to_point(msg.target)
+        self._running = msg.phase == SwarmStatus.PHASE_RUNNING
         if msg.phase == SwarmStatus.PHASE_RUNNING and msg.goal != self._goal[0]:
             # A goal's route starts at the iteration before its first step; what came before
             # is not drawn again (redrawing every goal's route made each redraw longer).
@@ -239,11 +250,14 @@ class WorldNode(Node):
         self._extend_route(robot)
 
     def draw_callback(self):
-        """Publish the scene and every route that changed since the last call."""
-        stamp = self.get_clock().now().to_msg()
-        for robot in sorted(self._changed_routes):
-            self._path_pubs[robot].publish(route_path(self._routes[robot], stamp))
-        self._changed_routes.clear()
+        """Publish the scene, and every route that changed (while a goal runs: each second)."""
+        now = self.get_clock().now()
+        stamp = now.to_msg()
+        if not self._running or (now - self._paths_drawn).nanoseconds * 1e-9 >= PATH_PERIOD_S:
+            for robot in sorted(self._changed_routes):
+                self._path_pubs[robot].publish(route_path(self._routes[robot], stamp))
+            self._changed_routes.clear()
+            self._paths_drawn = now
         if self._truth_changed:
             self._publish_truth()
             self._truth_changed = False
