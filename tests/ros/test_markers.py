@@ -132,3 +132,44 @@ def test_markers_and_paths_show_the_sensed_routes(ros_context):
     region = by_ns['start_region'][0]
     assert (region.scale.x, region.scale.y) == (scenario.start_max[0] - scenario.start_min[0],
                                                 scenario.start_max[1] - scenario.start_min[1])
+
+
+def test_the_drawing_follows_the_current_goal(ros_context):
+    # A serving swarm's second goal, to (5, 15), begins at iteration 2: from its first step on
+    # the target marker is there and each path starts where the goal began.
+    from swarm_route_msgs.msg import SwarmStatus
+    from swarm_route_util.interfaces import STATUS_TOPIC
+    world = WorldNode(context=ros_context, parameter_overrides=[
+        Parameter('robots', value=2), Parameter('seed', value=1)])
+    robots = rclpy.create_node('fake_swarm', context=ros_context)
+    client = robots.create_client(Sense, SENSE_SERVICE)
+    status = robots.create_publisher(SwarmStatus, STATUS_TOPIC, LATCHED_QOS)
+    viewer = Viewer('goal_viewer', ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
+    nodes = [world, robots, viewer.node]
+    try:
+        for node in nodes:
+            executor.add_node(node)
+        spin_until(executor, client.service_is_ready, what='the Sense service')
+        spin_until(executor, lambda: status.get_subscription_count() >= 1, what='the world')
+        sense_along(executor, client, {r: route[:3] for r, route in ROUTES.items()})
+        status.publish(SwarmStatus(iteration=3, phase=SwarmStatus.PHASE_RUNNING, goal=2,
+                                   serving=True, target=point(5.0, 15.0)))
+        spin_until(executor, lambda: world._running, what='the status at the world')
+        future = client.call_async(Sense.Request(robot_id=0, iteration=3,
+                                                 position=point(*ROUTES[0][3])))
+        spin_until(executor, future.done, what='a Sense answer')
+        status.publish(SwarmStatus(iteration=3, phase=SwarmStatus.PHASE_IDLE, goal=2,
+                                   serving=True, target=point(5.0, 15.0)))
+        goal_routes = {0: ROUTES[0][2:], 1: ROUTES[1][2:]}
+
+        def drawn():
+            if not viewer.shows(goal_routes):
+                return False
+            target = [m for m in viewer.markers.markers if m.ns == 'target'][0]
+            return (target.pose.position.x, target.pose.position.y) == (5.0, 15.0)
+        spin_until(executor, drawn, what='the goal drawn')
+    finally:
+        executor.shutdown()
+        for node in nodes:
+            node.destroy_node()
