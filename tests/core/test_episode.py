@@ -36,7 +36,8 @@ SCENARIOS = sorted(glob.glob(os.path.join(os.path.dirname(__file__), '..', '..',
     # Floats: the digest tells 5 from 5.0, as the YAML reader makes every length a float.
     Scenario(obstacles=(Rectangle(0, 5.0, 5.0, 7.0, 8.0), Rectangle(1, 10.0, 2.0, 11.0, 3.0)),
              random_obstacles=(2, 1.5, 1.0),
-             moving_obstacles=(MovingObstacle(Rectangle(0, 12.0, 12.0, 13.0, 13.0), (0.1, -0.2)),)),
+             moving_obstacles=(
+                 MovingObstacle(Rectangle(0, 12.0, 12.0, 13.0, 13.0), (0.1, -0.2)),)),
 ])
 def test_scenario_text_reads_back_equal(scenario):
     assert parse_scenario(scenario_text(scenario)) == scenario

@@ -25,6 +25,7 @@ from swarm_route_core.simulator import simulate, simulate_goals
 from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_msgs.srv import Reset
+from swarm_route_util.episode_reset import EpisodeReset
 from swarm_route_util.episode_service import LaterAnswers, serve_episode_reset
 from swarm_route_util.interfaces import (RESET_SERVICE, robot_reset_service,
                                          WORLD_RESET_SERVICE)
@@ -47,8 +48,8 @@ def served(ros_context):
         s.close()
 
 
-def reset(s, scenario='', seed=-1, options='', node=None):
-    """Call /swarm/reset (or a peer's reset) from the monitor; return the response."""
+def call_reset(s, scenario='', seed=-1, options='', node=None):
+    """Ask /swarm/reset (or a peer's reset) from the monitor; return the response."""
     client = s.monitor.create_client(Reset, node or RESET_SERVICE)
     try:
         s.spin_until(client.service_is_ready, node or RESET_SERVICE)
@@ -71,7 +72,7 @@ def run_episode(s, resolved):
 def begin(s, resolved, **request):
     """Reset the swarm to ``resolved`` (restarting the monitor first); wait until IDLE."""
     s.monitor.restart(broadcast_check_for(resolved))
-    answer = reset(s, **request)
+    answer = call_reset(s, **request)
     assert answer.success, answer.reason
     assert answer.digest == resolved.digest()
     s.wait_idle()
@@ -114,7 +115,7 @@ def test_bad_resets_are_refused_and_the_swarm_serves_on(served):
     targets = [(18.0, 18.0), (10.0, 10.0)]
     _, outcomes = simulate_goals(resolved, [(t, 500) for t in targets])
     s = served(resolved, start_robots=False)
-    answer = reset(s, seed=2, options='{robots: 4}')
+    answer = call_reset(s, seed=2, options='{robots: 4}')
     assert not answer.success and 'not gathered' in answer.reason
     s.start(*[label for label in s.specs if label.startswith('robot_')])
     s.wait_idle()
@@ -128,7 +129,7 @@ def test_bad_resets_are_refused_and_the_swarm_serves_on(served):
         'random_obstacles: {count: 500}': 'could not place obstacle',
     }
     for text, reason in refusals.items():
-        answer = reset(s, scenario=text, seed=1)
+        answer = call_reset(s, scenario=text, seed=1)
         assert not answer.success and reason in answer.reason, (text, answer.reason)
     for options, reason in {'{colour: red}': 'options.colour: unknown key',
                             '{robots: four}': 'options.robots: must be int',
@@ -136,9 +137,9 @@ def test_bad_resets_are_refused_and_the_swarm_serves_on(served):
                             '{robots: 9}': 'one swarm serves one robot count',
                             '{robots: 4, base: external}': 'only the stand-in world',
                             '{robots: 4, profile: fast}': 'profile: must be one of'}.items():
-        answer = reset(s, options=options, seed=1)
+        answer = call_reset(s, options=options, seed=1)
         assert not answer.success and reason in answer.reason, (options, answer.reason)
-    assert not reset(s, seed=-5, options='{robots: 4}').success
+    assert not call_reset(s, seed=-5, options='{robots: 4}').success
     # A robot asked with another digest than its own refuses and stays as it was.
     robot = s.nodes['robot_2']
     position = robot.state.position
@@ -153,7 +154,7 @@ def test_bad_resets_are_refused_and_the_swarm_serves_on(served):
     # While a goal runs, a reset is refused and the goal goes on.
     handle = s.send(*targets[1])
     s.spin_until(lambda: s.coordinator.phase == SwarmStatus.PHASE_RUNNING, 'RUNNING')
-    answer = reset(s, seed=1, options='{robots: 4}')
+    answer = call_reset(s, seed=1, options='{robots: 4}')
     assert not answer.success and 'is running; cancel it first' in answer.reason
     status, result = s.result(handle)
     assert (result.outcome, result.iterations) == (Result.OUTCOME_COMPLETE,
@@ -165,7 +166,6 @@ class Peers:
     """A coordinator's EpisodeReset with a real world and robot 0 peer, and robot 1 stale."""
 
     def __init__(self, context, robot_one):
-        from swarm_route_coordinator.episodes import EpisodeReset
         self.executor = SingleThreadedExecutor(context=context)
         self.nodes = [Node(name, context=context) for name in ('coord', 'world', 'robot_0',
                                                                'robot_1', 'caller')]

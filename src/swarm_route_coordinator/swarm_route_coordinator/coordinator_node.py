@@ -53,6 +53,7 @@ from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import Fault, Obstacle, RobotState, SwarmStatus
 from swarm_route_util.broadcast_judge import BroadcastJudge
 from swarm_route_util.conversions import obstacles_to_msgs, point_to_msg, split_obstacles
+from swarm_route_util.episode_reset import EpisodeReset
 from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDINATOR_NODE,
                                          FAULT_QOS, FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
                                          NAVIGATE_ACTION, STATUS_TOPIC)
@@ -61,7 +62,6 @@ from swarm_route_util.node_parameters import (declare_method, declare_scenario_d
                                               declare_swarm_check)
 from swarm_route_util.parameters import declare
 
-from .episodes import EpisodeReset
 
 EXIT_FAILED = 1
 Result = NavigateSwarm.Result

@@ -117,4 +117,3 @@ def broadcast_check_for(resolved: ResolvedScenario) -> BroadcastCheck:
     return BroadcastCheck(s.robots, s.world, s.target, s.v_max, s.velocity_clamp,
                           s.drift_angle_deg, resolved.starts,
                           profile_moves_of(method_parameters(s)))
-

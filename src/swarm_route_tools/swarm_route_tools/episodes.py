@@ -112,7 +112,15 @@ class EpisodeSwarm:
             and time.monotonic() - self.monitor.final_since > FINAL_GRACE_S),
             'the last broadcasts', 2 * FINAL_GRACE_S)
         self.episodes += 1
-        return self.monitor.record(resolved, time.monotonic() - began)
+        record = self.monitor.record(resolved, time.monotonic() - began)
+        last = record.iterations
+        short = [r for r in self.monitor.final_active_robots
+                 if len(record.routes[r]) != last + 1]
+        if short:
+            # A row from a route with a gap would differ from the headless one: a failure.
+            raise LaunchError(f'the monitor missed broadcasts of robots {short} (routes end '
+                              f'at {[len(record.routes[r]) - 1 for r in short]} of {last})')
+        return record
 
     def _reset(self, resolved: ResolvedScenario) -> None:
         # The last episode's statuses end with IDLE: only then may the monitor start afresh.

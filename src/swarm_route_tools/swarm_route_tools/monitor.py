@@ -25,7 +25,7 @@ import time
 from typing import Callable, Optional, Sequence, Tuple
 
 from rclpy.node import Node
-from rclpy.qos import QoSProfile
+from rclpy.qos import HistoryPolicy, QoSProfile
 from swarm_route_core.broadcast_check import BroadcastCheck
 from swarm_route_msgs.msg import RobotState, SwarmStatus
 from swarm_route_util.interfaces import (BROADCAST_DEPTH, BROADCAST_QOS, BROADCAST_TOPIC,
@@ -48,6 +48,13 @@ def every_message(profile: QoSProfile) -> QoSProfile:
     deep = copy.copy(profile)
     deep.depth = max(profile.depth, BROADCAST_DEPTH)
     return deep
+
+
+def keep_all(profile: QoSProfile) -> QoSProfile:
+    """Return ``profile`` with a reader history that keeps every message until it is taken."""
+    kept = copy.copy(profile)
+    kept.history = HistoryPolicy.KEEP_ALL
+    return kept
 
 
 def when_matched(node: Node, subscription, publishers: int, then: Callable[[], None],
@@ -85,8 +92,12 @@ class RunMonitor(RunLog, Node):
         """
         Node.__init__(self, 'run_monitor', **kwargs)
         RunLog.__init__(self, robot_count, check)
+        # Every robot's broadcasts share one reader: a depth of BROADCAST_DEPTH held fewer
+        # than 100 iterations of 12 robots, and a monitor starved of CPU on a loaded host lost
+        # the oldest (a route cut short mid-run). KEEP_ALL keeps them until taken; history is
+        # not matched between writer and reader, so the robots' profile stays as it is.
         broadcasts = self.create_subscription(RobotState, BROADCAST_TOPIC,
-                                              self.broadcast_callback, BROADCAST_QOS)
+                                              self.broadcast_callback, keep_all(BROADCAST_QOS))
 
         def subscribe_status():
             self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback,

@@ -92,8 +92,8 @@ def scene_markers(resolved: ResolvedScenario, discovered: Collection[int],
     ``discovered`` holds the ids of the obstacles some robot has sensed; ``positions`` maps a
     robot id to its latest position [units]; ``obstacles`` are where every obstacle is now
     (default: the resolved scenario's static ones); ``target`` is the current goal's target,
-    drawn with its completion disk (default: the scenario's). The array opens with a DELETEALL so that
-    a viewer drops whatever an earlier world drew.
+    drawn with its completion disk (default: the scenario's). The array opens with a
+    DELETEALL so that a viewer drops whatever an earlier world drew.
     """
     s = resolved.scenario
     target = s.target if target is None else target

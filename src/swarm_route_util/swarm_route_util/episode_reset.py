@@ -33,9 +33,9 @@ from typing import Callable, Optional, Set
 from rclpy.node import Node
 from swarm_route_core.scenario import ResolvedScenario
 from swarm_route_msgs.srv import Reset
-from swarm_route_util.episode_service import LaterAnswers, resolve_request
-from swarm_route_util.interfaces import (RESET_SERVICE, robot_reset_service,
-                                         WORLD_RESET_SERVICE)
+
+from .episode_service import LaterAnswers, resolve_request
+from .interfaces import RESET_SERVICE, robot_reset_service, WORLD_RESET_SERVICE
 
 WORLD = 'world'
 
@@ -122,8 +122,8 @@ class EpisodeReset:
             return
         answer = future.result()
         if answer is None or not answer.success:
-            self._end(False, f'{name}: ' + (answer.reason if answer is not None
-                                             else 'no answer'))
+            reason = answer.reason if answer is not None else 'no answer'
+            self._end(False, f'{name}: {reason}')
             return
         if answer.digest != pending.resolved.digest():
             self._end(False, f'{name} resolved digest {answer.digest or "(none)"}, the '
