@@ -679,7 +679,8 @@ def add_experiments_parser(commands) -> argparse.ArgumentParser:
     parser.add_argument('--max-iterations', metavar='K', type=_positive_int,
                         help="give up a run after K iterations (default: the scenario's)")
     parser.add_argument('--ros', action='store_true',
-                        help='run every run through the real ROS 2 nodes (one at a time)')
+                        help='run every run through the real ROS 2 nodes: one swarm per '
+                        'robot count, every run an episode of it (/swarm/reset)')
     parser.add_argument('--single-process', action='store_true',
                         help='with --ros: all nodes of a run in this process')
     parser.add_argument('--jobs', metavar='N', type=_positive_int,
