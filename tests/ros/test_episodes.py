@@ -29,23 +29,12 @@ from swarm_route_util.episode_reset import EpisodeReset
 from swarm_route_util.episode_service import LaterAnswers, serve_episode_reset
 from swarm_route_util.interfaces import (RESET_SERVICE, robot_reset_service,
                                          WORLD_RESET_SERVICE)
-from test_navigate_action import Served
+# The fixture of a serving swarm in one process, as the action's tests use it.
+from test_navigate_action import served  # noqa: F401
 
 pytestmark = pytest.mark.ros
 
 Result = NavigateSwarm.Result
-
-
-@pytest.fixture
-def served(ros_context):
-    made = []
-
-    def make(resolved, **kwargs):
-        made.append(Served(ros_context, resolved, **kwargs))
-        return made[-1]
-    yield make
-    for s in made:
-        s.close()
 
 
 def call_reset(s, scenario='', seed=-1, options='', node=None):

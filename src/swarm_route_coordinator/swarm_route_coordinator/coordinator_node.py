@@ -144,7 +144,7 @@ class CoordinatorNode(Node):
                                  BROADCAST_QOS)
         self.create_subscription(Fault, FAULT_TOPIC, self.fault_callback, FAULT_QOS)
         self.create_timer(0.1, self.deadline_callback)
-        self._action = None
+        self._action = self._reset = None
         if self.serving:
             self._action = ActionServer(
                 self, NavigateSwarm, NAVIGATE_ACTION, self.execute_callback,
@@ -289,6 +289,8 @@ class CoordinatorNode(Node):
             return f'malformed goal: the target ({target[0]}, {target[1]}) is not a finite point'
         if self.finished:
             return 'the swarm has ended'
+        if self._reset is not None and self._reset.pending is not None:
+            return 'a reset of the swarm (/swarm/reset) is under way'
         if self.phase == SwarmStatus.PHASE_WAITING:
             missing = [r for r in self.active if r not in self._pending]
             return ('the swarm has not gathered yet: waiting for '
