@@ -56,7 +56,7 @@ from swarm_route_util.conversions import obstacles_to_msgs, point_to_msg, split_
 from swarm_route_util.episode_reset import EpisodeReset
 from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDINATOR_NODE,
                                          FAULT_QOS, FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
-                                         NAVIGATE_ACTION, STATUS_TOPIC)
+                                         NAVIGATE_ACTION, STATUS_TOPIC, WORLD_NODE)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import (declare_method, declare_scenario_digest,
                                               declare_swarm_check)
@@ -217,7 +217,7 @@ class CoordinatorNode(Node):
         if self.phase == SwarmStatus.PHASE_WAITING:
             if waited > self.startup_timeout:
                 missing = [r for r in self.active if r not in self._pending]
-                subscribers = self._status_pub.get_subscription_count()
+                subscribers = self._status_listeners()
                 self._finish(SwarmStatus.PHASE_FAILED, (
                     f'startup timeout: robots {missing} sent no initial state' if missing
                     else f'startup timeout: {subscribers} of {self.robot_count} robots and '
@@ -347,6 +347,11 @@ class CoordinatorNode(Node):
 
     # ------------------------------------------------------------ lock-step
 
+    def _status_listeners(self) -> int:
+        """Return the subscribers of the status besides the world (which draws the goal)."""
+        return sum(info.node_name != WORLD_NODE
+                   for info in self.get_subscriptions_info_by_topic(STATUS_TOPIC))
+
     def _drop(self, robots: List[int], reason: str):
         self.active = [r for r in self.active if r not in robots]
         for robot in robots:
@@ -363,7 +368,7 @@ class CoordinatorNode(Node):
         if len(self._pending) < len(self.active):
             return
         if self.phase == SwarmStatus.PHASE_WAITING:
-            if self._status_pub.get_subscription_count() < self.robot_count + self.observers:
+            if self._status_listeners() < self.robot_count + self.observers:
                 return   # the deadline timer checks again
             reached = {state.iteration for state in self._pending.values()}
             if len(reached) > 1:
