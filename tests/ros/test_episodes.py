@@ -68,7 +68,7 @@ def begin(s, resolved, **request):
     return answer
 
 
-def test_episodes_run_exactly_as_headless_and_repeat(served):
+def test_episodes_run_exactly_as_headless_and_repeat(served):  # noqa: F811
     first = resolve(Scenario(robots=5, seed=11, max_iterations=200))
     s = served(first)
     s.wait_idle()
@@ -99,7 +99,7 @@ def test_episodes_run_exactly_as_headless_and_repeat(served):
     assert s.nodes['world'].violations == counted
 
 
-def test_bad_resets_are_refused_and_the_swarm_serves_on(served):
+def test_bad_resets_are_refused_and_the_swarm_serves_on(served):  # noqa: F811
     resolved = resolve(Scenario(robots=4, seed=5))
     targets = [(18.0, 18.0), (10.0, 10.0)]
     _, outcomes = simulate_goals(resolved, [(t, 500) for t in targets])
