@@ -42,22 +42,26 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.node import Node
 from rclpy.task import Future
 from std_msgs.msg import Header
+from swarm_route_core.episode import broadcast_check_for
 from swarm_route_core.geometry import first_containing, Point
 from swarm_route_core.obstacle_map import ObstacleMap
 from swarm_route_core.particle import ParticleState, retarget
-from swarm_route_core.simulator import completion_reason
+from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_core.simulator import completion_reason, method_parameters
 from swarm_route_core.swarm import global_best, has_reached, is_complete
 from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import Fault, Obstacle, RobotState, SwarmStatus
 from swarm_route_util.broadcast_judge import BroadcastJudge
 from swarm_route_util.conversions import obstacles_to_msgs, point_to_msg, split_obstacles
+from swarm_route_util.episode_reset import EpisodeReset
 from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDINATOR_NODE,
                                          FAULT_QOS, FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
-                                         NAVIGATE_ACTION, STATUS_TOPIC)
+                                         NAVIGATE_ACTION, STATUS_TOPIC, WORLD_NODE)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import (declare_method, declare_scenario_digest,
                                               declare_swarm_check)
 from swarm_route_util.parameters import declare
+
 
 EXIT_FAILED = 1
 Result = NavigateSwarm.Result
@@ -133,18 +137,23 @@ class CoordinatorNode(Node):
         self._accepted: Dict[bytes, Goal] = {}         # action goals not yet executed
         self._goals = 0                                # goals started so far
         self._began = self._phase_began = self._last_broadcast = self.get_clock().now()
+        self._episode: Optional[str] = None            # the reset episode being begun
+        self._fresh = False                            # a reset swarm, at its start
         self._status_pub = self.create_publisher(SwarmStatus, STATUS_TOPIC, LATCHED_QOS)
         self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
                                  BROADCAST_QOS)
         self.create_subscription(Fault, FAULT_TOPIC, self.fault_callback, FAULT_QOS)
         self.create_timer(0.1, self.deadline_callback)
-        self._action = None
+        self._action = self._reset = None
         if self.serving:
             self._action = ActionServer(
                 self, NavigateSwarm, NAVIGATE_ACTION, self.execute_callback,
                 goal_callback=self.goal_callback,
                 handle_accepted_callback=self.accepted_callback,
                 cancel_callback=self.cancel_callback)
+            self._reset = EpisodeReset(
+                self, self.robot_count, self.step_deadline, self._episode_refusal,
+                self.begin_episode, self.release_episode)
         self._publish('waiting for the initial states')
         self.get_logger().info(
             f'coordinator ready: waiting for {self.robot_count} robots, at most '
@@ -202,13 +211,13 @@ class CoordinatorNode(Node):
 
     def deadline_callback(self):
         """Fail a swarm that never gathers; drop robots that miss the step deadline."""
-        if self.finished:
+        if self.finished or self._episode is not None:
             return
         waited = (self.get_clock().now() - self._phase_began).nanoseconds * 1e-9
         if self.phase == SwarmStatus.PHASE_WAITING:
             if waited > self.startup_timeout:
                 missing = [r for r in self.active if r not in self._pending]
-                subscribers = self._status_pub.get_subscription_count()
+                subscribers = self._status_listeners()
                 self._finish(SwarmStatus.PHASE_FAILED, (
                     f'startup timeout: robots {missing} sent no initial state' if missing
                     else f'startup timeout: {subscribers} of {self.robot_count} robots and '
@@ -280,6 +289,8 @@ class CoordinatorNode(Node):
             return f'malformed goal: the target ({target[0]}, {target[1]}) is not a finite point'
         if self.finished:
             return 'the swarm has ended'
+        if self._reset is not None and self._reset.pending is not None:
+            return 'a reset of the swarm (/swarm/reset) is under way'
         if self.phase == SwarmStatus.PHASE_WAITING:
             missing = [r for r in self.active if r not in self._pending]
             return ('the swarm has not gathered yet: waiting for '
@@ -296,7 +307,50 @@ class CoordinatorNode(Node):
                     f'[{inside.min_y:g}, {inside.max_y:g}]')
         return None
 
+    # ------------------------------------------------------------ episodes
+
+    def _episode_refusal(self) -> Optional[str]:
+        """Return why the swarm cannot begin a new episode now (None: it can)."""
+        if self.finished:
+            return 'refused: the swarm has ended'
+        if self.goal is not None or self._next is not None:
+            return f'refused: {self.goal.describe()} is running; cancel it first'
+        if self.phase == SwarmStatus.PHASE_WAITING:
+            return 'refused: the swarm has not gathered yet'
+        lost = [r for r in range(self.robot_count) if r not in self.active]
+        if lost:
+            return (f'refused: robots {lost} left the swarm; an episode needs all '
+                    f'{self.robot_count}: restart the swarm')
+        return None
+
+    def begin_episode(self, resolved: ResolvedScenario) -> None:
+        """Begin ``resolved`` at iteration 0, WAITING, but publish nothing until released."""
+        s = resolved.scenario
+        self._episode = resolved.digest()
+        self.params = method_parameters(s)
+        self.judge = BroadcastJudge(self, broadcast_check_for(resolved))
+        self.check, self.refused = self.judge.check, self.judge.refused
+        self.scenario_digest = resolved.digest()
+        self.completion_radius = s.arrival_radius
+        self.max_iterations = s.max_iterations
+        self.phase, self.iteration = SwarmStatus.PHASE_WAITING, 0
+        self.active = list(range(self.robot_count))
+        self.states, self._pending, self._faults, self._notes = {}, {}, {}, []
+        self.known, self._relay = ObstacleMap(), []
+        self.target, self._goals = s.target, 0
+
+    def release_episode(self, reason: str) -> None:
+        """Publish the episode begun: WAITING at iteration 0 for the initial states."""
+        self._episode, self._fresh = None, True
+        self._publish(reason)
+        self._advance_if_ready()
+
     # ------------------------------------------------------------ lock-step
+
+    def _status_listeners(self) -> int:
+        """Return the subscribers of the status besides the world (which draws the goal)."""
+        return sum(info.node_name != WORLD_NODE
+                   for info in self.get_subscriptions_info_by_topic(STATUS_TOPIC))
 
     def _drop(self, robots: List[int], reason: str):
         self.active = [r for r in self.active if r not in robots]
@@ -314,7 +368,7 @@ class CoordinatorNode(Node):
         if len(self._pending) < len(self.active):
             return
         if self.phase == SwarmStatus.PHASE_WAITING:
-            if self._status_pub.get_subscription_count() < self.robot_count + self.observers:
+            if self._status_listeners() < self.robot_count + self.observers:
                 return   # the deadline timer checks again
             reached = {state.iteration for state in self._pending.values()}
             if len(reached) > 1:
@@ -325,8 +379,9 @@ class CoordinatorNode(Node):
             # tell a new swarm's initial states from the start of such a burst.
             iteration = min(reached)
             quiet = (self.get_clock().now() - self._last_broadcast).nanoseconds * 1e-9
-            if quiet < GATHER_QUIET_S:
-                return   # the deadline timer checks again
+            if self._episode is not None or (quiet < GATHER_QUIET_S and not self._fresh):
+                return   # the deadline timer (or the episode's release) checks again
+            self._fresh = False
             self.iteration = iteration
         self._advance()
 

@@ -23,7 +23,11 @@ requests tell the world where each robot is: from them it counts ground-truth vi
 refuses a second robot sensing under an id already sensed elsewhere for that iteration, and
 draws the run: the scene on ``/world/markers`` and each robot's route on
 ``/robot_<id>/path``, both latched, republished at most every :data:`DRAW_PERIOD_S` while
-requests come in (so the last state is out within that period of the last request).
+requests come in (so the last state is out within that period of the last request). It
+follows ``/swarm/status`` to draw the current goal: its target, each route from where the
+goal began, the routes at most every :data:`PATH_PERIOD_S` while the goal runs. A reset
+(``/world/reset``, from the coordinator) begins a new episode: the world holds the new
+scenario and forgets every position, route and count.
 """
 
 import math
@@ -37,12 +41,14 @@ from swarm_route_core.geometry import Point, Rectangle
 from swarm_route_core.moving import sightings_at
 from swarm_route_core.scenario import (load_scenario, resolve, ResolvedScenario, Scenario,
                                        ScenarioError)
-from swarm_route_msgs.msg import ObstacleArray
+from swarm_route_msgs.msg import ObstacleArray, SwarmStatus
 from swarm_route_msgs.srv import Sense
 from swarm_route_util.conversions import msg_to_point, obstacles_to_msgs
+from swarm_route_util.episode_service import serve_episode_reset
 from swarm_route_util.interfaces import (FRAME_ID, LATCHED_QOS, MARKERS_TOPIC, OBSTACLES_TOPIC,
                                          robot_path_topic, robot_sense_service, SENSE_QOS,
-                                         SENSE_SERVICE, WORLD_NODE)
+                                         SENSE_SERVICE, STATUS_TOPIC, WORLD_NODE,
+                                         WORLD_RESET_SERVICE)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.parameters import declare, ParameterError
 from visualization_msgs.msg import MarkerArray
@@ -52,6 +58,10 @@ from .markers import route_path, route_pose, scene_markers
 # Markers and paths are redrawn at most this often while requests arrive [s]: a redraw per
 # request would cost O(robots x iterations) per message for the paths alone.
 DRAW_PERIOD_S = 0.1
+# While a goal runs, the paths are redrawn at most this often [s], and at once when it ends:
+# each redraw converts every pose of the goal's routes, so at DRAW_PERIOD_S a long goal spent
+# most of the world's time (and the host's) redrawing them (docs/performance.md).
+PATH_PERIOD_S = 1.0
 
 
 def declare_scenario(node: Node) -> ResolvedScenario:
@@ -87,6 +97,10 @@ class WorldNode(Node):
         self._poses: Dict[int, dict] = {r: {} for r in range(self.scenario.robots)}
         self._routes: Dict[int, List] = {r: [] for r in range(self.scenario.robots)}
         self._changed_routes: Set[int] = set(self._routes)
+        self._target: Point = self.scenario.target   # the current goal's
+        self._goal = (0, 0)        # the episode's goal drawn (status goal, iteration it began)
+        self._running = False      # a goal runs (the last status said RUNNING)
+        self._paths_drawn = self.get_clock().now()
         self._scene_changed = True
         self._obstacles_pub = self.create_publisher(ObstacleArray, OBSTACLES_TOPIC,
                                                     LATCHED_QOS)
@@ -100,6 +114,8 @@ class WorldNode(Node):
                 lambda request, response, robot=robot: self.sense_callback(request, response,
                                                                            robot),
                 qos_profile=SENSE_QOS)
+        serve_episode_reset(self, WORLD_RESET_SERVICE, self.scenario.robots, self.begin_episode)
+        self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback, LATCHED_QOS)
         self._publish_truth()
         self.draw_callback()
         self.create_timer(DRAW_PERIOD_S, self.draw_callback)
@@ -107,6 +123,48 @@ class WorldNode(Node):
             f'world ready: {self.scenario.source}, seed {self.scenario.seed}, '
             f'{len(self.resolved.obstacles)} obstacles, {self.scenario.robots} robots, '
             f'sensor range {self.scenario.sensor_range:g}, digest {self.resolved.digest()}')
+
+    def begin_episode(self, resolved: ResolvedScenario) -> None:
+        """Hold ``resolved`` from now on: no robot has sensed, nothing is drawn yet."""
+        self.resolved, self.scenario = resolved, resolved.scenario
+        self.violations = dict.fromkeys(self.violations, 0)
+        self._last_position.clear()
+        self._discovered.clear()
+        self._iteration, self._goal, self._target = 0, (0, 0), self.scenario.target
+        for robot in self._routes:
+            self._positions[robot].clear()
+            self._poses[robot].clear()
+            self._routes[robot].clear()
+        self._changed_routes.update(self._routes)
+        self._scene_changed = self._truth_changed = True
+        self.get_logger().info(f'world: new episode, seed {self.scenario.seed}, '
+                               f'{len(resolved.obstacles)} obstacles, digest {resolved.digest()}')
+
+    def status_callback(self, msg: SwarmStatus) -> None:
+        """Draw the current goal: its target, and each route from where the goal began."""
+        target = msg_to_point(msg.target)
+        self._running = msg.phase == SwarmStatus.PHASE_RUNNING
+        if msg.phase == SwarmStatus.PHASE_RUNNING and msg.goal != self._goal[0]:
+            # A goal's route starts at the iteration before its first step; what came before
+            # is not drawn again (redrawing every goal's route made each redraw longer).
+            self._goal = (msg.goal, max(int(msg.iteration) - 1, 0))
+            for robot, route in self._routes.items():
+                begin = self._goal[1]
+                self._positions[robot] = {k: p for k, p in self._positions[robot].items()
+                                          if k >= begin - 1}
+                self._poses[robot] = {k: p for k, p in self._poses[robot].items()
+                                      if k >= begin}
+                route[:] = []
+                self._extend_route(robot)
+                self._changed_routes.add(robot)
+        if target != self._target:
+            self._target, self._scene_changed = target, True
+
+    def _extend_route(self, robot: int) -> None:
+        poses, route = self._poses[robot], self._routes[robot]
+        while self._goal[1] + len(route) in poses:
+            route.append(poses[self._goal[1] + len(route)])
+            self._changed_routes.add(robot)
 
     def _header(self) -> Header:
         return Header(stamp=self.get_clock().now().to_msg(), frame_id=FRAME_ID)
@@ -189,24 +247,24 @@ class WorldNode(Node):
         self._scene_changed = True
         poses = self._poses[robot]
         poses[iteration] = route_pose(position, self.get_clock().now().to_msg())
-        route = self._routes[robot]
-        while len(route) in poses:
-            route.append(poses[len(route)])
-            self._changed_routes.add(robot)
+        self._extend_route(robot)
 
     def draw_callback(self):
-        """Publish the scene and every route that changed since the last call."""
-        stamp = self.get_clock().now().to_msg()
-        for robot in sorted(self._changed_routes):
-            self._path_pubs[robot].publish(route_path(self._routes[robot], stamp))
-        self._changed_routes.clear()
+        """Publish the scene, and every route that changed (while a goal runs: each second)."""
+        now = self.get_clock().now()
+        stamp = now.to_msg()
+        if not self._running or (now - self._paths_drawn).nanoseconds * 1e-9 >= PATH_PERIOD_S:
+            for robot in sorted(self._changed_routes):
+                self._path_pubs[robot].publish(route_path(self._routes[robot], stamp))
+            self._changed_routes.clear()
+            self._paths_drawn = now
         if self._truth_changed:
             self._publish_truth()
             self._truth_changed = False
         if self._scene_changed:
             self._markers_pub.publish(scene_markers(
                 self.resolved, self._discovered, self._last_position, stamp,
-                self.resolved.obstacles_at(self._iteration)))
+                self.resolved.obstacles_at(self._iteration), self._target))
             self._scene_changed = False
 
 
