@@ -32,13 +32,16 @@ import sys
 from typing import Any, Callable, Dict, List, Optional
 
 from .result import result_dict, RunRecord, summary_text
-from .scenario import load_scenario, PROFILES, resolve, Scenario, ScenarioError
+from .scenario import BASES, load_scenario, PROFILES, resolve, Scenario, ScenarioError
 from .simulator import simulate
 
 EXIT_COMPLETE = 0
 EXIT_NOT_COMPLETE = 1
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
+# The commands that drive a base other than the ideal one: the headless simulator, so far
+# (the nodes' cmd_vel / odom interfaces are yet to come; docs/driving.md).
+DRIVING_COMMANDS = ('simulate',)
 
 
 class UsageError(Exception):
@@ -95,14 +98,25 @@ def add_scenario_options(parser: argparse.ArgumentParser) -> None:
 
 
 def scenario_from_arguments(args: argparse.Namespace) -> Scenario:
-    """Load the scenario file (or the paper's defaults) and apply the options."""
+    """
+    Load the scenario file (or the paper's defaults) and apply the options.
+
+    A driven base is refused outside :data:`DRIVING_COMMANDS`: never silently run ideal.
+    """
     scenario = load_scenario(args.scenario) if args.scenario else Scenario()
     if getattr(args, 'profile', None):
         scenario = scenario.with_profile(args.profile)
-    return scenario.with_overrides(
+    scenario = scenario.with_overrides(
         robots=args.robots, seed=args.seed, max_iterations=args.max_iterations,
+        base=getattr(args, 'base', None),
         drift_enabled=False if args.no_drift else (True if args.drift_angle else None),
         drift_angle_deg=args.drift_angle)
+    command = getattr(args, 'command', None)
+    if scenario.is_driven and command not in DRIVING_COMMANDS:
+        raise ScenarioError(f'{scenario.source}: base: only {", ".join(DRIVING_COMMANDS)} '
+                            f'drives a base other than ideal so far, not {command} '
+                            f'(got {scenario.base!r})')
+    return scenario
 
 
 def write_json(path: str, result: dict) -> None:
@@ -140,9 +154,18 @@ def exit_status(record: RunRecord) -> int:
     return EXIT_COMPLETE if record.complete else EXIT_NOT_COMPLETE
 
 
+def add_base_option(parser: argparse.ArgumentParser, bases=BASES[:2]) -> None:
+    """Add ``--base``: what moves the robots (one of ``bases``)."""
+    parser.add_argument('--base', choices=bases,
+                        help='what moves the robots: ideal (at once to each PSO position, the '
+                             'paper), unicycle (the follower drives a kinematic stand-in, '
+                             "docs/driving.md); default: the scenario's own (ideal)")
+
+
 def add_simulate_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add the options of ``simulate``: the scenario's and the JSON result file."""
+    """Add the options of ``simulate``: the scenario's, the base and the JSON result file."""
     add_scenario_options(parser)
+    add_base_option(parser)
     parser.add_argument('--json', metavar='FILE', help='write the JSON result to FILE')
 
 

@@ -60,7 +60,9 @@ class MethodParameters:
     The method's knobs for one robot; lengths in units, angle in degrees.
 
     The fields from ``swept_check`` on are the safe profile's options; their defaults are
-    the paper's method (see :func:`step`).
+    the paper's method (see :func:`step`). ``static_cells`` is set for driven bases, whose
+    robots move at their own pace within a step: the cells among peers then never shift, so
+    each robot's whole chord stays in its own cell, not only the step's end.
     """
 
     target: Point
@@ -78,6 +80,7 @@ class MethodParameters:
     stagnation_escape: bool = False
     target_attraction: bool = False
     swarm_size: int = 1
+    static_cells: bool = False
 
     def __post_init__(self):
         """Refuse parameters the method cannot run with."""
@@ -361,6 +364,9 @@ def _among_peers(state: ParticleState, new_position: Point, peers: Sequence[Poin
         planes = (separation_constraints(position, staying, radius, v_max, params.target)
                   + keep_off(position, [flight[p] for p in peers if p in flight], radius,
                              v_max))
+    elif params.static_cells:
+        anchor = position
+        planes = separation_constraints(position, peers, radius, v_max, params.target)
     else:
         shifts, anchor = shifted_cell(position, peers, radius, v_max, params.target,
                                       obstacles, world)

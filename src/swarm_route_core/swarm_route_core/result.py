@@ -21,9 +21,10 @@ the ROS 2 run both fill a :class:`RunRecord`, so both write the very same JSON.
 
 from dataclasses import dataclass, field
 import math
-from typing import Any, Dict, List
+from typing import Any, Dict, List, Optional, Sequence
 
 from .arrival import ARRIVAL_RULE
+from .follower import NANOSECONDS, Pose
 from .geometry import Point
 from .metrics import (count_crossings, count_inside, longest_step, lower_bound_iterations,
                       min_robot_distance, path_length, shortest_route_lengths)
@@ -32,12 +33,37 @@ from .scenario import ResolvedScenario
 
 
 @dataclass
+class DriveTrace:
+    """
+    What the driven bases did, sampled every tick of the stand-in's clock.
+
+    ``iterations[j]`` is the PSO iteration whose step tick ``j`` belongs to (0: the start);
+    ``poses[i][j]`` is robot ``i``'s pose at tick ``j`` (a robot's list may end early where
+    it was dropped). Tick ``j`` is at ``j * period_ns`` nanoseconds of simulated time.
+    """
+
+    period_ns: int
+    iterations: List[int]
+    poses: List[List[Pose]]
+
+    @property
+    def sim_time_s(self) -> float:
+        """Return the simulated time of the last tick [s]."""
+        return (len(self.iterations) - 1) * self.period_ns / NANOSECONDS
+
+    def positions(self) -> List[List[Point]]:
+        """Return every robot's sampled positions, tick by tick."""
+        return [[(pose.x, pose.y) for pose in poses] for poses in self.poses]
+
+
+@dataclass
 class RunRecord:
     """
     What happened in a run.
 
     ``routes[i]`` is robot ``i``'s positions from iteration 0; ``avoidance[i][k]`` is what
-    its step ``k + 1`` did; ``lost`` maps a dropped robot to ``(iteration, reason)``.
+    its step ``k + 1`` did; ``lost`` maps a dropped robot to ``(iteration, reason)``. A run
+    of driven bases has their samples in ``drive``; the ground truth then counts those.
     """
 
     resolved: ResolvedScenario
@@ -50,6 +76,7 @@ class RunRecord:
     wall_time_s: float = 0.0
     timing: Dict[str, float] = field(default_factory=dict)
     interrupted: bool = False
+    drive: Optional[DriveTrace] = None
 
 
 def result_dict(record: RunRecord) -> Dict[str, Any]:
@@ -60,22 +87,35 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
     obstacles = resolved.obstacles
     # Ground truth over time: moving obstacles where they are at each iteration.
     truth = resolved.obstacles_at if resolved.moving else obstacles
+    # What the robots occupied: their positions at each iteration, or a driven base's samples.
+    occupied = record.routes
+    drive = record.drive
+    if drive is not None:
+        occupied = drive.positions()
+        if resolved.moving:
+            truth = _sampled_truth(resolved, drive.iterations)
     robots = []
     for robot_id, route in enumerate(record.routes):
         steps = record.avoidance[robot_id]
         robots.append({
             'id': robot_id,
             'route': [list(p) for p in route],
-            'path_length': path_length(route),
+            'path_length': path_length(occupied[robot_id]),
             'reached': bool(route) and math.dist(route[-1], scenario.target) <= radius,
             'drifts': sum(1 for a in steps if a == Avoidance.DRIFT),
             'blocked': sum(1 for a in steps if a == Avoidance.BLOCKED),
             'drift_steps': [k + 1 for k, a in enumerate(steps) if a == Avoidance.DRIFT],
             'max_step': longest_step(route),
         })
+        if drive is not None:
+            robots[-1]['route_length'] = path_length(route)
+            robots[-1]['trajectory'] = _trajectory(drive, robot_id)
     for robot_id, (iteration, reason) in sorted(record.lost.items()):
         robots[robot_id]['lost'] = {'iteration': iteration, 'reason': reason}
-    min_distance = min_robot_distance(record.routes)
+    min_distance = min_robot_distance(occupied)
+    driven = {} if drive is None else {
+        'base': scenario.base, 'sim_time_s': drive.sim_time_s,
+        'sample_period_s': drive.period_ns / NANOSECONDS}
     return {
         'complete': record.complete,
         'interrupted': record.interrupted,
@@ -92,8 +132,8 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
                               'velocity': list(m.velocity)} for m in resolved.moving],
         'robots': robots,
         'violations': {
-            'inside_obstacle': count_inside(record.routes, truth),
-            'segment_crossings': count_crossings(record.routes, truth),
+            'inside_obstacle': count_inside(occupied, truth),
+            'segment_crossings': count_crossings(occupied, truth),
             'min_robot_distance': None if math.isinf(min_distance) else min_distance,
         },
         # Where every robot must be for the run to complete (arrival.ARRIVAL_RULE).
@@ -105,7 +145,20 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
                                                       obstacles),
         'wall_time_s': record.wall_time_s,
         'timing': record.timing,
+        **driven,
     }
+
+
+def _trajectory(drive: DriveTrace, robot_id: int) -> List[List[float]]:
+    # [t [s], x, y, heading [rad]] at every tick.
+    period = drive.period_ns
+    return [[j * period / NANOSECONDS, pose.x, pose.y, pose.heading]
+            for j, pose in enumerate(drive.poses[robot_id])]
+
+
+def _sampled_truth(resolved: ResolvedScenario, iterations: Sequence[int]):
+    # The real obstacles at each sample: where they are in the iteration it belongs to.
+    return lambda j: resolved.obstacles_at(iterations[j])
 
 
 def summary_text(result: Dict[str, Any]) -> str:
@@ -144,4 +197,10 @@ def summary_text(result: Dict[str, Any]) -> str:
                      f"({timing['per_iteration_s'] * 1000:.1f} ms each)")
     else:
         lines.append(f"  wall time {result['wall_time_s'] * 1000:.1f} ms")
+    if 'sim_time_s' in result:
+        driven = sum(r['path_length'] for r in robots)
+        route = sum(r['route_length'] for r in robots)
+        lines.append(f"  {result['base']} bases: {result['sim_time_s']:.1f} s simulated, "
+                     f'driven {driven:.2f} units against {route:.2f} along the positions of '
+                     'the iterations; ground truth on every sample')
     return '\n'.join(lines)

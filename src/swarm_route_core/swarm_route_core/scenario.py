@@ -31,6 +31,7 @@ import numpy as np
 import yaml
 
 from .arrival import arrival_radius
+from .follower import FollowerLimits, limits_problem, planning_margin
 from .geometry import Point, Rectangle, sense, World
 from .moving import MovingObstacle, obstacles_at, Sighting, sightings_at
 
@@ -48,6 +49,10 @@ CONVERGENCE_RULES = ('none', 'constriction')
 PROFILES = ('paper', 'safe')
 # The safe profile's robot radius [units] (issue 9).
 SAFE_ROBOT_RADIUS = 0.15
+# What moves a robot: ideal (at once to its PSO position, the paper), unicycle (the
+# kinematic stand-in, driven by the follower) or external (a base outside swarm_route).
+BASES = ('ideal', 'unicycle', 'external')
+IDEAL_BASE = 'ideal'
 
 
 class ScenarioError(ValueError):
@@ -64,7 +69,9 @@ class Scenario:
     are at iteration 0 with their velocity [units/iteration] (their ids here are their
     indices; :func:`resolve` numbers them after the static ones). The fields from
     ``swept_check`` to ``predict_motion`` are the safe profile's options (YAML section
-    ``safety``); their defaults are the paper's method.
+    ``safety``); their defaults are the paper's method. ``base`` is what moves the robots
+    (one of :data:`BASES`); the fields from ``drive_rate`` on are the driven bases' limits
+    (YAML section ``drive``, :class:`follower.FollowerLimits`), unused by the ideal base.
     """
 
     width: float = 20.0
@@ -91,6 +98,13 @@ class Scenario:
     predict_motion: bool = False
     max_iterations: int = 500
     seed: int = 1
+    base: str = IDEAL_BASE
+    drive_rate: float = 10.0
+    max_linear_speed: float = 0.3
+    max_angular_speed: float = 1.0
+    heading_tolerance_deg: float = 5.0
+    goal_tolerance: float = 0.05
+    step_timeout: float = 30.0
     source: str = field(default='<paper defaults>', compare=False)
 
     def __post_init__(self):
@@ -120,7 +134,30 @@ class Scenario:
         The completion distance, or for robots of a radius that its disk cannot hold two
         radii apart the smallest disk that packs them (:func:`arrival.arrival_radius`).
         """
-        return arrival_radius(self.completion_radius, self.robots, self.robot_radius)
+        return arrival_radius(self.completion_radius, self.robots, self.planning_radius)
+
+    @property
+    def is_driven(self) -> bool:
+        """Return True if a base drives each step (any base but the ideal one)."""
+        return self.base != IDEAL_BASE
+
+    @property
+    def drive_limits(self) -> FollowerLimits:
+        """Return the follower's limits (``max_step`` is ``v_max``, the longest step)."""
+        return FollowerLimits(**_limit_values(self))
+
+    @property
+    def planning_radius(self) -> float:
+        """
+        Return the robot radius [units] the safe profile plans with.
+
+        The robot radius, grown for a driven base by the follower's bound on the distance
+        from a step's chord (:func:`follower.planning_margin`), so the swept checks and the
+        separation hold for what is driven. The ideal base plans with the radius itself.
+        """
+        if not self.is_driven or not (self.robot_radius > 0 or self.swept_check):
+            return self.robot_radius
+        return self.robot_radius + planning_margin(self.drive_limits)
 
     def with_overrides(self, **changes: Any) -> 'Scenario':
         """Return a copy with the given fields replaced (None values are ignored)."""
@@ -136,6 +173,12 @@ class Scenario:
     def is_paper(self) -> bool:
         """Return True if every safe-profile option is off: the paper's method exactly."""
         return self.safety_options == PROFILE_OPTIONS['paper']
+
+    @property
+    def drive_options(self) -> Dict[str, Any]:
+        """Return the driven bases' limits as the YAML section ``drive`` spells them."""
+        return {key: getattr(self, name) for key, name in _DRIVE_KEYS.values()
+                if key != 'max_step'}
 
     def with_profile(self, name: str) -> 'Scenario':
         """
@@ -205,6 +248,10 @@ class ResolvedScenario:
             data['safety'] = s.safety_options
         if self.moving:
             data['moving_obstacles'] = [_moving_dict(m) for m in self.moving]
+        if s.is_driven:
+            # Only then: an ideal-base scenario keeps the digest it had before the base.
+            data['base'] = s.base
+            data['drive'] = s.drive_options
         return data
 
     def digest(self) -> str:
@@ -264,6 +311,13 @@ def _validate(s: Scenario) -> None:
         _fail(s, 'max_iterations', 'must be at least 1', s.max_iterations)
     if s.seed < 0:
         _fail(s, 'seed', 'must be 0 or more', s.seed)
+    if s.base not in BASES:
+        _fail(s, 'base', f'must be one of {", ".join(BASES)}', s.base)
+    problem = limits_problem(_limit_values(s)) if s.is_driven else None
+    if problem:
+        name, text = problem
+        key, field_name = _DRIVE_KEYS[name]
+        _fail(s, f'drive.{key}', text, getattr(s, field_name))
     start_region = (s.start_min, s.start_max)
     for rect in s.obstacles:
         key = f'obstacles[{rect.id}]'
@@ -289,6 +343,28 @@ def _validate(s: Scenario) -> None:
             _fail(s, 'start_region', f'lies entirely inside moving obstacle {moving.id} at '
                   'iteration 0, no robot fits',
                   {'min': list(s.start_min), 'max': list(s.start_max)})
+
+
+# The follower's limits: FollowerLimits field -> (YAML key in section drive, Scenario field);
+# max_step is v_max, half the sensor range.
+_DRIVE_KEYS = {
+    'rate': ('rate_hz', 'drive_rate'),
+    'max_linear_speed': ('max_linear_speed', 'max_linear_speed'),
+    'max_angular_speed': ('max_angular_speed', 'max_angular_speed'),
+    'heading_tolerance': ('heading_tolerance_deg', 'heading_tolerance_deg'),
+    'goal_tolerance': ('goal_tolerance', 'goal_tolerance'),
+    'step_timeout': ('step_timeout_s', 'step_timeout'),
+    'max_step': ('max_step', 'sensor_range'),
+}
+
+
+def _limit_values(s: Scenario) -> Dict[str, Any]:
+    values = {name: getattr(s, field_name) for name, (_, field_name) in _DRIVE_KEYS.items()}
+    values['max_step'] = s.v_max
+    heading = values['heading_tolerance']
+    if isinstance(heading, (int, float)) and not isinstance(heading, bool):
+        values['heading_tolerance'] = math.radians(heading)
+    return values
 
 
 def _covers(rect: Rectangle, region: Tuple[Point, Point]) -> bool:
@@ -350,7 +426,7 @@ def resolve(scenario: Scenario, seed: Optional[int] = None) -> ResolvedScenario:
     blocking = obstacles + [m.rect for m in moving]
     rng = np.random.default_rng([seed, START_STREAM])
     starts: list = []
-    radius = scenario.robot_radius
+    radius = scenario.planning_radius
     for robot in range(scenario.robots):
         for _ in range(PLACEMENT_TRIES):
             point = (float(rng.uniform(scenario.start_min[0], scenario.start_max[0])),
@@ -381,7 +457,7 @@ def numbered_moving(scenario: Scenario, static_count: int) -> Tuple[MovingObstac
 
 _TOP_KEYS = ('world', 'target', 'start_region', 'robots', 'sensor_range', 'obstacles',
              'random_obstacles', 'moving_obstacles', 'pso', 'drift', 'safety',
-             'max_iterations', 'seed')
+             'max_iterations', 'seed', 'base', 'drive')
 # The plain values: (YAML section or None for the top level, key, Scenario field, kind).
 _FIELDS = (
     ('world', 'width', 'width', 'number'),
@@ -405,7 +481,9 @@ _FIELDS = (
     ('safety', 'predict_motion', 'predict_motion', 'boolean'),
     (None, 'max_iterations', 'max_iterations', 'integer'),
     (None, 'seed', 'seed', 'integer'),
-)
+    (None, 'base', 'base', 'string'),
+) + tuple(('drive', key, field_name, 'number') for key, field_name in _DRIVE_KEYS.values()
+          if key != 'max_step')
 _SUB_KEYS = {
     'world': ('width', 'height'),
     'start_region': ('min', 'max'),
@@ -413,6 +491,7 @@ _SUB_KEYS = {
     'pso': ('inertia', 'correction_factor', 'velocity_clamp'),
     'drift': ('enabled', 'angle_deg'),
     'safety': tuple(key for section, key, _, _ in _FIELDS if section == 'safety'),
+    'drive': tuple(key for section, key, _, _ in _FIELDS if section == 'drive'),
 }
 # The safety section's (YAML key, Scenario field) pairs, in the table's order.
 _SAFETY_KEYS = tuple((key, name) for section, key, name, _ in _FIELDS if section == 'safety')

@@ -38,12 +38,14 @@ import time
 from typing import List, Sequence, Tuple
 
 from .drift import circular_drift
+from .driving import drive_swarm, settle, START_HEADING
+from .follower import Pose
 from .geometry import Point
 from .obstacle_map import ObstacleMap
 from .particle import (Avoidance, initial_state, MethodParameters, ParticleState, retarget,
                        robot_generator, step)
 from .pso import CLAMP_NORM
-from .result import RunRecord
+from .result import DriveTrace, RunRecord
 from .scenario import ResolvedScenario, Scenario
 from .swarm import global_best, is_complete
 
@@ -58,9 +60,10 @@ def method_parameters(scenario: Scenario) -> MethodParameters:
         inertia=scenario.inertia, correction_factor=scenario.correction_factor,
         velocity_clamp=scenario.velocity_clamp, drift_enabled=scenario.drift_enabled,
         drift_angle_deg=scenario.drift_angle_deg, swept_check=scenario.swept_check,
-        drift_fallback=scenario.drift_fallback, robot_radius=scenario.robot_radius,
+        drift_fallback=scenario.drift_fallback, robot_radius=scenario.planning_radius,
         convergence=scenario.convergence, stagnation_escape=scenario.stagnation_escape,
-        target_attraction=scenario.target_attraction, swarm_size=scenario.robots)
+        target_attraction=scenario.target_attraction, swarm_size=scenario.robots,
+        static_cells=scenario.is_driven)
 
 
 def completion_reason(complete: bool, iterations: int, max_iterations: int) -> str:
@@ -108,6 +111,7 @@ def simulate_goals(resolved: ResolvedScenario, goals: Sequence[Tuple[Point, int]
         known.learn(*resolved.sense(state.position, 0))
     routes = [[state.position] for state in states]
     avoidance: List[List[int]] = [[] for _ in states]
+    driven = Driven(resolved) if scenario.is_driven else None
     iteration = 0
     outcomes: List[GoalOutcome] = []
     complete, limit = False, scenario.max_iterations
@@ -124,9 +128,14 @@ def simulate_goals(resolved: ResolvedScenario, goals: Sequence[Tuple[Point, int]
             ahead = known.ahead(iteration, scenario.world, scenario.predict_motion)
             # Every robot steps from the iteration k-1 positions of its peers (lock-step).
             positions = [state.position for state in states]
-            states = [step(state, best, obstacles, params, generators[i],
-                           peers=positions[:i] + positions[i + 1:], ahead=ahead)[0]
-                      for i, state in enumerate(states)]
+            stepped = [step(state, best, obstacles, params, generators[i],
+                            peers=positions[:i] + positions[i + 1:], ahead=ahead)[0]
+                       for i, state in enumerate(states)]
+            if driven is not None:
+                reached = driven.step(iteration, [s.position for s in stepped])
+                stepped = [settle(before, after, point, params.target)
+                           for before, after, point in zip(states, stepped, reached)]
+            states = stepped
             for state in states:
                 known.learn(*resolved.sense(state.position, iteration))
                 routes[state.robot_id].append(state.position)
@@ -136,7 +145,33 @@ def simulate_goals(resolved: ResolvedScenario, goals: Sequence[Tuple[Point, int]
     taken = outcomes[-1].iterations if outcomes else 0
     record = RunRecord(resolved, complete, iteration, completion_reason(complete, taken, limit),
                        routes, avoidance, wall_time_s=time.perf_counter() - began)
+    if driven is not None:
+        record.drive = driven.trace()
     return record, outcomes
+
+
+class Driven:
+    """The driven bases of a headless run: their poses and every tick's sample."""
+
+    def __init__(self, resolved: ResolvedScenario):
+        """Place every base at its start, heading :data:`driving.START_HEADING`."""
+        self.limits = resolved.scenario.drive_limits
+        self.poses = [Pose(x, y, START_HEADING) for x, y in resolved.starts]
+        self.samples: List[List[Pose]] = [[pose] for pose in self.poses]
+        self.iterations = [0]
+
+    def step(self, iteration: int, waypoints: Sequence[Point]) -> List[Point]:
+        """Drive step ``iteration`` to ``waypoints``; return the positions reached."""
+        self.poses, ticks = drive_swarm(self.poses, waypoints, self.limits)
+        for tick in ticks:
+            for samples, pose in zip(self.samples, tick):
+                samples.append(pose)
+        self.iterations.extend([iteration] * len(ticks))
+        return [(pose.x, pose.y) for pose in self.poses]
+
+    def trace(self) -> DriveTrace:
+        """Return the samples as a :class:`result.DriveTrace`."""
+        return DriveTrace(self.limits.period_ns, self.iterations, self.samples)
 
 
 def simulate(resolved: ResolvedScenario) -> RunRecord:
@@ -144,10 +179,10 @@ def simulate(resolved: ResolvedScenario) -> RunRecord:
     Run the scenario to completion or ``max_iterations`` and record every route.
 
     Gives exactly the routes of :func:`simulate_per_robot` (and of the nodes), faster; a
-    scenario with safe-profile options or moving obstacles is left to
+    scenario with safe-profile options, moving obstacles or a driven base is left to
     :func:`simulate_per_robot`.
     """
-    if not resolved.scenario.is_paper or resolved.moving:
+    if not resolved.scenario.is_paper or resolved.moving or resolved.scenario.is_driven:
         return simulate_per_robot(resolved)
     began = time.perf_counter()
     scenario = resolved.scenario

@@ -84,7 +84,13 @@ def draw_routes(axes, result: Dict[str, Any], title: Optional[str] = None,
             continue
         xs, ys = zip(*route)
         colour = colours(robot['id'] % 10)
-        axes.plot(xs, ys, '-', color=colour, linewidth=1.0, marker='.', markersize=3)
+        if 'trajectory' in robot:
+            # A driven base: the samples driven, and the iterations' positions as dots.
+            _, tx, ty, _ = zip(*robot['trajectory'])
+            axes.plot(tx, ty, '-', color=colour, linewidth=1.0)
+            axes.plot(xs, ys, '.', color=colour, markersize=3)
+        else:
+            axes.plot(xs, ys, '-', color=colour, linewidth=1.0, marker='.', markersize=3)
         axes.plot(xs[0], ys[0], 'o', color=colour, markersize=5)
         for k in robot['drift_steps']:
             axes.plot(*route[k], 'x', color='black', markersize=6, label=drift_label)

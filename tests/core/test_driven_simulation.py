@@ -1,0 +1,182 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""simulate --base unicycle: the scenario's base and limits, the driven run and its JSON."""
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+from swarm_route_core.follower import planning_margin
+from swarm_route_core.metrics import min_robot_distance
+from swarm_route_core.result import result_dict
+from swarm_route_core.scenario import (load_scenario, parse_scenario, resolve, Scenario,
+                                       ScenarioError)
+from swarm_route_core.simulator import simulate, simulate_per_robot
+
+SAFE_UNICYCLE = Scenario().with_profile('safe').with_overrides(base='unicycle')
+
+
+def _comparable(result):
+    return {key: value for key, value in result.items() if key not in ('wall_time_s', 'timing')}
+
+
+def test_the_ideal_base_is_the_default_and_changes_nothing():
+    assert Scenario().base == 'ideal' and not Scenario().is_driven
+    explicit = parse_scenario('base: ideal\ndrive: {max_linear_speed: 9.0}\n')
+    assert resolve(explicit).digest() == resolve(Scenario()).digest()
+    assert 'base' not in resolve(explicit).to_dict()
+    safe = Scenario().with_profile('safe')
+    assert safe.planning_radius == safe.robot_radius
+    assert _comparable(result_dict(simulate(resolve(safe.with_overrides(base='ideal'))))) == \
+        _comparable(result_dict(simulate(resolve(safe))))
+    assert 'sim_time_s' not in result_dict(simulate(resolve(Scenario())))
+
+
+def test_a_driven_base_is_part_of_the_resolved_scenario_and_its_digest():
+    resolved = resolve(SAFE_UNICYCLE)
+    data = resolved.to_dict()
+    assert data['base'] == 'unicycle'
+    assert data['drive'] == {'rate_hz': 10.0, 'max_linear_speed': 0.3, 'max_angular_speed': 1.0,
+                             'heading_tolerance_deg': 5.0, 'goal_tolerance': 0.05,
+                             'step_timeout_s': 30.0}
+    assert resolved.digest() != resolve(Scenario().with_profile('safe')).digest()
+    text = 'base: unicycle\ndrive: {rate_hz: 20, goal_tolerance: 0.1, step_timeout_s: 12}\n'
+    parsed = parse_scenario(text)
+    assert (parsed.base, parsed.drive_rate, parsed.goal_tolerance, parsed.step_timeout) == (
+        'unicycle', 20.0, 0.1, 12.0)
+
+
+def test_the_safe_profile_plans_a_driven_base_with_the_followers_margin():
+    margin = planning_margin(SAFE_UNICYCLE.drive_limits)
+    assert 0 < margin < 0.05
+    assert SAFE_UNICYCLE.planning_radius == SAFE_UNICYCLE.robot_radius + margin
+    # The paper's point robots plan as they are.
+    assert Scenario(base='unicycle').planning_radius == 0.0
+
+
+@pytest.mark.parametrize('text, message', [
+    ('base: wheels', "base: must be one of ideal, unicycle, external (got 'wheels')"),
+    ('base: unicycle\ndrive: {max_linear_speed: 0}',
+     'drive.max_linear_speed: must be a positive number (got 0.0)'),
+    ('base: unicycle\ndrive: {max_angular_speed: -1}',
+     'drive.max_angular_speed: must be a positive number (got -1.0)'),
+    ('base: unicycle\ndrive: {rate_hz: 0}', 'drive.rate_hz: must be a positive number'),
+    ('base: unicycle\ndrive: {goal_tolerance: 1.0}',
+     'drive.goal_tolerance: must be smaller than a step, v_max = 1 units (got 1.0)'),
+    ('base: unicycle\nsensor_range: 0.05', 'drive.goal_tolerance: must be smaller than a step'),
+    ('base: unicycle\ndrive: {heading_tolerance_deg: 90}',
+     'drive.heading_tolerance_deg: must be less than 90 degrees (got 90.0)'),
+    ('base: unicycle\ndrive: {step_timeout_s: 0.05}',
+     'drive.step_timeout_s: must be at least one tick, 0.1 s (got 0.05)'),
+    ('base: unicycle\ndrive: {speed: 1}', 'drive.speed: unknown key'),
+    ('base: unicycle\ndrive: {goal_tolerance: fast}', 'drive.goal_tolerance: must be a number'),
+])
+def test_bad_drive_limits_are_refused_naming_the_key(text, message):
+    with pytest.raises(ScenarioError, match=f'^<string>: {message}'.replace('(', r'\(')
+                       .replace(')', r'\)')):
+        parse_scenario(text)
+
+
+def test_the_ideal_base_ignores_the_drive_limits_it_does_not_use():
+    assert parse_scenario('sensor_range: 0.05').goal_tolerance == 0.05
+
+
+def _check_driven(result, scenario):
+    assert result['complete']
+    violations = result['violations']
+    assert violations['inside_obstacle'] == 0 and violations['segment_crossings'] == 0
+    assert violations['min_robot_distance'] >= 2 * scenario.robot_radius
+    for robot in result['robots']:
+        assert robot['path_length'] == pytest.approx(robot['route_length'], rel=0.10)
+
+
+@pytest.mark.parametrize('seed', [1, 2, 3])
+def test_the_safe_profile_drives_the_paper_scenario_without_violations(seed):
+    scenario = SAFE_UNICYCLE.with_overrides(seed=seed)
+    record = simulate(resolve(scenario))
+    result = result_dict(record)
+    _check_driven(result, scenario)
+    # Checked on every sample, which holds the positions of every iteration and far more.
+    samples = record.drive.positions()
+    assert min_robot_distance(samples) == result['violations']['min_robot_distance']
+    assert len(samples[0]) > 10 * record.iterations
+
+
+@pytest.mark.parametrize('path', ['scenarios/hard/corridor.yaml',
+                                  'scenarios/hard/moving.yaml'])
+def test_the_safe_profile_drives_hard_worlds_without_violations(path):
+    scenario = load_scenario(path).with_profile('safe').with_overrides(base='unicycle')
+    _check_driven(result_dict(simulate(resolve(scenario))), scenario)
+
+
+def test_a_driven_run_uses_the_positions_reached_and_records_every_tick():
+    record = simulate(resolve(SAFE_UNICYCLE.with_overrides(robots=4, seed=5)))
+    drive = record.drive
+    result = result_dict(record)
+    period = drive.period_ns / 1e9
+    assert result['sample_period_s'] == period == 0.1
+    assert result['sim_time_s'] == pytest.approx((len(drive.iterations) - 1) * period)
+    for robot, route in zip(result['robots'], record.routes):
+        trajectory = robot['trajectory']
+        assert trajectory[0] == [0.0, *route[0], 0.0]
+        assert [t for t, *_ in trajectory] == pytest.approx(
+            [j * period for j in range(len(trajectory))])
+        # The route's position at iteration k is where the base was at the last tick of k.
+        ticks = drive.iterations
+        ends = [j for j in range(len(ticks)) if j + 1 == len(ticks) or ticks[j + 1] != ticks[j]]
+        by_iteration = {drive.iterations[j]: tuple(trajectory[j][1:3]) for j in ends}
+        for k, position in enumerate(route):
+            if k in by_iteration:
+                assert position == by_iteration[k]
+    # Same seed, same drive: nothing depends on the clock.
+    same = SAFE_UNICYCLE.with_overrides(robots=4, seed=5)
+    again = result_dict(simulate_per_robot(resolve(same)))
+    assert _comparable(again) == _comparable(result)
+
+
+def test_the_paper_profile_drives_too():
+    record = simulate(resolve(Scenario(base='unicycle', max_iterations=30)))
+    assert record.drive is not None and record.iterations >= 1
+    assert all(math.isfinite(p.x) for poses in record.drive.poses for p in poses)
+
+
+def test_simulate_base_unicycle_on_the_command_line(tmp_path):
+    out = tmp_path / 'run.json'
+    done = subprocess.run([sys.executable, '-m', 'swarm_route_core', 'simulate', '--base',
+                           'unicycle', '--profile', 'safe', '--robots', '4', '--json',
+                           str(out)], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert 'unicycle bases:' in done.stdout and 's simulated' in done.stdout
+    result = json.loads(out.read_text())
+    assert result['base'] == 'unicycle' and result['scenario']['base'] == 'unicycle'
+    bad = subprocess.run([sys.executable, '-m', 'swarm_route_core', 'simulate', '--base',
+                          'wheels'], capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and "invalid choice: 'wheels'" in bad.stderr
+
+
+@pytest.mark.parametrize('command', [['run'], ['demo', '--out', 'OUT'], ['serve'],
+                                     ['robot', '--id', '0'], ['experiments', '--ros']])
+def test_commands_that_drive_no_base_yet_refuse_a_driven_scenario(command, tmp_path, capsys):
+    from swarm_route_tools.cli import main
+    path = tmp_path / 'driven.yaml'
+    path.write_text('base: unicycle\nrobots: 2\n')
+    argv = [str(tmp_path / 'out') if word == 'OUT' else word for word in command]
+    status = main(argv + ['--scenario', str(path), '--seeds', '1'] if command[0] ==
+                  'experiments' else argv + ['--scenario', str(path)])
+    assert status == 2
+    error = capsys.readouterr().err
+    assert str(path) in error and 'base:' in error and "(got 'unicycle')" in error
