@@ -16,12 +16,13 @@
 Measure the safe profile on driven unicycle bases headless (``simulate --base unicycle``).
 
 Run in the project's environment: ``eval "$(./swarm-route env)"; python3
-tools/measure_driven.py [--seeds 1-20] [--robots 9] [--jobs 2] [WORLD.yaml ...]``. The paper
-scenario runs every seed; each world of ``scenarios/hard/`` (or each file named) runs as its
-file says. Prints one Markdown row per world: runs, runs complete, driven samples inside an
-obstacle, sample-to-sample segments through one, the least distance between two robots at
-any sample over two radii, the driven route length over the length along the iterations'
-positions (all robots of all runs: least, median, largest), and the median simulated time.
+tools/measure_driven.py [--seeds 1-20] [--robots 9] [--hard-seeds FIRST-LAST] [--jobs 2]
+[WORLD.yaml ...]``. The paper scenario runs every seed; each world of ``scenarios/hard/`` (or
+each file named) runs as its file says, or with each of ``--hard-seeds``. Prints one Markdown
+row per world: runs, runs complete, driven samples inside an obstacle, sample-to-sample
+segments through one, the least distance between two robots at any sample over two radii,
+the driven route length over the length along the iterations' positions (all robots of all
+runs: least, median, largest), and the median simulated time.
 Exit status 1 if any run misses a goal of issue 16 (not complete, a violation, a pair closer
 than two radii, or a driven length more than 10 % off).
 """
@@ -70,7 +71,8 @@ def tasks(args):
         scenario = load_scenario(path)
         if scenario.is_paper:
             scenario = scenario.with_profile('safe')
-        runs.append((path, scenario.with_overrides(base='unicycle')))
+        seeds = seed_range(args.hard_seeds) if args.hard_seeds else [scenario.seed]
+        runs += [(path, scenario.with_overrides(base='unicycle', seed=seed)) for seed in seeds]
     return runs
 
 
@@ -80,6 +82,8 @@ def main() -> int:
     parser.add_argument('--seeds', default='1-20', help='seeds of the paper scenario (1-20)')
     parser.add_argument('--robots', type=int, default=Scenario().robots,
                         help='robots on the paper scenario (9)')
+    parser.add_argument('--hard-seeds', metavar='FIRST-LAST',
+                        help="seeds of the other worlds (default: each file's own)")
     parser.add_argument('--jobs', type=int, default=2, help='runs at once (2)')
     parser.add_argument('worlds', nargs='*', help='worlds besides the paper scenario '
                         '(default: scenarios/hard/*.yaml)')

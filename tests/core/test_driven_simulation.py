@@ -168,6 +168,17 @@ def test_simulate_base_unicycle_on_the_command_line(tmp_path):
     assert bad.returncode == 2 and "invalid choice: 'wheels'" in bad.stderr
 
 
+def test_simulate_refuses_external_bases_which_only_ros_drives(tmp_path):
+    path = tmp_path / 'external.yaml'
+    path.write_text('base: external\n')
+    done = subprocess.run([sys.executable, '-m', 'swarm_route_core', 'simulate', '--scenario',
+                           str(path)], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 2
+    assert done.stderr.strip().endswith(
+        f'error: {path}: base: simulate moves only ideal and unicycle bases so far '
+        "(got 'external')")
+
+
 @pytest.mark.parametrize('command', [['run'], ['demo', '--out', 'OUT'], ['serve'],
                                      ['robot', '--id', '0'], ['experiments', '--ros']])
 def test_commands_that_drive_no_base_yet_refuse_a_driven_scenario(command, tmp_path, capsys):
@@ -179,4 +190,5 @@ def test_commands_that_drive_no_base_yet_refuse_a_driven_scenario(command, tmp_p
                   'experiments' else argv + ['--scenario', str(path)])
     assert status == 2
     error = capsys.readouterr().err
-    assert str(path) in error and 'base:' in error and "(got 'unicycle')" in error
+    assert f'{path}: base: {command[0]} moves only ideal bases' in error
+    assert error.rstrip().endswith("so far (got 'unicycle')")

@@ -39,9 +39,10 @@ EXIT_COMPLETE = 0
 EXIT_NOT_COMPLETE = 1
 EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130
-# The commands that drive a base other than the ideal one: the headless simulator, so far
-# (the nodes' cmd_vel / odom interfaces are yet to come; docs/driving.md).
-DRIVING_COMMANDS = ('simulate',)
+# The bases each command moves; every other command moves ideal bases only, so far (the
+# nodes' cmd_vel / odom interfaces are yet to come; docs/driving.md). External bases are
+# driven through ROS, never headless.
+COMMAND_BASES = {'simulate': ('ideal', 'unicycle')}
 
 
 class UsageError(Exception):
@@ -101,7 +102,8 @@ def scenario_from_arguments(args: argparse.Namespace) -> Scenario:
     """
     Load the scenario file (or the paper's defaults) and apply the options.
 
-    A driven base is refused outside :data:`DRIVING_COMMANDS`: never silently run ideal.
+    A base the command does not move (:data:`COMMAND_BASES`) is refused: never silently
+    run another.
     """
     scenario = load_scenario(args.scenario) if args.scenario else Scenario()
     if getattr(args, 'profile', None):
@@ -112,10 +114,10 @@ def scenario_from_arguments(args: argparse.Namespace) -> Scenario:
         drift_enabled=False if args.no_drift else (True if args.drift_angle else None),
         drift_angle_deg=args.drift_angle)
     command = getattr(args, 'command', None)
-    if scenario.is_driven and command not in DRIVING_COMMANDS:
-        raise ScenarioError(f'{scenario.source}: base: only {", ".join(DRIVING_COMMANDS)} '
-                            f'drives a base other than ideal so far, not {command} '
-                            f'(got {scenario.base!r})')
+    bases = COMMAND_BASES.get(command, BASES[:1])
+    if scenario.base not in bases:
+        raise ScenarioError(f'{scenario.source}: base: {command} moves only {" and ".join(bases)} '
+                            f'bases so far (got {scenario.base!r})')
     return scenario
 
 
@@ -154,9 +156,9 @@ def exit_status(record: RunRecord) -> int:
     return EXIT_COMPLETE if record.complete else EXIT_NOT_COMPLETE
 
 
-def add_base_option(parser: argparse.ArgumentParser, bases=BASES[:2]) -> None:
-    """Add ``--base``: what moves the robots (one of ``bases``)."""
-    parser.add_argument('--base', choices=bases,
+def add_base_option(parser: argparse.ArgumentParser) -> None:
+    """Add ``--base``: what moves the robots (the bases ``simulate`` moves)."""
+    parser.add_argument('--base', choices=COMMAND_BASES['simulate'],
                         help='what moves the robots: ideal (at once to each PSO position, the '
                              'paper), unicycle (the follower drives a kinematic stand-in, '
                              "docs/driving.md); default: the scenario's own (ideal)")

@@ -690,8 +690,9 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
              for n in named]
     if args.ros and any(n.scenario.is_driven for n in named):
         driven = next(n for n in named if n.scenario.is_driven)
-        raise ExperimentError(f'{driven.file or driven.name}: base: --ros drives only the '
-                              f'ideal base so far (got {driven.scenario.base!r})')
+        raise ExperimentError(f'{driven.file or driven.name}: base: experiments moves only '
+                              f'ideal bases through the nodes so far '
+                              f'(got {driven.scenario.base!r})')
     for n in named:
         # A layout that cannot be realised is bad input: say so before any run starts (the
         # largest swarm of the first seed; other seeds may still fail, and are reported
