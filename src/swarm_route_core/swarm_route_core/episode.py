@@ -29,15 +29,13 @@ from typing import Any, Dict, Optional
 import yaml
 
 from .broadcast_check import BroadcastCheck, profile_moves_of
-from .scenario import (parse_scenario, resolve, ResolvedScenario, Scenario, scenario_to_dict,
-                       ScenarioError)
+from .scenario import (EXTERNAL_BASE, parse_scenario, resolve, ResolvedScenario, Scenario,
+                       scenario_to_dict, ScenarioError)
 from .simulator import method_parameters
 
 # The overrides a reset's options may set: option key -> (Scenario field, kind).
 OPTION_KINDS = {'robots': int, 'max_iterations': int, 'drift_enabled': bool,
                 'drift_angle_deg': float, 'profile': str, 'base': str}
-# The base whose robots no stand-in world can put back at their starts.
-EXTERNAL_BASE = 'external'
 REQUEST_SOURCE = '<reset request>'
 
 

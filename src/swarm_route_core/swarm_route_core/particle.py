@@ -68,7 +68,9 @@ class MethodParameters:
     The method's knobs for one robot; lengths in units, angle in degrees.
 
     The fields from ``swept_check`` on are the safe profile's options; their defaults are
-    the paper's method (see :func:`step`).
+    the paper's method (see :func:`step`). ``static_cells`` is set for driven bases, whose
+    robots move at their own pace within a step: the cells among peers then never shift, so
+    each robot's whole chord stays in its own cell, not only the step's end.
     """
 
     target: Point
@@ -86,6 +88,7 @@ class MethodParameters:
     stagnation_escape: bool = False
     target_attraction: bool = False
     swarm_size: int = 1
+    static_cells: bool = False
     # The paper's open choices of one robot's step (:mod:`choices`); defaults: today's.
     random_coefficients: str = SCALAR
     initial_velocity: str = RANDOM
@@ -423,6 +426,9 @@ def _among_peers(state: ParticleState, new_position: Point, peers: Sequence[Poin
         planes = (separation_constraints(position, staying, radius, v_max, params.target)
                   + keep_off(position, [flight[p] for p in peers if p in flight], radius,
                              v_max))
+    elif params.static_cells:
+        anchor = position
+        planes = separation_constraints(position, peers, radius, v_max, params.target)
     else:
         planes, anchor = shifted_cell(position, peers, radius, v_max, params.target, obstacles,
                                       world)
