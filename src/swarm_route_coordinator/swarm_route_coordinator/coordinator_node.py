@@ -68,6 +68,10 @@ Result = NavigateSwarm.Result
 # The swarm gathers once the robots' broadcasts (taking an idle swarm over: their kept
 # histories) have been quiet this long [s].
 GATHER_QUIET_S = 0.5
+# The startup timeout and the step deadline are checked this often [s]; a check that comes
+# more than STALL_S after the one before means this process was not running meanwhile.
+DEADLINE_CHECK_S = 0.1
+STALL_S = 1.0
 
 
 @dataclass
@@ -143,7 +147,8 @@ class CoordinatorNode(Node):
         self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
                                  BROADCAST_QOS)
         self.create_subscription(Fault, FAULT_TOPIC, self.fault_callback, FAULT_QOS)
-        self.create_timer(0.1, self.deadline_callback)
+        self._last_check = self._began
+        self.create_timer(DEADLINE_CHECK_S, self.deadline_callback)
         self._action = self._reset = None
         if self.serving:
             self._action = ActionServer(
@@ -213,7 +218,16 @@ class CoordinatorNode(Node):
         """Fail a swarm that never gathers; drop robots that miss the step deadline."""
         if self.finished or self._episode is not None:
             return
-        waited = (self.get_clock().now() - self._phase_began).nanoseconds * 1e-9
+        now = self.get_clock().now()
+        stalled = now - self._last_check
+        self._last_check = now
+        if stalled.nanoseconds * 1e-9 > STALL_S:
+            # This process itself did not run (a loaded host, a busy executor): the time it
+            # could not watch is not held against the robots, and their broadcasts queued
+            # meanwhile are taken before the next check.
+            self._phase_began += stalled
+            return
+        waited = (now - self._phase_began).nanoseconds * 1e-9
         if self.phase == SwarmStatus.PHASE_WAITING:
             if waited > self.startup_timeout:
                 missing = [r for r in self.active if r not in self._pending]

@@ -1,0 +1,56 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""A coordinator whose own process stalls past the step deadline drops no robot."""
+
+import time
+
+import pytest
+from rclpy.executors import SingleThreadedExecutor
+from ros_support import spin_until
+from swarm_route_core.scenario import resolve, Scenario
+from swarm_route_core.simulator import simulate
+from swarm_route_tools.launcher import create_nodes, Deadlines, swarm_nodes
+from swarm_route_tools.monitor import RunMonitor
+from swarm_route_tools.run_log import broadcast_check_for
+
+pytestmark = pytest.mark.ros
+
+STEP_DEADLINE_S = 1.0
+
+
+def test_a_stall_of_the_whole_process_drops_no_robot(ros_context):
+    # On a host loaded far beyond its cores, a one-process swarm was seen to lose every robot
+    # at once: its executor ran the deadline check before the broadcasts queued during the
+    # stall. Here the stall is made on purpose: nobody spins for 2.5 step deadlines.
+    resolved = resolve(Scenario(robots=4, seed=1, max_iterations=120))
+    nodes = create_nodes(swarm_nodes(resolved, '', Deadlines(30.0, STEP_DEADLINE_S),
+                                     observers=1), ros_context)
+    monitor = RunMonitor(4, check=broadcast_check_for(resolved), context=ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
+    try:
+        for node in nodes + [monitor]:
+            executor.add_node(node)
+        spin_until(executor, lambda: any(k >= 5 for k, _ in monitor.statuses), timeout=60.0,
+                   what='iteration 5')
+        assert not monitor.finished
+        time.sleep(2.5 * STEP_DEADLINE_S)
+        spin_until(executor, lambda: monitor.finished, timeout=90.0, what='the run')
+    finally:
+        executor.shutdown()
+        for node in nodes + [monitor]:
+            node.destroy_node()
+    record = monitor.record(resolved, 0.0)
+    assert record.lost == {}
+    assert record.routes == simulate(resolved).routes
