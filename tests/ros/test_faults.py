@@ -92,16 +92,21 @@ def test_late_robot_joins_within_the_startup_deadline(swarm):
 @pytest.mark.node_log_errors(r'FAILED at iteration 0: startup timeout',
                              r'refused: no swarm to join')
 def test_robot_after_the_startup_deadline_is_refused(swarm):
-    s = swarm(Scenario(robots=3, seed=1), deadlines=Deadlines(startup_s=2.0, step_s=3.0))
+    # The coordinator waits 5 s for the robots; robots 0 and 1 wait for a run longer than it
+    # does: with 2 s for all, a loaded host once let robot 0's own timeout run out first (the
+    # run failed on its giving up), and once robot 1's start-up outlast the coordinator's.
+    s = swarm(Scenario(robots=3, seed=1), deadlines=Deadlines(startup_s=5.0, step_s=3.0),
+              robot_parameters={'startup_timeout_s': 60.0})
     s.start('world', 'coordinator', 'robot_0', 'robot_1')
-    # The coordinator gives up after 2 s and exits (its log says why: the monitor may not
+    # The coordinator gives up after 5 s and exits (its log says why: the monitor may not
     # have discovered it in so short a life).
     s.wait_exit(['coordinator'], 30.0)
     assert 'startup timeout: robots [2] sent no initial state' in s.log('coordinator')
     # The coordinator has given up and gone; the late robot waits its own startup
-    # deadline for a run to join, then stops with the reason.
+    # deadline (2 s) for a run to join, then stops with the reason.
+    s.specs['robot_2'].parameters['startup_timeout_s'] = 2.0
     s.start('robot_2')
-    s.wait_exit(['robot_2'], 20.0)
+    s.wait_exit(['robot_2'], 60.0)
     assert s.children['robot_2'].process.returncode == 1
     assert 'refused: no swarm to join' in s.log('robot_2')
 
