@@ -115,11 +115,12 @@ def one_run(index: int, folder: Path, watch: StatusWatch) -> Tuple[int, bool]:
     struck = False
     try:
         if kind != 'ends':
+            strike_at = 2 + index % 7
             deadline = time.monotonic() + RUN_TIMEOUT_S
             while (process.poll() is None and time.monotonic() < deadline
-                   and not watch.running_at(2 + index % 7)):
+                   and not watch.running_at(strike_at)):
                 watch.spin(0.01)
-            if process.poll() is None and watch.running_at(2 + index % 7):
+            if process.poll() is None and watch.running_at(strike_at):
                 struck = True
                 if kind == 'kill-robot':
                     for pid in node_pids(watch.domain_id, b'__ns:=/robot_1'):
