@@ -39,6 +39,7 @@ setup(
     entry_points={
         'console_scripts': [
             'world = swarm_route_world.world_node:main',
+            'bases = swarm_route_world.bases_node:main',
         ],
     },
 )

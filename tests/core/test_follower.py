@@ -19,7 +19,7 @@ import math
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import pytest
-from swarm_route_core.driving import drive_leg, drive_swarm, settle
+from swarm_route_core.driving import drive_leg, drive_swarm, LegDriver, settle
 from swarm_route_core.follower import (arrived, chord_deviation_bound, command, FollowerLimits,
                                        planning_margin, Pose, wrap_angle)
 from swarm_route_core.particle import ParticleState
@@ -142,17 +142,35 @@ def test_every_driven_sample_keeps_within_the_stated_bound_of_the_chord(
 def test_a_step_that_times_out_ends_where_the_base_is():
     slow = FollowerLimits(max_linear_speed=0.05, step_timeout=1.0)
     poses = drive_leg(Pose(0.0, 0.0, 0.0), (0.9, 0.0), slow)
-    # One tick turns onto the bearing (already on it), nine drive.
+    # Already on the bearing, it drives at once: all ten ticks drive.
     assert len(poses) == slow.timeout_ticks == 10
-    assert poses[-1].x == pytest.approx(0.05 * 0.9)
+    assert poses[-1].x == pytest.approx(0.05 * 1.0)
+
+
+def test_a_base_on_the_bearing_drives_at_once_and_only_a_stop_is_zero():
+    # A turn of 0 rad would be a tick of (0, 0), which the lock-step stand-in reads as a stop.
+    assert command(Pose(0.0, 0.0, 0.0), (0.9, 0.0), LIMITS) == (
+        LIMITS.max_linear_speed, 0.0, False)
+    assert command(Pose(0.0, 0.0, 0.0), (0.01, 0.0), LIMITS)[:2] == (0.0, 0.0)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.floats(-3.0, 3.0), st.floats(-3.0, 3.0), st.floats(-math.pi, math.pi))
+def test_every_command_of_a_leg_but_the_stop_moves_the_base(x, y, heading):
+    driver = LegDriver((x, y), LIMITS)
+    pose = Pose(0.0, 0.0, heading)
+    while (move := driver.answer(observed(pose))) is not None:
+        assert move != (0.0, 0.0)
+        pose = integrate(pose, move[0], move[1], LIMITS.period)
+    assert driver.commands == LIMITS.timeout_ticks or arrived(observed(pose), (x, y), LIMITS)
 
 
 def test_the_swarm_holds_robots_done_early_until_the_slowest_is_done():
     reached, ticks = drive_swarm([Pose(0, 0, 0), Pose(5, 5, 0)], [(0.0, 0.0), (5.6, 5.0)],
                                  LIMITS)
     assert reached[0] == Pose(0, 0, 0) and reached[1].x == pytest.approx(5.6, abs=0.05)
-    # One tick aligning, then 0.03 a tick until within 0.05 of the waypoint.
-    assert len(ticks) == 20 and all(tick[0] == Pose(0, 0, 0) for tick in ticks)
+    # Already on the bearing: 0.03 a tick from the first, until within 0.05 of the waypoint.
+    assert len(ticks) == 19 and all(tick[0] == Pose(0, 0, 0) for tick in ticks)
     assert ticks[-1][1] == reached[1]
 
 

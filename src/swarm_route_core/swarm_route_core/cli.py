@@ -42,7 +42,7 @@ EXIT_INTERRUPTED = 130
 # The bases each command moves; every other command moves ideal bases only, so far (the
 # nodes' cmd_vel / odom interfaces are yet to come; docs/driving.md). External bases are
 # driven through ROS, never headless.
-COMMAND_BASES = {'simulate': ('ideal', 'unicycle')}
+COMMAND_BASES = {'simulate': ('ideal', 'unicycle'), 'run': BASES, 'demo': BASES, 'serve': BASES}
 
 
 class UsageError(Exception):
@@ -157,11 +157,13 @@ def exit_status(record: RunRecord) -> int:
 
 
 def add_base_option(parser: argparse.ArgumentParser) -> None:
-    """Add ``--base``: what moves the robots (the bases ``simulate`` moves)."""
-    parser.add_argument('--base', choices=COMMAND_BASES['simulate'],
+    """Add ``--base``: what moves the robots (a command refuses a base it does not move)."""
+    parser.add_argument('--base', choices=BASES,
                         help='what moves the robots: ideal (at once to each PSO position, the '
                              'paper), unicycle (the follower drives a kinematic stand-in, '
-                             "docs/driving.md); default: the scenario's own (ideal)")
+                             'docs/driving.md), external (bases outside swarm_route, on '
+                             'cmd_vel/goal_pose and odom; ROS commands only); default: the '
+                             "scenario's own (ideal)")
 
 
 def add_simulate_arguments(parser: argparse.ArgumentParser) -> None:

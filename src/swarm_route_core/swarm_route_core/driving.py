@@ -22,7 +22,7 @@ run out; then it holds still until the slowest robot is done. :func:`settle` mak
 position reached the robot's PSO position, from which it senses, broadcasts and steps next.
 """
 
-from typing import List, Sequence, Tuple
+from typing import List, Optional, Sequence, Tuple
 
 from .follower import arrived, command, FollowerLimits, Pose
 from .geometry import Point
@@ -32,6 +32,67 @@ from .unicycle import integrate, observed
 
 # The heading [rad] every driven base starts with (ROS's convention: facing +x).
 START_HEADING = 0.0
+# The command that stops a base and ends its step; the follower sends no other (0, 0).
+STOP = (0.0, 0.0)
+
+
+class LegDriver:
+    """
+    One robot's drive of one step's leg: the follower's command for each pose it is shown.
+
+    The robot node shows it each fresh odometry pose; the headless simulator and the
+    stand-in's goal mode show it the pose each tick reached. A leg is over (``answer``
+    returns None) within the goal tolerance, or once it has commanded ``timeout_ticks``
+    ticks: then the base is stopped where it is.
+    """
+
+    def __init__(self, waypoint: Point, limits: FollowerLimits):
+        """Start the leg to ``waypoint``, turning on the spot first."""
+        self.waypoint = (float(waypoint[0]), float(waypoint[1]))
+        self.limits = limits
+        self.turning = True
+        self.commands = 0
+
+    def answer(self, pose: Pose) -> Optional[Tuple[float, float]]:
+        """Return ``(linear, angular)`` for the tick starting at ``pose``, or None: stop."""
+        if self.commands >= self.limits.timeout_ticks or arrived(pose, self.waypoint,
+                                                                 self.limits):
+            return None
+        linear, angular, self.turning = command(pose, self.waypoint, self.limits, self.turning)
+        self.commands += 1
+        return linear, angular
+
+
+class LockStepLeg:
+    """
+    A robot's side of a step driven in lock-step with the stand-in (``base: unicycle``).
+
+    Built from the pose the robot holds (its latest odometry: the base has stood still since
+    its last step), it gives the step's first command at once (:attr:`first`). After that
+    only *fresh* odometry is answered: a tick newer than the last answered (``stamp``) in
+    which the base moved (its twist not zero). Odometry of ticks in which the robot was
+    still (its peers driving the last step on, or the stand-in saying where it stands) is
+    skipped, so every command answers the very tick it is applied in.
+    """
+
+    def __init__(self, waypoint: Point, limits: FollowerLimits, pose: Pose, stamp: int):
+        """Start the leg from ``pose``, odometry of tick ``stamp`` [ns]."""
+        self.driver = LegDriver(waypoint, limits)
+        self.pose, self.stamp = pose, stamp
+        move = self.driver.answer(pose)
+        self.done = move is None
+        self.first: Tuple[float, float] = STOP if move is None else move
+
+    def offer(self, pose: Pose, stamp: int, moved: bool) -> Optional[Tuple[float, float]]:
+        """Return the command answering odometry ``(pose, stamp)``, None if it is not fresh."""
+        if self.done or stamp <= self.stamp or not moved:
+            return None
+        self.pose, self.stamp = pose, stamp
+        move = self.driver.answer(pose)
+        if move is None:
+            self.done = True
+            return STOP
+        return move
 
 
 def drive_leg(pose: Pose, waypoint: Point, limits: FollowerLimits) -> List[Pose]:
@@ -40,17 +101,14 @@ def drive_leg(pose: Pose, waypoint: Point, limits: FollowerLimits) -> List[Pose]
 
     Empty if it starts within the goal tolerance; at most ``limits.timeout_ticks`` poses.
     """
+    driver = LegDriver(waypoint, limits)
     poses: List[Pose] = []
-    period = limits.period
-    turning = True
-    for _ in range(limits.timeout_ticks):
-        seen = observed(pose)
-        if arrived(seen, waypoint, limits):
-            break
-        linear, angular, turning = command(seen, waypoint, limits, turning)
-        pose = integrate(pose, linear, angular, period)
+    while True:
+        move = driver.answer(observed(pose))
+        if move is None:
+            return poses
+        pose = integrate(pose, move[0], move[1], limits.period)
         poses.append(pose)
-    return poses
 
 
 def drive_swarm(poses: Sequence[Pose], waypoints: Sequence[Point],

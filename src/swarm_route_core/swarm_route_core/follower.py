@@ -19,14 +19,16 @@ Pure module: standard library only. Each control tick (period ``1 / rate`` [s]) 
 looks at the base's pose and the waypoint and commands a linear speed [units/s] and an
 angular speed [rad/s]:
 
-- at a step's start, and whenever the heading error ``delta`` (the bearing to the waypoint
-  less the heading) grows beyond the heading tolerance: turn on the spot,
+- at a step's start (unless the heading is on the bearing already), and whenever the heading
+  error ``delta`` (the bearing to the waypoint less the heading) grows beyond the heading
+  tolerance: turn on the spot,
   ``angular = delta / period`` clamped to the angular limit, ``linear = 0``, until a tick
   that turns the heading onto the bearing (one that is not clamped);
 - else drive, ``linear = min(max_linear_speed, distance / period)`` (never past the
   waypoint in a tick), ``angular = delta / period`` clamped, which turns the heading onto the
   bearing during the tick (heading correction);
-- within the goal tolerance of the waypoint: stop (the step is done).
+- within the goal tolerance of the waypoint: stop (the step is done). Only a stop is
+  ``(0, 0)``: every other tick turns or drives.
 
 The bound on the distance from the chord (:func:`chord_deviation_bound`). A driving tick
 moves the base along an arc whose chord (at most ``distance`` long) points within
@@ -156,8 +158,10 @@ def command(pose: Pose, waypoint: Point, limits: FollowerLimits,
     delta = wrap_angle(math.atan2(dy, dx) - pose.heading)
     top = limits.max_angular_speed
     angular = min(max(delta / period, -top), top)
-    if turning or abs(delta) > limits.heading_tolerance:
-        # The tick that turns the heading onto the bearing ends the turn.
+    if (turning and delta != 0.0) or abs(delta) > limits.heading_tolerance:
+        # The tick that turns the heading onto the bearing ends the turn. A base already on
+        # the bearing drives at once: no command but a stop is (0, 0), which the lock-step
+        # stand-in reads as the end of the robot's step (stand_in.LockStepBases).
         return 0.0, angular, abs(delta) > top * period
     return min(limits.max_linear_speed, distance / period), angular, False
 
@@ -172,3 +176,17 @@ def chord_deviation_bound(chord_length: float, limits: FollowerLimits) -> float:
 def planning_margin(limits: FollowerLimits) -> float:
     """Return the margin [units] the safe profile adds to the robot radius for driving."""
     return chord_deviation_bound(limits.max_step, limits)
+
+
+def planning_radius(robot_radius: float, swept_check: bool,
+                    limits: Optional[FollowerLimits]) -> float:
+    """
+    Return the robot radius [units] the safe profile plans with.
+
+    The robot radius, grown for a driven base (``limits`` given) by the follower's bound on
+    the distance from a step's chord, so the swept checks and the separation hold for what
+    is driven. The ideal base (``limits`` None) plans with the radius itself.
+    """
+    if limits is None or not (robot_radius > 0 or swept_check):
+        return robot_radius
+    return robot_radius + planning_margin(limits)

@@ -32,7 +32,7 @@ import yaml
 
 from .arrival import arrival_radius
 from .choices import CHOICES_BY_FIELD, DEFAULT_READING, READING_KEYS
-from .follower import FollowerLimits, limits_problem, planning_margin
+from .follower import FollowerLimits, limits_problem, planning_radius
 from .geometry import Point, Rectangle, sense, World
 from .moving import MovingObstacle, obstacles_at, Sighting, sightings_at
 
@@ -54,6 +54,7 @@ SAFE_ROBOT_RADIUS = 0.15
 # kinematic stand-in, driven by the follower) or external (a base outside swarm_route).
 BASES = ('ideal', 'unicycle', 'external')
 IDEAL_BASE = 'ideal'
+UNICYCLE_BASE = 'unicycle'
 EXTERNAL_BASE = 'external'
 
 
@@ -157,16 +158,9 @@ class Scenario:
 
     @property
     def planning_radius(self) -> float:
-        """
-        Return the robot radius [units] the safe profile plans with.
-
-        The robot radius, grown for a driven base by the follower's bound on the distance
-        from a step's chord (:func:`follower.planning_margin`), so the swept checks and the
-        separation hold for what is driven. The ideal base plans with the radius itself.
-        """
-        if not self.is_driven or not (self.robot_radius > 0 or self.swept_check):
-            return self.robot_radius
-        return self.robot_radius + planning_margin(self.drive_limits)
+        """Return the robot radius [units] the safe profile plans with (see the function)."""
+        return planning_radius(self.robot_radius, self.swept_check,
+                               self.drive_limits if self.is_driven else None)
 
     def with_overrides(self, **changes: Any) -> 'Scenario':
         """Return a copy with the given fields replaced (None values are ignored)."""
@@ -388,12 +382,33 @@ _DRIVE_KEYS = {
 
 
 def _limit_values(s: Scenario) -> Dict[str, Any]:
-    values = {name: getattr(s, field_name) for name, (_, field_name) in _DRIVE_KEYS.items()}
-    values['max_step'] = s.v_max
+    return _limits_of({key: getattr(s, field_name) for key, field_name in _DRIVE_KEYS.values()},
+                      s.v_max)
+
+
+def _limits_of(options: Mapping[str, Any], v_max: float) -> Dict[str, Any]:
+    values = {name: options[key] for name, (key, _) in _DRIVE_KEYS.items()}
+    values['max_step'] = v_max
     heading = values['heading_tolerance']
     if isinstance(heading, (int, float)) and not isinstance(heading, bool):
         values['heading_tolerance'] = math.radians(heading)
     return values
+
+
+def drive_limits(options: Mapping[str, Any], v_max: float) -> FollowerLimits:
+    """
+    Return the follower's limits from the section ``drive``'s keys (:attr:`drive_options`).
+
+    ``v_max`` is the longest step. Bad limits raise ValueError naming the key, as a scenario
+    file's do (``drive.goal_tolerance: must be smaller than a step ...``).
+    """
+    values = _limits_of({**options, 'max_step': v_max}, v_max)
+    problem = limits_problem(values)
+    if problem:
+        name, text = problem
+        key = _DRIVE_KEYS[name][0]
+        raise ValueError(f'drive.{key}: {text} (got {options.get(key)!r})')
+    return FollowerLimits(**values)
 
 
 def _covers(rect: Rectangle, region: Tuple[Point, Point]) -> bool:

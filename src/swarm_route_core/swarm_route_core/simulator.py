@@ -49,6 +49,7 @@ from .pso import CLAMP_NORM
 from .result import DriveTrace, RunRecord
 from .scenario import ResolvedScenario, Scenario
 from .swarm import global_best, is_complete
+from .unicycle import observed
 
 # Iterations of random draws taken from a robot's generator at a time.
 DRAW_BLOCK = 256
@@ -172,7 +173,9 @@ class Driven:
         self.poses, ticks = drive_swarm(self.poses, waypoints, self.limits)
         for tick in ticks:
             for samples, pose in zip(self.samples, tick):
-                samples.append(pose)
+                # As odometry reports it (the heading through its quaternion): the nodes'
+                # trace is read from odometry and equals this one.
+                samples.append(observed(pose))
         self.iterations.extend([iteration] * len(ticks))
         return [(pose.x, pose.y) for pose in self.poses]
 

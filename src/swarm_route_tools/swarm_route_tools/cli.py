@@ -25,18 +25,19 @@ import shutil
 import sys
 from typing import List, Optional
 
-from swarm_route_core.cli import (add_scenario_options, add_simulate_arguments, dispatch,
-                                  EXIT_INTERRUPTED, EXIT_NOT_COMPLETE, exit_status, make_folder,
-                                  Parser, ranged, report as core_report, scenario_from_arguments,
-                                  UsageError)
-from swarm_route_core.scenario import resolve
+from swarm_route_core.cli import (add_base_option, add_scenario_options, add_simulate_arguments,
+                                  dispatch, EXIT_INTERRUPTED, EXIT_NOT_COMPLETE, exit_status,
+                                  make_folder, Parser, ranged, report as core_report,
+                                  scenario_from_arguments, UsageError)
+from swarm_route_core.scenario import resolve, UNICYCLE_BASE
 from swarm_route_util.signals import interrupt_on_sigterm
 
 from .bench import add_bench_parser
 from .experiments import add_experiments_parser
 from .hosts import add_host_parsers
 from .log_folder import new_log_folder
-from .options import add_discovery_server_option, add_ros_arguments
+from .options import (add_discovery_server_option, add_drive_options, add_ros_arguments,
+                      driving_from)
 from .soak import add_soak_parser
 
 
@@ -83,6 +84,15 @@ def simulate_command(args: argparse.Namespace) -> int:
     return report(simulate(resolve(scenario_from_arguments(args))), args.json, args.plot)
 
 
+def _swarm_text(scenario, single_process: bool) -> str:
+    """Return which nodes a swarm of ``scenario`` has, and in how many processes."""
+    stand_in = scenario.base == UNICYCLE_BASE
+    nodes = scenario.robots + 2 + stand_in
+    return (f'world, coordinator{", stand-in bases" if stand_in else ""} and '
+            f'{scenario.robots} robots '
+            f'({"one process" if single_process else f"{nodes} processes"})')
+
+
 def run_command(args: argparse.Namespace) -> int:
     """Run the swarm through the real ROS 2 nodes and report."""
     from swarm_route_util.parameters import ParameterError
@@ -91,14 +101,14 @@ def run_command(args: argparse.Namespace) -> int:
     if args.record:
         _check_new_bag(args.record)
     log_dir = new_log_folder('run')
-    mode = 'one process' if args.single_process else f'{resolved.scenario.robots + 2} processes'
-    print(f'starting world, coordinator and {resolved.scenario.robots} robots ({mode})'
+    print(f'starting {_swarm_text(resolved.scenario, args.single_process)}'
           + ('' if args.single_process else f', node logs in {log_dir}'), flush=True)
     try:
         record = run_swarm(resolved, args.scenario, args.single_process, log_dir,
                            Deadlines(args.startup_timeout, args.step_deadline),
                            record_dir=args.record,
-                           discovery_server=getattr(args, 'discovery_server', False))
+                           discovery_server=getattr(args, 'discovery_server', False),
+                           driving=driving_from(args))
     except ParameterError as error:
         raise UsageError(str(error)) from None
     except LaunchError as error:
@@ -123,9 +133,8 @@ def serve_command(args: argparse.Namespace) -> int:
     from .launcher import Deadlines, LaunchError, serve_swarm
     resolved = resolve(scenario_from_arguments(args))
     log_dir = new_log_folder('serve')
-    mode = 'one process' if args.single_process else f'{resolved.scenario.robots + 2} processes'
-    print(f'serving /swarm/navigate: world, coordinator and {resolved.scenario.robots} robots '
-          f'({mode})' + ('' if args.single_process else f', node logs in {log_dir}')
+    print(f'serving /swarm/navigate: {_swarm_text(resolved.scenario, args.single_process)}'
+          + ('' if args.single_process else f', node logs in {log_dir}')
           + '; send goals with ./swarm-route goto X Y, stop with Ctrl-C', flush=True)
 
     def say(line: str) -> None:
@@ -133,7 +142,8 @@ def serve_command(args: argparse.Namespace) -> int:
     try:
         status = serve_swarm(resolved, args.scenario, args.single_process, log_dir,
                              Deadlines(args.startup_timeout, args.step_deadline),
-                             discovery_server=args.discovery_server, say=say)
+                             discovery_server=args.discovery_server, say=say,
+                             driving=driving_from(args))
     except ParameterError as error:
         raise UsageError(str(error)) from None
     except LaunchError as error:
@@ -195,6 +205,7 @@ def build_parser() -> argparse.ArgumentParser:
         'run', help='run the swarm through the real ROS 2 nodes (world, coordinator, robots)')
     add_scenario_arguments(run)
     add_ros_arguments(run)
+    add_drive_options(run)
     run.add_argument('--record', metavar='DIR',
                      help='record every swarm topic into a new rosbag2 bag (MCAP) in DIR')
     add_discovery_server_option(run)
@@ -203,7 +214,9 @@ def build_parser() -> argparse.ArgumentParser:
         'serve', help='start the swarm and keep it up, serving goals on /swarm/navigate, '
                       'until Ctrl-C')
     add_scenario_options(serve)
+    add_base_option(serve)
     add_ros_arguments(serve)
+    add_drive_options(serve)
     add_discovery_server_option(serve)
     serve.set_defaults(handler=serve_command)
     goto = commands.add_parser(
@@ -224,6 +237,7 @@ def build_parser() -> argparse.ArgumentParser:
         'demo', help="the paper's setup (9 robots, 60 deg drift) through the real nodes")
     add_scenario_arguments(demo)
     add_ros_arguments(demo)
+    add_drive_options(demo)
     demo.add_argument('--out', metavar='DIR', default='demo',
                       help='folder for routes.png, result.json and the bag (default: demo)')
     demo.add_argument('--no-record', action='store_true',

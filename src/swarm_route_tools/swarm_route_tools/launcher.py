@@ -35,7 +35,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
 from swarm_route_core.result import RunRecord
-from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_core.scenario import ResolvedScenario, UNICYCLE_BASE
 from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_robot.robot_node import SENSE_RETRIES
@@ -129,11 +129,25 @@ class Deadlines:
         self.startup_s, self.step_s = float(self.startup_s), float(self.step_s)
 
 
+@dataclass(frozen=True)
+class Driving:
+    """How driven bases are commanded (docs/driving.md): ``run --drive-mode`` and friends."""
+
+    mode: str = 'velocity'           # velocity (cmd_vel) or goal (goal_pose)
+    cmd_vel_stamped: bool = True     # TwistStamped, or plain Twist for older bases
+    real_time_factor: float = 0.0    # the stand-in: 0 lock-step, else this x real time
+
+
 def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
                 deadlines: Optional[Deadlines] = None, observers: int = 0,
-                serve: bool = False, goals: int = 0) -> List[NodeSpec]:
+                serve: bool = False, goals: int = 0,
+                driving: Optional[Driving] = None) -> List[NodeSpec]:
     """
-    Return the world, the coordinator and every robot configured for ``resolved``.
+    Return the world, the coordinator, every robot (and the stand-in bases) for ``resolved``.
+
+    A scenario on ``base: unicycle`` gets the stand-in ``bases`` node, and its robots follow
+    its ``/clock`` (``use_sim_time``); ``base: external`` starts no base: the robots drive
+    whatever serves their ``cmd_vel`` / ``goal_pose`` and publishes their ``odom``.
 
     ``observers`` is the number of monitors the coordinator waits for before the first step.
     With ``serve`` the coordinator keeps the swarm up and serves ``/swarm/navigate`` (until
@@ -157,14 +171,18 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
         'swept_check': s.swept_check, 'drift_fallback': s.drift_fallback,
         'robot_radius': s.robot_radius, 'convergence': s.convergence,
         'stagnation_escape': s.stagnation_escape, 'target_attraction': s.target_attraction,
-        'robot_count': s.robots, 'scenario_digest': resolved.digest()}
+        'robot_count': s.robots, 'scenario_digest': resolved.digest(), 'base': s.base}
+    driving = driving or Driving()
+    if s.is_driven:
+        rules.update({f'drive.{key}': float(value) for key, value in s.drive_options.items()})
+    starts = [float(v) for start in resolved.starts for v in start]
     nodes = [
         NodeSpec('swarm_route_world', 'world', 'world', {
             'scenario_file': os.path.abspath(scenario_file) if scenario_file else '',
             'seed': s.seed, 'robots': s.robots}, ends_with_run=False),
         NodeSpec('swarm_route_coordinator', 'coordinator', 'coordinator', {
             **rules, 'max_iterations': s.max_iterations,
-            'robot_starts': [float(v) for start in resolved.starts for v in start],
+            'robot_starts': starts,
             'startup_timeout_s': deadlines.startup_s, 'step_deadline_s': deadlines.step_s,
             'observers': observers, 'serve': serve, 'goals': goals}),
     ]
@@ -176,8 +194,18 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
             # A robot that cannot sense gives up (and says why) before its step is late.
             'sense_timeout_s': deadlines.step_s / (SENSE_RETRIES + 2),
             # The coordinator may wait a whole step deadline before its next status.
-            'coordinator_timeout_s': 2.0 * deadlines.step_s + 1.0},
+            'coordinator_timeout_s': 2.0 * deadlines.step_s + 1.0,
+            **({} if not s.is_driven else {
+                'drive_mode': driving.mode, 'cmd_vel_stamped': driving.cmd_vel_stamped,
+                'odom_timeout_s': 2.0 * deadlines.step_s + 1.0,
+                'use_sim_time': s.base == UNICYCLE_BASE})},
             robot_namespace(robot), essential=False))
+    if s.base == UNICYCLE_BASE:
+        nodes.append(NodeSpec('swarm_route_world', 'bases', 'bases', {
+            'robot_count': s.robots, 'robot_starts': starts, 'sensor_range': s.sensor_range,
+            'base': s.base, **{k: v for k, v in rules.items() if k.startswith('drive.')},
+            'real_time_factor': float(driving.real_time_factor),
+            'cmd_vel_stamped': driving.cmd_vel_stamped}, ends_with_run=False))
     return nodes
 
 
@@ -247,8 +275,10 @@ def create_nodes(nodes: List[NodeSpec], context) -> list:
     """Create every node in this process, bound to ``context``."""
     from swarm_route_coordinator.coordinator_node import CoordinatorNode
     from swarm_route_robot.robot_node import RobotNode
+    from swarm_route_world.bases_node import BasesNode
     from swarm_route_world.world_node import WorldNode
-    classes = {'world': WorldNode, 'coordinator': CoordinatorNode, 'robot': RobotNode}
+    classes = {'world': WorldNode, 'coordinator': CoordinatorNode, 'robot': RobotNode,
+               'bases': BasesNode}
     created = []
     for spec in nodes:
         overrides = [Parameter(name, value=value) for name, value in spec.parameters.items()]
@@ -298,7 +328,7 @@ def start_discovery_server(log_dir: str) -> Child:
 def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bool,
               log_dir: str, deadlines: Optional[Deadlines] = None,
               domain_id: Optional[int] = None, record_dir: Optional[str] = None,
-              discovery_server: bool = False) -> RunRecord:
+              discovery_server: bool = False, driving: Optional[Driving] = None) -> RunRecord:
     """
     Run the swarm until COMPLETE or FAILED and return what the monitor recorded.
 
@@ -317,7 +347,8 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     # The coordinator waits for these /swarm/status subscribers: the monitor (and recorder).
     observers = 1 + (record_dir is not None)
     nodes = swarm_nodes(resolved, scenario_file, deadlines, observers=observers, serve=True,
-                        goals=1)
+                        goals=1, driving=driving)
+    s = resolved.scenario
     use_discovery_profile()
     server = start_discovery_server(log_dir) if discovery_server else None
     began = time.monotonic()
@@ -337,8 +368,9 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     recorder = None
     goal = None
     try:
-        monitor = RunMonitor(resolved.scenario.robots, gate=True,
-                             check=broadcast_check_for(resolved), context=context)
+        monitor = RunMonitor(s.robots, gate=True, check=broadcast_check_for(resolved),
+                             period_ns=s.drive_limits.period_ns if s.is_driven else 0,
+                             context=context)
         executor.add_node(monitor)
         if record_dir is not None:
             from .recorder import BagRecorder
@@ -423,7 +455,8 @@ def _launch(nodes: List[NodeSpec], single_process: bool, context, executor,
 def serve_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bool,
                 log_dir: str, deadlines: Optional[Deadlines] = None,
                 domain_id: Optional[int] = None, discovery_server: bool = False,
-                say: Callable[[str], None] = print, driver=None) -> int:
+                say: Callable[[str], None] = print, driver=None,
+                driving: Optional[Driving] = None) -> int:
     """
     Keep the swarm up, serving ``/swarm/navigate``, until Ctrl-C or SIGTERM; return 0.
 
@@ -434,7 +467,8 @@ def serve_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: 
     LaunchError if an essential node exits or the swarm cannot gather (the coordinator gives
     up after the startup timeout), ParameterError if a node refuses its parameters.
     """
-    nodes = swarm_nodes(resolved, scenario_file, deadlines or Deadlines(), serve=True)
+    nodes = swarm_nodes(resolved, scenario_file, deadlines or Deadlines(), serve=True,
+                        driving=driving)
     use_discovery_profile()
     server = start_discovery_server(log_dir) if discovery_server else None
     context = rclpy.Context()

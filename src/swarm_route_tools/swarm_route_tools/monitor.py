@@ -15,21 +15,25 @@
 """
 The run monitor node: listens to the swarm and rebuilds the run from its messages.
 
-It reads only ``/swarm/broadcast`` and ``/swarm/status``, exactly what ``ros2 topic echo``
-or a bag would show, and turns them into the same :class:`RunRecord` as the headless
-simulator; the bookkeeping is :class:`RunLog`'s, which ``inspect`` uses on a bag.
+It reads only ``/swarm/broadcast`` and ``/swarm/status`` (and, for driven bases, every
+robot's ``odom``), exactly what ``ros2 topic echo`` or a bag would show, and turns them into
+the same :class:`RunRecord` as the headless simulator; the bookkeeping is :class:`RunLog`'s,
+which ``inspect`` uses on a bag.
 """
 
 import copy
 import time
 from typing import Callable, Optional, Sequence, Tuple
 
+from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile
 from swarm_route_core.broadcast_check import BroadcastCheck
 from swarm_route_msgs.msg import RobotState, SwarmStatus
+from swarm_route_util.drive_messages import odometry_pose
 from swarm_route_util.interfaces import (BROADCAST_DEPTH, BROADCAST_QOS, BROADCAST_TOPIC,
-                                         LATCHED_QOS, STATUS_TOPIC)
+                                         DRIVE_QOS, LATCHED_QOS, ODOM_TOPIC, robot_topic,
+                                         STATUS_TOPIC)
 
 from .run_log import RunLog
 
@@ -82,13 +86,14 @@ class RunMonitor(RunLog, Node):
     """Gathers every robot's route and the coordinator's statuses as they arrive."""
 
     def __init__(self, robot_count: int, gate: bool = False,
-                 check: Optional[BroadcastCheck] = None, **kwargs):
+                 check: Optional[BroadcastCheck] = None, period_ns: int = 0, **kwargs):
         """
         Subscribe to the swarm's broadcast and status.
 
         With ``gate``, the status subscription waits until every robot's broadcast writer
         has matched (see :func:`when_matched`); with ``check``, only credible broadcasts
-        enter the record.
+        enter the record. With a tick ``period_ns`` [ns] (driven bases), every robot's
+        odometry is sampled too, and the gate waits for its writer as well.
         """
         Node.__init__(self, 'run_monitor', **kwargs)
         RunLog.__init__(self, robot_count, check)
@@ -99,11 +104,17 @@ class RunMonitor(RunLog, Node):
         broadcasts = self.create_subscription(RobotState, BROADCAST_TOPIC,
                                               self.broadcast_callback, keep_all(BROADCAST_QOS))
 
+        odometry = [] if not period_ns else [
+            (self.create_subscription(
+                Odometry, robot_topic(robot, ODOM_TOPIC),
+                lambda msg, robot=robot: self.odom_callback(robot, msg, period_ns),
+                keep_all(DRIVE_QOS)), 1) for robot in range(robot_count)]
+
         def subscribe_status():
             self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback,
                                      every_message(LATCHED_QOS))
         if gate:
-            when_matched(self, broadcasts, robot_count, subscribe_status)
+            when_matched(self, broadcasts, robot_count, subscribe_status, odometry)
         else:
             subscribe_status()
 
@@ -114,6 +125,11 @@ class RunMonitor(RunLog, Node):
     def status_callback(self, msg: SwarmStatus):
         """Record the lock-step's progress, the robots it dropped and the outcome."""
         self.add_status(msg, time.monotonic())
+
+    def odom_callback(self, robot: int, msg: Odometry, period_ns: int):
+        """Record where a driven base is at a tick of the stand-in's clock."""
+        pose, stamp, _ = odometry_pose(msg)
+        self.add_sample(robot, stamp // period_ns, pose)
 
 
 PHASE_NAMES = {SwarmStatus.PHASE_WAITING: 'WAITING', SwarmStatus.PHASE_RUNNING: 'RUNNING',

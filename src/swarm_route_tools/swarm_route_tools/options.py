@@ -41,3 +41,25 @@ def add_discovery_server_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--discovery-server', action='store_true',
                         help='start a Fast DDS discovery server and point every node at it '
                              '(ROS_DISCOVERY_SERVER) instead of multicast discovery')
+
+
+def add_drive_options(parser: argparse.ArgumentParser) -> None:
+    """Add how driven bases are commanded (run, demo, serve; docs/driving.md)."""
+    parser.add_argument('--drive-mode', choices=('velocity', 'goal'), default='velocity',
+                        help='driven bases: velocity (each robot runs the path follower and '
+                             'publishes cmd_vel, default) or goal (each robot publishes its '
+                             'waypoint on goal_pose and the base drives itself)')
+    parser.add_argument('--cmd-vel-twist', action='store_true',
+                        help='cmd_vel as plain geometry_msgs/Twist (older bases) instead of '
+                             "TwistStamped (Jazzy's diff_drive_controller default)")
+    parser.add_argument('--real-time-factor', metavar='F', default=0.0,
+                        type=ranged(float, 0.0, 1000.0, what='a factor'),
+                        help='the stand-in (base unicycle) ticks at F x real time, for '
+                             'watching; 0 (default) runs in lock-step with the robots, as '
+                             'fast as they keep up and exactly the headless ticks')
+
+
+def driving_from(args: argparse.Namespace):
+    """Return the :class:`launcher.Driving` the options ask for."""
+    from .launcher import Driving
+    return Driving(args.drive_mode, not args.cmd_vel_twist, args.real_time_factor)

@@ -24,10 +24,12 @@ therefore produce the same :class:`RunRecord`.
 from typing import Dict, List, Optional, Tuple
 
 from swarm_route_core.broadcast_check import BroadcastCheck, claim_of, RefusalTally, REPEAT
+from swarm_route_core.driving import START_HEADING
 # The launcher, replay and tests import broadcast_check_for from here (it moved to the core).
 from swarm_route_core.episode import broadcast_check_for  # noqa: F401
+from swarm_route_core.follower import NANOSECONDS, Pose
 from swarm_route_core.geometry import Point
-from swarm_route_core.result import RunRecord
+from swarm_route_core.result import DriveTrace, RunRecord
 from swarm_route_core.scenario import ResolvedScenario
 
 
@@ -59,6 +61,10 @@ class RunLog:
         self.final_since: Optional[float] = None           # [s], the caller's clock
         self._active: Optional[List[int]] = None
         self._iteration = 0
+        # Driven bases: every robot's pose by tick, from its odometry, and the tick each
+        # iteration's positions were taken at (the newest of its broadcasts' stamps).
+        self.samples: Dict[int, Dict[int, Pose]] = {r: {} for r in range(robot_count)}
+        self._stamps: Dict[Tuple[int, int], int] = {}     # (robot, iteration) -> stamp [ns]
 
     def restart(self, check: Optional[BroadcastCheck] = None) -> None:
         """Forget everything gathered: a new episode of the same swarm, judged by ``check``."""
@@ -78,8 +84,43 @@ class RunLog:
         key = (robot, iteration)
         self.broadcasts[key] = self.broadcasts.get(key, 0) + 1
         self.positions[robot][iteration] = (float(msg.position.x), float(msg.position.y))
+        stamp = msg.header.stamp
+        self._stamps[(robot, iteration)] = int(stamp.sec) * NANOSECONDS + int(stamp.nanosec)
         if iteration > 0:
             self.avoidance[robot][iteration] = int(msg.avoidance)
+
+    def add_sample(self, robot: int, tick: int, pose: Pose) -> None:
+        """Record robot ``robot``'s base at ``tick`` of the stand-in's clock (its odometry)."""
+        if 0 <= robot < self.robot_count:
+            self.samples[robot][tick] = pose
+
+    def drive_trace(self, resolved: ResolvedScenario, routes: List[List[Point]]) -> DriveTrace:
+        """
+        Return the driven bases' samples as the headless simulator traces them.
+
+        Tick 0 is every base at its start; iteration ``k``'s step holds the ticks after
+        iteration ``k - 1``'s positions were taken, up to its own (the stamps of its
+        broadcasts: a driven robot stamps its state with the odometry it was taken from).
+        """
+        period = resolved.scenario.drive_limits.period_ns
+        last = max((len(route) for route in routes), default=1) - 1
+        ends = [0]
+        for iteration in range(1, last + 1):
+            stamps = [stamp for (robot, k), stamp in self._stamps.items() if k == iteration]
+            ends.append(max([ends[-1]] + [stamp // period for stamp in stamps]))
+        iterations = [0]
+        for iteration in range(1, last + 1):
+            iterations += [iteration] * (ends[iteration] - ends[iteration - 1])
+        poses = []
+        for robot, start in enumerate(resolved.starts):
+            pose = self.samples[robot].get(0, Pose(start[0], start[1], START_HEADING))
+            track = [pose]
+            end = ends[len(routes[robot]) - 1] if routes[robot] else 0
+            for tick in range(1, end + 1):
+                pose = self.samples[robot].get(tick, pose)
+                track.append(pose)
+            poses.append(track)
+        return DriveTrace(period, iterations, poses)
 
     def add_status(self, msg, now: float) -> None:
         """Record the lock-step's progress at time ``now`` [s], dropped robots, the outcome."""
@@ -124,10 +165,13 @@ class RunLog:
             avoidance.append([self.avoidance[robot][k] for k in range(1, last + 1)])
         final = self.final
         complete = final is not None and int(final.phase) == PHASE_COMPLETE
-        return RunRecord(
+        record = RunRecord(
             resolved, complete, int(final.iteration) if final else self._iteration,
             str(final.reason) if final else 'the run was interrupted before it ended',
             routes, avoidance, dict(self.lost), wall_time_s)
+        if resolved.scenario.is_driven:
+            record.drive = self.drive_trace(resolved, routes)
+        return record
 
     def timing(self, began: float) -> Dict[str, float]:
         """Return start-up and iteration times [s] measured from ``began`` (the same clock)."""

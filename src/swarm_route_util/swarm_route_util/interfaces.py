@@ -37,8 +37,15 @@ SENSE_SERVICE = '/world/sense'
 SENSE_SERVICE_OF_ROBOT = 'sense'
 PATH_TOPIC = 'path'
 FRAME_ID = 'world'
+# A driven base, in its robot's namespace (ROS conventions: diff_drive_controller, Nav2).
+CMD_VEL_TOPIC = 'cmd_vel'
+GOAL_POSE_TOPIC = 'goal_pose'
+ODOM_TOPIC = 'odom'
+CLOCK_TOPIC = '/clock'
+BASE_FRAME = 'base_link'
 
 WORLD_NODE = 'world'
+BASES_NODE = 'bases'
 ROBOT_NODE = 'robot'
 COORDINATOR_NODE = 'coordinator'
 
@@ -51,6 +58,11 @@ def robot_namespace(robot_id: int) -> str:
 def robot_path_topic(robot_id: int) -> str:
     """Return the absolute name of robot ``robot_id``'s path: ``/robot_<id>/path``."""
     return f'/{robot_namespace(robot_id)}/{PATH_TOPIC}'
+
+
+def robot_topic(robot_id: int, name: str) -> str:
+    """Return the absolute name of topic ``name`` in robot ``robot_id``'s namespace."""
+    return f'/{robot_namespace(robot_id)}/{name}'
 
 
 def robot_sense_service(robot_id: int) -> str:
@@ -96,3 +108,10 @@ SENSE_QOS = QoSProfile(
 FAULT_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=BROADCAST_DEPTH,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+# Odometry, velocity commands and goal poses of driven bases: reliable and volatile, as
+# diff_drive_controller and Nav2 publish and subscribe them, with a writer history deep
+# enough for a burst of ticks (the stand-in drives goal poses many ticks at once).
+DRIVE_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=BROADCAST_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)

@@ -19,16 +19,18 @@ Both must agree on the method (world, target, speed, drift); the coordinator jud
 broadcast by it.
 """
 
-from typing import List, Optional
+from typing import List, Optional, Tuple
 
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from swarm_route_core.broadcast_check import BroadcastCheck, profile_moves_of
+from swarm_route_core.follower import FollowerLimits, planning_radius
 from swarm_route_core.geometry import World
 from swarm_route_core.particle import MethodParameters
 from swarm_route_core.pso import CLAMP_COMPONENT, CLAMP_NORM, CONSTRICTION, CONVERGENCE_NONE
+from swarm_route_core.scenario import BASES, drive_limits, IDEAL_BASE, Scenario
 
-from .parameters import declare, require
+from .parameters import declare, ParameterError, require
 
 
 def declare_method(node: Node) -> MethodParameters:
@@ -76,11 +78,52 @@ def declare_method(node: Node) -> MethodParameters:
     }
     require(safe['convergence'] in (CONVERGENCE_NONE, CONSTRICTION), 'convergence',
             f'must be {CONVERGENCE_NONE} or {CONSTRICTION}', safe['convergence'])
+    _, limits = declare_base(node, 0.5 * sensor_range)
+    # A driven base plans with its radius grown by the follower's bound, in fixed cells.
+    safe['robot_radius'] = planning_radius(safe['robot_radius'], safe['swept_check'], limits)
     return MethodParameters(target=(float(target[0]), float(target[1])), world=world,
                             v_max=0.5 * sensor_range, inertia=inertia,
+                            static_cells=limits is not None,
                             correction_factor=correction, velocity_clamp=clamp,
                             drift_enabled=drift, drift_angle_deg=angle,
                             swarm_size=declare_robot_count(node), **safe)
+
+
+# The section drive's keys, each a parameter drive.<key> with the scenario's default.
+DRIVE_DESCRIPTIONS = {
+    'rate_hz': 'control and integration rate [Hz]',
+    'max_linear_speed': 'linear speed limit [units/s]',
+    'max_angular_speed': 'angular speed limit [rad/s]',
+    'heading_tolerance_deg': 'driving stops to turn beyond this heading error [deg]',
+    'goal_tolerance': 'a step is done this near its waypoint [units]',
+    'step_timeout_s': 'a step ends where the base is after this [s, simulated]',
+}
+
+
+def declare_base(node: Node, v_max: float) -> Tuple[str, Optional[FollowerLimits]]:
+    """
+    Declare ``base`` and, for a driven one, ``drive.*``; return the base and its limits.
+
+    The limits are None for the ideal base. Bad limits raise ParameterError naming the
+    parameter. Declared once: a second call returns the values of the first.
+    """
+    if not node.has_parameter('base'):
+        declare(node, 'base', IDEAL_BASE,
+                f'what moves the robots: {", ".join(BASES)} (see docs/driving.md) [-]')
+    base = node.get_parameter('base').value
+    require(base in BASES, 'base', f'must be one of {", ".join(BASES)}', base)
+    if base == IDEAL_BASE:
+        return base, None
+    defaults = Scenario().drive_options
+    options = {}
+    for key, description in DRIVE_DESCRIPTIONS.items():
+        name = f'drive.{key}'
+        options[key] = (node.get_parameter(name).value if node.has_parameter(name)
+                        else declare(node, name, float(defaults[key]), description))
+    try:
+        return base, drive_limits(options, v_max)
+    except ValueError as error:
+        raise ParameterError(f'parameter {error}') from None
 
 
 def declare_scenario_digest(node: Node) -> str:

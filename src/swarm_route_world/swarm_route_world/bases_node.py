@@ -1,0 +1,173 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The kinematic stand-in node (``bases``): every robot's differential-drive base, and /clock.
+
+For robot ``i`` it subscribes ``/robot_<i>/cmd_vel`` (``geometry_msgs/TwistStamped``, or plain
+``Twist`` with ``cmd_vel_stamped:=false``) and ``/robot_<i>/goal_pose``
+(``geometry_msgs/PoseStamped``), integrates the unicycles
+(:mod:`swarm_route_core.stand_in`) and publishes ``/robot_<i>/odom`` (``nav_msgs/Odometry`` in
+frame ``world``) and ``/clock`` (``rosgraph_msgs/Clock``) every tick.
+
+``real_time_factor`` 0 (the default) runs in lock-step with the robots: a tick is made as
+soon as every robot driving the current step has answered the last one, so a run is as fast
+as the robots keep up and gives the same ticks on any machine, exactly the headless
+simulator's. It follows ``/swarm/status`` to know when a step begins. A positive factor ticks
+at that multiple of real time, applying the latest commands, for watching. Each second the
+bases' current odometry is published again (for a robot that came late; a base standing
+still says so with a zero twist). Commands on the topics of a robot id the stand-in does not
+have are counted, logged and ignored.
+"""
+
+import re
+import sys
+from typing import Dict, Set
+
+from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
+from nav_msgs.msg import Odometry
+from rclpy.clock import Clock, ClockType
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock as ClockMsg
+from swarm_route_core.stand_in import FreeBases, Goal, LockStepBases, Tick
+from swarm_route_msgs.msg import SwarmStatus
+from swarm_route_util.drive_messages import command_of, odometry_msg, time_msg
+from swarm_route_util.interfaces import (BASES_NODE, CLOCK_TOPIC, CMD_VEL_TOPIC, DRIVE_QOS,
+                                         GOAL_POSE_TOPIC, LATCHED_QOS, ODOM_TOPIC, robot_topic,
+                                         STATUS_TOPIC)
+from swarm_route_util.node_main import run_node
+from swarm_route_util.node_parameters import declare_base, declare_robot_count
+from swarm_route_util.parameters import declare, require
+
+REPUBLISH_PERIOD_S = 1.0     # the current odometry again, for late or waiting robots [s]
+SCAN_PERIOD_S = 1.0          # how often the graph is searched for unknown robots' topics [s]
+ROBOT_TOPIC = re.compile(r'^/robot_(\d+)/(cmd_vel|goal_pose)$')
+
+
+class BasesNode(Node):
+    """The robots' bases: commands in, odometry and the clock out."""
+
+    def __init__(self, **kwargs):
+        """Place every base at its start and listen for commands."""
+        super().__init__(BASES_NODE, **kwargs)
+        count = declare_robot_count(self)
+        flat = declare(self, 'robot_starts', [1.0, 1.0] * count,
+                       "every robot's start as [x0, y0, x1, y1, ...] [units]")
+        require(len(flat) == 2 * count, 'robot_starts',
+                f'must hold 2 x robot_count = {2 * count} numbers', list(flat))
+        v_max = 0.5 * declare(self, 'sensor_range', 2.0,
+                              'sensing radius; v_max, the longest step, is half of it [units]',
+                              1e-6)
+        base, limits = declare_base(self, v_max)
+        require(limits is not None, 'base', 'must be a driven base for the stand-in', base)
+        self.real_time_factor = declare(
+            self, 'real_time_factor', 0.0,
+            '0: lock-step with the robots (deterministic); > 0: ticks at this multiple of '
+            'real time [-]', 0.0, 1000.0)
+        stamped = declare(self, 'cmd_vel_stamped', True,
+                          'cmd_vel is geometry_msgs/TwistStamped (false: plain Twist) [-]')
+        starts = [(flat[2 * i], flat[2 * i + 1]) for i in range(count)]
+        self.limits = limits
+        self.bases = (FreeBases(starts, limits) if self.real_time_factor > 0
+                      else LockStepBases(starts, limits))
+        self.ignored: Dict[int, int] = {}        # unknown robot id -> commands ignored
+        self._watched: Set[str] = set()
+        self._command_type = TwistStamped if stamped else Twist
+        self._clock_pub = self.create_publisher(ClockMsg, CLOCK_TOPIC, DRIVE_QOS)
+        self._odom_pubs = [self.create_publisher(Odometry, robot_topic(i, ODOM_TOPIC),
+                                                 DRIVE_QOS) for i in range(count)]
+        for robot in range(count):
+            self.create_subscription(
+                self._command_type, robot_topic(robot, CMD_VEL_TOPIC),
+                lambda msg, robot=robot: self._take(robot, command_of(msg)), DRIVE_QOS)
+            self.create_subscription(
+                PoseStamped, robot_topic(robot, GOAL_POSE_TOPIC),
+                lambda msg, robot=robot: self._take(
+                    robot, Goal((msg.pose.position.x, msg.pose.position.y))), DRIVE_QOS)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        if self.real_time_factor > 0:
+            self.create_timer(limits.period / self.real_time_factor, self.tick_callback,
+                              clock=steady)
+        else:
+            self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback,
+                                     LATCHED_QOS)
+        self.create_timer(REPUBLISH_PERIOD_S, self.republish_callback, clock=steady)
+        self.create_timer(SCAN_PERIOD_S, self.scan_callback, clock=steady)
+        self._publish(self.bases.snapshot())
+        mode = ('lock-step' if self.real_time_factor == 0
+                else f'{self.real_time_factor:g} x real time')
+        self.get_logger().info(
+            f'bases ready: {count} unicycles at {limits.rate:g} Hz, {mode}, '
+            f'v <= {limits.max_linear_speed:g} units/s, w <= {limits.max_angular_speed:g} '
+            f'rad/s, cmd_vel as {self._command_type.__name__}')
+
+    def _take(self, robot: int, given) -> None:
+        self.bases.add(robot, given)
+        if isinstance(self.bases, LockStepBases):
+            self._advance()
+
+    def status_callback(self, msg: SwarmStatus) -> None:
+        """Begin the step a RUNNING status names, once the one before is driven."""
+        if msg.phase == SwarmStatus.PHASE_RUNNING:
+            self.bases.begin(int(msg.iteration), [int(r) for r in msg.active_robots])
+            self._advance()
+
+    def _advance(self) -> None:
+        for tick in self.bases.advance():
+            self._publish(tick)
+
+    def tick_callback(self) -> None:
+        """Real-time mode: one tick of the latest commands."""
+        self._publish(self.bases.advance())
+
+    def republish_callback(self) -> None:
+        """Say again where every base is (a base standing still with a zero twist)."""
+        self._publish(self.bases.snapshot(), clock=False)
+
+    def _publish(self, tick: Tick, clock: bool = True) -> None:
+        nanoseconds = tick.number * self.limits.period_ns
+        if clock:
+            self._clock_pub.publish(ClockMsg(clock=time_msg(nanoseconds)))
+        for robot, publisher in enumerate(self._odom_pubs):
+            publisher.publish(odometry_msg(robot, nanoseconds, tick.poses[robot],
+                                           tick.twists[robot]))
+
+    def scan_callback(self) -> None:
+        """Count (and ignore) commands to robots the stand-in does not have."""
+        for name, types in self.get_topic_names_and_types():
+            match = ROBOT_TOPIC.match(name)
+            if not match or name in self._watched or int(match[1]) < self.bases.count:
+                continue
+            self._watched.add(name)
+            robot = int(match[1])
+            kind = PoseStamped if match[2] == GOAL_POSE_TOPIC else self._command_type
+            self.create_subscription(kind, name,
+                                     lambda _msg, robot=robot: self._ignore(robot), DRIVE_QOS)
+
+    def _ignore(self, robot: int) -> None:
+        self.ignored[robot] = self.ignored.get(robot, 0) + 1
+        count = self.ignored[robot]
+        if count & (count - 1) == 0:   # 1, 2, 4, 8, ...: said, not flooded
+            self.get_logger().warning(
+                f'robot {robot} is not one of the {self.bases.count} bases: {count} '
+                f'command(s) to it ignored')
+
+
+def main(args=None):
+    """Run the stand-in bases until shutdown."""
+    return run_node(BasesNode, BASES_NODE, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,168 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The stand-in's lock-step: the headless ticks exactly, however its messages are delivered.
+
+The robots and the stand-in below talk through queues emptied in a random order, as DDS
+delivers the topics of different writers (each writer's own messages stay in order): the
+status may come before the last stop of a step, a robot may see the next status before the
+odometry of the tick its peers finished at. The routes still equal drive_swarm's, tick for
+tick.
+"""
+
+import random
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+import pytest
+from swarm_route_core.driving import drive_swarm, LockStepLeg, STOP
+from swarm_route_core.follower import FollowerLimits, Pose
+from swarm_route_core.stand_in import FreeBases, Goal, LockStepBases
+from swarm_route_core.unicycle import observed
+
+LIMITS = FollowerLimits(rate=10.0, max_linear_speed=0.5, step_timeout=3.0)
+
+
+class Robot:
+    """A robot's lock-step side: one leg per step, from the odometry it has been given."""
+
+    def __init__(self, robot_id, start, goal_mode):
+        self.robot_id, self.goal_mode = robot_id, goal_mode
+        self.odom = (Pose(start[0], start[1], 0.0), 0, False)   # pose, stamp, moved
+        self.leg = None
+        self.reached = []
+
+    def start_step(self, waypoint, out):
+        pose, stamp, _ = self.odom
+        self.leg = LockStepLeg(waypoint, LIMITS, pose, stamp)
+        out.append(Goal(waypoint) if self.goal_mode else self.leg.first)
+        self._finish_if_done()
+
+    def hear_odom(self, pose, stamp, moved, out):
+        self.odom = (pose, stamp, moved)
+        if self.leg is not None and not self.leg.done:
+            move = self.leg.offer(pose, stamp, moved)
+            if move is not None and not self.goal_mode:
+                out.append(move)
+            self._finish_if_done()
+
+    def _finish_if_done(self):
+        if self.leg.done:
+            self.reached.append(self.leg.pose)
+            self.leg = None
+
+
+def run_lock_step(starts, steps, goal_modes, rng):
+    """Drive ``steps`` (a list of waypoint lists) with messages delivered in random order."""
+    bases = LockStepBases(starts, LIMITS)
+    robots = [Robot(i, start, mode) for i, (start, mode) in enumerate(zip(starts, goal_modes))]
+    # One queue per writer and reader: robot i's commands, the stand-in's odometry of robot
+    # i, the status to each robot and to the stand-in.
+    commands = [[] for _ in robots]
+    odometry = [[] for _ in robots]
+    status_to_robot = [[] for _ in robots]
+    status_to_bases = []
+    samples = [[pose] for pose in bases.poses]
+    issued = 0
+    while True:
+        if issued < len(steps) and all(len(robot.reached) == issued for robot in robots):
+            # Every robot is done (the coordinator heard them all): the next status goes
+            # out, whatever odometry or commands are still on their way.
+            issued += 1
+            for queue in status_to_robot:
+                queue.append((issued, steps[issued - 1]))
+            status_to_bases.append(issued)
+        ready = [q for q in (*commands, *odometry, *status_to_robot, status_to_bases) if q]
+        if not ready:
+            break
+        queue = rng.choice(ready)
+        item = queue.pop(0)
+        if queue is status_to_bases:
+            bases.begin(item, range(len(robots)))
+        elif any(queue is q for q in status_to_robot):
+            robot = robots[[id(q) for q in status_to_robot].index(id(queue))]
+            robot.start_step(item[1][robot.robot_id], commands[robot.robot_id])
+        elif any(queue is q for q in commands):
+            bases.add([id(q) for q in commands].index(id(queue)), item)
+        else:
+            robot = robots[[id(q) for q in odometry].index(id(queue))]
+            robot.hear_odom(*item, commands[robot.robot_id])
+        for tick in bases.advance():
+            for i, (pose, twist) in enumerate(zip(tick.poses, tick.twists)):
+                odometry[i].append((observed(pose), tick.number, twist != STOP))
+                samples[i].append(pose)
+    assert issued == len(steps) and all(len(robot.reached) == issued for robot in robots)
+    return robots, samples
+
+
+def run_headless(starts, steps):
+    poses = [Pose(x, y, 0.0) for x, y in starts]
+    reached, samples = [], [[pose] for pose in poses]
+    for waypoints in steps:
+        poses, ticks = drive_swarm(poses, waypoints, LIMITS)
+        reached.append(poses)
+        for tick in ticks:
+            for i, pose in enumerate(tick):
+                samples[i].append(pose)
+    return reached, samples
+
+
+points = st.tuples(st.floats(-2.0, 2.0), st.floats(-2.0, 2.0))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(points, min_size=1, max_size=4), st.integers(1, 4), st.data(),
+       st.integers(0, 2**32 - 1))
+def test_lock_step_gives_the_headless_ticks_in_any_delivery_order(starts, steps, data, seed):
+    plan = [[data.draw(points) for _ in starts] for _ in range(steps)]
+    # Some waypoints where the robot stands: a step with no move (an empty leg).
+    plan[0][0] = starts[0]
+    modes = [data.draw(st.booleans()) for _ in starts]
+    robots, samples = run_lock_step(starts, plan, modes, random.Random(seed))
+    reached, headless_samples = run_headless(starts, plan)
+    for i, robot in enumerate(robots):
+        assert [(p.x, p.y) for p in robot.reached] == [(r[i].x, r[i].y) for r in reached]
+    assert samples == headless_samples
+
+
+def test_a_robot_dropped_mid_step_stops_driving_and_the_next_step_begins():
+    bases = LockStepBases([(0.0, 0.0), (5.0, 0.0)], LIMITS)
+    bases.begin(1, [0, 1])
+    bases.add(0, (0.5, 0.0))
+    assert bases.advance() == []          # robot 1 has not answered
+    bases.begin(2, [0])                   # robot 1 dropped: the tick goes on without it
+    ticks = bases.advance()
+    assert [t.number for t in ticks] == [1] and ticks[0].twists == ((0.5, 0.0), STOP)
+    bases.add(0, STOP)
+    assert bases.advance() == [] and bases.step == 2 and list(bases.driving) == [0]
+
+
+def test_a_status_heard_again_does_not_start_a_step_twice():
+    bases = LockStepBases([(0.0, 0.0)], LIMITS)
+    bases.begin(1, [0])
+    bases.add(0, STOP)
+    bases.advance()
+    bases.begin(1, [0])
+    assert bases.advance() == [] and bases.step == 1 and not bases.driving
+
+
+def test_free_bases_hold_a_command_briefly_then_stop_and_drive_goals():
+    bases = FreeBases([(0.0, 0.0), (1.0, 1.0)], LIMITS)
+    bases.add(0, (0.5, 0.0))
+    bases.add(1, Goal((1.0, 1.2)))
+    ticks = [bases.advance() for _ in range(20)]
+    assert ticks[-1].poses[0].x == pytest.approx(0.5 * LIMITS.period * 5)
+    assert ticks[-1].twists == (STOP, STOP)
+    assert abs(ticks[-1].poses[1].y - 1.2) <= LIMITS.goal_tolerance
