@@ -113,7 +113,8 @@ class BroadcastCheck:
 
     def __init__(self, robot_count: int, world: World, target: Point, v_max: float,
                  velocity_clamp: str, drift_angle_deg: float,
-                 starts: Optional[Sequence[Point]] = None, profile_moves: str = PAPER_MOVES):
+                 starts: Optional[Sequence[Point]] = None, profile_moves: str = PAPER_MOVES,
+                 drive_slack: float = 0.0):
         """
         Set the rules: the swarm's size, the world, the method and (optionally) starts.
 
@@ -121,6 +122,9 @@ class BroadcastCheck:
         the method's parameters): the paper's chord about a known corner, any move of at
         most ``v_max`` (the safe profile's drift fallback bounds every move), or, for other
         mixes of the safe options, a drift that is not checked beyond the general rules.
+        A driven base (``drive_slack``, its goal tolerance, > 0) ends its step near its
+        waypoint, not on it: every move, drift or blocked step, may then be up to ``v_max``
+        plus that slack long, and nothing more is asked of its shape.
         """
         self.robot_count = robot_count
         self.world = world
@@ -131,6 +135,7 @@ class BroadcastCheck:
             raise ValueError(f'profile_moves: {profile_moves!r} is none of '
                              f'{PAPER_MOVES}, {BOUNDED_MOVES}, {FREE_DRIFTS}')
         self.profile_moves = profile_moves
+        self.drive_slack = drive_slack
         self.starts = list(starts) if starts else None
         self.obstacles: Dict[int, Rectangle] = {}       # moving ones: the latest sighting
         self._moving: Dict[int, List[Rectangle]] = {}  # every sighting of a moving one
@@ -230,6 +235,9 @@ class BroadcastCheck:
 
     def _check_move(self, before: ParticleState, after: ParticleState) -> Optional[str]:
         move = distance(before.position, after.position)
+        if self.drive_slack > 0:
+            limit = self.max_move + self.drive_slack
+            return None if move <= limit * (1.0 + TOLERANCE) else TOO_FAST
         if after.avoidance == Avoidance.BLOCKED:
             return None if move == 0.0 else BAD_BLOCKED
         if after.avoidance == Avoidance.DRIFT and self.profile_moves == FREE_DRIFTS:

@@ -25,7 +25,7 @@ position reached the robot's PSO position, from which it senses, broadcasts and 
 from typing import List, Optional, Sequence, Tuple
 
 from .follower import arrived, command, FollowerLimits, Pose
-from .geometry import Point
+from .geometry import Point, World
 from .particle import ParticleState
 from .pso import fitness
 from .unicycle import integrate, observed
@@ -128,16 +128,19 @@ def drive_swarm(poses: Sequence[Pose], waypoints: Sequence[Point],
 
 
 def settle(before: ParticleState, stepped: ParticleState, reached: Point,
-           target: Point) -> ParticleState:
+           target: Point, world: Optional[World] = None) -> ParticleState:
     """
     Return the state ``stepped`` with the position its base reached instead of its waypoint.
 
     The velocity is the move made from ``before``; the fitness (towards ``target``) and the
     personal best are those of the position reached (the best position the robot has
     occupied). What else the step decided (the avoidance, the stagnation escape's memory)
-    stays as it is.
+    stays as it is. A base that ended a hair outside ``world`` (a waypoint on its edge, a
+    base that slips) is taken at the nearest point inside: the world is all it may sense.
     """
     position = (float(reached[0]), float(reached[1]))
+    if world is not None:
+        position = world.clip(position)
     if position == stepped.position:
         return stepped
     value = fitness(position, target)

@@ -141,7 +141,7 @@ def simulate_goals(resolved: ResolvedScenario, goals: Sequence[Tuple[Point, int]
                        for i, state in enumerate(states)]
             if driven is not None:
                 reached = driven.step(iteration, [s.position for s in stepped])
-                stepped = [settle(before, after, point, params.target)
+                stepped = [settle(before, after, point, params.target, params.world)
                            for before, after, point in zip(states, stepped, reached)]
             states = stepped
             for state in states:

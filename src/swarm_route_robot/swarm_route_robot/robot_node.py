@@ -189,6 +189,9 @@ class RobotNode(Node):
         # Relative to the node's namespace (remappable); robot_<id>'s when started bare.
         return name if self.get_namespace() != '/' else robot_topic(self.robot_id, name)
 
+    def _odom_topic(self) -> str:
+        return self.resolve_topic_name(self._own(ODOM_TOPIC))
+
     # ------------------------------------------------------------ sensing
 
     def _seconds_since(self, time) -> float:
@@ -226,7 +229,7 @@ class RobotNode(Node):
                 self._sense(retry=True)
             return
         if self._drive is not None and self._seconds_since(self._odom_at) > self.odom_timeout:
-            self._fail(f'stale odometry: nothing on {self._own(ODOM_TOPIC)} for '
+            self._fail(f'stale odometry: nothing on {self._odom_topic()} for '
                        f'{self.odom_timeout:g} s while driving step {self._drive[1].iteration}')
             return
         if self.state.iteration == 0 and 0 not in self._sent:
@@ -242,7 +245,7 @@ class RobotNode(Node):
         """Return True once odometry has put the base at its start (fail if elsewhere)."""
         if self._odom is None:
             if self._seconds_since(self._began) > self.startup_timeout:
-                self._fail(f'no odometry on {self._own(ODOM_TOPIC)} after '
+                self._fail(f'no odometry on {self._odom_topic()} after '
                            f'{self.startup_timeout:g} s: is the base running?')
             return False
         pose, stamp, _ = self._odom
@@ -262,7 +265,7 @@ class RobotNode(Node):
         if self.finished:
             return
         if msg.header.frame_id != FRAME_ID:
-            self._fail(f'odometry on {self._own(ODOM_TOPIC)} is in frame '
+            self._fail(f'odometry on {self._odom_topic()} is in frame '
                        f"'{msg.header.frame_id}', not '{FRAME_ID}': remap odom to a pose "
                        f'source in the shared frame {FRAME_ID}')
             return
@@ -319,7 +322,8 @@ class RobotNode(Node):
     def _finish_drive(self, pose: Pose, stamp: int):
         """End the driven step where the base got to: the robot is there; sense."""
         before, stepped = self._drive
-        self.state = settle(before, stepped, (pose.x, pose.y), self.params.target)
+        self.state = settle(before, stepped, (pose.x, pose.y), self.params.target,
+                            self.params.world)
         self._drive = self._leg = None
         self._position_stamp = stamp
         self._sense()

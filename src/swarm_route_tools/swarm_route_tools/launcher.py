@@ -197,7 +197,8 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
             'coordinator_timeout_s': 2.0 * deadlines.step_s + 1.0,
             **({} if not s.is_driven else {
                 'drive_mode': driving.mode, 'cmd_vel_stamped': driving.cmd_vel_stamped,
-                'odom_timeout_s': 2.0 * deadlines.step_s + 1.0,
+                # A base that stops reporting is named before its step is late.
+                'odom_timeout_s': 0.6 * deadlines.step_s,
                 'use_sim_time': s.base == UNICYCLE_BASE})},
             robot_namespace(robot), essential=False))
     if s.base == UNICYCLE_BASE:
@@ -369,7 +370,8 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     goal = None
     try:
         monitor = RunMonitor(s.robots, gate=True, check=broadcast_check_for(resolved),
-                             period_ns=s.drive_limits.period_ns if s.is_driven else 0,
+                             period_ns=(s.drive_limits.period_ns if s.base == UNICYCLE_BASE
+                                        else 0),
                              context=context)
         executor.add_node(monitor)
         if record_dir is not None:

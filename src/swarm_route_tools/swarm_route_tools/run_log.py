@@ -30,7 +30,7 @@ from swarm_route_core.episode import broadcast_check_for  # noqa: F401
 from swarm_route_core.follower import NANOSECONDS, Pose
 from swarm_route_core.geometry import Point
 from swarm_route_core.result import DriveTrace, RunRecord
-from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_core.scenario import ResolvedScenario, UNICYCLE_BASE
 
 
 # SwarmStatus.PHASE_* (swarm_route_msgs/msg/SwarmStatus.msg); a test checks they agree.
@@ -169,7 +169,8 @@ class RunLog:
             resolved, complete, int(final.iteration) if final else self._iteration,
             str(final.reason) if final else 'the run was interrupted before it ended',
             routes, avoidance, dict(self.lost), wall_time_s)
-        if resolved.scenario.is_driven:
+        if resolved.scenario.base == UNICYCLE_BASE:
+            # The stand-in's ticks; an external base's odometry runs on its own clock.
             record.drive = self.drive_trace(resolved, routes)
         return record
 

@@ -25,7 +25,7 @@ frame ``world``) and ``/clock`` (``rosgraph_msgs/Clock``) every tick.
 soon as every robot driving the current step has answered the last one, so a run is as fast
 as the robots keep up and gives the same ticks on any machine, exactly the headless
 simulator's. It follows ``/swarm/status`` to know when a step begins. A positive factor ticks
-at that multiple of real time, applying the latest commands, for watching. Each second the
+at that multiple of real time, applying the latest commands, for watching. Every half second the
 bases' current odometry is published again (for a robot that came late; a base standing
 still says so with a zero twist). Commands on the topics of a robot id the stand-in does not
 have are counted, logged and ignored.
@@ -50,7 +50,7 @@ from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import declare_base, declare_robot_count
 from swarm_route_util.parameters import declare, require
 
-REPUBLISH_PERIOD_S = 1.0     # the current odometry again, for late or waiting robots [s]
+REPUBLISH_PERIOD_S = 0.5     # the current odometry again, for late or waiting robots [s]
 SCAN_PERIOD_S = 1.0          # how often the graph is searched for unknown robots' topics [s]
 ROBOT_TOPIC = re.compile(r'^/robot_(\d+)/(cmd_vel|goal_pose)$')
 

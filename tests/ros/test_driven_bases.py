@@ -1,0 +1,229 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Driven bases through ROS: the stand-in in lock-step equals headless, an external base we did
+not design is driven over plain Twist and odom, and bad odometry is a fault naming the robot.
+"""
+
+import json
+import math
+import os
+from pathlib import Path
+import subprocess
+import sys
+import threading
+
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
+import pytest
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.node import Node
+from swarm_route_core.scenario import load_scenario, resolve
+
+pytestmark = pytest.mark.ros
+
+CLI = [sys.executable, '-m', 'swarm_route_tools.cli']
+TIMEOUT = 240.0   # [s]
+
+# A small world, bases that turn and drive quickly: an external base runs in wall time.
+EXTERNAL_SCENARIO = """\
+world: {width: 8.0, height: 8.0}
+target: [6.5, 6.5]
+robots: 3
+start_region: {min: [0.5, 0.5], max: [2.0, 2.0]}
+obstacles:
+  - {min: [3.5, 2.5], max: [4.5, 4.0]}
+base: external
+drive: {rate_hz: 20.0, max_linear_speed: 1.5, max_angular_speed: 6.0, goal_tolerance: 0.1,
+        step_timeout_s: 4.0}
+"""
+
+
+def cli(*args, cwd):
+    return subprocess.run(CLI + list(args), capture_output=True, text=True, timeout=TIMEOUT,
+                          cwd=cwd)
+
+
+def assert_equal_runs(ros_json: Path, headless_json: Path):
+    a, b = json.loads(ros_json.read_text()), json.loads(headless_json.read_text())
+    assert a['complete'] and b['complete'] and a['iterations'] == b['iterations']
+    for ra, rb in zip(a['robots'], b['robots'], strict=True):
+        assert ra['route'] == rb['route']
+        assert ra['trajectory'] == rb['trajectory']   # every tick: time, x, y, heading
+    for key in ('violations', 'sim_time_s', 'sample_period_s', 'base', 'scenario'):
+        assert a[key] == b[key], key
+    return a
+
+
+def test_stand_in_processes_equal_the_headless_ticks(ros_domain_id, tmp_path):
+    ros_json, headless_json = tmp_path / 'ros.json', tmp_path / 'headless.json'
+    options = ['--base', 'unicycle', '--profile', 'safe', '--robots', '4', '--seed', '2']
+    done = cli('run', *options, '--json', str(ros_json), cwd=tmp_path)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert 'stand-in bases and 4 robots (7 processes)' in done.stdout
+    headless = cli('simulate', *options, '--json', str(headless_json), cwd=tmp_path)
+    assert headless.returncode == 0, headless.stderr
+    result = assert_equal_runs(ros_json, headless_json)
+    assert result['violations']['inside_obstacle'] == 0
+    assert result['violations']['segment_crossings'] == 0
+
+
+@pytest.mark.parametrize('mode', [['--drive-mode', 'goal'], ['--cmd-vel-twist']])
+def test_goal_poses_and_plain_twist_equal_the_headless_ticks(mode, ros_domain_id, tmp_path):
+    ros_json, headless_json = tmp_path / 'ros.json', tmp_path / 'headless.json'
+    options = ['--base', 'unicycle', '--robots', '3', '--seed', '4']
+    done = cli('run', *options, *mode, '--single-process', '--json', str(ros_json),
+               cwd=tmp_path)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert cli('simulate', *options, '--json', str(headless_json), cwd=tmp_path).returncode == 0
+    assert_equal_runs(ros_json, headless_json)
+
+
+class SlippyBases(Node):
+    """
+    A base written for this test only: Euler integration at 50 Hz, plain Twist, wheel slip.
+
+    It shares nothing with swarm_route's stand-in: its own integrator, a 7 % loss of linear
+    and 4 % of angular speed, odometry stamped with its own wall clock. ``frame`` is the
+    odometry's frame; with ``mute_after`` commands from robot 0 (mid-drive), its odometry
+    stops.
+    """
+
+    RATE = 50.0
+
+    def __init__(self, starts, frame='world', mute_after=None, **kwargs):
+        super().__init__('slippy_bases', **kwargs)
+        self.poses = [[x, y, 0.0] for x, y in starts]
+        self.commands = [(0.0, 0.0)] * len(starts)
+        self.received = [0] * len(starts)
+        self.frame, self.mute_after = frame, mute_after
+        self.odom = [self.create_publisher(Odometry, f'/robot_{i}/odom', 10)
+                     for i in range(len(starts))]
+        for i in range(len(starts)):
+            self.create_subscription(Twist, f'/robot_{i}/cmd_vel',
+                                     lambda msg, i=i: self.take(i, msg), 10)
+        self.create_timer(1.0 / self.RATE, self.tick)
+
+    def take(self, robot, msg):
+        self.commands[robot] = (msg.linear.x, msg.angular.z)
+        self.received[robot] += 1
+
+    def tick(self):
+        now = self.get_clock().now()
+        for robot, (pose, (v, w)) in enumerate(zip(self.poses, self.commands)):
+            v, w = 0.93 * v, 0.96 * w
+            pose[0] += v * math.cos(pose[2]) / self.RATE
+            pose[1] += v * math.sin(pose[2]) / self.RATE
+            pose[2] += w / self.RATE
+            if robot == 0 and self.mute_after is not None and (
+                    self.received[0] >= self.mute_after):
+                continue
+            msg = Odometry()
+            msg.header.stamp, msg.header.frame_id = now.to_msg(), self.frame
+            msg.pose.pose.position.x, msg.pose.pose.position.y = pose[0], pose[1]
+            msg.pose.pose.orientation.z = math.sin(pose[2] / 2)
+            msg.pose.pose.orientation.w = math.cos(pose[2] / 2)
+            msg.twist.twist.linear.x, msg.twist.twist.angular.z = v, w
+            self.odom[robot].publish(msg)
+
+
+class Spinning:
+    """Spin a node on its own context and thread while a test runs the swarm."""
+
+    def __init__(self, make):
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context, domain_id=int(os.environ['ROS_DOMAIN_ID']))
+        self.node = make(context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.stop = threading.Event()
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+
+    def _spin(self):
+        while not self.stop.is_set():
+            self.executor.spin_once(timeout_sec=0.05)
+
+    def close(self):
+        self.stop.set()
+        self.thread.join(5.0)
+        self.executor.shutdown()
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+def external_run(tmp_path, **base_options):
+    path = tmp_path / 'external.yaml'
+    path.write_text(EXTERNAL_SCENARIO)
+    starts = resolve(load_scenario(str(path))).starts
+    bases = Spinning(lambda **kw: SlippyBases(starts, **base_options, **kw))
+    try:
+        done = cli('run', '--scenario', str(path), '--profile', 'safe', '--cmd-vel-twist',
+                   '--startup-timeout', '30', '--json', str(tmp_path / 'out.json'),
+                   cwd=tmp_path)
+    finally:
+        bases.close()
+    return done, bases.node, json.loads((tmp_path / 'out.json').read_text())
+
+
+def test_an_external_base_we_did_not_design_drives_the_swarm_home(ros_domain_id, tmp_path):
+    done, bases, result = external_run(tmp_path)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert 'world, coordinator and 3 robots (5 processes)' in done.stdout   # no stand-in
+    assert result['complete'] and result['violations']['segment_crossings'] == 0
+    assert all(count > 0 for count in bases.received)   # every robot sent plain Twists
+    for robot, pose in zip(result['robots'], bases.poses):
+        # Each route's positions are where the slipping base got to, not the waypoints.
+        assert math.dist(robot['route'][-1], pose[:2]) < 0.2
+        assert all(math.dist(p, q) <= 1.0 + 0.1 for p, q in zip(robot['route'],
+                                                                  robot['route'][1:]))
+
+
+@pytest.mark.node_log_errors(r"robot (\d): odometry on /robot_\1/odom is in frame 'odom'",
+                             r'FAILED at iteration 0: robot \d gave up before the start: '
+                             r"odometry on /robot_\d/odom is in frame 'odom'")
+def test_odometry_in_another_frame_is_a_fault_naming_the_robot(ros_domain_id, tmp_path):
+    done, _, result = external_run(tmp_path, frame='odom')
+    assert done.returncode == 1, done.stdout + done.stderr
+    # The run fails at once, naming the node that ended it (the robot, or the coordinator
+    # that gave up on it before the start); the robot's own log says why.
+    assert not result['complete'] and 'during start-up' in result['reason']
+    logs = {path.stem: path.read_text() for path in Path(tmp_path).glob('log/run/*/robot_*.log')}
+    faulted = [label for label, text in logs.items() if (
+        f"robot {label[6:]}: odometry on /{label}/odom is in frame 'odom', not 'world': remap "
+        'odom to a pose source in the shared frame world') in text]
+    assert faulted, logs
+
+
+@pytest.mark.node_log_errors(r'robot 0: stale odometry: nothing on /robot_0/odom for 3 s')
+def test_stale_odometry_is_a_fault_naming_the_robot(ros_domain_id, tmp_path):
+    done, _, result = external_run(tmp_path, mute_after=30)
+    lost = result['robots'][0].get('lost')
+    assert lost is not None, done.stdout + done.stderr
+    assert 'stale odometry: nothing on /robot_0/odom for 3 s' in lost['reason']
+    assert all('lost' not in robot for robot in result['robots'][1:])
+
+
+@pytest.mark.node_log_errors(r'parameter drive\.goal_tolerance: must be smaller than a step')
+def test_limits_a_base_cannot_drive_with_are_refused_naming_the_parameter(ros_domain_id):
+    from ament_index_python.packages import get_package_prefix
+    robot = Path(get_package_prefix('swarm_route_robot')) / 'lib/swarm_route_robot/robot'
+    done = subprocess.run([str(robot), '--ros-args', '-p', 'base:=unicycle',
+                           '-p', 'drive.goal_tolerance:=2.0'],
+                          capture_output=True, text=True, timeout=30)
+    assert done.returncode == 2
+    assert 'parameter drive.goal_tolerance: must be smaller than a step' in done.stderr
+    assert 'Traceback' not in done.stderr
