@@ -31,6 +31,7 @@ import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
+from ros_support import spin_until
 from swarm_route_core.scenario import load_scenario, resolve
 
 pytestmark = pytest.mark.ros
@@ -227,3 +228,68 @@ def test_limits_a_base_cannot_drive_with_are_refused_naming_the_parameter(ros_do
     assert done.returncode == 2
     assert 'parameter drive.goal_tolerance: must be smaller than a step' in done.stderr
     assert 'Traceback' not in done.stderr
+
+
+def test_the_stand_in_node_holds_still_counts_strangers_and_draws_the_bases(ros_context):
+    from geometry_msgs.msg import TwistStamped
+    from nav_msgs.msg import Path as PathMsg
+    from rclpy.parameter import Parameter
+    from swarm_route_msgs.msg import SwarmStatus
+    from swarm_route_util.interfaces import DRIVE_QOS, LATCHED_QOS
+    from swarm_route_world.bases_node import BasesNode
+    from visualization_msgs.msg import MarkerArray
+
+    bases = BasesNode(context=ros_context, parameter_overrides=[
+        Parameter('robot_count', value=2), Parameter('robot_starts', value=[1.0, 1.0, 3.0, 1.0]),
+        Parameter('base', value='unicycle')])
+    user = Node('user', context=ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(bases)
+    executor.add_node(user)
+    odom = {0: [], 1: []}
+    for robot in (0, 1):
+        user.create_subscription(Odometry, f'/robot_{robot}/odom',
+                                 lambda msg, robot=robot: odom[robot].append(msg), DRIVE_QOS)
+    drawn, paths = [], []
+    user.create_subscription(MarkerArray, '/bases/markers', drawn.append, LATCHED_QOS)
+    user.create_subscription(PathMsg, '/robot_0/trajectory', paths.append, LATCHED_QOS)
+    status = user.create_publisher(SwarmStatus, '/swarm/status', LATCHED_QOS)
+    command = user.create_publisher(TwistStamped, '/robot_0/cmd_vel', DRIVE_QOS)
+    stranger = user.create_publisher(TwistStamped, '/robot_7/cmd_vel', DRIVE_QOS)
+    try:
+        # Every base says where it starts (the half-second republish), in frame world.
+        spin_until(executor, lambda: odom[0] and odom[1], what='odometry of both bases')
+        assert odom[1][-1].header.frame_id == 'world'
+        assert (odom[1][-1].pose.pose.position.x, odom[1][-1].pose.pose.position.y) == (3.0, 1.0)
+        # Step 1 with both robots: robot 0 drives one tick, robot 1 says nothing (yet).
+        status.publish(SwarmStatus(phase=SwarmStatus.PHASE_RUNNING, iteration=1,
+                                   active_robots=[0, 1]))
+        spin_until(executor, lambda: command.get_subscription_count() > 0, what='matching')
+        move = TwistStamped()
+        move.twist.linear.x = 0.3
+        command.publish(move)
+        spin_until(executor, lambda: stranger.get_subscription_count() > 0, 10.0,
+                   'the stand-in to listen to an unknown robot')
+        stranger.publish(move)
+        spin_until(executor, lambda: bases.ignored.get(7) == 1, what='the stranger counted')
+        assert bases.bases.tick == 0      # lock-step: robot 1 has not answered tick 0
+        # Robot 1 stops at once: the tick is made; robot 0 moved, robot 1 held still.
+        stop = user.create_publisher(TwistStamped, '/robot_1/cmd_vel', DRIVE_QOS)
+        spin_until(executor, lambda: stop.get_subscription_count() > 0, what='matching')
+        stop.publish(TwistStamped())
+        spin_until(executor, lambda: bases.bases.tick == 1, what='tick 1')
+        spin_until(executor, lambda: any(m.header.stamp.nanosec == 100_000_000
+                                         for m in odom[0]), what="robot 0's odometry of tick 1")
+        moved = [m for m in odom[0] if m.header.stamp.nanosec == 100_000_000][0]
+        assert moved.pose.pose.position.x == pytest.approx(1.0 + 0.3 * 0.1)
+        assert moved.twist.twist.linear.x == 0.3
+        assert bases.bases.poses[1] == (3.0, 1.0, 0.0)
+        spin_until(executor, lambda: drawn and paths and paths[-1].poses,
+                   what='arrows and a trajectory')
+        assert paths[-1].poses[-1].pose.position.x == pytest.approx(1.0 + 0.3 * 0.1)
+        assert {m.ns for m in drawn[-1].markers} == {'bases'} and len(drawn[-1].markers) == 2
+        assert drawn[-1].markers[0].type == drawn[-1].markers[0].ARROW
+    finally:
+        executor.shutdown()
+        user.destroy_node()
+        bases.destroy_node()

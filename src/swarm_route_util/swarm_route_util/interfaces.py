@@ -42,6 +42,9 @@ CMD_VEL_TOPIC = 'cmd_vel'
 GOAL_POSE_TOPIC = 'goal_pose'
 ODOM_TOPIC = 'odom'
 CLOCK_TOPIC = '/clock'
+# The stand-in's drawing: an arrow per base, each robot's driven trajectory.
+BASES_MARKERS_TOPIC = '/bases/markers'
+TRAJECTORY_TOPIC = 'trajectory'
 BASE_FRAME = 'base_link'
 
 WORLD_NODE = 'world'

@@ -19,7 +19,10 @@ For robot ``i`` it subscribes ``/robot_<i>/cmd_vel`` (``geometry_msgs/TwistStamp
 ``Twist`` with ``cmd_vel_stamped:=false``) and ``/robot_<i>/goal_pose``
 (``geometry_msgs/PoseStamped``), integrates the unicycles
 (:mod:`swarm_route_core.stand_in`) and publishes ``/robot_<i>/odom`` (``nav_msgs/Odometry`` in
-frame ``world``) and ``/clock`` (``rosgraph_msgs/Clock``) every tick.
+frame ``world``) for every base that moved in a tick and ``/clock`` (``rosgraph_msgs/Clock``)
+every tick. For RViz: an arrow per base at its pose on ``/bases/markers``
+(``visualization_msgs/MarkerArray``, at most every 0.1 s) and each robot's driven trajectory
+on ``/robot_<i>/trajectory`` (``nav_msgs/Path``, at most every second), both latched.
 
 ``real_time_factor`` 0 (the default) runs in lock-step with the robots: a tick is made as
 soon as every robot driving the current step has answered the last one, so a run is as fast
@@ -31,27 +34,37 @@ still says so with a zero twist). Commands on the topics of a robot id the stand
 have are counted, logged and ignored.
 """
 
+from collections import deque
 import re
 import sys
-from typing import Dict, Set
+from typing import Deque, Dict, List, Set
 
 from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
-from nav_msgs.msg import Odometry
+from nav_msgs.msg import Odometry, Path
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
+from std_msgs.msg import Header
+from swarm_route_core.driving import STOP
 from swarm_route_core.stand_in import FreeBases, Goal, LockStepBases, Tick
 from swarm_route_msgs.msg import SwarmStatus
-from swarm_route_util.drive_messages import command_of, odometry_msg, time_msg
-from swarm_route_util.interfaces import (BASES_NODE, CLOCK_TOPIC, CMD_VEL_TOPIC, DRIVE_QOS,
-                                         GOAL_POSE_TOPIC, LATCHED_QOS, ODOM_TOPIC, robot_topic,
-                                         STATUS_TOPIC)
+from swarm_route_util.drive_messages import command_of, odometry_msg, pose_msg, time_msg
+from swarm_route_util.interfaces import (BASES_MARKERS_TOPIC, BASES_NODE, CLOCK_TOPIC,
+                                         CMD_VEL_TOPIC, DRIVE_QOS, FRAME_ID, GOAL_POSE_TOPIC,
+                                         LATCHED_QOS, ODOM_TOPIC, robot_topic, STATUS_TOPIC,
+                                         TRAJECTORY_TOPIC)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import declare_base, declare_robot_count
 from swarm_route_util.parameters import declare, require
+from visualization_msgs.msg import MarkerArray
+
+from .markers import base_markers
 
 REPUBLISH_PERIOD_S = 0.5     # the current odometry again, for late or waiting robots [s]
 SCAN_PERIOD_S = 1.0          # how often the graph is searched for unknown robots' topics [s]
+DRAW_PERIOD_S = 0.1          # the arrows at most this often [s]
+TRAJECTORY_PERIOD_S = 1.0    # the driven trajectories at most this often [s]
+TRAJECTORY_POSES = 10_000    # the latest poses a drawn trajectory keeps
 ROBOT_TOPIC = re.compile(r'^/robot_(\d+)/(cmd_vel|goal_pose)$')
 
 
@@ -85,6 +98,12 @@ class BasesNode(Node):
         self._watched: Set[str] = set()
         self._command_type = TwistStamped if stamped else Twist
         self._clock_pub = self.create_publisher(ClockMsg, CLOCK_TOPIC, DRIVE_QOS)
+        self._markers_pub = self.create_publisher(MarkerArray, BASES_MARKERS_TOPIC, LATCHED_QOS)
+        self._trajectory_pubs = [self.create_publisher(Path, robot_topic(i, TRAJECTORY_TOPIC),
+                                                       LATCHED_QOS) for i in range(count)]
+        self._trajectories: List[Deque[PoseStamped]] = [
+            deque(maxlen=TRAJECTORY_POSES) for _ in range(count)]
+        self._drawn = {'markers': 0.0, 'trajectories': 0.0}
         self._odom_pubs = [self.create_publisher(Odometry, robot_topic(i, ODOM_TOPIC),
                                                  DRIVE_QOS) for i in range(count)]
         for robot in range(count):
@@ -95,7 +114,7 @@ class BasesNode(Node):
                 PoseStamped, robot_topic(robot, GOAL_POSE_TOPIC),
                 lambda msg, robot=robot: self._take(
                     robot, Goal((msg.pose.position.x, msg.pose.position.y))), DRIVE_QOS)
-        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        steady = self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         if self.real_time_factor > 0:
             self.create_timer(limits.period / self.real_time_factor, self.tick_callback,
                               clock=steady)
@@ -133,15 +152,40 @@ class BasesNode(Node):
 
     def republish_callback(self) -> None:
         """Say again where every base is (a base standing still with a zero twist)."""
-        self._publish(self.bases.snapshot(), clock=False)
+        self._publish(self.bases.snapshot(), again=True)
 
-    def _publish(self, tick: Tick, clock: bool = True) -> None:
+    def _publish(self, tick: Tick, again: bool = False) -> None:
+        """
+        Publish a tick: /clock, and the odometry of every base that moved in it.
+
+        In lock-step a base that stood still is not published again each tick (its robot
+        waits for none, the run monitor holds its last sample): the half-second republish
+        says where it stands. In real time, and when republishing, every base is.
+        """
         nanoseconds = tick.number * self.limits.period_ns
-        if clock:
+        if not again:
             self._clock_pub.publish(ClockMsg(clock=time_msg(nanoseconds)))
+        every = again or tick.number == 0 or isinstance(self.bases, FreeBases)
         for robot, publisher in enumerate(self._odom_pubs):
-            publisher.publish(odometry_msg(robot, nanoseconds, tick.poses[robot],
-                                           tick.twists[robot]))
+            twist = tick.twists[robot]
+            if every or twist != STOP:
+                publisher.publish(odometry_msg(robot, nanoseconds, tick.poses[robot], twist))
+            if twist != STOP and not again:
+                self._trajectories[robot].append(PoseStamped(
+                    header=Header(stamp=time_msg(nanoseconds), frame_id=FRAME_ID),
+                    pose=pose_msg(tick.poses[robot])))
+        self._draw(tick, nanoseconds, force=again)
+
+    def _draw(self, tick: Tick, nanoseconds: int, force: bool) -> None:
+        now = self._steady.now().nanoseconds * 1e-9
+        header = Header(stamp=time_msg(nanoseconds), frame_id=FRAME_ID)
+        if force or now - self._drawn['markers'] >= DRAW_PERIOD_S:
+            self._drawn['markers'] = now
+            self._markers_pub.publish(base_markers(tick.poses, header))
+        if force or now - self._drawn['trajectories'] >= TRAJECTORY_PERIOD_S:
+            self._drawn['trajectories'] = now
+            for publisher, poses in zip(self._trajectory_pubs, self._trajectories):
+                publisher.publish(Path(header=header, poses=list(poses)))
 
     def scan_callback(self) -> None:
         """Count (and ignore) commands to robots the stand-in does not have."""

@@ -32,6 +32,7 @@ from nav_msgs.msg import Path
 from std_msgs.msg import ColorRGBA, Header
 from swarm_route_core.geometry import Point, Rectangle
 from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_util.drive_messages import pose_msg
 from swarm_route_util.interfaces import FRAME_ID
 from visualization_msgs.msg import Marker, MarkerArray
 
@@ -130,3 +131,13 @@ def route_pose(point: Point, stamp: Time) -> PoseStamped:
 def route_path(poses: Sequence[PoseStamped], stamp: Time) -> Path:
     """Return a robot's route, its positions from iteration 0 as ``poses``."""
     return Path(header=Header(stamp=stamp, frame_id=FRAME_ID), poses=list(poses))
+
+
+BASE_ARROW = Vector3(x=0.4, y=0.08, z=0.08)   # [units], a base's arrow: length, shaft, head
+
+
+def base_markers(poses: Sequence, header: Header) -> MarkerArray:
+    """Return an arrow per driven base at its pose (``follower.Pose``), namespace ``bases``."""
+    return MarkerArray(markers=[
+        _marker('bases', robot, Marker.ARROW, header, pose_msg(pose), BASE_ARROW,
+                ROBOT_COLOURS[robot % len(ROBOT_COLOURS)]) for robot, pose in enumerate(poses)])
