@@ -179,7 +179,7 @@ def test_simulate_refuses_external_bases_which_only_ros_drives(tmp_path):
         "(got 'external')")
 
 
-@pytest.mark.parametrize('command', [['robot', '--id', '0'], ['experiments', '--ros']])
+@pytest.mark.parametrize('command', [['experiments', '--ros']])
 def test_commands_that_drive_no_base_yet_refuse_a_driven_scenario(command, tmp_path, capsys):
     from swarm_route_tools.cli import main
     path = tmp_path / 'driven.yaml'

@@ -79,21 +79,28 @@ def test_a_bad_robot_command_is_refused_in_one_line(arguments, message):
     assert 'Traceback' not in done.stderr
 
 
-def test_per_host_commands_run_the_swarm_equal_to_headless(ros_context, hosts):
-    resolved = resolve(Scenario(robots=ROBOTS, seed=SEED, max_iterations=150))
+# Unicycle bases, seed 1: COMPLETE after 30 iterations headless (seed 2 does not complete).
+@pytest.mark.parametrize('base, seed', [('ideal', SEED), ('unicycle', 1)])
+def test_per_host_commands_run_the_swarm_equal_to_headless(base, seed, ros_context, hosts):
+    resolved = resolve(Scenario(robots=ROBOTS, seed=seed, max_iterations=150, base=base))
     headless = simulate(resolved)
     use_discovery_profile()
+    driven = base == 'unicycle'
     monitor = RunMonitor(ROBOTS, gate=True, check=broadcast_check_for(resolved),
+                         period_ns=resolved.scenario.drive_limits.period_ns if driven else 0,
                          context=ros_context)
     executor = SingleThreadedExecutor(context=ros_context)
     executor.add_node(monitor)
+    arguments = SCENARIO_ARGS + ['--base', base, '--seed', str(seed)]
     try:
-        hosts.start('world', host_command('world', *SCENARIO_ARGS))
+        hosts.start('world', host_command('world', *arguments))
         hosts.start('coordinator',
-                    host_command('coordinator', *SCENARIO_ARGS, '--observers', '1'))
+                    host_command('coordinator', *arguments, '--observers', '1'))
+        if driven:
+            hosts.start('bases', host_command('bases', *arguments))
         for robot in range(ROBOTS):
             hosts.start(f'robot_{robot}',
-                        host_command('robot', '--id', str(robot), *SCENARIO_ARGS))
+                        host_command('robot', '--id', str(robot), *arguments))
         spin_until(executor, lambda: monitor.finished, timeout=90.0, what='the end of the run')
         record = monitor.record(resolved, 0.0)
     finally:
@@ -105,6 +112,10 @@ def test_per_host_commands_run_the_swarm_equal_to_headless(ros_context, hosts):
     for ours, theirs in zip(record.routes, headless.routes):
         assert len(ours) == len(theirs)
         assert all(math.dist(p, q) <= 1e-9 for p, q in zip(ours, theirs))
+    if driven:
+        # Every tick of every base, as the stand-in's odometry gave it.
+        assert record.drive.poses == headless.drive.poses
+        assert record.drive.iterations == headless.drive.iterations
     # The coordinator ends itself after the outcome, status 0 when COMPLETE.
     assert hosts.wait('coordinator', 30.0) == 0
     assert 'ros2 run swarm_route_coordinator coordinator' in hosts.log('coordinator')

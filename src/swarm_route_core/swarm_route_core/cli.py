@@ -42,7 +42,8 @@ EXIT_INTERRUPTED = 130
 # The bases each command moves; every other command moves ideal bases only, so far (the
 # nodes' cmd_vel / odom interfaces are yet to come; docs/driving.md). External bases are
 # driven through ROS, never headless.
-COMMAND_BASES = {'simulate': ('ideal', 'unicycle'), 'run': BASES, 'demo': BASES, 'serve': BASES}
+COMMAND_BASES = {'simulate': ('ideal', 'unicycle'), **{command: BASES for command in (
+    'run', 'demo', 'serve', 'robot', 'world', 'coordinator', 'bases')}}
 
 
 class UsageError(Exception):

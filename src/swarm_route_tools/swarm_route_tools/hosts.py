@@ -13,7 +13,7 @@
 # limitations under the License.
 
 """
-Per-host start: ``./swarm-route robot --id N``, ``world`` and ``coordinator``.
+Per-host start: ``./swarm-route robot --id N``, ``world``, ``coordinator`` and ``bases``.
 
 What one computer of a distributed swarm runs: each command resolves the scenario itself
 (file + seed + options, exactly as ``run`` does) and replaces itself by the one node
@@ -28,17 +28,19 @@ import shlex
 import sys
 from typing import List
 
-from swarm_route_core.cli import (add_scenario_options, EXIT_BAD_INPUT, ranged,
-                                  scenario_from_arguments)
-from swarm_route_core.scenario import resolve, ScenarioError
+from swarm_route_core.cli import (add_base_option, add_scenario_options, EXIT_BAD_INPUT,
+                                  ranged, scenario_from_arguments)
+from swarm_route_core.scenario import resolve, ScenarioError, UNICYCLE_BASE
 
-from .options import add_deadline_options
+from .options import add_deadline_options, add_drive_options, driving_from
 
 
 def add_host_parsers(commands) -> None:
-    """Add ``robot``, ``world`` and ``coordinator`` to the subcommands ``commands``."""
+    """Add ``robot``, ``world``, ``coordinator`` and ``bases`` to the subcommands."""
     def common(parser: argparse.ArgumentParser) -> None:
         add_scenario_options(parser)
+        add_base_option(parser)
+        add_drive_options(parser)
         add_deadline_options(parser)
         parser.add_argument('--dry-run', action='store_true',
                             help='print the ros2 run command line and exit')
@@ -63,6 +65,10 @@ def add_host_parsers(commands) -> None:
                              help='keep the swarm up and serve /swarm/navigate (goals from '
                                   '`./swarm-route goto`) instead of running the target once')
     coordinator.set_defaults(handler=host_command, node='coordinator')
+    bases = commands.add_parser(
+        'bases', help='start the stand-in bases alone (base unicycle: odom and /clock)')
+    common(bases)
+    bases.set_defaults(handler=host_command, node='bases')
     server = commands.add_parser(
         'discovery-server', help='start a Fast DDS discovery server (for large swarms)',
         description='Run a Fast DDS discovery server in the foreground. On every host, '
@@ -100,10 +106,13 @@ def node_command(args: argparse.Namespace):
     if args.node == 'robot' and args.robot_id >= robots:
         raise ScenarioError(f'--id {args.robot_id} is not a robot of this scenario '
                             f'(ids 0..{robots - 1})')
+    if args.node == 'bases' and resolved.scenario.base != UNICYCLE_BASE:
+        raise ScenarioError(f'{resolved.scenario.source}: base: the stand-in bases drive base '
+                            f'{UNICYCLE_BASE} only (got {resolved.scenario.base!r})')
     specs = swarm_nodes(resolved, args.scenario or '',
                         Deadlines(args.startup_timeout, args.step_deadline),
                         observers=getattr(args, 'observers', 0),
-                        serve=getattr(args, 'serve', False))
+                        serve=getattr(args, 'serve', False), driving=driving_from(args))
     label = host_label(args)
     return next(spec for spec in specs if spec.label == label), resolved
 

@@ -96,7 +96,7 @@ class RunMonitor(RunLog, Node):
         odometry is sampled too, and the gate waits for its writer as well.
         """
         Node.__init__(self, 'run_monitor', **kwargs)
-        RunLog.__init__(self, robot_count, check)
+        RunLog.__init__(self, robot_count, check, period_ns)
         # Every robot's broadcasts share one reader: a depth of BROADCAST_DEPTH held fewer
         # than 100 iterations of 12 robots, and a monitor starved of CPU on a loaded host lost
         # the oldest (a route cut short mid-run). KEEP_ALL keeps them until taken; history is

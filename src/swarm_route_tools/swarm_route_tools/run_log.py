@@ -41,7 +41,8 @@ FINAL_PHASES = (PHASE_COMPLETE, PHASE_FAILED)
 class RunLog:
     """Gathers routes from broadcasts and the lock-step's progress from statuses."""
 
-    def __init__(self, robot_count: int, check: Optional[BroadcastCheck] = None):
+    def __init__(self, robot_count: int, check: Optional[BroadcastCheck] = None,
+                 period_ns: int = 0):
         """
         Expect robots ``0 .. robot_count - 1``; broadcasts of other ids are ignored.
 
@@ -50,6 +51,7 @@ class RunLog:
         """
         self.robot_count = robot_count
         self.check = check
+        self.period_ns = period_ns   # the stand-in's tick [ns]; 0: no driven bases sampled
         self.refused = RefusalTally()
         self.positions: Dict[int, Dict[int, Point]] = {r: {} for r in range(robot_count)}
         self.avoidance: Dict[int, Dict[int, int]] = {r: {} for r in range(robot_count)}
@@ -68,7 +70,7 @@ class RunLog:
 
     def restart(self, check: Optional[BroadcastCheck] = None) -> None:
         """Forget everything gathered: a new episode of the same swarm, judged by ``check``."""
-        RunLog.__init__(self, self.robot_count, check)
+        RunLog.__init__(self, self.robot_count, check, self.period_ns)
 
     def add_broadcast(self, msg) -> None:
         """Record a robot's position (and how its step avoided obstacles) at an iteration."""
@@ -150,8 +152,13 @@ class RunLog:
         if self.final is None:
             return False
         last = int(self.final.iteration)
-        return all(last in self.positions[r] for r in self.final_active_robots
-                   if r < self.robot_count)
+        robots = [r for r in self.final_active_robots if r < self.robot_count]
+        if not all(last in self.positions[r] for r in robots):
+            return False
+        # Driven: the odometry a robot's last position came from is in too (it comes from
+        # the stand-in, the broadcast from the robot: either may arrive first).
+        return not self.period_ns or all(
+            self._stamps[(r, last)] // self.period_ns in self.samples[r] for r in robots)
 
     def record(self, resolved: ResolvedScenario, wall_time_s: float) -> RunRecord:
         """Return the run as the headless simulator would have recorded it."""
