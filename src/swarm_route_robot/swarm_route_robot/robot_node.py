@@ -169,6 +169,7 @@ class RobotNode(Node):
         self._timer = self.create_timer(0.1, self.watchdog_callback, clock=self._steady)
         if self.limits is not None:
             self._stamped = stamped
+            self._cmd_msg = None   # the last command, filled in again for the next
             self._cmd_pub = self.create_publisher(TwistStamped if stamped else Twist,
                                                   self._own(CMD_VEL_TOPIC), DRIVE_QOS)
             self._goal_pub = self.create_publisher(PoseStamped, self._own(GOAL_POSE_TOPIC),
@@ -297,7 +298,8 @@ class RobotNode(Node):
 
     def _command(self, move, stamp: int):
         if self.drive_mode == 'velocity':
-            self._cmd_pub.publish(twist_msg(move[0], move[1], self._stamped, stamp))
+            self._cmd_msg = twist_msg(move[0], move[1], self._stamped, stamp, self._cmd_msg)
+            self._cmd_pub.publish(self._cmd_msg)
 
     def control_callback(self):
         """Command an external base from its latest pose, at the follower's rate."""

@@ -21,7 +21,7 @@ quaternion about z, and the twist the base moved with in its last tick; velocity
 ``geometry_msgs/PoseStamped`` (Nav2's convention).
 """
 
-from typing import Tuple
+from typing import Optional, Tuple
 
 from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Pose as PoseMsg, PoseStamped, Quaternion, Twist, TwistStamped
@@ -52,13 +52,23 @@ def pose_msg(pose: Pose) -> PoseMsg:
     return msg
 
 
-def odometry_msg(robot_id: int, nanoseconds: int, pose: Pose,
-                 twist: Tuple[float, float]) -> Odometry:
-    """Return robot ``robot_id``'s odometry at ``nanoseconds``: its pose and last twist."""
-    msg = Odometry(header=Header(stamp=time_msg(nanoseconds), frame_id=FRAME_ID),
-                   child_frame_id=f'{robot_namespace(robot_id)}/{BASE_FRAME}')
-    msg.pose.pose = pose_msg(pose)
-    msg.twist.twist.linear.x, msg.twist.twist.angular.z = float(twist[0]), float(twist[1])
+def odometry_msg(robot_id: int, nanoseconds: int, pose: Pose, twist: Tuple[float, float],
+                 msg: Optional[Odometry] = None) -> Odometry:
+    """
+    Return robot ``robot_id``'s odometry at ``nanoseconds``: its pose and last twist.
+
+    Given ``msg`` (this robot's odometry of an earlier tick), it is filled in again instead
+    of building a new one: a generated message is costly to build, and the stand-in sends
+    one per base and tick (``publish`` serialises it at once, so it may be reused).
+    """
+    if msg is None:
+        msg = Odometry(header=Header(frame_id=FRAME_ID),
+                       child_frame_id=f'{robot_namespace(robot_id)}/{BASE_FRAME}')
+    stamp, p, t = msg.header.stamp, msg.pose.pose, msg.twist.twist
+    stamp.sec, stamp.nanosec = divmod(nanoseconds, NANOSECONDS)
+    p.position.x, p.position.y = pose.x, pose.y
+    p.orientation.z, p.orientation.w = heading_quaternion(pose.heading)
+    t.linear.x, t.angular.z = float(twist[0]), float(twist[1])
     return msg
 
 
@@ -70,14 +80,19 @@ def odometry_pose(msg: Odometry) -> Tuple[Pose, int, bool]:
             stamp_ns(msg.header.stamp), moved)
 
 
-def twist_msg(linear: float, angular: float, stamped: bool, nanoseconds: int = 0):
-    """Return a velocity command: ``TwistStamped`` at ``nanoseconds`` if ``stamped``."""
-    twist = Twist()
+def twist_msg(linear: float, angular: float, stamped: bool, nanoseconds: int = 0, msg=None):
+    """
+    Return a velocity command: ``TwistStamped`` at ``nanoseconds`` if ``stamped``.
+
+    Given ``msg`` (an earlier command of the same type), it is filled in again.
+    """
+    if msg is None:
+        msg = TwistStamped(header=Header(frame_id=BASE_FRAME)) if stamped else Twist()
+    twist = msg.twist if stamped else msg
     twist.linear.x, twist.angular.z = float(linear), float(angular)
-    if not stamped:
-        return twist
-    return TwistStamped(header=Header(stamp=time_msg(nanoseconds), frame_id=BASE_FRAME),
-                        twist=twist)
+    if stamped:
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(nanoseconds, NANOSECONDS)
+    return msg
 
 
 def command_of(msg) -> Tuple[float, float]:

@@ -37,7 +37,7 @@ have are counted, logged and ignored.
 from collections import deque
 import re
 import sys
-from typing import Deque, Dict, List, Set
+from typing import Deque, Dict, List, Optional, Set, Tuple
 
 from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
 from nav_msgs.msg import Odometry, Path
@@ -46,6 +46,7 @@ from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import Header
 from swarm_route_core.driving import STOP
+from swarm_route_core.follower import Pose
 from swarm_route_core.stand_in import FreeBases, Goal, LockStepBases, Tick
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_util.drive_messages import command_of, odometry_msg, pose_msg, time_msg
@@ -101,8 +102,13 @@ class BasesNode(Node):
         self._markers_pub = self.create_publisher(MarkerArray, BASES_MARKERS_TOPIC, LATCHED_QOS)
         self._trajectory_pubs = [self.create_publisher(Path, robot_topic(i, TRAJECTORY_TOPIC),
                                                        LATCHED_QOS) for i in range(count)]
-        self._trajectories: List[Deque[PoseStamped]] = [
+        # Each base's driven samples (stamp [ns], pose), and those drawn as PoseStamped: a
+        # sample becomes a message only once someone watches.
+        self._samples: List[Deque[Tuple[int, Pose]]] = [
             deque(maxlen=TRAJECTORY_POSES) for _ in range(count)]
+        self._drawn_poses: List[Deque[PoseStamped]] = [
+            deque(maxlen=TRAJECTORY_POSES) for _ in range(count)]
+        self._odom_msgs: List[Optional[Odometry]] = [None] * count
         self._drawn = {'markers': 0.0, 'trajectories': 0.0}
         self._odom_pubs = [self.create_publisher(Odometry, robot_topic(i, ODOM_TOPIC),
                                                  DRIVE_QOS) for i in range(count)]
@@ -169,23 +175,33 @@ class BasesNode(Node):
         for robot, publisher in enumerate(self._odom_pubs):
             twist = tick.twists[robot]
             if every or twist != STOP:
-                publisher.publish(odometry_msg(robot, nanoseconds, tick.poses[robot], twist))
+                self._odom_msgs[robot] = odometry_msg(robot, nanoseconds, tick.poses[robot],
+                                                      twist, self._odom_msgs[robot])
+                publisher.publish(self._odom_msgs[robot])
             if twist != STOP and not again:
-                self._trajectories[robot].append(PoseStamped(
-                    header=Header(stamp=time_msg(nanoseconds), frame_id=FRAME_ID),
-                    pose=pose_msg(tick.poses[robot])))
+                self._samples[robot].append((nanoseconds, tick.poses[robot]))
         self._draw(tick, nanoseconds, force=again)
 
     def _draw(self, tick: Tick, nanoseconds: int, force: bool) -> None:
         now = self._steady.now().nanoseconds * 1e-9
-        header = Header(stamp=time_msg(nanoseconds), frame_id=FRAME_ID)
-        if force or now - self._drawn['markers'] >= DRAW_PERIOD_S:
+        if (force or now - self._drawn['markers'] >= DRAW_PERIOD_S) and (
+                self._markers_pub.get_subscription_count()):
             self._drawn['markers'] = now
-            self._markers_pub.publish(base_markers(tick.poses, header))
-        if force or now - self._drawn['trajectories'] >= TRAJECTORY_PERIOD_S:
-            self._drawn['trajectories'] = now
-            for publisher, poses in zip(self._trajectory_pubs, self._trajectories):
-                publisher.publish(Path(header=header, poses=list(poses)))
+            self._markers_pub.publish(base_markers(
+                tick.poses, Header(stamp=time_msg(nanoseconds), frame_id=FRAME_ID)))
+        if not force and now - self._drawn['trajectories'] < TRAJECTORY_PERIOD_S:
+            return
+        self._drawn['trajectories'] = now
+        header = Header(stamp=time_msg(nanoseconds), frame_id=FRAME_ID)
+        for publisher, samples, drawn in zip(self._trajectory_pubs, self._samples,
+                                             self._drawn_poses):
+            if not publisher.get_subscription_count():
+                continue
+            while samples:
+                stamp, pose = samples.popleft()
+                drawn.append(PoseStamped(header=Header(stamp=time_msg(stamp), frame_id=FRAME_ID),
+                                         pose=pose_msg(pose)))
+            publisher.publish(Path(header=header, poses=list(drawn)))
 
     def scan_callback(self) -> None:
         """Count (and ignore) commands to robots the stand-in does not have."""
