@@ -191,3 +191,25 @@ def test_commands_that_drive_no_base_yet_refuse_a_driven_scenario(command, tmp_p
     error = capsys.readouterr().err
     assert f'{path}: base: {command[0]} moves only ideal bases' in error
     assert error.rstrip().endswith("so far (got 'unicycle')")
+
+
+def test_experiments_sweep_unicycle_bases_headless(tmp_path, capsys):
+    from swarm_route_tools.cli import main
+    out = tmp_path / 'sweep'
+    status = main(['experiments', '--base', 'unicycle', '--robots', '3', '--angles', '60',
+                   '--seeds', '2', '--no-figures', '--out', str(out)])
+    assert status == 0
+    rows = (out / 'runs.csv').read_text().splitlines()
+    assert len(rows) == 3   # a header, two runs
+    # The rows are the headless driven runs' (simulate --base unicycle, seeds 1 and 2).
+    for seed, row in zip((1, 2), rows[1:]):
+        record = simulate(resolve(Scenario(robots=3, seed=seed, base='unicycle')))
+        assert row.split(',')[4:7] == [str(seed), str(int(record.complete)),
+                                      str(record.iterations)]
+    assert '--base unicycle' in (out / 'report.md').read_text()
+
+
+def test_experiments_refuse_external_bases_headless(tmp_path, capsys):
+    from swarm_route_tools.cli import main
+    assert main(['experiments', '--base', 'external', '--seeds', '1']) == 2
+    assert 'experiments moves only ideal and unicycle bases headless' in capsys.readouterr().err

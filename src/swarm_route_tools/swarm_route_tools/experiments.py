@@ -475,8 +475,13 @@ class Outcome:
     files: List[str]
 
 
-def run_experiments(plan: ExperimentPlan, stderr: TextIO = sys.stderr) -> Outcome:
-    """Run every missing run of ``plan``, then write report.md and the figures."""
+def run_experiments(plan: ExperimentPlan, stderr: Optional[TextIO] = None) -> Outcome:
+    """
+    Run every missing run of ``plan``, then write report.md and the figures.
+
+    Progress goes to ``stderr`` (the process's standard error at the call, not at import).
+    """
+    stderr = stderr or sys.stderr
     began = time.monotonic()
     if plan.ros:
         _refuse_planners_without_nodes(plan.planners)
@@ -710,6 +715,9 @@ def add_experiments_parser(commands) -> argparse.ArgumentParser:
                         default=('paper',),
                         help='planners to run side by side: paper, safe (PSO profiles), apf '
                         '(potential field); default paper')
+    parser.add_argument('--base', choices=('ideal', 'unicycle', 'external'),
+                        help='what moves the robots, headless: ideal (the paper) or unicycle '
+                             "(docs/driving.md); default: each scenario's own")
     parser.add_argument('--max-iterations', metavar='K', type=_positive_int,
                         help="give up a run after K iterations (default: the scenario's)")
     parser.add_argument('--ros', action='store_true',
@@ -766,13 +774,16 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
                  for name, path in zip(scenario_names(files), files)]
     else:
         named = [NamedScenario(DEFAULT_SCENARIO, Scenario())]
-    named = [replace(n, scenario=n.scenario.with_overrides(max_iterations=args.max_iterations))
+    named = [replace(n, scenario=n.scenario.with_overrides(max_iterations=args.max_iterations,
+                                                           base=args.base))
              for n in named]
-    if args.ros and any(n.scenario.is_driven for n in named):
-        driven = next(n for n in named if n.scenario.is_driven)
-        raise ExperimentError(f'{driven.file or driven.name}: base: experiments moves only '
-                              f'ideal bases through the nodes so far '
-                              f'(got {driven.scenario.base!r})')
+    allowed = ('ideal',) if args.ros else ('ideal', 'unicycle')
+    refused = next((n for n in named if n.scenario.base not in allowed), None)
+    if refused is not None:
+        how = ('ideal bases through the nodes so far' if args.ros
+               else 'ideal and unicycle bases headless')
+        raise ExperimentError(f'{refused.file or refused.name}: base: experiments moves only '
+                              f'{how} (got {refused.scenario.base!r})')
     for n in named:
         # A layout that cannot be realised is bad input: say so before any run starts (the
         # largest swarm of the first seed; other seeds may still fail, and are reported
@@ -793,6 +804,8 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
                '--seeds', str(args.seeds)]
     if planners != ('paper',):
         command += ['--planner', ','.join(planners)]
+    if args.base:
+        command += ['--base', args.base]
     for flag, value in (('--no-drift-baseline', args.no_drift_baseline), ('--ros', args.ros),
                         ('--single-process', args.single_process),
                         ('--no-figures', args.no_figures)):
