@@ -176,8 +176,9 @@ class RunLog:
             resolved, complete, int(final.iteration) if final else self._iteration,
             str(final.reason) if final else 'the run was interrupted before it ended',
             routes, avoidance, dict(self.lost), wall_time_s)
-        if resolved.scenario.base == UNICYCLE_BASE:
-            # The stand-in's ticks; an external base's odometry runs on its own clock.
+        if resolved.scenario.base == UNICYCLE_BASE and self.period_ns:
+            # The stand-in's ticks, when its odometry was sampled (not from a bag, which has
+            # none yet); an external base's odometry runs on its own clock.
             record.drive = self.drive_trace(resolved, routes)
         return record
 
