@@ -39,38 +39,35 @@ its second goal on, a fresh initial velocity from its stream).
 """
 
 from dataclasses import replace
-import math
 import sys
 from typing import Dict, Optional
 
-from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
-from nav_msgs.msg import Odometry
 import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from std_msgs.msg import Header
-from swarm_route_core.driving import LegDriver, LockStepLeg, settle, STOP
-from swarm_route_core.follower import arrived, Pose
+from swarm_route_core.driving import settle
+from swarm_route_core.follower import Pose
 from swarm_route_core.obstacle_map import ObstacleMap
 from swarm_route_core.particle import (initial_state, ParticleState, retarget, robot_generator,
                                        step)
-from swarm_route_core.scenario import ResolvedScenario, UNICYCLE_BASE
+from swarm_route_core.scenario import ResolvedScenario
 from swarm_route_core.simulator import method_parameters
 from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_msgs.srv import Sense
 from swarm_route_util.conversions import msg_to_point, point_to_msg, split_obstacles, state_to_msg
-from swarm_route_util.drive_messages import goal_msg, odometry_pose, time_msg, twist_msg
+from swarm_route_util.drive_messages import time_msg
 from swarm_route_util.episode_service import serve_episode_reset
-from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, CMD_VEL_TOPIC,
-                                         DRIVE_QOS, FAULT_QOS, FAULT_TOPIC, FRAME_ID,
-                                         GOAL_POSE_TOPIC, LATCHED_QOS, ODOM_TOPIC,
-                                         robot_namespace, ROBOT_NODE, robot_reset_service,
-                                         robot_sense_service, robot_topic, SENSE_QOS,
-                                         STATUS_TOPIC)
+from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_QOS, FAULT_TOPIC,
+                                         FRAME_ID, LATCHED_QOS, robot_namespace, ROBOT_NODE,
+                                         robot_reset_service, robot_sense_service, robot_topic,
+                                         SENSE_QOS, STATUS_TOPIC)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import (declare_base, declare_method,
                                               declare_robot_count, declare_scenario_digest)
 from swarm_route_util.parameters import declare, require
+
+from .driven_base import DRIVE_MODES, DrivenBase
 
 EXIT_FAILED = 1
 SENSE_RETRIES = 2           # a lost answer is asked for again this many times
@@ -78,7 +75,6 @@ LOSS_STREAM = 2_000_000     # the fault injection's own random stream, apart fro
 PHASE_NAMES = {SwarmStatus.PHASE_WAITING: 'WAITING', SwarmStatus.PHASE_RUNNING: 'RUNNING',
                SwarmStatus.PHASE_COMPLETE: 'COMPLETE', SwarmStatus.PHASE_FAILED: 'FAILED',
                SwarmStatus.PHASE_IDLE: 'IDLE'}
-DRIVE_MODES = ('velocity', 'goal')
 
 
 class RobotNode(Node):
@@ -113,8 +109,9 @@ class RobotNode(Node):
         self.drive_mode = declare(self, 'drive_mode', 'velocity',
                                   'driven base: velocity (cmd_vel from the path follower) or '
                                   'goal (goal_pose; the base drives itself) [-]')
-        stamped = declare(self, 'cmd_vel_stamped', True,
-                          'cmd_vel as geometry_msgs/TwistStamped (false: plain Twist) [-]')
+        self.cmd_vel_stamped = declare(self, 'cmd_vel_stamped', True,
+                                       'cmd_vel as geometry_msgs/TwistStamped (false: plain '
+                                       'Twist) [-]')
         self.odom_timeout = declare(
             self, 'odom_timeout_s', 5.0,
             'give up when a driven step hears no odometry for this long [s]', 0.01)
@@ -149,16 +146,13 @@ class RobotNode(Node):
         self._sense_attempts = 0
         # Deadlines are kept on a steady clock: the stand-in's /clock (use_sim_time) stands
         # still between steps.
-        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self._began = self._status_since = self._steady.now()
-        # A driven base: its latest odometry (pose, stamp [ns], moved) and when it came, the
-        # step being driven (the state before it and the one stepped to) and its leg.
-        self._odom = None
-        self._odom_at = self._began
-        self._position_stamp = 0
+        self.steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._began = self._status_since = self.steady.now()
+        # A driven base, the step it drives (the state before and the one stepped to), and
+        # the stamp of the odometry the robot's position came from.
+        self._base: Optional[DrivenBase] = None
         self._drive = None
-        self._leg = None
-        self._leg_began = None
+        self._position_stamp = 0
 
         self._broadcast_pub = self.create_publisher(RobotState, BROADCAST_TOPIC, BROADCAST_QOS)
         self._fault_pub = self.create_publisher(Fault, FAULT_TOPIC, FAULT_QOS)
@@ -166,18 +160,11 @@ class RobotNode(Node):
         self._sense_service = robot_sense_service(self.robot_id)
         self._sense_client = self.create_client(Sense, self._sense_service,
                                                 qos_profile=SENSE_QOS)
-        self._timer = self.create_timer(0.1, self.watchdog_callback, clock=self._steady)
+        self._timer = self.create_timer(0.1, self.watchdog_callback, clock=self.steady)
         if self.limits is not None:
-            self._stamped = stamped
-            self._cmd_msg = None   # the last command, filled in again for the next
-            self._cmd_pub = self.create_publisher(TwistStamped if stamped else Twist,
-                                                  self._own(CMD_VEL_TOPIC), DRIVE_QOS)
-            self._goal_pub = self.create_publisher(PoseStamped, self._own(GOAL_POSE_TOPIC),
-                                                   DRIVE_QOS)
-            self.create_subscription(Odometry, self._own(ODOM_TOPIC), self.odom_callback,
-                                     DRIVE_QOS)
-            if self.base != UNICYCLE_BASE:
-                self.create_timer(self.limits.period, self.control_callback)
+            self._base = DrivenBase(self, self._own, self.base, self.limits, self.drive_mode,
+                                    self.cmd_vel_stamped, self.odom_timeout,
+                                    self._finish_drive, self._base_failed)
         serve_episode_reset(self, robot_reset_service(self.robot_id), self.robot_count,
                             self.begin_episode)
         drift = f'{self.params.drift_angle_deg:g} deg' if self.params.drift_enabled else 'off'
@@ -190,13 +177,10 @@ class RobotNode(Node):
         # Relative to the node's namespace (remappable); robot_<id>'s when started bare.
         return name if self.get_namespace() != '/' else robot_topic(self.robot_id, name)
 
-    def _odom_topic(self) -> str:
-        return self.resolve_topic_name(self._own(ODOM_TOPIC))
-
     # ------------------------------------------------------------ sensing
 
     def _seconds_since(self, time) -> float:
-        return (self._steady.now() - time).nanoseconds * 1e-9
+        return (self.steady.now() - time).nanoseconds * 1e-9
 
     def watchdog_callback(self):
         """Sense at the start once the world is there; enforce every deadline."""
@@ -229,104 +213,33 @@ class RobotNode(Node):
                     f'iteration {self.state.iteration}; asking again')
                 self._sense(retry=True)
             return
-        if self._drive is not None and self._seconds_since(self._odom_at) > self.odom_timeout:
-            self._fail(f'stale odometry: nothing on {self._odom_topic()} for '
-                       f'{self.odom_timeout:g} s while driving step {self._drive[1].iteration}')
+        stale = self._base and self._base.stale(self.state.iteration)
+        if stale:
+            self._fail(stale)
             return
         if self.state.iteration == 0 and 0 not in self._sent:
-            if self.limits is not None and not self._base_at_start():
-                return
+            if self._base is not None:
+                stamp = self._base.at_start(self.state.position, self._seconds_since(
+                    self._began), self.startup_timeout)
+                if stamp is None:
+                    return
+                self._position_stamp = stamp
             if self._sense_client.service_is_ready():
                 self._sense()
             elif self._seconds_since(self._began) > self.startup_timeout:
                 self._fail(f'{self._sense_service} not available after '
                            f'{self.startup_timeout:g} s')
 
-    def _base_at_start(self) -> bool:
-        """Return True once odometry has put the base at its start (fail if elsewhere)."""
-        if self._odom is None:
-            if self._seconds_since(self._began) > self.startup_timeout:
-                self._fail(f'no odometry on {self._odom_topic()} after '
-                           f'{self.startup_timeout:g} s: is the base running?')
-            return False
-        pose, stamp, _ = self._odom
-        x, y = self.state.position
-        off = math.hypot(pose.x - x, pose.y - y)
-        if off > self.limits.goal_tolerance:
-            self._fail(f'refused: the base is at ({pose.x:.3f}, {pose.y:.3f}), {off:.3f} units '
-                       f'from its start ({x:.3f}, {y:.3f}); place it there')
-            return False
-        self._position_stamp = stamp
-        return True
-
-    # ------------------------------------------------------------ driving
-
-    def odom_callback(self, msg: Odometry):
-        """Take the base's pose; in lock-step, answer it with the next command."""
-        if self.finished:
-            return
-        if msg.header.frame_id != FRAME_ID:
-            self._fail(f'odometry on {self._odom_topic()} is in frame '
-                       f"'{msg.header.frame_id}', not '{FRAME_ID}': remap odom to a pose "
-                       f'source in the shared frame {FRAME_ID}')
-            return
-        self._odom = odometry_pose(msg)
-        self._odom_at = self._steady.now()
-        if isinstance(self._leg, LockStepLeg):
-            move = self._leg.offer(*self._odom)
-            if move is not None:
-                self._command(move, self._odom[1])
-            if self._leg.done:
-                self._finish_drive(self._leg.pose, self._leg.stamp)
-
-    def _begin_drive(self, before: ParticleState, stepped: ParticleState):
-        """Drive the base to the step's waypoint ``stepped.position``."""
-        self._drive = (before, stepped)
-        waypoint = stepped.position
-        pose, stamp, _ = self._odom
-        if self.drive_mode == 'goal':
-            self._goal_pub.publish(goal_msg(waypoint, stamp))
-        if self.base == UNICYCLE_BASE:
-            self._leg = LockStepLeg(waypoint, self.limits, pose, stamp)
-            self._command(self._leg.first, stamp)
-            if self._leg.done:
-                self._finish_drive(pose, stamp)
-        else:
-            self._leg = LegDriver(waypoint, self.limits)
-            self._leg_began = self.get_clock().now()
-            self.control_callback()
-
-    def _command(self, move, stamp: int):
-        if self.drive_mode == 'velocity':
-            self._cmd_msg = twist_msg(move[0], move[1], self._stamped, stamp, self._cmd_msg)
-            self._cmd_pub.publish(self._cmd_msg)
-
-    def control_callback(self):
-        """Command an external base from its latest pose, at the follower's rate."""
-        leg = self._leg
-        if not isinstance(leg, LegDriver) or self.finished:
-            return
-        pose, stamp, _ = self._odom
-        now = self.get_clock().now()
-        if self.drive_mode == 'velocity':
-            move = leg.answer(pose)
-            self._command(move or STOP, now.nanoseconds)
-            if move is not None:
-                return
-        elif not (arrived(pose, leg.waypoint, self.limits) or (
-                (now - self._leg_began).nanoseconds * 1e-9 >= self.limits.step_timeout)):
-            return
-        elif not arrived(pose, leg.waypoint, self.limits):
-            # Timed out: a goal where the base stands stops it.
-            self._goal_pub.publish(goal_msg((pose.x, pose.y), now.nanoseconds))
-        self._finish_drive(pose, stamp)
+    def _base_failed(self, reason: str):
+        if not self.finished:   # odometry keeps coming after the end
+            self._fail(reason)
 
     def _finish_drive(self, pose: Pose, stamp: int):
         """End the driven step where the base got to: the robot is there; sense."""
         before, stepped = self._drive
         self.state = settle(before, stepped, (pose.x, pose.y), self.params.target,
                             self.params.world)
-        self._drive = self._leg = None
+        self._drive = None
         self._position_stamp = stamp
         self._sense()
 
@@ -336,7 +249,7 @@ class RobotNode(Node):
         position = self.state.position
         request = Sense.Request(robot_id=self.robot_id, iteration=self.state.iteration,
                                 position=point_to_msg(position))
-        self._sense_started = self._steady.now()
+        self._sense_started = self.steady.now()
         self._sense_future = self._sense_client.call_async(request)
         self._sense_future.add_done_callback(self.sensed_callback)
 
@@ -393,7 +306,7 @@ class RobotNode(Node):
             return
         if (self._status is None or msg.iteration != self._status.iteration
                 or msg.phase != self._status.phase):
-            self._status_since = self._steady.now()
+            self._status_since = self.steady.now()
         self._status = msg
         if (self.scenario_digest and msg.scenario_digest
                 and msg.scenario_digest != self.scenario_digest):
@@ -457,10 +370,11 @@ class RobotNode(Node):
         before = self.state
         self.state, _ = step(self.state, msg_to_point(status.global_best), obstacles,
                              self.params, self._rng, peers=peers, ahead=ahead)
-        if self.limits is None:
+        if self._base is None:
             self._sense()
         else:
-            self._begin_drive(before, self.state)
+            self._drive = (before, self.state)
+            self._base.drive(self.state.position)
 
     def _fail(self, reason: str):
         self.get_logger().error(f'robot {self.robot_id}: {reason}')
@@ -470,6 +384,8 @@ class RobotNode(Node):
         self.failure = reason
         self.finished = True
         self.exit_code = EXIT_FAILED
+        if self._base is not None:
+            self._base.stop()
 
 
 def main(args=None):

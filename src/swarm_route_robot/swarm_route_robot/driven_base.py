@@ -1,0 +1,172 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+A robot's driven base, as its robot node sees it: odometry in, commands out, a leg a step.
+
+The robot node's ROS glue for ``base`` unicycle or external (docs/driving.md): the base's
+``odom`` (frame ``world``), and ``cmd_vel`` (``drive_mode`` velocity: the path follower's
+commands, :mod:`swarm_route_core.driving`) or ``goal_pose`` (``drive_mode`` goal: the base
+drives itself). Under the stand-in (unicycle) each fresh odometry is answered in lock-step
+(:class:`driving.LockStepLeg`); an external base is commanded by a control timer at the
+follower's rate from its latest pose. When a leg is over, ``reached(pose, stamp)`` is called;
+when the base cannot be driven, ``fail(reason)``.
+"""
+
+import math
+from typing import Callable, Optional, Tuple
+
+from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from swarm_route_core.driving import LegDriver, LockStepLeg, STOP
+from swarm_route_core.follower import arrived, FollowerLimits, Pose
+from swarm_route_core.geometry import Point
+from swarm_route_core.scenario import UNICYCLE_BASE
+from swarm_route_util.drive_messages import goal_msg, odometry_pose, twist_msg
+from swarm_route_util.interfaces import (CMD_VEL_TOPIC, DRIVE_QOS, FRAME_ID, GOAL_POSE_TOPIC,
+                                         ODOM_TOPIC)
+
+DRIVE_MODES = ('velocity', 'goal')
+
+Odom = Tuple[Pose, int, bool]   # pose, stamp [ns], whether the base moved
+
+
+class DrivenBase:
+    """One robot's base: where it is, and the leg it drives (see the module docstring)."""
+
+    def __init__(self, node: Node, topic: Callable[[str], str], base: str,
+                 limits: FollowerLimits, mode: str, stamped: bool, odom_timeout: float,
+                 reached: Callable[[Pose, int], None], fail: Callable[[str], None]):
+        """Subscribe ``odom`` and advertise the commands on the names ``topic`` gives."""
+        self.node, self.base, self.limits, self.mode = node, base, limits, mode
+        self.odom_timeout = odom_timeout
+        self.odom: Optional[Odom] = None
+        self._steady = node.steady
+        self._odom_at = self._steady.now()
+        self._reached, self._fail = reached, fail
+        self._leg = None
+        self._leg_began = None
+        self._stamped = stamped
+        self._cmd_msg = None   # the last command, filled in again for the next
+        self._cmd_pub = node.create_publisher(TwistStamped if stamped else Twist,
+                                              topic(CMD_VEL_TOPIC), DRIVE_QOS)
+        self._goal_pub = node.create_publisher(PoseStamped, topic(GOAL_POSE_TOPIC), DRIVE_QOS)
+        self._odom_sub = node.create_subscription(Odometry, topic(ODOM_TOPIC),
+                                                  self.odom_callback, DRIVE_QOS)
+        if base != UNICYCLE_BASE:
+            node.create_timer(limits.period, self.control_callback)
+
+    @property
+    def odom_topic(self) -> str:
+        """Return the odometry topic's full name (as remapped)."""
+        return self._odom_sub.topic_name
+
+    @property
+    def driving(self) -> bool:
+        """Return True while a leg is being driven."""
+        return self._leg is not None
+
+    def at_start(self, start: Point, waited: float, patience: float) -> Optional[int]:
+        """
+        Return the stamp of odometry that puts the base at ``start``, else None.
+
+        Fails when no odometry came in ``patience`` [s] (``waited`` so far), or when the base
+        is farther than the goal tolerance from its start.
+        """
+        if self.odom is None:
+            if waited > patience:
+                self._fail(f'no odometry on {self.odom_topic} after {patience:g} s: is the '
+                           'base running?')
+            return None
+        pose, stamp, _ = self.odom
+        off = math.hypot(pose.x - start[0], pose.y - start[1])
+        if off > self.limits.goal_tolerance:
+            self._fail(f'refused: the base is at ({pose.x:.3f}, {pose.y:.3f}), {off:.3f} units '
+                       f'from its start ({start[0]:.3f}, {start[1]:.3f}); place it there')
+            return None
+        return stamp
+
+    def stale(self, step: int) -> Optional[str]:
+        """Return why the base is given up while driving step ``step``, if it is."""
+        quiet = (self._steady.now() - self._odom_at).nanoseconds * 1e-9
+        if self.driving and quiet > self.odom_timeout:
+            return (f'stale odometry: nothing on {self.odom_topic} for {self.odom_timeout:g} s '
+                    f'while driving step {step}')
+        return None
+
+    def odom_callback(self, msg: Odometry):
+        """Take the base's pose; in lock-step, answer it with the next command."""
+        if msg.header.frame_id != FRAME_ID:
+            self._fail(f'odometry on {self.odom_topic} is in frame '
+                       f"'{msg.header.frame_id}', not '{FRAME_ID}': remap odom to a pose "
+                       f'source in the shared frame {FRAME_ID}')
+            return
+        self.odom = odometry_pose(msg)
+        self._odom_at = self._steady.now()
+        leg = self._leg
+        if isinstance(leg, LockStepLeg):
+            move = leg.offer(*self.odom)
+            if move is not None:
+                self._command(move, self.odom[1])
+            if leg.done:
+                self._finish(leg.pose, leg.stamp)
+
+    def drive(self, waypoint: Point):
+        """Drive the base from where it is to ``waypoint``."""
+        pose, stamp, _ = self.odom
+        if self.mode == 'goal':
+            self._goal_pub.publish(goal_msg(waypoint, stamp))
+        if self.base == UNICYCLE_BASE:
+            self._leg = LockStepLeg(waypoint, self.limits, pose, stamp)
+            self._command(self._leg.first, stamp)
+            if self._leg.done:
+                self._finish(pose, stamp)
+        else:
+            self._leg = LegDriver(waypoint, self.limits)
+            self._leg_began = self.node.get_clock().now()
+            self.control_callback()
+
+    def stop(self):
+        """Drive no more (the robot gave up)."""
+        self._leg = None
+
+    def control_callback(self):
+        """Command an external base from its latest pose, at the follower's rate."""
+        leg = self._leg
+        if not isinstance(leg, LegDriver):
+            return
+        pose, stamp, _ = self.odom
+        now = self.node.get_clock().now()
+        if self.mode == 'velocity':
+            move = leg.answer(pose)
+            self._command(move or STOP, now.nanoseconds)
+            if move is not None:
+                return
+        elif not (arrived(pose, leg.waypoint, self.limits) or (
+                (now - self._leg_began).nanoseconds * 1e-9 >= self.limits.step_timeout)):
+            return
+        elif not arrived(pose, leg.waypoint, self.limits):
+            # Timed out: a goal where the base stands stops it.
+            self._goal_pub.publish(goal_msg((pose.x, pose.y), now.nanoseconds))
+        self._finish(pose, stamp)
+
+    def _command(self, move, stamp: int):
+        if self.mode == 'velocity':
+            self._cmd_msg = twist_msg(move[0], move[1], self._stamped, stamp, self._cmd_msg)
+            self._cmd_pub.publish(self._cmd_msg)
+
+    def _finish(self, pose: Pose, stamp: int):
+        self._leg = None
+        self._reached(pose, stamp)
