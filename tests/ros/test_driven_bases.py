@@ -293,3 +293,51 @@ def test_the_stand_in_node_holds_still_counts_strangers_and_draws_the_bases(ros_
         executor.shutdown()
         user.destroy_node()
         bases.destroy_node()
+
+
+def test_a_driven_base_answers_odometry_in_lock_step_and_shows_its_waypoint(ros_context):
+    from geometry_msgs.msg import PoseStamped, TwistStamped
+    from rclpy.clock import Clock, ClockType
+    from swarm_route_core.follower import FollowerLimits, Pose
+    from swarm_route_robot.driven_base import DrivenBase
+    from swarm_route_util.drive_messages import odometry_msg
+    from swarm_route_util.interfaces import DRIVE_QOS, LATCHED_QOS
+
+    class Robot(Node):
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+
+    limits = FollowerLimits()
+    robot = Robot('robot', namespace='robot_0', context=ros_context)
+    reached = []
+    base = DrivenBase(robot, lambda name: name, 'unicycle', limits, 'velocity', True, 5.0,
+                      lambda pose, stamp: reached.append((pose, stamp)), pytest.fail)
+    user = Node('user', context=ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(robot)
+    executor.add_node(user)
+    commands, waypoints = [], []
+    user.create_subscription(TwistStamped, '/robot_0/cmd_vel', commands.append, DRIVE_QOS)
+    user.create_subscription(PoseStamped, '/robot_0/waypoint', waypoints.append, LATCHED_QOS)
+    odom = user.create_publisher(Odometry, '/robot_0/odom', DRIVE_QOS)
+    try:
+        spin_until(executor, lambda: odom.get_subscription_count() > 0, what='matching')
+        odom.publish(odometry_msg(0, 0, Pose(1.0, 1.0, 0.0), (0.0, 0.0)))
+        spin_until(executor, lambda: base.odom is not None, what='the first odometry')
+        assert base.odom_topic == '/robot_0/odom'
+        base.drive((1.0, 1.5))     # straight up: turn on the spot first
+        spin_until(executor, lambda: commands and waypoints, what='a command and the waypoint')
+        assert (waypoints[-1].pose.position.x, waypoints[-1].pose.position.y) == (1.0, 1.5)
+        assert waypoints[-1].header.frame_id == 'world'
+        first = commands[-1]
+        assert (first.twist.linear.x, first.twist.angular.z) == (0.0, limits.max_angular_speed)
+        # Odometry of a tick in which the base stood still is not answered; a fresh one is.
+        odom.publish(odometry_msg(0, 100_000_000, Pose(1.0, 1.0, 0.0), (0.0, 0.0)))
+        odom.publish(odometry_msg(0, 100_000_000, Pose(1.0, 1.0, 0.1),
+                                  (0.0, limits.max_angular_speed)))
+        spin_until(executor, lambda: len(commands) == 2, what='the answer to the fresh tick')
+        assert commands[-1].header.stamp.nanosec == 100_000_000
+        assert not reached and base.driving
+    finally:
+        executor.shutdown()
+        user.destroy_node()
+        robot.destroy_node()

@@ -20,8 +20,10 @@ The robot node's ROS glue for ``base`` unicycle or external (docs/driving.md): t
 commands, :mod:`swarm_route_core.driving`) or ``goal_pose`` (``drive_mode`` goal: the base
 drives itself). Under the stand-in (unicycle) each fresh odometry is answered in lock-step
 (:class:`driving.LockStepLeg`); an external base is commanded by a control timer at the
-follower's rate from its latest pose. When a leg is over, ``reached(pose, stamp)`` is called;
-when the base cannot be driven, ``fail(reason)``.
+follower's rate from its latest pose. Each step's waypoint is also published, latched, on
+``waypoint`` (``geometry_msgs/PoseStamped``, frame ``world``) for RViz, whatever the mode. When
+a leg is over, ``reached(pose, stamp)`` is called; when the base cannot be driven,
+``fail(reason)``.
 """
 
 import math
@@ -36,7 +38,7 @@ from swarm_route_core.geometry import Point
 from swarm_route_core.scenario import UNICYCLE_BASE
 from swarm_route_util.drive_messages import goal_msg, odometry_pose, twist_msg
 from swarm_route_util.interfaces import (CMD_VEL_TOPIC, DRIVE_QOS, FRAME_ID, GOAL_POSE_TOPIC,
-                                         ODOM_TOPIC)
+                                         LATCHED_QOS, ODOM_TOPIC, WAYPOINT_TOPIC)
 
 DRIVE_MODES = ('velocity', 'goal')
 
@@ -63,6 +65,8 @@ class DrivenBase:
         self._cmd_pub = node.create_publisher(TwistStamped if stamped else Twist,
                                               topic(CMD_VEL_TOPIC), DRIVE_QOS)
         self._goal_pub = node.create_publisher(PoseStamped, topic(GOAL_POSE_TOPIC), DRIVE_QOS)
+        self._waypoint_pub = node.create_publisher(PoseStamped, topic(WAYPOINT_TOPIC),
+                                                   LATCHED_QOS)
         self._odom_sub = node.create_subscription(Odometry, topic(ODOM_TOPIC),
                                                   self.odom_callback, DRIVE_QOS)
         if base != UNICYCLE_BASE:
@@ -126,8 +130,10 @@ class DrivenBase:
     def drive(self, waypoint: Point):
         """Drive the base from where it is to ``waypoint``."""
         pose, stamp, _ = self.odom
+        goal = goal_msg(waypoint, stamp)
+        self._waypoint_pub.publish(goal)
         if self.mode == 'goal':
-            self._goal_pub.publish(goal_msg(waypoint, stamp))
+            self._goal_pub.publish(goal)
         if self.base == UNICYCLE_BASE:
             self._leg = LockStepLeg(waypoint, self.limits, pose, stamp)
             self._command(self._leg.first, stamp)

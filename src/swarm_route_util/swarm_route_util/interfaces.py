@@ -45,6 +45,8 @@ CLOCK_TOPIC = '/clock'
 # The stand-in's drawing: an arrow per base, each robot's driven trajectory.
 BASES_MARKERS_TOPIC = '/bases/markers'
 TRAJECTORY_TOPIC = 'trajectory'
+# Each driven robot's current waypoint (latched), in its namespace.
+WAYPOINT_TOPIC = 'waypoint'
 BASE_FRAME = 'base_link'
 
 WORLD_NODE = 'world'
