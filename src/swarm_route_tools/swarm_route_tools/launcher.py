@@ -50,6 +50,11 @@ from .run_log import broadcast_check_for
 
 # After the outcome, how long the monitor may wait for the last broadcasts [s].
 FINAL_GRACE_S = 2.0
+# How long the outcome may take to reach the monitor after the coordinator ended itself
+# (exit 0: it has published the outcome, which is on its way) [s]. Each wait ends as soon as
+# the outcome is in; on a loaded host this process can be seconds behind the swarm, with a
+# backlog of broadcasts to take before the last status.
+CLEAN_EXIT_GRACE_S = 15.0
 # SIGTERM, then SIGKILL: each gets this long to end a child [s].
 STOP_GRACE_S = 2.0
 # After the outcome, how long the robots and the coordinator may take to exit by themselves
@@ -578,7 +583,7 @@ def _check_children(children: List[Child], executor, monitor: RunMonitor) -> Non
         if child.spec.essential:
             # The coordinator ends itself after the outcome; give its last status the time
             # to arrive before calling the exit a crash.
-            deadline = time.monotonic() + FINAL_GRACE_S
+            deadline = time.monotonic() + (CLEAN_EXIT_GRACE_S if code == 0 else FINAL_GRACE_S)
             while monitor.final is None and time.monotonic() < deadline:
                 executor.spin_once(timeout_sec=0.05)
             if monitor.final is not None:
