@@ -15,7 +15,7 @@
 """Faults with real processes and real signals: each ends clearly, and nothing is left."""
 
 import pytest
-from swarm_harness import SwarmProcesses
+from swarm_harness import STEP_DEADLINE_S, SwarmProcesses
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_tools.launcher import Deadlines
@@ -80,9 +80,14 @@ def test_killed_coordinator_makes_robots_give_up_cleanly(swarm):
 
 
 def test_late_robot_joins_within_the_startup_deadline(swarm):
-    s = swarm(Scenario(robots=3, seed=1, max_iterations=150))
+    # What is tested is the order (robot 2 starts after the others sent their initial states,
+    # within the coordinator's startup deadline), not how fast processes start: at load 9 the
+    # first two robots' initial states took over 30 s, the harness's startup deadline, so
+    # this swarm gets 120 s (each wait ends as soon as its condition holds).
+    s = swarm(Scenario(robots=3, seed=1, max_iterations=150),
+              deadlines=Deadlines(startup_s=120.0, step_s=STEP_DEADLINE_S))
     s.start('world', 'coordinator', 'robot_0', 'robot_1')
-    s.spin_until(lambda: len(s.monitor.broadcasts) >= 2, 30.0, 'two initial states')
+    s.spin_until(lambda: len(s.monitor.broadcasts) >= 2, 100.0, 'two initial states')
     assert s.monitor.final is None and s.iteration() == 0   # still waiting for robot 2
     s.start('robot_2')
     s.spin_until(lambda: s.monitor.finished, 60.0, 'the end of the run')
