@@ -138,7 +138,9 @@ def test_node_packages_hold_only_their_node_and_its_drawings():
     nodes = {package: sorted(path.name for _, path in modules(package))
              for package in NODE_PACKAGES}
     assert nodes == {
-        'swarm_route_world': ['__init__.py', 'markers.py', 'world_node.py'],
+        # The world simulator: the world node and the stand-in bases it drives the robots'
+        # bodies with (DESIGN: the world package holds the stand-in and the sim clock).
+        'swarm_route_world': ['__init__.py', 'bases_node.py', 'markers.py', 'world_node.py'],
         'swarm_route_robot': ['__init__.py', 'robot_node.py'],
         'swarm_route_coordinator': ['__init__.py', 'coordinator_node.py'],
     }

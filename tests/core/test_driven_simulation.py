@@ -204,8 +204,8 @@ def test_experiments_sweep_unicycle_bases_headless(tmp_path, capsys):
     # The rows are the headless driven runs' (simulate --base unicycle, seeds 1 and 2).
     for seed, row in zip((1, 2), rows[1:]):
         record = simulate(resolve(Scenario(robots=3, seed=seed, base='unicycle')))
-        assert row.split(',')[4:7] == [str(seed), str(int(record.complete)),
-                                      str(record.iterations)]
+        expected = [str(seed), str(int(record.complete)), str(record.iterations)]
+        assert row.split(',')[4:7] == expected
     assert '--base unicycle' in (out / 'report.md').read_text()
 
 

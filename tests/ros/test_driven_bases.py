@@ -13,8 +13,10 @@
 # limitations under the License.
 
 """
-Driven bases through ROS: the stand-in in lock-step equals headless, an external base we did
-not design is driven over plain Twist and odom, and bad odometry is a fault naming the robot.
+Driven bases through ROS, the stand-in's and others.
+
+The stand-in in lock-step equals headless; an external base we did not design is driven over
+plain Twist and odom; bad odometry is a fault naming the robot.
 """
 
 import json
@@ -189,8 +191,8 @@ def test_an_external_base_we_did_not_design_drives_the_swarm_home(ros_domain_id,
     for robot, pose in zip(result['robots'], bases.poses):
         # Each route's positions are where the slipping base got to, not the waypoints.
         assert math.dist(robot['route'][-1], pose[:2]) < 0.2
-        assert all(math.dist(p, q) <= 1.0 + 0.1 for p, q in zip(robot['route'],
-                                                                  robot['route'][1:]))
+        route = robot['route']
+        assert all(math.dist(p, q) <= 1.0 + 0.1 for p, q in zip(route, route[1:]))
 
 
 @pytest.mark.node_log_errors(r"robot (\d): odometry on /robot_\1/odom is in frame 'odom'",
@@ -299,7 +301,7 @@ def test_a_driven_base_answers_odometry_in_lock_step_and_shows_its_waypoint(ros_
     from geometry_msgs.msg import PoseStamped, TwistStamped
     from rclpy.clock import Clock, ClockType
     from swarm_route_core.follower import FollowerLimits, Pose
-    from swarm_route_robot.driven_base import DrivenBase
+    from swarm_route_util.driven_base import DrivenBase
     from swarm_route_util.drive_messages import odometry_msg
     from swarm_route_util.interfaces import DRIVE_QOS, LATCHED_QOS
 

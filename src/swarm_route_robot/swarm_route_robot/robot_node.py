@@ -57,6 +57,7 @@ from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_msgs.srv import Sense
 from swarm_route_util.conversions import msg_to_point, point_to_msg, split_obstacles, state_to_msg
 from swarm_route_util.drive_messages import time_msg
+from swarm_route_util.driven_base import DRIVE_MODES, DrivenBase
 from swarm_route_util.episode_service import serve_episode_reset
 from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_QOS, FAULT_TOPIC,
                                          FRAME_ID, LATCHED_QOS, robot_namespace, ROBOT_NODE,
@@ -66,8 +67,6 @@ from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import (declare_base, declare_method,
                                               declare_robot_count, declare_scenario_digest)
 from swarm_route_util.parameters import declare, require
-
-from .driven_base import DRIVE_MODES, DrivenBase
 
 EXIT_FAILED = 1
 SENSE_RETRIES = 2           # a lost answer is asked for again this many times

@@ -20,27 +20,36 @@ The robot node's ROS glue for ``base`` unicycle or external (docs/driving.md): t
 commands, :mod:`swarm_route_core.driving`) or ``goal_pose`` (``drive_mode`` goal: the base
 drives itself). Under the stand-in (unicycle) each fresh odometry is answered in lock-step
 (:class:`driving.LockStepLeg`); an external base is commanded by a control timer at the
-follower's rate from its latest pose. Each step's waypoint is also published, latched, on
-``waypoint`` (``geometry_msgs/PoseStamped``, frame ``world``) for RViz, whatever the mode. When
-a leg is over, ``reached(pose, stamp)`` is called; when the base cannot be driven,
-``fail(reason)``.
+follower's rate from its latest pose, gently (:data:`APPROACH_SLACK`), and its step ends
+within the goal tolerance or after the step timeout on the node's clock. Each step's
+waypoint is also published, latched, on ``waypoint`` (``geometry_msgs/PoseStamped``, frame
+``world``) for RViz, whatever the mode. When a leg is over, ``reached(pose, stamp)`` is
+called; when the base cannot be driven, ``fail(reason)``.
 """
 
+from dataclasses import replace
 import math
 from typing import Callable, Optional, Tuple
 
 from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
-from swarm_route_core.driving import LegDriver, LockStepLeg, STOP
-from swarm_route_core.follower import arrived, FollowerLimits, Pose
+from swarm_route_core.driving import LockStepLeg, STOP
+from swarm_route_core.follower import arrived, command, FollowerLimits, Pose
 from swarm_route_core.geometry import Point
 from swarm_route_core.scenario import UNICYCLE_BASE
-from swarm_route_util.drive_messages import goal_msg, odometry_pose, twist_msg
-from swarm_route_util.interfaces import (CMD_VEL_TOPIC, DRIVE_QOS, FRAME_ID, GOAL_POSE_TOPIC,
-                                         LATCHED_QOS, ODOM_TOPIC, WAYPOINT_TOPIC)
+
+from .drive_messages import goal_msg, odometry_pose, twist_msg
+from .interfaces import (CMD_VEL_TOPIC, DRIVE_QOS, FRAME_ID, GOAL_POSE_TOPIC, LATCHED_QOS,
+                         ODOM_TOPIC, WAYPOINT_TOPIC)
 
 DRIVE_MODES = ('velocity', 'goal')
+# An external base is commanded as if each command lasted this many control periods: the
+# follower's last tick asks for the remaining distance in one period, which a command applied
+# late (a control loop starved on a loaded host, a base that holds its last command) overshoots;
+# at load 8 the swarm oscillated about its waypoints until every step timed out. Aiming a
+# quarter of the way per period converges still when commands come up to 4 periods apart.
+APPROACH_SLACK = 4.0
 
 Odom = Tuple[Pose, int, bool]   # pose, stamp [ns], whether the base moved
 
@@ -58,8 +67,13 @@ class DrivenBase:
         self._steady = node.steady
         self._odom_at = self._steady.now()
         self._reached, self._fail = reached, fail
-        self._leg = None
+        self._leg: Optional[LockStepLeg] = None   # the stand-in's lock-step leg
+        self._waypoint: Optional[Point] = None      # an external base's, with its start
         self._leg_began = None
+        self._turning = True
+        self._gentle = replace(limits, rate=limits.rate / APPROACH_SLACK,
+                               step_timeout=max(limits.step_timeout,
+                                                APPROACH_SLACK / limits.rate))
         self._stamped = stamped
         self._cmd_msg = None   # the last command, filled in again for the next
         self._cmd_pub = node.create_publisher(TwistStamped if stamped else Twist,
@@ -80,7 +94,7 @@ class DrivenBase:
     @property
     def driving(self) -> bool:
         """Return True while a leg is being driven."""
-        return self._leg is not None
+        return self._leg is not None or self._waypoint is not None
 
     def at_start(self, start: Point, waited: float, patience: float) -> Optional[int]:
         """
@@ -120,7 +134,7 @@ class DrivenBase:
         self.odom = odometry_pose(msg)
         self._odom_at = self._steady.now()
         leg = self._leg
-        if isinstance(leg, LockStepLeg):
+        if leg is not None:
             move = leg.offer(*self.odom)
             if move is not None:
                 self._command(move, self.odom[1])
@@ -140,30 +154,34 @@ class DrivenBase:
             if self._leg.done:
                 self._finish(pose, stamp)
         else:
-            self._leg = LegDriver(waypoint, self.limits)
+            self._waypoint = waypoint
+            self._turning = True
             self._leg_began = self.node.get_clock().now()
             self.control_callback()
 
     def stop(self):
         """Drive no more (the robot gave up)."""
-        self._leg = None
+        self._leg = self._waypoint = None
 
     def control_callback(self):
         """Command an external base from its latest pose, at the follower's rate."""
-        leg = self._leg
-        if not isinstance(leg, LegDriver):
+        waypoint = self._waypoint
+        if waypoint is None:
             return
         pose, stamp, _ = self.odom
         now = self.node.get_clock().now()
+        there = arrived(pose, waypoint, self.limits)
+        timed_out = (now - self._leg_began).nanoseconds * 1e-9 >= self.limits.step_timeout
         if self.mode == 'velocity':
-            move = leg.answer(pose)
-            self._command(move or STOP, now.nanoseconds)
-            if move is not None:
+            if not (there or timed_out):
+                linear, angular, self._turning = command(pose, waypoint, self._gentle,
+                                                         self._turning)
+                self._command((linear, angular), now.nanoseconds)
                 return
-        elif not (arrived(pose, leg.waypoint, self.limits) or (
-                (now - self._leg_began).nanoseconds * 1e-9 >= self.limits.step_timeout)):
+            self._command(STOP, now.nanoseconds)
+        elif not (there or timed_out):
             return
-        elif not arrived(pose, leg.waypoint, self.limits):
+        elif not there:
             # Timed out: a goal where the base stands stops it.
             self._goal_pub.publish(goal_msg((pose.x, pose.y), now.nanoseconds))
         self._finish(pose, stamp)
@@ -174,5 +192,5 @@ class DrivenBase:
             self._cmd_pub.publish(self._cmd_msg)
 
     def _finish(self, pose: Pose, stamp: int):
-        self._leg = None
+        self._leg = self._waypoint = None
         self._reached(pose, stamp)
