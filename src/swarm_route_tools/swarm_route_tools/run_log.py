@@ -106,10 +106,12 @@ class RunLog:
         """
         period = resolved.scenario.drive_limits.period_ns
         last = max((len(route) for route in routes), default=1) - 1
+        newest: Dict[int, int] = {}   # iteration -> the newest tick of its broadcasts
+        for (_, k), stamp in self._stamps.items():
+            newest[k] = max(newest.get(k, 0), stamp // period)
         ends = [0]
         for iteration in range(1, last + 1):
-            stamps = [stamp for (robot, k), stamp in self._stamps.items() if k == iteration]
-            ends.append(max([ends[-1]] + [stamp // period for stamp in stamps]))
+            ends.append(max(ends[-1], newest.get(iteration, 0)))
         iterations = [0]
         for iteration in range(1, last + 1):
             iterations += [iteration] * (ends[iteration] - ends[iteration - 1])
