@@ -235,3 +235,20 @@ def test_the_blocker_refuses_ros_that_is_there():
         refused = python(BLOCKER + f'import {module}\n')
         assert refused.returncode != 0
         assert 'is not importable in this test' in refused.stderr, module
+
+
+# The node executables: what each process of a swarm imports before it can start.
+NODE_MODULES = ('swarm_route_robot.robot_node', 'swarm_route_world.world_node',
+                'swarm_route_world.bases_node', 'swarm_route_coordinator.coordinator_node',
+                'swarm_route_tools.cli')
+
+
+@pytest.mark.parametrize('module', NODE_MODULES)
+def test_a_node_starts_without_importing_scipy(module):
+    # scipy (about 0.9 s of CPU to import) serves the safe profile's spatial index and the
+    # metrics' graphs only; a run of the paper's profile starts a dozen of these processes.
+    done = python(f'import sys, {module}\n'
+                  "print(sorted({m.split('.')[0] for m in sys.modules} & {'scipy', 'networkx', "
+                  "'matplotlib'}))")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == '[]'

@@ -20,6 +20,8 @@ Pure module: standard library, numpy and scipy (plus the detour's route). Points
 :func:`near_peers` filters a robot's peers in one vectorised pass, and the commitments of
 :func:`shifted_cell` walk a ``scipy.spatial.cKDTree`` of the swarm (scipy is here for that
 spatial index), so the per-pair arithmetic grows with a robot's neighbours, not the swarm.
+scipy is imported where it is used: the paper's profile never needs it, and its import
+(about 0.9 s of CPU) would double every robot process's start-up.
 
 In lock-step every robot moves from the iteration ``k - 1`` positions of all robots at
 once, so each robot of a pair keeps to its own side of a line between them, at least
@@ -37,7 +39,6 @@ import math
 from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from .detour import detour_waypoints, towards
 from .geometry import Point, Rectangle, World
@@ -292,6 +293,7 @@ class _Judgement:
         self.points = points
         buffer = buffer_width(radius)
         limit = (buffer + 2.0 * reach) * (1.0 + _NEAR_SLACK) + _NEAR_SLACK
+        from scipy.spatial import cKDTree   # here, not at the top: see the module's docstring
         pairs = cKDTree(points).query_pairs(limit, output_type='ndarray').reshape(-1, 2)
         pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
         # Directed pairs, each robot's together: (src, dst) in both orders.

@@ -27,7 +27,6 @@ import math
 from typing import Callable, Iterator, List, Sequence, Tuple, Union
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from .geometry import distance, Point, Rectangle
 from .visibility import crossings, rectangle_bounds, VisibilityGraph
@@ -128,6 +127,7 @@ def min_robot_distance(routes: Sequence[Sequence[Point]]) -> float:
     # that a point's nearest neighbour is in its own iteration whenever it has one.
     span = float(np.ptp(points, axis=0).max())
     apart = 4.0 * span + 1.0
+    from scipy.spatial import cKDTree   # here: the nodes import this module, not scipy
     tree = cKDTree(np.column_stack([points, iteration * apart]))
     gaps, nearest = tree.query(np.column_stack([points, iteration * apart]), k=2)
     # At a tie of gap 0 (coincident points, or a gap whose square underflows) the query may

@@ -23,15 +23,18 @@ it gives the same answers. A :class:`VisibilityGraph` tests its nodes' mutual vi
 once; adding a point (a robot's start) tests only that point's legs. The shortest routes
 are ``scipy.sparse.csgraph.dijkstra``'s (scipy is here for that well-kept solver instead of
 a hand-written Dijkstra): it sums a route's legs from its source, as the hand-written one
-did, so the lengths are the same to the last bit.
+did, so the lengths are the same to the last bit. scipy is imported where a graph is
+solved: a robot of the paper's profile never solves one, and the import (about half a
+second of CPU) would slow every robot process's start-up.
 """
 
 import math
-from typing import List, Sequence
+from typing import List, Sequence, TYPE_CHECKING
 
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import dijkstra
+
+if TYPE_CHECKING:
+    from scipy.sparse import csr_matrix
 
 from .geometry import Point, Rectangle
 
@@ -137,7 +140,7 @@ class VisibilityGraph:
         self._weights = [math.dist(self.nodes[i], self.nodes[j])
                          for i, j in zip(self._rows, self._cols)]
 
-    def _graph(self, extra: np.ndarray) -> csr_matrix:
+    def _graph(self, extra: np.ndarray) -> 'csr_matrix':
         # The legs among the nodes both ways, and from each point of ``extra`` (appended
         # after the nodes) to every node it sees, leading out of it only.
         count, added = len(self.nodes), len(extra)
@@ -159,6 +162,7 @@ class VisibilityGraph:
         # A zero-length leg joins two points at one place; csgraph takes an explicit zero
         # as no edge, so such points share their lengths afterwards instead.
         keep = weight_array > 0.0
+        from scipy.sparse import csr_matrix
         return csr_matrix((weight_array[keep], (np.array(rows, dtype=np.int64)[keep],
                                                 np.array(cols, dtype=np.int64)[keep])),
                           shape=(total, total))
@@ -168,6 +172,7 @@ class VisibilityGraph:
         count = len(self.nodes)
         if not 0 <= source < count:
             raise ValueError(f'source {source} is not a node index below {count}')
+        from scipy.sparse.csgraph import dijkstra
         lengths = dijkstra(self._graph(np.empty((0, 2))), indices=source)
         return _share_coincident(lengths, self._array)
 
@@ -185,6 +190,7 @@ class VisibilityGraph:
         extra = np.asarray(sources, dtype=float).reshape(-1, 2)
         if not len(extra):
             return np.empty(0)
+        from scipy.sparse.csgraph import dijkstra
         lengths = dijkstra(self._graph(extra), indices=np.arange(count, count + len(extra)))
         return _share_coincident(lengths, np.vstack([self._array, extra]))[:, goal]
 
