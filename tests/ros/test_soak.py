@@ -55,8 +55,10 @@ def _outcome(record):
             record.avoidance)
 
 
-def test_fifty_runs_leak_nothing(ros_domain_id, tmp_path):
+def test_fifty_runs_leak_nothing(ros_domain_id, tmp_path, monkeypatch):
     sizes = [3, 6, 4, 9, 5]
+    # run_swarm's domain_id alone puts the node processes on this test's domain too.
+    monkeypatch.delenv('ROS_DOMAIN_ID')
     before = set(child_processes())   # earlier tests' children are not this test's leak
     fds_after_warmup = rss_after_warmup = None
     # The first headless outcome of each (robots, seed): every later run of it, headless in

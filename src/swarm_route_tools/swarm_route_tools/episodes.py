@@ -72,7 +72,7 @@ class EpisodeSwarm:
         try:
             self.created, self.children = _launch(
                 swarm_nodes(first, '', self.deadlines, observers=1, serve=True),
-                single_process, self.context, self.executor, log_dir)
+                single_process, self.context, self.executor, log_dir, domain_id)
         except BaseException:
             self.close()
             raise

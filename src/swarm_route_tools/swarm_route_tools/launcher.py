@@ -230,13 +230,21 @@ class Child:
     log_path: str
 
 
-def start_processes(nodes: List[NodeSpec], log_dir: str) -> List[Child]:
-    """Start every node as its own process, its output in ``log_dir/<label>.log``."""
+def start_processes(nodes: List[NodeSpec], log_dir: str,
+                    domain_id: Optional[int] = None) -> List[Child]:
+    """
+    Start every node as its own process, its output in ``log_dir/<label>.log``.
+
+    With ``domain_id``, the processes join that ROS domain whatever ``ROS_DOMAIN_ID`` this
+    process has (the caller's own participants are on it), else they inherit the variable.
+    """
     os.makedirs(log_dir, exist_ok=True)
     # Without -O, every field assignment of a generated message runs an import and a type
     # check: deserialising one RobotState costs 76 us, 23 us with it (./swarm-route bench).
     # The nodes have no asserts; the tests run them in-process without -O.
     environment = dict(os.environ, PYTHONOPTIMIZE='1')
+    if domain_id is not None:
+        environment['ROS_DOMAIN_ID'] = str(domain_id)
     children = []
     try:
         for spec in nodes:
@@ -383,7 +391,8 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
             from .recorder import BagRecorder
             recorder = BagRecorder(record_dir, resolved, context=context)
             executor.add_node(recorder)
-        created, children = _launch(nodes, single_process, context, executor, log_dir)
+        created, children = _launch(nodes, single_process, context, executor, log_dir,
+                                     domain_id)
         if server is not None:
             children.append(server)   # essential: without it no node finds another
         goal = GoalClient(monitor)
@@ -449,10 +458,10 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
 
 
 def _launch(nodes: List[NodeSpec], single_process: bool, context, executor,
-            log_dir: str):
+            log_dir: str, domain_id: Optional[int]):
     """Start ``nodes`` here on ``executor`` or as processes; return (created, children)."""
     if not single_process:
-        return [], start_processes(nodes, log_dir)
+        return [], start_processes(nodes, log_dir, domain_id)
     created = create_nodes(nodes, context)
     for node in created:
         executor.add_node(node)
@@ -488,7 +497,8 @@ def serve_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: 
     created: list = []
     children: List[Child] = [server] if server is not None else []
     try:
-        created, started = _launch(nodes, single_process, context, executor, log_dir)
+        created, started = _launch(nodes, single_process, context, executor, log_dir,
+                                    domain_id)
         children += started
         if driver is not None:
             driver.start(watcher, children)
