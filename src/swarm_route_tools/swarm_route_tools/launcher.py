@@ -392,7 +392,7 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
             recorder = BagRecorder(record_dir, resolved, context=context)
             executor.add_node(recorder)
         created, children = _launch(nodes, single_process, context, executor, log_dir,
-                                     domain_id)
+                                    domain_id)
         if server is not None:
             children.append(server)   # essential: without it no node finds another
         goal = GoalClient(monitor)
@@ -498,7 +498,7 @@ def serve_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: 
     children: List[Child] = [server] if server is not None else []
     try:
         created, started = _launch(nodes, single_process, context, executor, log_dir,
-                                    domain_id)
+                                   domain_id)
         children += started
         if driver is not None:
             driver.start(watcher, children)
