@@ -252,3 +252,18 @@ def test_a_node_starts_without_importing_scipy(module):
                   "'matplotlib'}))")
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == '[]'
+
+
+def test_a_safe_robot_loads_its_solvers_before_its_first_step():
+    # The other side of the lazy import: a robot whose steps use scipy imports it while it
+    # starts (or begins an episode), not inside its first step's deadline.
+    done = python('import sys\n'
+                  'from swarm_route_core.particle import load_solvers\n'
+                  'from swarm_route_core.scenario import Scenario\n'
+                  'from swarm_route_core.simulator import method_parameters\n'
+                  "load_solvers(method_parameters(Scenario()))\n"
+                  "print('scipy' in sys.modules)\n"
+                  "load_solvers(method_parameters(Scenario().with_profile('safe')))\n"
+                  "print('scipy.spatial' in sys.modules and 'scipy.sparse.csgraph' in sys.modules)")
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ['False', 'True']

@@ -172,6 +172,20 @@ def robot_generator(seed: int, robot_id: int) -> np.random.Generator:
     return np.random.default_rng([seed, robot_id])
 
 
+def load_solvers(params: MethodParameters) -> None:
+    """
+    Import the solvers that steps of ``params`` may use, now rather than in a first step.
+
+    :mod:`cells` and :mod:`visibility` import scipy where they use it, so that a robot of
+    the paper's profile starts without it (about 0.9 s of CPU a process). A robot node calls
+    this before its first step: on a loaded host the import would otherwise eat into that
+    step's deadline.
+    """
+    if not params.is_paper:
+        import scipy.sparse.csgraph  # noqa: F401
+        import scipy.spatial  # noqa: F401
+
+
 def initial_state(robot_id: int, start: Point, params: MethodParameters,
                   rng: np.random.Generator) -> ParticleState:
     """

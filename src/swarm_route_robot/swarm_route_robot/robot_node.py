@@ -49,8 +49,8 @@ from std_msgs.msg import Header
 from swarm_route_core.driving import settle
 from swarm_route_core.follower import Pose
 from swarm_route_core.obstacle_map import ObstacleMap
-from swarm_route_core.particle import (initial_state, ParticleState, retarget, robot_generator,
-                                       step)
+from swarm_route_core.particle import (initial_state, load_solvers, ParticleState, retarget,
+                                       robot_generator, step)
 from swarm_route_core.scenario import ResolvedScenario
 from swarm_route_core.simulator import method_parameters
 from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
@@ -133,6 +133,7 @@ class RobotNode(Node):
         self._loss_rng = np.random.default_rng([seed, self.robot_id, LOSS_STREAM])
         self.state: ParticleState = initial_state(self.robot_id, tuple(start), self.params,
                                                   self._rng)
+        load_solvers(self.params)
         self.known = ObstacleMap()
         self._goal = 0                                 # the goal the robot last stepped for
         self._aimed = False                            # aimed at that goal's target
@@ -287,6 +288,7 @@ class RobotNode(Node):
         self._loss_rng = np.random.default_rng([s.seed, self.robot_id, LOSS_STREAM])
         self.state = initial_state(self.robot_id, resolved.starts[self.robot_id], self.params,
                                    self._rng)
+        load_solvers(self.params)
         self.known = ObstacleMap()
         self._goal, self._aimed, self._goals_run = 0, False, 0
         self._sent, self._status = {}, None
