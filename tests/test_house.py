@@ -261,9 +261,10 @@ def test_a_safe_robot_loads_its_solvers_before_its_first_step():
                   'from swarm_route_core.particle import load_solvers\n'
                   'from swarm_route_core.scenario import Scenario\n'
                   'from swarm_route_core.simulator import method_parameters\n'
-                  "load_solvers(method_parameters(Scenario()))\n"
+                  'load_solvers(method_parameters(Scenario()))\n'
                   "print('scipy' in sys.modules)\n"
                   "load_solvers(method_parameters(Scenario().with_profile('safe')))\n"
-                  "print('scipy.spatial' in sys.modules and 'scipy.sparse.csgraph' in sys.modules)")
+                  "print('scipy.spatial' in sys.modules\n"
+                  "      and 'scipy.sparse.csgraph' in sys.modules)")
     assert done.returncode == 0, done.stderr
     assert done.stdout.split() == ['False', 'True']
