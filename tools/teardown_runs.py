@@ -40,9 +40,8 @@ from typing import Tuple
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from swarm_route_msgs.msg import SwarmStatus
-from swarm_route_tools.monitor import every_message
 from swarm_route_tools.node_logs import problems_in_folder
-from swarm_route_util.interfaces import LATCHED_QOS, STATUS_TOPIC
+from swarm_route_util.interfaces import every_message, LATCHED_QOS, STATUS_TOPIC
 
 KINDS = ('ends', 'ends', 'ctrl-c', 'sigterm', 'kill-robot')
 RUN_TIMEOUT_S = 180.0

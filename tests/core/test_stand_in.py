@@ -158,6 +158,21 @@ def test_a_status_heard_again_does_not_start_a_step_twice():
     assert bases.advance() == [] and bases.step == 1 and not bases.driving
 
 
+def test_steps_named_before_the_current_one_is_over_are_each_driven_in_turn():
+    # Steps without a move end at the robot at once, so the coordinator may name steps 2 and
+    # 3 before the stand-in has the robot's stop of step 1; each stop ends one step, and step
+    # 3's command moves the base (the example hypothesis found: step 2 was lost, and step 3
+    # took step 2's stop, leaving its own command undriven).
+    bases = LockStepBases([(0.0, 1.0)], LIMITS)
+    for step in (1, 2, 3):
+        bases.begin(step, [0])
+    for command in (STOP, STOP, (0.5, 0.0)):
+        bases.add(0, command)
+    ticks = bases.advance()
+    assert [t.number for t in ticks] == [1] and ticks[0].twists == ((0.5, 0.0),)
+    assert bases.step == 3 and list(bases.driving) == [0]
+
+
 def test_free_bases_hold_a_command_briefly_then_stop_and_drive_goals():
     bases = FreeBases([(0.0, 0.0), (1.0, 1.0)], LIMITS)
     bases.add(0, (0.5, 0.0))

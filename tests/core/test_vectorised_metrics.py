@@ -59,6 +59,9 @@ def _pairwise(routes):
                 min_size=1, max_size=7))
 # Found by hypothesis: a gap whose square underflows ties at 0 with the point itself.
 @example([[(0.0, 0.0)], [(0.0, 2.936979386394897e-213)]])
+# And three at once: robots 1 and 2 coincide, robot 0 is an underflowing gap from them.
+@example([[(0.0, 0.5), (0.0, 2.225073858507203e-309)], [(0.0, 0.0), (0.0, 0.0)],
+          [(0.0, 1.0), (0.0, 0.0)]])
 def test_min_robot_distance_equals_the_pairwise_loop(routes):
     assert min_robot_distance(routes) == _pairwise(routes)
 

@@ -29,8 +29,7 @@ from rosbags.rosbag2 import Reader
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_tools import run_log
-from swarm_route_tools.monitor import every_message
-from swarm_route_util.interfaces import LATCHED_QOS, STATUS_TOPIC
+from swarm_route_util.interfaces import every_message, LATCHED_QOS, STATUS_TOPIC
 import yaml
 
 pytestmark = pytest.mark.ros

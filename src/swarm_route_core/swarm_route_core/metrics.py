@@ -23,6 +23,7 @@ and the optimal routes of all robots share one visibility graph of the obstacles
 """
 
 import functools
+import itertools
 import math
 from typing import Callable, Iterator, List, Sequence, Tuple, Union
 
@@ -138,8 +139,16 @@ def min_robot_distance(routes: Sequence[Sequence[Point]]) -> float:
     same = gaps < apart
     least = gaps[same].min()
     best = math.inf
-    for i in np.flatnonzero(same & (gaps <= least * (1.0 + _NEAREST_SLACK))).tolist():
+    candidates = np.flatnonzero(same & (gaps <= least * (1.0 + _NEAREST_SLACK)))
+    for i in candidates.tolist():
         best = min(best, distance(tuple(points[i]), tuple(points[nearest[i]])))
+    # Both points of the closest pair are candidates, but a tie (at a gap whose square
+    # underflows to 0, say) may have given one of them another nearest: every pair of
+    # candidates of one iteration is measured too (usually just the one pair).
+    for k in np.unique(iteration[candidates]).tolist():
+        group = [tuple(points[i]) for i in candidates[iteration[candidates] == k].tolist()]
+        for a, b in itertools.combinations(group, 2):
+            best = min(best, distance(a, b))
     return best
 
 

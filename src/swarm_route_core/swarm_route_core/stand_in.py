@@ -106,7 +106,9 @@ class LockStepBases(_Bases):
         # The robots still driving the current step: None for a velocity-commanded robot,
         # else the driver of its goal.
         self.driving: Dict[int, Optional[LegDriver]] = {}
-        self._next: Optional[Tuple[int, FrozenSet[int]]] = None
+        # The steps named and not begun yet, in order: robots whose steps had no move end
+        # them at once, so the coordinator may name several before the current one is over.
+        self._next: Deque[Tuple[int, FrozenSet[int]]] = deque()
         self._inputs: List[Deque[Input]] = [deque() for _ in self.poses]
 
     def add(self, robot: int, given: Input) -> None:
@@ -120,11 +122,11 @@ class LockStepBases(_Bases):
         A step not after the last one named is ignored (a status heard again); a robot of the
         current step that is not in ``robots`` was dropped from the swarm and stops driving.
         """
-        named = self._next[0] if self._next else self.step
+        named = self._next[-1][0] if self._next else self.step
         if step <= named:
             return
         members = frozenset(r for r in robots if 0 <= r < self.count)
-        self._next = (step, members)
+        self._next.append((step, members))
         for robot in [r for r in self.driving if r not in members]:
             del self.driving[robot]
 
@@ -133,10 +135,9 @@ class LockStepBases(_Bases):
         ticks: List[Tick] = []
         while True:
             if not self.driving:
-                if self._next is None:
+                if not self._next:
                     return ticks
-                self.step, members = self._next
-                self._next = None
+                self.step, members = self._next.popleft()
                 self.driving = {robot: None for robot in sorted(members)}
                 continue
             if any(driver is None and not self._inputs[robot]

@@ -21,44 +21,21 @@ the same :class:`RunRecord` as the headless simulator; the bookkeeping is :class
 which ``inspect`` uses on a bag.
 """
 
-import copy
 import time
 from typing import Callable, Optional, Sequence, Tuple
 
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
-from rclpy.qos import HistoryPolicy, QoSProfile
 from swarm_route_core.broadcast_check import BroadcastCheck
 from swarm_route_msgs.msg import RobotState, SwarmStatus
 from swarm_route_util.drive_messages import odometry_pose
-from swarm_route_util.interfaces import (BROADCAST_DEPTH, BROADCAST_QOS, BROADCAST_TOPIC,
-                                         DRIVE_QOS, LATCHED_QOS, ODOM_TOPIC, robot_topic,
-                                         STATUS_TOPIC)
+from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, DRIVE_QOS,
+                                         every_message, keep_all, LATCHED_QOS, ODOM_TOPIC,
+                                         robot_topic, STATUS_TOPIC)
 
 from .run_log import RunLog
 
 MATCH_POLL_S = 0.02   # how often an observer checks its broadcast matches [s]
-
-
-def every_message(profile: QoSProfile) -> QoSProfile:
-    """
-    Return ``profile`` with a reader history deep enough to keep every message.
-
-    A latched topic's writer keeps one message (depth 1) for late joiners; a reader with
-    that depth too would let a new status overwrite one not yet taken when the executor is
-    busy, losing e.g. the status that dropped a robot. The depth is local to the reader, so
-    the profile stays compatible with the writer's.
-    """
-    deep = copy.copy(profile)
-    deep.depth = max(profile.depth, BROADCAST_DEPTH)
-    return deep
-
-
-def keep_all(profile: QoSProfile) -> QoSProfile:
-    """Return ``profile`` with a reader history that keeps every message until it is taken."""
-    kept = copy.copy(profile)
-    kept.history = HistoryPolicy.KEEP_ALL
-    return kept
 
 
 def when_matched(node: Node, subscription, publishers: int, then: Callable[[], None],

@@ -47,12 +47,12 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 from swarm_route_core.scenario import ResolvedScenario
 from swarm_route_msgs.msg import Fault, ObstacleArray, RobotState, SwarmStatus
-from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_QOS, FAULT_TOPIC,
-                                         LATCHED_QOS, MARKERS_TOPIC, OBSTACLES_TOPIC,
-                                         robot_path_topic, STATUS_TOPIC)
+from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, every_message,
+                                         FAULT_QOS, FAULT_TOPIC, LATCHED_QOS, MARKERS_TOPIC,
+                                         OBSTACLES_TOPIC, robot_path_topic, STATUS_TOPIC)
 from visualization_msgs.msg import MarkerArray
 
-from .monitor import every_message, when_matched
+from .monitor import when_matched
 from .replay import DIGEST_KEY, SCENARIO_KEY
 
 MSGS_PACKAGE = 'swarm_route_msgs'

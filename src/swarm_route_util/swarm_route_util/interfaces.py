@@ -19,6 +19,8 @@ Swarm-wide channels are absolute names; per-robot topics are relative to the rob
 namespace ``robot_<id>``. Publisher and subscriber of a channel use the same profile.
 """
 
+import copy
+
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 BROADCAST_TOPIC = '/swarm/broadcast'
@@ -120,3 +122,24 @@ FAULT_QOS = QoSProfile(
 DRIVE_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=BROADCAST_DEPTH,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+
+
+def every_message(profile: QoSProfile) -> QoSProfile:
+    """
+    Return ``profile`` with a reader history deep enough to keep every message.
+
+    A latched topic's writer keeps one message (depth 1) for late joiners; a reader with
+    that depth too would let a new status overwrite one not yet taken when the executor is
+    busy, losing e.g. the status that dropped a robot. The depth is local to the reader, so
+    the profile stays compatible with the writer's.
+    """
+    deep = copy.copy(profile)
+    deep.depth = max(profile.depth, BROADCAST_DEPTH)
+    return deep
+
+
+def keep_all(profile: QoSProfile) -> QoSProfile:
+    """Return ``profile`` with a reader history that keeps every message until it is taken."""
+    kept = copy.copy(profile)
+    kept.history = HistoryPolicy.KEEP_ALL
+    return kept

@@ -51,9 +51,9 @@ from swarm_route_core.stand_in import FreeBases, Goal, LockStepBases, Tick
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_util.drive_messages import command_of, odometry_msg, pose_msg, time_msg
 from swarm_route_util.interfaces import (BASES_MARKERS_TOPIC, BASES_NODE, CLOCK_TOPIC,
-                                         CMD_VEL_TOPIC, DRIVE_QOS, FRAME_ID, GOAL_POSE_TOPIC,
-                                         LATCHED_QOS, ODOM_TOPIC, robot_topic, STATUS_TOPIC,
-                                         TRAJECTORY_TOPIC)
+                                         CMD_VEL_TOPIC, DRIVE_QOS, every_message, FRAME_ID,
+                                         GOAL_POSE_TOPIC, LATCHED_QOS, ODOM_TOPIC, robot_topic,
+                                         STATUS_TOPIC, TRAJECTORY_TOPIC)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import declare_base, declare_robot_count
 from swarm_route_util.parameters import declare, require
@@ -125,8 +125,10 @@ class BasesNode(Node):
             self.create_timer(limits.period / self.real_time_factor, self.tick_callback,
                               clock=steady)
         else:
+            # Every status: the robots may end steps without a move faster than this node
+            # takes their statuses, and each step named must begin in turn.
             self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback,
-                                     LATCHED_QOS)
+                                     every_message(LATCHED_QOS))
         self.create_timer(REPUBLISH_PERIOD_S, self.republish_callback, clock=steady)
         self.create_timer(SCAN_PERIOD_S, self.scan_callback, clock=steady)
         self._publish(self.bases.snapshot())
