@@ -14,6 +14,8 @@
 
 """Episodes over real DDS: /swarm/reset begins a new run in the same nodes, or is refused."""
 
+import time
+
 from action_msgs.msg import GoalStatus
 import pytest
 from rclpy.executors import SingleThreadedExecutor
@@ -203,6 +205,23 @@ def test_a_peer_with_another_digest_or_no_answer_refuses_the_reset(ros_context):
         digest = resolve(Scenario(robots=2, seed=4)).digest()
         assert answer.digest == digest and [r.digest() for r in peers.begun] == [digest] * 3
         assert len(peers.released) == 1
+    finally:
+        peers.close()
+
+
+def test_a_stall_of_the_whole_process_does_not_refuse_a_reset_its_peers_answered(ros_context):
+    # Robot 1's handler holds the one executor of every node for 1.5 s, longer than the 1 s
+    # the peers get: as a loaded host stalls a process. Its answer is queued by then, and the
+    # time the coordinator could not run is not held against it.
+    def stalling(request, response):
+        time.sleep(1.5)
+        response.success, response.digest = True, request.digest
+        return response
+    peers = Peers(ros_context, stalling)
+    try:
+        answer = peers.call(Reset.Request(seed=4, options='{robots: 2}'))
+        assert answer.success, answer.reason
+        assert len(peers.begun) == 3 and len(peers.released) == 1
     finally:
         peers.close()
 

@@ -38,6 +38,11 @@ from .episode_service import LaterAnswers, resolve_request
 from .interfaces import RESET_SERVICE, robot_reset_service, WORLD_RESET_SERVICE
 
 WORLD = 'world'
+# The peers' answers are waited for in checks this often [s]; a check counts at most
+# MAX_CHECK_S of waiting, so time this process itself could not run (a loaded host: the
+# answers were queued, and a timer is taken before them) is not held against the peers.
+CHECK_S = 0.1
+MAX_CHECK_S = 2 * CHECK_S
 
 
 @dataclass
@@ -47,8 +52,9 @@ class PendingReset:
     request: Reset.Request
     resolved: ResolvedScenario
     placeholder: Reset.Response
-    began: object                                  # rclpy Time
+    checked: object                                # rclpy Time of the last check
     check_only: bool = True                        # the round: checking, then beginning
+    waited_s: float = 0.0                          # of the round, while this process ran
     waiting: Set[str] = field(default_factory=set)
 
 
@@ -77,7 +83,7 @@ class EpisodeReset:
             self._clients[f'robot {robot}'] = node.create_client(Reset,
                                                                  robot_reset_service(robot))
         self.pending: Optional[PendingReset] = None
-        node.create_timer(0.1, self.timeout_callback)
+        node.create_timer(CHECK_S, self.timeout_callback)
 
     def reset_callback(self, request: Reset.Request, response: Reset.Response):
         """Refuse at once what cannot be begun; otherwise start the checking round."""
@@ -104,7 +110,8 @@ class EpisodeReset:
     def _ask(self, check_only: bool, names=None) -> None:
         pending = self.pending
         pending.check_only = check_only
-        pending.began = self._node.get_clock().now()
+        pending.checked = self._node.get_clock().now()
+        pending.waited_s = 0.0
         names = list(self._clients) if names is None else names
         pending.waiting = set(names)
         request = Reset.Request(scenario=pending.request.scenario, seed=pending.request.seed,
@@ -148,8 +155,10 @@ class EpisodeReset:
         pending = self.pending
         if pending is None:
             return
-        waited = (self._node.get_clock().now() - pending.began).nanoseconds * 1e-9
-        if waited > self._timeout_s:
+        now = self._node.get_clock().now()
+        pending.waited_s += min((now - pending.checked).nanoseconds * 1e-9, MAX_CHECK_S)
+        pending.checked = now
+        if pending.waited_s > self._timeout_s:
             late = ', '.join(sorted(pending.waiting))
             self._end(False, f'{late} did not answer within {self._timeout_s:g} s')
 
