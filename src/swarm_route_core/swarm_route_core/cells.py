@@ -314,9 +314,10 @@ class _Judgement:
         self.shift = np.concatenate([forward_shift, -forward_shift])[order]
         self.bases = (self.splits.nx * points[self.src, 0]
                       + self.splits.ny * points[self.src, 1])
-        self.anchors: List[Optional[Point]] = [None] * len(points)
+        # Each robot's anchor when it commits (NaN when it does not).
+        self.anchors = np.full_like(points, np.nan)
         self.committed = self._judge()
-        self.cells: Dict[int, Tuple[List[HalfPlane], Point]] = {}
+        self.cells: Optional[List[Tuple[List[HalfPlane], Point]]] = None
 
     def _judge(self) -> np.ndarray:
         # Every robot's commitment COMMIT_DEPTH levels deep; returns who commits.
@@ -325,14 +326,16 @@ class _Judgement:
         candidates[self.src[self.shift < 0.0]] = True
         if not candidates.any():
             return candidates
-        bounds = np.array([(r.min_x, r.min_y, r.max_x, r.max_y) for r in self.obstacles],
-                          dtype=float).reshape(-1, 4)
+        bounds = _bounds(self.obstacles)
         candidates &= ~_inside(self.points, bounds)
         ends = self.points + self.moves
         world = self.world
         in_world = ((ends[:, 0] >= 0.0) & (ends[:, 0] <= world.width) & (ends[:, 1] >= 0.0)
                     & (ends[:, 1] <= world.height))
-        walls: Dict[int, List[HalfPlane]] = {}
+        # Each robot's half-planes off the known obstacles, and whether its nominal end
+        # keeps to them.
+        walls, near = _packed(*_obstacle_planes(self.points, bounds, self.reach))
+        walls_kept = _keeps(ends, walls, near)
         committed = np.zeros(len(self.points), dtype=bool)
         included = None
         for _ in range(COMMIT_DEPTH + 1):
@@ -352,51 +355,69 @@ class _Judgement:
                                 + self.splits.ny * ends[self.src, 1]
                                 > self.bases + offsets + _FEASIBLE_TOLERANCE)
             clear = in_world & (np.bincount(self.src[outside], minlength=len(ends)) == 0)
-            cut: List[Tuple[int, Point, List[HalfPlane]]] = []
-            fresh = [i for i in np.flatnonzero(todo).tolist() if i not in walls]
-            walls.update(zip(fresh, obstacle_constraints_many(
-                [self.everyone[i] for i in fresh], self.obstacles, self.reach)))
-            for i in np.flatnonzero(todo).tolist():
-                end = (float(ends[i, 0]), float(ends[i, 1]))
-                if clear[i] and _feasible(end, walls[i]):
-                    self.anchors[i] = end
-                    continue
-                edges = slice(self.starts[i], self.starts[i + 1])
-                cut.append((i, end, self._planes(i, offsets[edges], active[edges]) + walls[i]))
-            # The nominal end leaves the cell: the cell's nearest point, if within reach.
-            nearest = project_many([self.everyone[i] for i, _, _ in cut],
-                                   [end for _, end, _ in cut], [cell for _, _, cell in cut],
-                                   world)
-            for (i, _, cell), point in zip(cut, nearest):
-                position = self.everyone[i]
-                self.anchors[i] = point if (math.dist(position, point) <= self.reach
-                                            and world.contains(point)
-                                            and _feasible(point, cell)) else None
-            committed = np.array([anchor is not None for anchor in self.anchors])
+            kept = todo & clear & walls_kept
+            self.anchors[kept] = ends[kept]
+            cut = np.flatnonzero(todo & ~kept)
+            if len(cut):
+                # The nominal end leaves the cell: the cell's nearest point, if within reach.
+                planes, valid = self._tables(cut, offsets, active)
+                planes = np.concatenate([planes, walls[cut]], axis=1)
+                valid = np.concatenate([valid, near[cut]], axis=1)
+                starts = self.points[cut]
+                best_x, best_y, found = _project_table(starts, ends[cut], planes, valid, world)
+                points = np.where(found[:, None], np.stack([best_x, best_y], axis=1), starts)
+                within = np.array([math.dist(p, q) <= self.reach for p, q in
+                                   zip(starts.tolist(), points.tolist())], dtype=bool)
+                good = (within & _keeps(points, planes, valid) & (points[:, 0] >= 0.0)
+                        & (points[:, 0] <= world.width) & (points[:, 1] >= 0.0)
+                        & (points[:, 1] <= world.height))
+                self.anchors[cut] = np.where(good[:, None], points, np.nan)
+            committed = ~np.isnan(self.anchors[:, 0])
         return committed
 
-    def _planes(self, i: int, offsets: np.ndarray, active: np.ndarray) -> List[HalfPlane]:
-        # Robot i's half-planes among its peers: its pairs' shares moved by ``offsets``,
-        # those ``active`` only.
-        edges = slice(self.starts[i], self.starts[i + 1])
-        bounds = self.bases[edges] + offsets
-        return list(zip(self.splits.nx[edges][active].tolist(),
-                        self.splits.ny[edges][active].tolist(), bounds[active].tolist()))
+    def _tables(self, rows: np.ndarray, offsets: np.ndarray,
+                active: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        # The half-planes among its peers of each robot of ``rows``: its pairs' shares
+        # moved by ``offsets``, those ``active`` only (rows x widest x 3, and which count).
+        begin, count = self.starts[rows], self.starts[rows + 1] - self.starts[rows]
+        columns = np.arange(int(count.max(initial=0)))
+        edges = begin[:, None] + columns
+        valid = columns < count[:, None]
+        edges = np.where(valid, edges, 0)
+        if not len(self.src):
+            return np.zeros(edges.shape + (3,)), valid
+        planes = np.stack([self.splits.nx[edges], self.splits.ny[edges],
+                           (self.bases + offsets)[edges]], axis=-1)
+        return planes, valid & active[edges]
 
     def cell_of(self, i: int) -> Tuple[List[HalfPlane], Point]:
         """Return robot i's cell among its peers and its anchor (see shifted_cell)."""
-        if i not in self.cells:
-            anchor = self.anchors[i] if self.committed[i] else None
-            edges = slice(self.starts[i], self.starts[i + 1])
-            shift = self.shift[edges]
-            counted = (shift <= 0.0) | self.committed[self.dst[edges]]
-            if anchor is None:
-                shift = np.maximum(0.0, shift)
-            offsets = self.splits.share[edges] + np.where(counted, shift, 0.0)
-            active = self.splits.binds[edges] & (offsets < self.reach)
-            self.cells[i] = (self._planes(i, offsets, active),
-                             self.everyone[i] if anchor is None else anchor)
+        if self.cells is None:
+            self.cells = self._cells()
         return self.cells[i]
+
+    def _cells(self) -> List[Tuple[List[HalfPlane], Point]]:
+        # Every robot's cell and anchor: a robot that does not commit keeps the lines moved
+        # towards its peers only.
+        committed = self.committed[self.src]
+        shift = np.where(committed, self.shift, np.maximum(0.0, self.shift))
+        counted = (self.shift <= 0.0) | self.committed[self.dst]
+        offsets = self.splits.share + np.where(counted, shift, 0.0)
+        active = self.splits.binds & (offsets < self.reach)
+        bounds = self.bases + offsets
+        planes = list(zip(self.splits.nx[active].tolist(), self.splits.ny[active].tolist(),
+                          bounds[active].tolist()))
+        ends = np.cumsum(np.bincount(self.src[active], minlength=len(self.points))).tolist()
+        return [(planes[begin:end], tuple(anchor) if commits else position)
+                for position, begin, end, anchor, commits in zip(
+                    self.everyone, [0] + ends[:-1], ends, self.anchors.tolist(),
+                    self.committed.tolist())]
+
+
+def _keeps(points: np.ndarray, planes: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    # Whether each points[r] keeps to the half-planes planes[r, valid[r]] (_feasible).
+    return ((planes[:, :, 0] * points[:, :1] + planes[:, :, 1] * points[:, 1:]
+             <= planes[:, :, 2] + _FEASIBLE_TOLERANCE) | ~valid).all(axis=1)
 
 
 def obstacle_constraints(position: Point, obstacles: Sequence[Rectangle],
@@ -440,9 +461,26 @@ def obstacle_constraints_many(positions: Sequence[Point], obstacles: Sequence[Re
     """
     if not len(positions) or not len(obstacles):
         return [[] for _ in positions]
-    bounds = np.array([(r.min_x, r.min_y, r.max_x, r.max_y) for r in obstacles], dtype=float)
+    planes, near = _obstacle_planes(np.asarray(positions, dtype=float).reshape(-1, 2),
+                                    _bounds(obstacles), reach)
+    rows, columns = np.nonzero(near)
+    result: List[List[HalfPlane]] = [[] for _ in positions]
+    for row, plane in zip(rows.tolist(), planes[rows, columns].tolist()):
+        result[row].append(tuple(plane))
+    return result
+
+
+def _bounds(obstacles: Sequence[Rectangle]) -> np.ndarray:
+    # The rectangles' (min_x, min_y, max_x, max_y), one row each.
+    return np.array([(r.min_x, r.min_y, r.max_x, r.max_y) for r in obstacles],
+                    dtype=float).reshape(-1, 4)
+
+
+def _obstacle_planes(points: np.ndarray, bounds: np.ndarray,
+                     reach: float) -> Tuple[np.ndarray, np.ndarray]:
+    # obstacle_constraints of every point against every rectangle: the half-planes
+    # (points x rectangles x 3) and which of them are within reach.
     low_x, low_y, high_x, high_y = bounds.T
-    points = np.asarray(positions, dtype=float).reshape(-1, 2)
     px, py = points[:, :1], points[:, 1:]
     qx = np.minimum(np.maximum(px, low_x), high_x)
     qy = np.minimum(np.maximum(py, low_y), high_y)
@@ -458,12 +496,17 @@ def obstacle_constraints_many(positions: Sequence[Point], obstacles: Sequence[Re
     qx = np.where(on_edge, np.where(nx < 0, low_x, np.where(nx > 0, high_x, px)), qx)
     qy = np.where(on_edge, np.where(ny < 0, low_y, np.where(ny > 0, high_y, py)), qy)
     offsets = -(nx * qx + ny * qy) - _BUFFER_SLACK
-    rows, columns = np.nonzero(gap <= reach)
-    planes = [[] for _ in positions]
-    for row, a, b, c in zip(rows.tolist(), (-nx[rows, columns]).tolist(),
-                            (-ny[rows, columns]).tolist(), offsets[rows, columns].tolist()):
-        planes[row].append((a, b, c))
-    return planes
+    return np.stack([-nx, -ny, offsets], axis=-1), gap <= reach
+
+
+def _packed(planes: np.ndarray, keep: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    # The half-planes ``keep`` of each row moved to its front, in their order, and the
+    # columns no row keeps dropped: (rows x widest x 3) and which entries are kept.
+    order = np.argsort(~keep, axis=1, kind='stable')
+    widest = int(keep.sum(axis=1).max(initial=0))
+    order = order[:, :widest]
+    return (np.take_along_axis(planes, order[:, :, None], axis=1),
+            np.take_along_axis(keep, order, axis=1))
 
 
 def violated(point: Point, planes: Sequence[HalfPlane]) -> bool:
@@ -538,33 +581,61 @@ def project_many(positions: Sequence[Point], points: Sequence[Point],
     count = len(points)
     if not count:
         return []
-    programs = [_program(p, q, planes, world) for p, q, planes in zip(positions, points, cells)]
-    longest = max(len(binding) for _, binding in programs)
-    table = np.zeros((count, longest, 3))
-    valid = np.zeros((count, longest), dtype=bool)
-    for row, (_, binding) in enumerate(programs):
-        if binding:
-            table[row, :len(binding)] = binding
-            valid[row, :len(binding)] = True
-    x, y = np.array(points, dtype=float).reshape(-1, 2).T
+    widest = max(len(planes) for planes in cells)
+    table = np.zeros((count, widest, 3))
+    valid = np.zeros((count, widest), dtype=bool)
+    for row, planes in enumerate(cells):
+        if planes:
+            table[row, :len(planes)] = planes
+            valid[row, :len(planes)] = True
+    starts = np.array(positions, dtype=float).reshape(-1, 2)
+    ends = np.array(points, dtype=float).reshape(-1, 2)
+    best_x, best_y, kept = _project_table(starts, ends, table, valid, world)
+    return [(float(x), float(y)) if ok else position
+            for position, x, y, ok in zip(positions, best_x.tolist(), best_y.tolist(),
+                                          kept.tolist())]
+
+
+def _project_table(starts: np.ndarray, ends: np.ndarray, table: np.ndarray, valid: np.ndarray,
+                   world: World) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # project_into_cell of each row: from starts[r] (inside the cell) to the cell's point
+    # nearest ends[r]; the cell is the world and the half-planes table[r, valid[r]]. The
+    # programs are _program's (the half-planes that can bind, sorted), on arrays; returns
+    # the nearest points and which of them keep to the cell (the others: use the start).
+    count = len(ends)
+    sides = np.array([(-1.0, 0.0, 0.0), (1.0, 0.0, world.width), (0.0, -1.0, 0.0),
+                      (0.0, 1.0, world.height)])
+    cell = np.concatenate([np.broadcast_to(sides, (count, 4, 3)), table], axis=1)
+    cell_valid = np.concatenate([np.ones((count, 4), dtype=bool), valid], axis=1)
+    ax, ay, b = cell[:, :, 0], cell[:, :, 1], cell[:, :, 2]
+    x, y = ends[:, 0].copy(), ends[:, 1].copy()
+    near = (np.hypot(starts[:, 0] - x, starts[:, 1] - y) * (1.0 + _NEAR_SLACK)
+            + _NEAR_SLACK)[:, None]
+    binding = cell_valid & (ax * x[:, None] + ay * y[:, None] > b - near * np.hypot(ax, ay))
+    # Sorted as tuples (ax, ay, b), the half-planes that cannot bind after all the others.
+    order = np.lexsort((b, ay, ax, ~binding), axis=-1)
+    longest = int(binding.sum(axis=1).max())
+    order = order[:, :longest]
+    program = np.take_along_axis(cell, order[:, :, None], axis=1)
+    in_program = np.take_along_axis(binding, order, axis=1)
     best_x, best_y = x.copy(), y.copy()
     failed = np.zeros(count, dtype=bool)
     with np.errstate(divide='ignore', invalid='ignore'):
         for k in range(longest):
-            ax, ay, b = table[:, k, 0], table[:, k, 1], table[:, k, 2]
-            rows = np.flatnonzero(valid[:, k] & ~failed
-                                  & (ax * best_x + ay * best_y > b + _FEASIBLE_TOLERANCE))
+            pa, pb, pc = program[:, k, 0], program[:, k, 1], program[:, k, 2]
+            rows = np.flatnonzero(in_program[:, k] & ~failed
+                                  & (pa * best_x + pb * best_y > pc + _FEASIBLE_TOLERANCE))
             if not len(rows):
                 continue
-            on_x, on_y, dead = _nearest_on_lines(x[rows], y[rows], table[rows, k],
-                                                 table[rows, :k], valid[rows, :k])
+            on_x, on_y, dead = _nearest_on_lines(x[rows], y[rows], program[rows, k],
+                                                 program[rows, :k], in_program[rows, :k])
             failed[rows[dead]] = True
             best_x[rows], best_y[rows] = on_x, on_y
-    results = []
-    for row, (position, (cell, _)) in enumerate(zip(positions, programs)):
-        best = _into_world((float(best_x[row]), float(best_y[row])), world)
-        results.append(best if not failed[row] and _feasible(best, cell) else position)
-    return results
+    best_x = np.minimum(np.maximum(best_x, 0.0), world.width)
+    best_y = np.minimum(np.maximum(best_y, 0.0), world.height)
+    inside = ((ax * best_x[:, None] + ay * best_y[:, None] <= b + _FEASIBLE_TOLERANCE)
+              | ~cell_valid).all(axis=1)
+    return best_x, best_y, inside & ~failed
 
 
 def _nearest_on_lines(x: np.ndarray, y: np.ndarray, line: np.ndarray, earlier: np.ndarray,
