@@ -36,12 +36,13 @@ end instead (see :func:`keep_off`).
 
 import functools
 import math
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import FrozenSet, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from .detour import detour_waypoints, towards
 from .geometry import Point, Rectangle, World
+from .memo import latest
 
 # A half-plane ``a_x x + a_y y <= b`` with ``(a_x, a_y)`` a unit normal.
 HalfPlane = Tuple[float, float, float]
@@ -258,16 +259,28 @@ def shifted_cell(position: Point, peers: Sequence[Point], radius: float, reach: 
     The anchor is a point known to keep to the robot's cell: its position, or when it
     commits the end of its nominal move (or the cell's point nearest to that end).
     """
-    judgement = _judgement(tuple(sorted([position] + list(peers))), radius, reach, target,
-                           tuple(obstacles), world)
+    crowd = frozenset((position, *peers))
+    if len(crowd) == len(peers) + 1:
+        judgement = _swarm_judgement(crowd, radius, reach, target, tuple(obstacles), world)
+    else:   # robots on the very same point: the set would lose one
+        judgement = _judgement(tuple(sorted([position] + list(peers))), radius, reach, target,
+                               tuple(obstacles), world)
     return judgement.cell_of(judgement.index[position])
+
+
+@latest(2)
+def _swarm_judgement(crowd: FrozenSet[Point], radius: float, reach: float, target: Point,
+                     obstacles: Tuple[Rectangle, ...], world: World) -> '_Judgement':
+    # One judgement per step: every robot's shifted_cell asks it for its own part, from
+    # the same positions (a set, so the order a robot lists its peers in does not matter;
+    # compared, not hashed, see memo).
+    return _judgement(tuple(sorted(crowd)), radius, reach, target, obstacles, world)
 
 
 @functools.lru_cache(maxsize=2)
 def _judgement(everyone: Tuple[Point, ...], radius: float, reach: float, target: Point,
                obstacles: Tuple[Rectangle, ...], world: World) -> '_Judgement':
-    # One judgement per step: every robot's shifted_cell asks it for its own part, from
-    # the same positions (sorted, so the order a robot lists its peers in does not matter).
+    # The judgement of the swarm at ``everyone`` (sorted).
     return _Judgement(everyone, radius, reach, target, obstacles, world)
 
 
@@ -308,8 +321,10 @@ class _Judgement:
         moving = np.unique(pairs[forward.binds & (forward.share + forward.rest != 0.0)])
         self.moves = np.zeros_like(points)
         if len(moving):
-            self.moves[moving] = nominal_moves([everyone[i] for i in moving.tolist()], target,
-                                               reach, obstacles, world, radius)
+            # Every robot's nominal move (its route's waypoint is what a robot's stagnation
+            # escape asks next, detour.detour_waypoint), those of the moving ones kept.
+            self.moves[moving] = np.array(nominal_moves(everyone, target, reach, obstacles,
+                                                        world, radius))[moving]
         forward_shift = pair_shifts(forward, self.moves)
         self.shift = np.concatenate([forward_shift, -forward_shift])[order]
         self.bases = (self.splits.nx * points[self.src, 0]
@@ -599,38 +614,43 @@ def project_many(positions: Sequence[Point], points: Sequence[Point],
 def _project_table(starts: np.ndarray, ends: np.ndarray, table: np.ndarray, valid: np.ndarray,
                    world: World) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
     # project_into_cell of each row: from starts[r] (inside the cell) to the cell's point
-    # nearest ends[r]; the cell is the world and the half-planes table[r, valid[r]]. The
-    # programs are _program's (the half-planes that can bind, sorted), on arrays; returns
+    # nearest ends[r]; the cell is the world and the half-planes table[r, valid[r]]. Returns
     # the nearest points and which of them keep to the cell (the others: use the start).
+    #
+    # An end outside the cell has its nearest point on the line of a half-plane the end
+    # violates (at least one of the half-planes there holds it on its far side), and there
+    # it is the nearest point of that line within all the other half-planes: a
+    # one-dimensional program. So every violated line's program is solved at once (V x P
+    # for V violated of P half-planes, no loop), and the nearest answer is the cell's
+    # nearest point: every answer is a point of the cell. As in _program, only the
+    # half-planes that can bind take part; the answer is tested against all.
     count = len(ends)
     sides = np.array([(-1.0, 0.0, 0.0), (1.0, 0.0, world.width), (0.0, -1.0, 0.0),
                       (0.0, 1.0, world.height)])
     cell = np.concatenate([np.broadcast_to(sides, (count, 4, 3)), table], axis=1)
     cell_valid = np.concatenate([np.ones((count, 4), dtype=bool), valid], axis=1)
     ax, ay, b = cell[:, :, 0], cell[:, :, 1], cell[:, :, 2]
-    x, y = ends[:, 0].copy(), ends[:, 1].copy()
+    x, y = ends[:, 0], ends[:, 1]
     near = (np.hypot(starts[:, 0] - x, starts[:, 1] - y) * (1.0 + _NEAR_SLACK)
             + _NEAR_SLACK)[:, None]
-    binding = cell_valid & (ax * x[:, None] + ay * y[:, None] > b - near * np.hypot(ax, ay))
-    # Sorted as tuples (ax, ay, b), the half-planes that cannot bind after all the others.
-    order = np.lexsort((b, ay, ax, ~binding), axis=-1)
-    longest = int(binding.sum(axis=1).max())
-    order = order[:, :longest]
-    program = np.take_along_axis(cell, order[:, :, None], axis=1)
-    in_program = np.take_along_axis(binding, order, axis=1)
+    program, binding = _packed(cell, cell_valid & (ax * x[:, None] + ay * y[:, None]
+                                                   > b - near * np.hypot(ax, ay)))
+    outside = binding & (program[:, :, 0] * x[:, None] + program[:, :, 1] * y[:, None]
+                         > program[:, :, 2] + _FEASIBLE_TOLERANCE)
+    lines, violated = _packed(program, outside)
     best_x, best_y = x.copy(), y.copy()
     failed = np.zeros(count, dtype=bool)
-    with np.errstate(divide='ignore', invalid='ignore'):
-        for k in range(longest):
-            pa, pb, pc = program[:, k, 0], program[:, k, 1], program[:, k, 2]
-            rows = np.flatnonzero(in_program[:, k] & ~failed
-                                  & (pa * best_x + pb * best_y > pc + _FEASIBLE_TOLERANCE))
-            if not len(rows):
-                continue
-            on_x, on_y, dead = _nearest_on_lines(x[rows], y[rows], program[rows, k],
-                                                 program[rows, :k], in_program[rows, :k])
-            failed[rows[dead]] = True
-            best_x[rows], best_y[rows] = on_x, on_y
+    if lines.shape[1]:
+        with np.errstate(divide='ignore', invalid='ignore'):
+            on_x, on_y, dead = _nearest_on_lines(x[:, None], y[:, None], lines,
+                                                 program[:, None], binding[:, None])
+            gaps = np.where(violated & ~dead, np.hypot(on_x - x[:, None], on_y - y[:, None]),
+                            np.inf)
+        pick = np.argmin(gaps, axis=1)[:, None]
+        moved = violated.any(axis=1)
+        failed = moved & np.isinf(np.take_along_axis(gaps, pick, axis=1)[:, 0])
+        best_x = np.where(moved, np.take_along_axis(on_x, pick, axis=1)[:, 0], x)
+        best_y = np.where(moved, np.take_along_axis(on_y, pick, axis=1)[:, 0], y)
     best_x = np.minimum(np.maximum(best_x, 0.0), world.width)
     best_y = np.minimum(np.maximum(best_y, 0.0), world.height)
     inside = ((ax * best_x[:, None] + ay * best_y[:, None] <= b + _FEASIBLE_TOLERANCE)
@@ -640,21 +660,22 @@ def _project_table(starts: np.ndarray, ends: np.ndarray, table: np.ndarray, vali
 
 def _nearest_on_lines(x: np.ndarray, y: np.ndarray, line: np.ndarray, earlier: np.ndarray,
                       valid: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-    # _nearest_on_line for many robots: robot r's point (x[r], y[r]), its line line[r] and
-    # its earlier half-planes earlier[r, valid[r]]; the nearest points and which are dead
-    # (no point of the line within the earlier half-planes).
-    norm = np.hypot(line[:, 0], line[:, 1])
-    ax, ay, b = line[:, 0] / norm, line[:, 1] / norm, line[:, 2] / norm
+    # _nearest_on_line on arrays (broadcast over the leading axes): the point (x, y), the
+    # line line[..., :] and the half-planes earlier[..., valid, :]; the nearest points and
+    # which are dead (no point of the line within the half-planes).
+    norm = np.hypot(line[..., 0], line[..., 1])
+    ax, ay, b = line[..., 0] / norm, line[..., 1] / norm, line[..., 2] / norm
     base_x, base_y = ax * b, ay * b
     dx, dy = -ay, ax
-    cx, cy, d = earlier[:, :, 0], earlier[:, :, 1], earlier[:, :, 2]
-    slope = cx * dx[:, None] + cy * dy[:, None]
-    room = d - (cx * base_x[:, None] + cy * base_y[:, None])
+    cx, cy, d = earlier[..., 0], earlier[..., 1], earlier[..., 2]
+    slope = cx * dx[..., None] + cy * dy[..., None]
+    room = d - (cx * base_x[..., None] + cy * base_y[..., None])
     parallel = np.abs(slope) < _PARALLEL
-    dead = (valid & parallel & (room < -_FEASIBLE_TOLERANCE)).any(axis=1)
+    dead = (valid & parallel & (room < -_FEASIBLE_TOLERANCE)).any(axis=-1)
     ratio = room / slope
-    high = np.where(valid & ~parallel & (slope > 0.0), ratio, np.inf).min(axis=1, initial=np.inf)
-    low = np.where(valid & ~parallel & (slope < 0.0), ratio, -np.inf).max(axis=1,
+    high = np.where(valid & ~parallel & (slope > 0.0), ratio, np.inf).min(axis=-1,
+                                                                         initial=np.inf)
+    low = np.where(valid & ~parallel & (slope < 0.0), ratio, -np.inf).max(axis=-1,
                                                                           initial=-np.inf)
     crossed = low > high
     dead |= crossed & (low - high > _FEASIBLE_TOLERANCE)

@@ -29,11 +29,12 @@ target than where it got stuck and sees the target past every known obstacle.
 
 import functools
 import math
-from typing import List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from .geometry import Point, Rectangle, World
+from .memo import latest
 from .visibility import crossings, rectangle_bounds, VisibilityGraph
 
 # Steps without progress before a robot escapes [iterations].
@@ -49,6 +50,7 @@ JIGGLE_FRACTION = 0.1
 ROUTE_CLEARANCE = 1e-6
 
 
+@latest(4)
 @functools.lru_cache(maxsize=128)
 def _corner_routes(obstacles: Tuple[Rectangle, ...], target: Point,
                    world: World) -> Tuple[Tuple[Point, ...], Tuple[float, ...], np.ndarray]:
@@ -77,7 +79,10 @@ def detour_waypoint(position: Point, target: Point, obstacles: Sequence[Rectangl
     a time, if there is another way; else it takes them. None if no route is known (the
     target is walled in).
     """
-    return detour_waypoints([position], target, obstacles, world, passage_margin)[0]
+    known = _recent_waypoints(target, tuple(obstacles), world, passage_margin)
+    if position not in known:
+        detour_waypoints([position], target, obstacles, world, passage_margin)
+    return known[position]
 
 
 def detour_waypoints(positions: Sequence[Point], target: Point, obstacles: Sequence[Rectangle],
@@ -129,7 +134,24 @@ def detour_waypoints(positions: Sequence[Point], target: Point, obstacles: Seque
                                                   first[row][seen[row]], lowest[row])
         todo = np.array([robot for robot in todo.tolist() if waypoints[robot] is None],
                         dtype=int)
+    known = _recent_waypoints(target, obstacles, world, passage_margin)
+    if len(known) > _RECENT_WAYPOINTS:
+        known.clear()
+    known.update(zip(map(tuple, points.tolist()), waypoints))
     return waypoints
+
+
+# How many waypoints _recent_waypoints holds for one known map at most.
+_RECENT_WAYPOINTS = 4096
+
+
+@latest(2)
+def _recent_waypoints(target: Point, obstacles: Tuple[Rectangle, ...], world: World,
+                      margin: float) -> Dict[Point, Optional[Point]]:
+    # The waypoints found lately on one known map, by position: detour_waypoints' answer
+    # is each position's own, so a robot whose waypoint the swarm's nominal moves found
+    # this step (cells.nominal_moves) looks it up.
+    return {}
 
 
 # How many of a robot's best corners detour_waypoints tries first, and the relative
@@ -163,6 +185,7 @@ def _nearest_route(here: np.ndarray, corners: Tuple[Point, ...], remaining: Tupl
     return best
 
 
+@latest(2)
 @functools.lru_cache(maxsize=16)
 def _grown(obstacles: Tuple[Rectangle, ...], margin: float) -> Tuple[Rectangle, ...]:
     # The obstacles grown by a passage margin, once per known map.

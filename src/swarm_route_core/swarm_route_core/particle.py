@@ -43,6 +43,7 @@ from .detour import (detour_waypoint, JIGGLE_FRACTION, JIGGLE_STEPS, PROGRESS_FR
 from .drift import bounded_drift, circular_drift
 from .flight import flight_plan
 from .geometry import first_containing, Point, Rectangle, World
+from .memo import latest
 from .pso import (CLAMP_NORM, clamp_velocity, CONSTRICTION, CONSTRICTION_CHI, CONSTRICTION_PULL,
                   CONVERGENCE_NONE, fitness, initial_velocity, update_velocity)
 from .safety import arrival_slot, blocking_obstacle, evasion, inflate, last_free_point
@@ -411,10 +412,12 @@ def _layers(known_obstacles: Sequence[Rectangle], ahead: Sequence[Sequence[Recta
     return _grown(tuple(tuple(layer) for layer in [known_obstacles, *ahead]), radius)
 
 
+@latest(2)
 @functools.lru_cache(maxsize=8)
 def _grown(layers: Tuple[Tuple[Rectangle, ...], ...],
            radius: float) -> Tuple[Tuple[Rectangle, ...], ...]:
-    # Cached: every robot of a step grows the same known obstacles.
+    # Cached: every robot of a step grows the same known obstacles (found by equality,
+    # :mod:`memo`, before the hash).
     return tuple(tuple(inflate(layer, radius)) for layer in layers)
 
 
