@@ -517,11 +517,10 @@ def _obstacle_planes(points: np.ndarray, bounds: np.ndarray,
 def _packed(planes: np.ndarray, keep: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
     # The half-planes ``keep`` of each row moved to its front, in their order, and the
     # columns no row keeps dropped: (rows x widest x 3) and which entries are kept.
-    order = np.argsort(~keep, axis=1, kind='stable')
     widest = int(keep.sum(axis=1).max(initial=0))
-    order = order[:, :widest]
-    return (np.take_along_axis(planes, order[:, :, None], axis=1),
-            np.take_along_axis(keep, order, axis=1))
+    rows = np.arange(len(keep))[:, None]
+    order = np.argsort(~keep, axis=1, kind='stable')[:, :widest]
+    return planes[rows, order], keep[rows, order]
 
 
 def violated(point: Point, planes: Sequence[HalfPlane]) -> bool:
@@ -530,7 +529,11 @@ def violated(point: Point, planes: Sequence[HalfPlane]) -> bool:
 
 
 def _feasible(point: Point, planes: Sequence[HalfPlane]) -> bool:
-    return all(ax * point[0] + ay * point[1] <= b + _FEASIBLE_TOLERANCE for ax, ay, b in planes)
+    x, y = point
+    for ax, ay, b in planes:
+        if not ax * x + ay * y <= b + _FEASIBLE_TOLERANCE:
+            return False
+    return True
 
 
 def project_into_cell(position: Point, point: Point, planes: Sequence[HalfPlane],
@@ -579,8 +582,8 @@ def _program(position: Point, point: Point, planes: Sequence[HalfPlane],
     cell = [(-1.0, 0.0, 0.0), (1.0, 0.0, world.width), (0.0, -1.0, 0.0),
             (0.0, 1.0, world.height)] + list(planes)
     near = math.dist(position, point) * (1.0 + _NEAR_SLACK) + _NEAR_SLACK
-    return cell, sorted(plane for plane in cell
-                        if plane[0] * x + plane[1] * y > plane[2] - near * math.hypot(*plane[:2]))
+    return cell, sorted(plane for plane in cell if plane[0] * x + plane[1] * y
+                        > plane[2] - near * math.hypot(plane[0], plane[1]))
 
 
 def project_many(positions: Sequence[Point], points: Sequence[Point],
@@ -646,11 +649,11 @@ def _project_table(starts: np.ndarray, ends: np.ndarray, table: np.ndarray, vali
                                                  program[:, None], binding[:, None])
             gaps = np.where(violated & ~dead, np.hypot(on_x - x[:, None], on_y - y[:, None]),
                             np.inf)
-        pick = np.argmin(gaps, axis=1)[:, None]
+        pick, across = np.argmin(gaps, axis=1), np.arange(count)
         moved = violated.any(axis=1)
-        failed = moved & np.isinf(np.take_along_axis(gaps, pick, axis=1)[:, 0])
-        best_x = np.where(moved, np.take_along_axis(on_x, pick, axis=1)[:, 0], x)
-        best_y = np.where(moved, np.take_along_axis(on_y, pick, axis=1)[:, 0], y)
+        failed = moved & np.isinf(gaps[across, pick])
+        best_x = np.where(moved, on_x[across, pick], x)
+        best_y = np.where(moved, on_y[across, pick], y)
     best_x = np.minimum(np.maximum(best_x, 0.0), world.width)
     best_y = np.minimum(np.maximum(best_y, 0.0), world.height)
     inside = ((ax * best_x[:, None] + ay * best_y[:, None] <= b + _FEASIBLE_TOLERANCE)
@@ -700,10 +703,12 @@ def _nearest_on_line(x: float, y: float, ax: float, ay: float, b: float,
             if room < -_FEASIBLE_TOLERANCE:
                 return None   # parallel to an earlier line, on its far side
             continue
+        bound = room / slope
         if slope > 0.0:
-            high = min(high, room / slope)
-        else:
-            low = max(low, room / slope)
+            if bound < high:
+                high = bound
+        elif bound > low:
+            low = bound
     if low > high:
         if low - high > _FEASIBLE_TOLERANCE:
             return None

@@ -31,6 +31,8 @@ from .geometry import first_containing, Point, Rectangle, World
 # Rounding guard: a shortened move backs off this fraction before an obstacle's edge, so
 # that the float result stays on the safe side of the exact bound.
 _EDGE_BACKOFF = 1e-9
+# How much [units] first_entered's quick box test grows the segment's box by.
+_BOX_MARGIN = 1e-6
 
 
 def inflate(obstacles: Sequence[Rectangle], radius: float) -> List[Rectangle]:
@@ -44,7 +46,14 @@ def first_entered(start: Point, end: Point,
                   obstacles: Sequence[Rectangle]) -> Optional[Tuple[float, Rectangle]]:
     """Return ``(t, obstacle)`` of the first interior the segment enters (ties: lowest id)."""
     best = None
+    # Only an obstacle whose box meets the segment's (grown a little, so that no rounding
+    # of the exact test is cut off) can be entered.
+    low_x, high_x = min(start[0], end[0]) - _BOX_MARGIN, max(start[0], end[0]) + _BOX_MARGIN
+    low_y, high_y = min(start[1], end[1]) - _BOX_MARGIN, max(start[1], end[1]) + _BOX_MARGIN
     for rect in obstacles:
+        if (rect.max_x < low_x or rect.min_x > high_x or rect.max_y < low_y
+                or rect.min_y > high_y):
+            continue
         t = rect.entry_fraction(start, end)
         if t is not None and (best is None or (t, rect.id) < (best[0], best[1].id)):
             best = (t, rect)
