@@ -259,13 +259,59 @@ def shifted_cell(position: Point, peers: Sequence[Point], radius: float, reach: 
     The anchor is a point known to keep to the robot's cell: its position, or when it
     commits the end of its nominal move (or the cell's point nearest to that end).
     """
-    crowd = frozenset((position, *peers))
-    if len(crowd) == len(peers) + 1:
-        judgement = _swarm_judgement(crowd, radius, reach, target, tuple(obstacles), world)
-    else:   # robots on the very same point: the set would lose one
-        judgement = _judgement(tuple(sorted([position] + list(peers))), radius, reach, target,
-                               tuple(obstacles), world)
+    judgement = _LATEST.find(position, peers, (radius, reach, target, tuple(obstacles), world))
+    if judgement is None:
+        crowd = frozenset((position, *peers))
+        if len(crowd) == len(peers) + 1:
+            judgement = _swarm_judgement(crowd, radius, reach, target, tuple(obstacles), world)
+        else:   # robots on the very same point: the set would lose one
+            judgement = _judgement(tuple(sorted([position] + list(peers))), radius, reach,
+                                   target, tuple(obstacles), world)
+        _LATEST.keep(position, peers, (radius, reach, target, tuple(obstacles), world),
+                     judgement)
     return judgement.cell_of(judgement.index[position])
+
+
+class _Latest:
+    """
+    The latest judgement, and the swarm as the robot that asked first listed it.
+
+    In a step every robot lists its peers alike, all positions but its own in one order
+    (the simulator's, say), so a robot whose own position and peers make up that list
+    again is found by comparing two lists (of the very same tuples, mostly), without
+    building a set of the swarm for each robot. Any other listing goes the long way.
+    """
+
+    def __init__(self):
+        """Start with no judgement."""
+        self.swarm: List[Point] = []
+        self.where: dict = {}
+        self.arguments: tuple = ()
+        self.judgement: Optional['_Judgement'] = None
+
+    def find(self, position: Point, peers: Sequence[Point],
+             arguments: tuple) -> Optional['_Judgement']:
+        """Return the latest judgement if it is of this swarm and arguments, else None."""
+        index = self.where.get(position)
+        if (index is None or len(peers) + 1 != len(self.swarm) or arguments != self.arguments
+                or self.swarm[index] != position):
+            return None
+        swarm = self.swarm
+        if not isinstance(peers, list):
+            peers = list(peers)
+        if peers[:index] != swarm[:index] or peers[index:] != swarm[index + 1:]:
+            return None
+        return self.judgement
+
+    def keep(self, position: Point, peers: Sequence[Point], arguments: tuple,
+             judgement: '_Judgement') -> None:
+        """Remember ``judgement`` of the swarm ``position`` and ``peers``."""
+        self.swarm = [position, *peers]
+        self.where = {point: index for index, point in enumerate(self.swarm)}
+        self.arguments, self.judgement = arguments, judgement
+
+
+_LATEST = _Latest()
 
 
 @latest(2)
