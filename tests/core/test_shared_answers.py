@@ -1,0 +1,156 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The safe step's answers shared by the swarm within a step, against answers found afresh.
+
+A robot's cell is the step's judgement whatever order it lists its peers in (the judgement
+found by comparing lists, by the set of positions, or made anew); a robot's escape waypoint
+is its own whether a batch of the swarm found it first or not; memo.latest answers as the
+function does; and the projection of a crowded cell (many redundant half-planes, most of
+them violated) is the nearest point of the cell.
+"""
+
+import itertools
+import math
+import random
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+import pytest
+from swarm_route_core import cells
+from swarm_route_core.cells import project_into_cell, project_many, shifted_cell
+from swarm_route_core.detour import detour_waypoint, detour_waypoints
+from swarm_route_core.geometry import Rectangle, World
+from swarm_route_core.memo import latest
+
+RADIUS, REACH = 0.15, 1.0
+WORLD = World(20.0, 20.0)
+
+_crowd = st.lists(st.tuples(st.floats(1.0, 5.0), st.floats(1.0, 5.0)), min_size=2, max_size=30,
+                  unique=True)
+_boxes = st.lists(st.tuples(st.floats(0.0, 15.0), st.floats(0.0, 15.0), st.floats(0.2, 4.0),
+                            st.floats(0.2, 4.0)), max_size=6)
+_target = st.tuples(st.floats(8.0, 19.0), st.floats(0.0, 19.0))
+
+
+def _obstacles(boxes):
+    return tuple(Rectangle(i, x, y, x + w, y + h).inflated(RADIUS)
+                 for i, (x, y, w, h) in enumerate(boxes))
+
+
+@settings(max_examples=60, deadline=None)
+@given(_crowd, _boxes, _target, st.randoms(use_true_random=False))
+def test_a_robots_cell_is_the_same_whatever_order_the_swarm_lists_its_peers(crowd, boxes,
+                                                                             target, shuffle):
+    obstacles = _obstacles(boxes)
+    # As the simulator lists them: every robot its peers in the swarm's order.
+    in_order = [shifted_cell(p, crowd[:i] + crowd[i + 1:], RADIUS, REACH, target, obstacles,
+                             WORLD) for i, p in enumerate(crowd)]
+    # Each robot its peers in an order of its own, and once more with the judgement made anew.
+    for i, position in enumerate(crowd):
+        peers = crowd[:i] + crowd[i + 1:]
+        shuffle.shuffle(peers)
+        assert shifted_cell(position, peers, RADIUS, REACH, target, obstacles,
+                            WORLD) == in_order[i]
+        fresh = cells._Judgement(tuple(sorted(crowd)), RADIUS, REACH, target, obstacles, WORLD)
+        assert fresh.cell_of(fresh.index[position]) == in_order[i]
+
+
+def test_robots_on_the_very_same_point_share_one_judgement_of_the_whole_swarm():
+    crowd = [(2.0, 2.0), (2.0, 2.0), (2.5, 2.0), (3.0, 2.6)]
+    cell = shifted_cell(crowd[0], crowd[1:], RADIUS, REACH, (15.0, 15.0), (), WORLD)
+    fresh = cells._Judgement(tuple(sorted(crowd)), RADIUS, REACH, (15.0, 15.0), (), WORLD)
+    assert cell == fresh.cell_of(fresh.index[crowd[0]])
+    # The same swarm listed by another robot, and a swarm that lost the duplicate.
+    assert shifted_cell(crowd[2], crowd[:2] + crowd[3:], RADIUS, REACH, (15.0, 15.0), (),
+                        WORLD) == fresh.cell_of(fresh.index[crowd[2]])
+    fewer = cells._Judgement(tuple(sorted(crowd[1:])), RADIUS, REACH, (15.0, 15.0), (), WORLD)
+    assert shifted_cell(crowd[2], [crowd[1], crowd[3]], RADIUS, REACH, (15.0, 15.0), (),
+                        WORLD) == fewer.cell_of(fewer.index[crowd[2]])
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.lists(st.tuples(st.floats(0.0, 20.0), st.floats(0.0, 20.0)), min_size=1,
+                max_size=20, unique=True), _boxes, _target)
+def test_an_escape_waypoint_is_the_robots_own_whether_a_batch_found_it_or_not(points, boxes,
+                                                                             target):
+    obstacles = _obstacles(boxes)
+    alone = [detour_waypoint(p, target, obstacles, WORLD, RADIUS) for p in points]
+    assert detour_waypoints(points, target, obstacles, WORLD, RADIUS) == alone
+    # After the batch, on another known map, and back: the same answers.
+    moved = tuple(Rectangle(r.id, r.min_x + 0.5, r.min_y, r.max_x + 0.5, r.max_y)
+                  for r in obstacles)
+    again = [detour_waypoint(p, target, moved, WORLD, RADIUS) for p in points]
+    assert detour_waypoints(points, target, moved, WORLD, RADIUS) == again
+    assert [detour_waypoint(p, target, obstacles, WORLD, RADIUS) for p in points] == alone
+
+
+def test_latest_answers_as_the_function_and_forgets_the_oldest_call():
+    calls = []
+
+    @latest(2)
+    def double(value):
+        calls.append(value)
+        return 2 * value
+
+    assert [double(1), double(1), double(2), double(1)] == [2, 2, 4, 2]
+    assert calls == [1, 2]
+    assert double(3) == 6 and double(2) == 4   # 2 was the oldest of (1, 2) when 3 came
+    assert calls == [1, 2, 3, 2]
+    assert double((1.0, 2.0)) == (1.0, 2.0, 1.0, 2.0)
+    with pytest.raises(ValueError, match='at least one call'):
+        latest(0)
+
+
+def _nearest_vertex(point, cell):
+    # The cell's nearest point by trying the point, every line's foot and every vertex.
+    candidates = [point]
+    for ax, ay, b in cell:
+        excess = (ax * point[0] + ay * point[1] - b) / (ax * ax + ay * ay)
+        candidates.append((point[0] - excess * ax, point[1] - excess * ay))
+    for (a1, b1, c1), (a2, b2, c2) in itertools.combinations(cell, 2):
+        det = a1 * b2 - a2 * b1
+        if abs(det) > 1e-12:
+            candidates.append(((c1 * b2 - c2 * b1) / det, (a1 * c2 - a2 * c1) / det))
+    feasible = [c for c in candidates
+                if all(ax * c[0] + ay * c[1] <= b + 1e-9 for ax, ay, b in cell)]
+    return min(feasible, key=lambda c: math.dist(c, point))
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**31 - 1), st.integers(1, 4), st.integers(5, 30))
+def test_the_projection_of_a_crowded_cell_is_its_nearest_point(seed, robots, planes):
+    # Cells of many half-planes 0.05-1.2 units from the robot, most of them redundant, and
+    # ends up to 2.5 units away: most half-planes violated, the most violated often redundant.
+    generator = random.Random(seed)
+    positions, ends, cell_list = [], [], []
+    for _ in range(robots):
+        x, y = generator.uniform(3.0, 17.0), generator.uniform(3.0, 17.0)
+        cell = []
+        for _ in range(planes):
+            angle, gap = generator.uniform(0.0, 2.0 * math.pi), generator.uniform(0.05, 1.2)
+            cell.append((math.cos(angle), math.sin(angle),
+                         math.cos(angle) * x + math.sin(angle) * y + gap))
+        positions.append((x, y))
+        heading, length = generator.uniform(0.0, 2.0 * math.pi), generator.uniform(0.0, 2.5)
+        ends.append((x + length * math.cos(heading), y + length * math.sin(heading)))
+        cell_list.append(cell)
+    batched = project_many(positions, ends, cell_list, WORLD)
+    sides = [(-1.0, 0.0, 0.0), (1.0, 0.0, WORLD.width), (0.0, -1.0, 0.0),
+             (0.0, 1.0, WORLD.height)]
+    for position, end, cell, got in zip(positions, ends, cell_list, batched):
+        assert not cells.violated(got, cell) and WORLD.contains(got)
+        assert math.dist(got, project_into_cell(position, end, cell, WORLD)) < 1e-7
+        assert math.dist(got, _nearest_vertex(end, sides + cell)) < 1e-7
