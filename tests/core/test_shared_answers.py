@@ -30,7 +30,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 import pytest
 from swarm_route_core import cells
-from swarm_route_core.cells import project_into_cell, project_many, shifted_cell
+from swarm_route_core.cells import (project_into_cell, project_many, shifted_cell,
+                                    shifted_cell_core)
 from swarm_route_core.detour import detour_waypoint, detour_waypoints
 from swarm_route_core.geometry import Rectangle, World
 from swarm_route_core.memo import latest
@@ -154,3 +155,38 @@ def test_the_projection_of_a_crowded_cell_is_its_nearest_point(seed, robots, pla
         assert not cells.violated(got, cell) and WORLD.contains(got)
         assert math.dist(got, project_into_cell(position, end, cell, WORLD)) < 1e-7
         assert math.dist(got, _nearest_vertex(end, sides + cell)) < 1e-7
+
+
+_dense = st.lists(st.tuples(st.floats(4.0, 6.5), st.floats(4.0, 6.5)), min_size=3, max_size=40,
+                  unique=True)
+
+
+@settings(max_examples=60, deadline=None)
+@given(_dense, _target, st.randoms(use_true_random=False))
+def test_a_cells_core_cuts_out_the_same_cell_as_all_its_half_planes(crowd, target, draw):
+    # Dense crowds (most lines far from a robot's cell) and points all round each robot.
+    for i, position in enumerate(crowd):
+        planes, anchor, core = shifted_cell_core(position, crowd[:i] + crowd[i + 1:], RADIUS,
+                                                 REACH, target, (), WORLD)
+        assert (planes, anchor) == shifted_cell(position, crowd[:i] + crowd[i + 1:], RADIUS,
+                                                REACH, target, (), WORLD)
+        assert set(core) <= set(planes)
+        for _ in range(10):
+            point = (position[0] + draw.uniform(-1.5, 1.5), position[1] + draw.uniform(-1.5, 1.5))
+            assert cells.violated(point, core) == cells.violated(point, planes)
+            assert math.dist(project_into_cell(anchor, point, core, WORLD),
+                             project_into_cell(anchor, point, planes, WORLD)) < 1e-9
+
+
+def test_the_cores_of_a_packed_crowd_leave_out_lines_that_cannot_bound_the_cells():
+    # A hexagonal crowd round the target, as at arrival: every robot's cell is bounded by
+    # its nearest neighbours, and the lines of many of the others lie beyond it.
+    spacing = 0.32
+    crowd = [(10.0 + spacing * (i + 0.5 * j), 10.0 + spacing * math.sqrt(3.0) / 2.0 * j)
+             for i in range(-4, 5) for j in range(-4, 5)]
+    every = kept = 0
+    for i, position in enumerate(crowd):
+        planes, _, core = shifted_cell_core(position, crowd[:i] + crowd[i + 1:], RADIUS, REACH,
+                                            (10.0, 10.0), (), WORLD)
+        every, kept = every + len(planes), kept + len(core)
+    assert kept < 0.95 * every

@@ -35,6 +35,7 @@ end instead (see :func:`keep_off`).
 """
 
 import functools
+import itertools
 import math
 from typing import FrozenSet, List, Optional, Sequence, Tuple
 
@@ -237,6 +238,14 @@ def _inside(points: np.ndarray, bounds: np.ndarray) -> np.ndarray:
 
 # How many levels of the peers' own commitments a robot's commitment looks through.
 COMMIT_DEPTH = 6
+# A cell's core (shifted_cell_core): the cell of a robot's nearest lines in this many
+# sectors of directions bounds how far the cell reaches; a line this much [units] beyond that is left out; a vertex this
+# much outside a line still counts as inside it; lines this close to parallel (the sine
+# of their angle) leave the reach unknown.
+_CORE_LINES = 8
+_CORE_MARGIN = 1e-6
+_CORE_TOLERANCE = 1e-9
+_CORE_PARALLEL = 1e-9
 
 
 def shifted_cell(position: Point, peers: Sequence[Point], radius: float, reach: float,
@@ -259,6 +268,31 @@ def shifted_cell(position: Point, peers: Sequence[Point], radius: float, reach: 
     The anchor is a point known to keep to the robot's cell: its position, or when it
     commits the end of its nominal move (or the cell's point nearest to that end).
     """
+    return _step_judgement(position, peers, radius, reach, target, obstacles,
+                           world).cell_of_position(position)
+
+
+def shifted_cell_core(position: Point, peers: Sequence[Point], radius: float, reach: float,
+                      target: Point, obstacles: Sequence[Rectangle],
+                      world: World) -> Tuple[List[HalfPlane], Point, List[HalfPlane]]:
+    """
+    Return :func:`shifted_cell`'s cell and anchor, and the cell's core.
+
+    The core is the cell's half-planes that can bound it: a half-plane whose line lies
+    farther from the robot than the cell of its nearest few lines reaches holds that whole
+    cell, so the core cuts out the very same cell (with the world and obstacles too); the
+    projection onto it runs over a crowd's few binding neighbours instead of all of them.
+    """
+    judgement = _step_judgement(position, peers, radius, reach, target, obstacles, world)
+    index = judgement.index[position]
+    planes, anchor = judgement.cell_of(index)
+    return planes, anchor, judgement.core_of(index)
+
+
+def _step_judgement(position: Point, peers: Sequence[Point], radius: float, reach: float,
+                    target: Point, obstacles: Sequence[Rectangle],
+                    world: World) -> '_Judgement':
+    # The judgement of the step (one for the whole swarm).
     judgement = _LATEST.find(position, peers, (radius, reach, target, tuple(obstacles), world))
     if judgement is None:
         crowd = frozenset((position, *peers))
@@ -269,7 +303,7 @@ def shifted_cell(position: Point, peers: Sequence[Point], radius: float, reach: 
                                    target, tuple(obstacles), world)
         _LATEST.keep(position, peers, (radius, reach, target, tuple(obstacles), world),
                      judgement)
-    return judgement.cell_of(judgement.index[position])
+    return judgement
 
 
 class _Latest:
@@ -379,6 +413,7 @@ class _Judgement:
         self.anchors = np.full_like(points, np.nan)
         self.committed = self._judge()
         self.cells: Optional[List[Tuple[List[HalfPlane], Point]]] = None
+        self.cores: List[List[HalfPlane]] = []
 
     def _judge(self) -> np.ndarray:
         # Every robot's commitment COMMIT_DEPTH levels deep; returns who commits.
@@ -451,15 +486,25 @@ class _Judgement:
                            (self.bases + offsets)[edges]], axis=-1)
         return planes, valid & active[edges]
 
+    def cell_of_position(self, position: Point) -> Tuple[List[HalfPlane], Point]:
+        """Return the cell and anchor of the robot at ``position``."""
+        return self.cell_of(self.index[position])
+
     def cell_of(self, i: int) -> Tuple[List[HalfPlane], Point]:
         """Return robot i's cell among its peers and its anchor (see shifted_cell)."""
         if self.cells is None:
-            self.cells = self._cells()
+            self.cells, self.cores = self._cells()
         return self.cells[i]
 
-    def _cells(self) -> List[Tuple[List[HalfPlane], Point]]:
-        # Every robot's cell and anchor: a robot that does not commit keeps the lines moved
-        # towards its peers only.
+    def core_of(self, i: int) -> List[HalfPlane]:
+        """Return the half-planes of robot i's cell that can bound it (see shifted_cell_core)."""
+        if self.cells is None:
+            self.cells, self.cores = self._cells()
+        return self.cores[i]
+
+    def _cells(self) -> Tuple[List[Tuple[List[HalfPlane], Point]], List[List[HalfPlane]]]:
+        # Every robot's cell and anchor (a robot that does not commit keeps the lines moved
+        # towards its peers only), and the cores of the cells.
         committed = self.committed[self.src]
         shift = np.where(committed, self.shift, np.maximum(0.0, self.shift))
         counted = (self.shift <= 0.0) | self.committed[self.dst]
@@ -468,11 +513,63 @@ class _Judgement:
         bounds = self.bases + offsets
         planes = list(zip(self.splits.nx[active].tolist(), self.splits.ny[active].tolist(),
                           bounds[active].tolist()))
-        ends = np.cumsum(np.bincount(self.src[active], minlength=len(self.points))).tolist()
-        return [(planes[begin:end], tuple(anchor) if commits else position)
-                for position, begin, end, anchor, commits in zip(
-                    self.everyone, [0] + ends[:-1], ends, self.anchors.tolist(),
-                    self.committed.tolist())]
+        count = len(self.points)
+        ends = np.cumsum(np.bincount(self.src[active], minlength=count)).tolist()
+        cells = [(planes[begin:end], tuple(anchor) if commits else position)
+                 for position, begin, end, anchor, commits in zip(
+                     self.everyone, [0] + ends[:-1], ends, self.anchors.tolist(),
+                     self.committed.tolist())]
+        # A line farther from the robot than its cell reaches cannot bound the cell.
+        core = active & (offsets <= self._extents(offsets, active)[self.src] + _CORE_MARGIN)
+        kept = list(itertools.compress(planes, core[active].tolist()))
+        ends = np.cumsum(np.bincount(self.src[core], minlength=count)).tolist()
+        return cells, [kept[begin:end] for begin, end in zip([0] + ends[:-1], ends)]
+
+    def _extents(self, offsets: np.ndarray, active: np.ndarray) -> np.ndarray:
+        # How far from each robot its cell among its peers reaches at most [units], inf when
+        # not known: the farthest vertex of the cell cut by its nearest line in each of
+        # _CORE_LINES sectors of directions (a line's distance from the robot is its
+        # offset), if that cell is bounded, not empty and without two lines nearly parallel.
+        with np.errstate(divide='ignore', invalid='ignore'):
+            return self._reaches(offsets, active)
+
+    def _reaches(self, offsets: np.ndarray, active: np.ndarray) -> np.ndarray:
+        # _extents, with numpy's warnings of the padding's infinities and NaNs off.
+        count = len(self.points)
+        width = self.starts[1:] - self.starts[:-1]
+        columns = np.arange(int(width.max(initial=0)))
+        valid = columns < width[:, None]
+        if not len(self.src) or len(columns) < 3:
+            return np.full(count, np.inf)
+        edges = np.where(valid, self.starts[:-1, None] + columns, 0)
+        distance = np.where(valid & active[edges], offsets[edges], np.inf)
+        # The nearest line of each of _CORE_LINES sectors of directions round the robot.
+        sector = np.floor((np.arctan2(self.splits.ny, self.splits.nx) + math.pi)
+                          * (_CORE_LINES / (2.0 * math.pi))).astype(int)[edges]
+        rows = np.arange(count)[:, None]
+        nearest = np.stack([np.where(sector == s, distance, np.inf).argmin(axis=1)
+                            for s in range(_CORE_LINES)], axis=1)
+        used = np.isfinite(distance[rows, nearest])
+        chosen = edges[rows, nearest]
+        lines = _CORE_LINES
+        nx, ny, d = self.splits.nx[chosen], self.splits.ny[chosen], offsets[chosen]
+        first, second = np.triu_indices(lines, 1)
+        both = used[:, first] & used[:, second]
+        det = nx[:, first] * ny[:, second] - ny[:, first] * nx[:, second]
+        vx = (d[:, first] * ny[:, second] - d[:, second] * ny[:, first]) / det
+        vy = (nx[:, first] * d[:, second] - nx[:, second] * d[:, first]) / det
+        corner = both & (np.abs(det) > _CORE_PARALLEL) & (
+            (nx[:, None, :] * vx[:, :, None] + ny[:, None, :] * vy[:, :, None]
+             <= d[:, None, :] + _CORE_TOLERANCE) | ~used[:, None, :]).all(axis=2)
+        far = np.where(corner, np.hypot(vx, vy), -np.inf).max(axis=1)
+        # Bounded: the normals leave no gap of half a turn between them.
+        angles = np.sort(np.where(used, np.arctan2(ny, nx), np.inf), axis=1)
+        last = angles[np.arange(count), np.maximum(used.sum(axis=1) - 1, 0)]
+        gaps = np.where(np.isfinite(angles[:, 1:]), np.diff(angles, axis=1), 0.0)
+        widest = np.maximum(gaps.max(axis=1, initial=0.0), angles[:, 0] + 2.0 * math.pi - last)
+        known = ((used.sum(axis=1) >= 3) & (widest < math.pi - _CORE_PARALLEL)
+                 & ~(both & (np.abs(det) <= _CORE_PARALLEL)).any(axis=1) & np.isfinite(far))
+        return np.where(known, far, np.inf)
 
 
 def _keeps(points: np.ndarray, planes: np.ndarray, valid: np.ndarray) -> np.ndarray:
@@ -637,10 +734,12 @@ def project_many(positions: Sequence[Point], points: Sequence[Point],
     """
     Return :func:`project_into_cell` of each ``(position, point, cell)``, all at once.
 
-    The same incremental program, run in lock-step for every robot on numpy arrays (the
-    ``k``-th half-plane of each robot's program at the ``k``-th step), so its Python cost
-    grows with the longest program, not with the number of robots. The answers agree with
-    :func:`project_into_cell`'s up to rounding.
+    On numpy arrays, without a loop over robots or half-planes: a point outside the cell
+    has its nearest point on the line of a half-plane it violates, as that line's nearest
+    point within the other half-planes (a one-dimensional program), so the programs of
+    every robot's violated lines are solved in one pass and each robot's nearest answer is
+    taken. Over the half-planes that can bind, as :func:`project_into_cell`; the answers
+    agree with its answers up to rounding.
     """
     count = len(points)
     if not count:
@@ -690,7 +789,7 @@ def _project_table(starts: np.ndarray, ends: np.ndarray, table: np.ndarray, vali
     best_x, best_y = x.copy(), y.copy()
     failed = np.zeros(count, dtype=bool)
     if lines.shape[1]:
-        with np.errstate(divide='ignore', invalid='ignore'):
+        with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
             on_x, on_y, dead = _nearest_on_lines(x[:, None], y[:, None], lines,
                                                  program[:, None], binding[:, None])
             gaps = np.where(violated & ~dead, np.hypot(on_x - x[:, None], on_y - y[:, None]),
@@ -700,11 +799,60 @@ def _project_table(starts: np.ndarray, ends: np.ndarray, table: np.ndarray, vali
         failed = moved & np.isinf(gaps[across, pick])
         best_x = np.where(moved, on_x[across, pick], x)
         best_y = np.where(moved, on_y[across, pick], y)
+        # Two lines nearly parallel (not quite) leave a sliver of points all within
+        # rounding of the nearest distance: those robots run project_into_cell's own
+        # program, so that the answer is its answer there too.
+        rows = np.flatnonzero(moved & _nearly_parallel(program, binding))
+        if len(rows):
+            best_x[rows], best_y[rows], failed[rows] = _programs(x[rows], y[rows],
+                                                                 program[rows], binding[rows])
     best_x = np.minimum(np.maximum(best_x, 0.0), world.width)
     best_y = np.minimum(np.maximum(best_y, 0.0), world.height)
     inside = ((ax * best_x[:, None] + ay * best_y[:, None] <= b + _FEASIBLE_TOLERANCE)
               | ~cell_valid).all(axis=1)
     return best_x, best_y, inside & ~failed
+
+
+def _nearly_parallel(planes: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    # Whether two of a row's half-planes have normals less than _ILL_ANGLE apart (but not
+    # parallel within rounding, as _nearest_on_line takes them).
+    angles = np.sort(np.where(valid, np.arctan2(planes[:, :, 1], planes[:, :, 0]), np.inf),
+                     axis=1)
+    count = valid.sum(axis=1)
+    last = angles[np.arange(len(angles)), np.maximum(count - 1, 0)]
+    with np.errstate(invalid='ignore'):
+        gaps = np.concatenate([np.diff(angles, axis=1),
+                               (angles[:, 0] + 2.0 * math.pi - last)[:, None]], axis=1)
+    close = (gaps >= _PARALLEL) & (gaps < _ILL_ANGLE)
+    return close.any(axis=1) & (count >= 2)
+
+
+def _programs(x: np.ndarray, y: np.ndarray, planes: np.ndarray,
+              valid: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # project_into_cell's incremental program for each row, in lock-step on arrays (the
+    # k-th half-plane of every row's sorted program at the k-th step): the nearest points
+    # to (x[r], y[r]) within planes[r, valid[r]] and which rows found none.
+    order = np.lexsort((planes[:, :, 2], planes[:, :, 1], planes[:, :, 0], ~valid), axis=-1)
+    rows = np.arange(len(x))[:, None]
+    program, in_program = planes[rows, order], valid[rows, order]
+    best_x, best_y = x.copy(), y.copy()
+    failed = np.zeros(len(x), dtype=bool)
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+        for k in range(int(valid.sum(axis=1).max(initial=0))):
+            pa, pb, pc = program[:, k, 0], program[:, k, 1], program[:, k, 2]
+            now = np.flatnonzero(in_program[:, k] & ~failed
+                                 & (pa * best_x + pb * best_y > pc + _FEASIBLE_TOLERANCE))
+            if not len(now):
+                continue
+            on_x, on_y, dead = _nearest_on_lines(x[now], y[now], program[now, k],
+                                                 program[now, :k], in_program[now, :k])
+            failed[now[dead]] = True
+            best_x[now], best_y[now] = on_x, on_y
+    return best_x, best_y, failed
+
+
+# Normals closer than this [rad] make the nearest point ill-conditioned (_nearly_parallel).
+_ILL_ANGLE = 1e-2
 
 
 def _nearest_on_lines(x: np.ndarray, y: np.ndarray, line: np.ndarray, earlier: np.ndarray,

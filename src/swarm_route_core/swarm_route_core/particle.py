@@ -34,8 +34,8 @@ import numpy as np
 
 from .arrival import arrival_radius
 from .cells import (cap_step, cap_towards, HalfPlane, keep_off, keep_to_cell, last_within,
-                    obstacle_constraints, project_into_cell, separation_constraints, shifted_cell,
-                    violated)
+                    obstacle_constraints, project_into_cell, separation_constraints,
+                    shifted_cell_core, violated)
 from .choices import (CHOICES_BY_FIELD, FIRST_STEP, KEEP_VELOCITY, NEARER_TARGET,
                       PER_DIMENSION, RANDOM, SCALAR, SPREAD, START, STOP, ZERO)
 from .detour import (detour_waypoint, JIGGLE_FRACTION, JIGGLE_STEPS, PROGRESS_FRACTION,
@@ -443,18 +443,20 @@ def _among_peers(state: ParticleState, new_position: Point, peers: Sequence[Poin
         planes = (separation_constraints(position, staying, radius, v_max, params.target)
                   + keep_off(position, [flight[p] for p in peers if p in flight], radius,
                              v_max))
+        core = planes
     elif params.static_cells:
         anchor = position
-        planes = separation_constraints(position, peers, radius, v_max, params.target)
+        core = planes = separation_constraints(position, peers, radius, v_max, params.target)
     else:
-        planes, anchor = shifted_cell(position, peers, radius, v_max, params.target, obstacles,
-                                      world)
-    if not violated(new_position, planes):
+        planes, anchor, core = shifted_cell_core(position, peers, radius, v_max, params.target,
+                                                 obstacles, world)
+    if not violated(new_position, core):
         return planes, anchor, new_position
     # The move leaves the robot's cell among its peers: go to the cell's point nearest the
     # intended one, with the cell cut down to a convex piece free of the known obstacles
-    # too, so the robot slides along peers and walls alike.
-    cell = planes + obstacle_constraints(position, obstacles, v_max)
+    # too, so the robot slides along peers and walls alike. (The cell's core cuts out the
+    # same cell from fewer half-planes.)
+    cell = core + obstacle_constraints(position, obstacles, v_max)
     kept = keep_to_cell(position, new_position, cell, world, anchor)
     if (params.stagnation_escape and state.stalled_steps >= JIGGLE_STEPS
             and math.dist(position, kept) < JIGGLE_FRACTION * v_max):
