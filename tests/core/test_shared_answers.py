@@ -22,7 +22,6 @@ function does; and the projection of a crowded cell (many redundant half-planes,
 them violated) is the nearest point of the cell.
 """
 
-import itertools
 import math
 import random
 
@@ -33,28 +32,16 @@ from swarm_route_core import cells
 from swarm_route_core.cells import (project_into_cell, project_many, shifted_cell,
                                     shifted_cell_core)
 from swarm_route_core.detour import detour_waypoint, detour_waypoints
-from swarm_route_core.geometry import Rectangle, World
+from swarm_route_core.geometry import Rectangle
 from swarm_route_core.memo import latest
-
-RADIUS, REACH = 0.15, 1.0
-WORLD = World(20.0, 20.0)
-
-_crowd = st.lists(st.tuples(st.floats(1.0, 5.0), st.floats(1.0, 5.0)), min_size=2, max_size=30,
-                  unique=True)
-_boxes = st.lists(st.tuples(st.floats(0.0, 15.0), st.floats(0.0, 15.0), st.floats(0.2, 4.0),
-                            st.floats(0.2, 4.0)), max_size=6)
-_target = st.tuples(st.floats(8.0, 19.0), st.floats(0.0, 19.0))
-
-
-def _obstacles(boxes):
-    return tuple(Rectangle(i, x, y, x + w, y + h).inflated(RADIUS)
-                 for i, (x, y, w, h) in enumerate(boxes))
+from test_cells_batch import (_boxes, _crowd, _nearest_vertex, _obstacles, _target, RADIUS,
+                              REACH, WORLD)
 
 
 @settings(max_examples=60, deadline=None)
 @given(_crowd, _boxes, _target, st.randoms(use_true_random=False))
-def test_a_robots_cell_is_the_same_whatever_order_the_swarm_lists_its_peers(crowd, boxes,
-                                                                             target, shuffle):
+def test_a_robots_cell_is_the_same_whatever_order_the_swarm_lists_its_peers(
+        crowd, boxes, target, shuffle):
     obstacles = _obstacles(boxes)
     # As the simulator lists them: every robot its peers in the swarm's order.
     in_order = [shifted_cell(p, crowd[:i] + crowd[i + 1:], RADIUS, REACH, target, obstacles,
@@ -85,8 +72,8 @@ def test_robots_on_the_very_same_point_share_one_judgement_of_the_whole_swarm():
 @settings(max_examples=40, deadline=None)
 @given(st.lists(st.tuples(st.floats(0.0, 20.0), st.floats(0.0, 20.0)), min_size=1,
                 max_size=20, unique=True), _boxes, _target)
-def test_an_escape_waypoint_is_the_robots_own_whether_a_batch_found_it_or_not(points, boxes,
-                                                                             target):
+def test_an_escape_waypoint_is_the_robots_own_whether_a_batch_found_it_or_not(
+        points, boxes, target):
     obstacles = _obstacles(boxes)
     alone = [detour_waypoint(p, target, obstacles, WORLD, RADIUS) for p in points]
     assert detour_waypoints(points, target, obstacles, WORLD, RADIUS) == alone
@@ -115,21 +102,6 @@ def test_latest_answers_as_the_function_and_forgets_the_oldest_call():
         latest(0)
 
 
-def _nearest_vertex(point, cell):
-    # The cell's nearest point by trying the point, every line's foot and every vertex.
-    candidates = [point]
-    for ax, ay, b in cell:
-        excess = (ax * point[0] + ay * point[1] - b) / (ax * ax + ay * ay)
-        candidates.append((point[0] - excess * ax, point[1] - excess * ay))
-    for (a1, b1, c1), (a2, b2, c2) in itertools.combinations(cell, 2):
-        det = a1 * b2 - a2 * b1
-        if abs(det) > 1e-12:
-            candidates.append(((c1 * b2 - c2 * b1) / det, (a1 * c2 - a2 * c1) / det))
-    feasible = [c for c in candidates
-                if all(ax * c[0] + ay * c[1] <= b + 1e-9 for ax, ay, b in cell)]
-    return min(feasible, key=lambda c: math.dist(c, point))
-
-
 @settings(max_examples=40, deadline=None)
 @given(st.integers(0, 2**31 - 1), st.integers(1, 4), st.integers(5, 30))
 def test_the_projection_of_a_crowded_cell_is_its_nearest_point(seed, robots, planes):
@@ -149,12 +121,10 @@ def test_the_projection_of_a_crowded_cell_is_its_nearest_point(seed, robots, pla
         ends.append((x + length * math.cos(heading), y + length * math.sin(heading)))
         cell_list.append(cell)
     batched = project_many(positions, ends, cell_list, WORLD)
-    sides = [(-1.0, 0.0, 0.0), (1.0, 0.0, WORLD.width), (0.0, -1.0, 0.0),
-             (0.0, 1.0, WORLD.height)]
     for position, end, cell, got in zip(positions, ends, cell_list, batched):
         assert not cells.violated(got, cell) and WORLD.contains(got)
         assert math.dist(got, project_into_cell(position, end, cell, WORLD)) < 1e-7
-        assert math.dist(got, _nearest_vertex(end, sides + cell)) < 1e-7
+        assert math.dist(got, _nearest_vertex(end, cell, WORLD)) < 1e-7
 
 
 _dense = st.lists(st.tuples(st.floats(4.0, 6.5), st.floats(4.0, 6.5)), min_size=3, max_size=40,

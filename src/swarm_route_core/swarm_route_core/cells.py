@@ -239,9 +239,9 @@ def _inside(points: np.ndarray, bounds: np.ndarray) -> np.ndarray:
 # How many levels of the peers' own commitments a robot's commitment looks through.
 COMMIT_DEPTH = 6
 # A cell's core (shifted_cell_core): the cell of a robot's nearest lines in this many
-# sectors of directions bounds how far the cell reaches; a line this much [units] beyond that is left out; a vertex this
-# much outside a line still counts as inside it; lines this close to parallel (the sine
-# of their angle) leave the reach unknown.
+# sectors of directions bounds how far the cell reaches; a line this much [units] beyond
+# that is left out; a vertex this much outside a line still counts as inside it; lines this
+# close to parallel (the sine of their angle) leave the reach unknown.
 _CORE_LINES = 8
 _CORE_MARGIN = 1e-6
 _CORE_TOLERANCE = 1e-9
@@ -870,10 +870,10 @@ def _nearest_on_lines(x: np.ndarray, y: np.ndarray, line: np.ndarray, earlier: n
     parallel = np.abs(slope) < _PARALLEL
     dead = (valid & parallel & (room < -_FEASIBLE_TOLERANCE)).any(axis=-1)
     ratio = room / slope
-    high = np.where(valid & ~parallel & (slope > 0.0), ratio, np.inf).min(axis=-1,
-                                                                         initial=np.inf)
-    low = np.where(valid & ~parallel & (slope < 0.0), ratio, -np.inf).max(axis=-1,
-                                                                          initial=-np.inf)
+    high = np.where(valid & ~parallel & (slope > 0.0), ratio, np.inf).min(
+        axis=-1, initial=np.inf)
+    low = np.where(valid & ~parallel & (slope < 0.0), ratio, -np.inf).max(
+        axis=-1, initial=-np.inf)
     crossed = low > high
     dead |= crossed & (low - high > _FEASIBLE_TOLERANCE)
     high = np.where(crossed, low, high)
