@@ -238,11 +238,13 @@ def _inside(points: np.ndarray, bounds: np.ndarray) -> np.ndarray:
 
 # How many levels of the peers' own commitments a robot's commitment looks through.
 COMMIT_DEPTH = 6
-# A cell's core (shifted_cell_core): the cell of a robot's nearest lines in this many
-# sectors of directions bounds how far the cell reaches; a line this much [units] beyond
+# A cell's core (shifted_cell_core), looked for in cells of at least _CORE_LEAST
+# half-planes: the cell of a robot's nearest lines in _CORE_LINES sectors of directions
+# bounds how far the cell reaches; a line this much [units] beyond
 # that is left out; a vertex this much outside a line still counts as inside it; lines this
 # close to parallel (the sine of their angle) leave the reach unknown.
 _CORE_LINES = 8
+_CORE_LEAST = 40
 _CORE_MARGIN = 1e-6
 _CORE_TOLERANCE = 1e-9
 _CORE_PARALLEL = 1e-9
@@ -519,29 +521,37 @@ class _Judgement:
                  for position, begin, end, anchor, commits in zip(
                      self.everyone, [0] + ends[:-1], ends, self.anchors.tolist(),
                      self.committed.tolist())]
-        # A line farther from the robot than its cell reaches cannot bound the cell.
-        core = active & (offsets <= self._extents(offsets, active)[self.src] + _CORE_MARGIN)
+        # A line farther from the robot than its cell reaches cannot bound the cell (looked
+        # for in cells of _CORE_LEAST half-planes or more only).
+        crowded = np.flatnonzero(np.bincount(self.src[active], minlength=count) >= _CORE_LEAST)
+        reach = np.full(count, np.inf)
+        if len(crowded):
+            reach[crowded] = self._extents(crowded, offsets, active)
+        core = active & (offsets <= reach[self.src] + _CORE_MARGIN)
         kept = list(itertools.compress(planes, core[active].tolist()))
         ends = np.cumsum(np.bincount(self.src[core], minlength=count)).tolist()
         return cells, [kept[begin:end] for begin, end in zip([0] + ends[:-1], ends)]
 
-    def _extents(self, offsets: np.ndarray, active: np.ndarray) -> np.ndarray:
+    def _extents(self, robots: np.ndarray, offsets: np.ndarray,
+                 active: np.ndarray) -> np.ndarray:
         # How far from each robot its cell among its peers reaches at most [units], inf when
         # not known: the farthest vertex of the cell cut by its nearest line in each of
         # _CORE_LINES sectors of directions (a line's distance from the robot is its
         # offset), if that cell is bounded, not empty and without two lines nearly parallel.
         with np.errstate(divide='ignore', invalid='ignore'):
-            return self._reaches(offsets, active)
+            return self._reaches(robots, offsets, active)
 
-    def _reaches(self, offsets: np.ndarray, active: np.ndarray) -> np.ndarray:
-        # _extents, with numpy's warnings of the padding's infinities and NaNs off.
-        count = len(self.points)
-        width = self.starts[1:] - self.starts[:-1]
+    def _reaches(self, robots: np.ndarray, offsets: np.ndarray,
+                 active: np.ndarray) -> np.ndarray:
+        # _extents of ``robots``, with numpy's warnings of the padding's infinities off.
+        count = len(robots)
+        begin = self.starts[robots]
+        width = self.starts[robots + 1] - begin
         columns = np.arange(int(width.max(initial=0)))
         valid = columns < width[:, None]
         if not len(self.src) or len(columns) < 3:
             return np.full(count, np.inf)
-        edges = np.where(valid, self.starts[:-1, None] + columns, 0)
+        edges = np.where(valid, begin[:, None] + columns, 0)
         distance = np.where(valid & active[edges], offsets[edges], np.inf)
         # The nearest line of each of _CORE_LINES sectors of directions round the robot.
         sector = np.floor((np.arctan2(self.splits.ny, self.splits.nx) + math.pi)
@@ -799,10 +809,15 @@ def _project_table(starts: np.ndarray, ends: np.ndarray, table: np.ndarray, vali
         failed = moved & np.isinf(gaps[across, pick])
         best_x = np.where(moved, on_x[across, pick], x)
         best_y = np.where(moved, on_y[across, pick], y)
-        # Two lines nearly parallel (not quite) leave a sliver of points all within
-        # rounding of the nearest distance: those robots run project_into_cell's own
-        # program, so that the answer is its answer there too.
-        rows = np.flatnonzero(moved & _nearly_parallel(program, binding))
+        # Two lines nearly parallel (not quite) through the nearest point leave a sliver of
+        # points all within rounding of the nearest distance: those robots run
+        # project_into_cell's own program, so that the answer is its answer there too.
+        through = binding & (np.abs(program[:, :, 0] * best_x[:, None]
+                                    + program[:, :, 1] * best_y[:, None] - program[:, :, 2])
+                             <= _THROUGH)
+        rows = np.flatnonzero(moved & (through.sum(axis=1) >= 2))
+        rows = rows[[_nearly_parallel(program[row, through[row], :2].tolist())
+                     for row in rows.tolist()]].reshape(-1)
         if len(rows):
             best_x[rows], best_y[rows], failed[rows] = _programs(x[rows], y[rows],
                                                                  program[rows], binding[rows])
@@ -813,18 +828,14 @@ def _project_table(starts: np.ndarray, ends: np.ndarray, table: np.ndarray, vali
     return best_x, best_y, inside & ~failed
 
 
-def _nearly_parallel(planes: np.ndarray, valid: np.ndarray) -> np.ndarray:
-    # Whether two of a row's half-planes have normals less than _ILL_ANGLE apart (but not
-    # parallel within rounding, as _nearest_on_line takes them).
-    angles = np.sort(np.where(valid, np.arctan2(planes[:, :, 1], planes[:, :, 0]), np.inf),
-                     axis=1)
-    count = valid.sum(axis=1)
-    last = angles[np.arange(len(angles)), np.maximum(count - 1, 0)]
-    with np.errstate(invalid='ignore'):
-        gaps = np.concatenate([np.diff(angles, axis=1),
-                               (angles[:, 0] + 2.0 * math.pi - last)[:, None]], axis=1)
-    close = (gaps >= _PARALLEL) & (gaps < _ILL_ANGLE)
-    return close.any(axis=1) & (count >= 2)
+def _nearly_parallel(normals: List[Tuple[float, float]]) -> bool:
+    # Whether two of ``normals`` are less than _ILL_ANGLE apart (the sine of their angle)
+    # but not parallel within rounding, as _nearest_on_line takes them.
+    for (ax, ay), (bx, by) in itertools.combinations(normals, 2):
+        sine = abs(ax * by - ay * bx) / math.hypot(ax, ay) / math.hypot(bx, by)
+        if _PARALLEL <= sine < _ILL_ANGLE and ax * bx + ay * by > 0.0:
+            return True
+    return False
 
 
 def _programs(x: np.ndarray, y: np.ndarray, planes: np.ndarray,
@@ -851,8 +862,10 @@ def _programs(x: np.ndarray, y: np.ndarray, planes: np.ndarray,
     return best_x, best_y, failed
 
 
-# Normals closer than this [rad] make the nearest point ill-conditioned (_nearly_parallel).
+# Normals closer than this (the sine of their angle) make the nearest point ill-conditioned
+# (_nearly_parallel), where their lines pass within this much [units] of it.
 _ILL_ANGLE = 1e-2
+_THROUGH = 1e-9
 
 
 def _nearest_on_lines(x: np.ndarray, y: np.ndarray, line: np.ndarray, earlier: np.ndarray,
