@@ -315,36 +315,34 @@ class _Latest:
     In a step every robot lists its peers alike, all positions but its own in one order
     (the simulator's, say), so a robot whose own position and peers make up that list
     again is found by comparing two lists (of the very same tuples, mostly), without
-    building a set of the swarm for each robot. Any other listing goes the long way.
+    building a set of the swarm for each robot. Any other listing goes the long way. The
+    entry is one tuple, replaced whole, so a reader never mixes two entries.
     """
 
     def __init__(self):
         """Start with no judgement."""
-        self.swarm: List[Point] = []
-        self.where: dict = {}
-        self.arguments: tuple = ()
-        self.judgement: Optional['_Judgement'] = None
+        self.entry: Tuple[List[Point], dict, tuple, Optional['_Judgement']] = ([], {}, (), None)
 
     def find(self, position: Point, peers: Sequence[Point],
              arguments: tuple) -> Optional['_Judgement']:
         """Return the latest judgement if it is of this swarm and arguments, else None."""
-        index = self.where.get(position)
-        if (index is None or len(peers) + 1 != len(self.swarm) or arguments != self.arguments
-                or self.swarm[index] != position):
+        swarm, where, known, judgement = self.entry
+        index = where.get(position)
+        if (index is None or len(peers) + 1 != len(swarm) or arguments != known
+                or swarm[index] != position):
             return None
-        swarm = self.swarm
         if not isinstance(peers, list):
             peers = list(peers)
         if peers[:index] != swarm[:index] or peers[index:] != swarm[index + 1:]:
             return None
-        return self.judgement
+        return judgement
 
     def keep(self, position: Point, peers: Sequence[Point], arguments: tuple,
              judgement: '_Judgement') -> None:
         """Remember ``judgement`` of the swarm ``position`` and ``peers``."""
-        self.swarm = [position, *peers]
-        self.where = {point: index for index, point in enumerate(self.swarm)}
-        self.arguments, self.judgement = arguments, judgement
+        swarm = [position, *peers]
+        self.entry = (swarm, {point: index for index, point in enumerate(swarm)}, arguments,
+                      judgement)
 
 
 _LATEST = _Latest()

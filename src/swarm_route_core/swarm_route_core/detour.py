@@ -79,10 +79,11 @@ def detour_waypoint(position: Point, target: Point, obstacles: Sequence[Rectangl
     a time, if there is another way; else it takes them. None if no route is known (the
     target is walled in).
     """
-    known = _recent_waypoints(target, tuple(obstacles), world, passage_margin)
-    if position not in known:
-        detour_waypoints([position], target, obstacles, world, passage_margin)
-    return known[position]
+    waypoint = _recent_waypoints(target, tuple(obstacles), world, passage_margin).get(
+        position, _UNKNOWN)
+    if waypoint is _UNKNOWN:
+        return detour_waypoints([position], target, obstacles, world, passage_margin)[0]
+    return waypoint
 
 
 def detour_waypoints(positions: Sequence[Point], target: Point, obstacles: Sequence[Rectangle],
@@ -141,8 +142,10 @@ def detour_waypoints(positions: Sequence[Point], target: Point, obstacles: Seque
     return waypoints
 
 
-# How many waypoints _recent_waypoints holds for one known map at most.
+# How many waypoints _recent_waypoints holds for one known map at most, and what it answers
+# for a position it does not hold.
 _RECENT_WAYPOINTS = 4096
+_UNKNOWN = object()
 
 
 @latest(2)
