@@ -160,3 +160,15 @@ def test_the_cores_of_a_packed_crowd_leave_out_lines_that_cannot_bound_the_cells
                                             (10.0, 10.0), (), WORLD)
         every, kept = every + len(planes), kept + len(core)
     assert kept < 0.95 * every
+
+
+def test_nearly_parallel_lines_through_the_nearest_point_give_the_one_programs_answer():
+    # Found by hypothesis: two lines through (2, 2) whose normals are 1.2e-7 apart; every
+    # point of a sliver along them is within rounding of the nearest distance, and the batch
+    # gives project_into_cell's point of it.
+    position, end = (2.0, 2.0), (3.0, 2.0)
+    cell = [(math.cos(a), math.sin(a), math.cos(a) * 2.0 + math.sin(a) * 2.0)
+            for a in (0.0, 1.192092896e-07)]
+    got, = project_many([position], [end], [cell], WORLD)
+    assert math.dist(got, project_into_cell(position, end, cell, WORLD)) < 1e-12
+    assert math.dist(got, end) <= 1.0 + 1e-12 and not cells.violated(got, cell)
