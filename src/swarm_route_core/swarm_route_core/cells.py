@@ -35,13 +35,15 @@ end instead (see :func:`keep_off`).
 """
 
 import functools
+import itertools
 import math
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import FrozenSet, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from .detour import detour_waypoints, towards
 from .geometry import Point, Rectangle, World
+from .memo import latest
 
 # A half-plane ``a_x x + a_y y <= b`` with ``(a_x, a_y)`` a unit normal.
 HalfPlane = Tuple[float, float, float]
@@ -236,6 +238,16 @@ def _inside(points: np.ndarray, bounds: np.ndarray) -> np.ndarray:
 
 # How many levels of the peers' own commitments a robot's commitment looks through.
 COMMIT_DEPTH = 6
+# A cell's core (shifted_cell_core), looked for in cells of at least _CORE_LEAST
+# half-planes: the cell of a robot's nearest lines in _CORE_LINES sectors of directions
+# bounds how far the cell reaches; a line this much [units] beyond
+# that is left out; a vertex this much outside a line still counts as inside it; lines this
+# close to parallel (the sine of their angle) leave the reach unknown.
+_CORE_LINES = 8
+_CORE_LEAST = 40
+_CORE_MARGIN = 1e-6
+_CORE_TOLERANCE = 1e-9
+_CORE_PARALLEL = 1e-9
 
 
 def shifted_cell(position: Point, peers: Sequence[Point], radius: float, reach: float,
@@ -258,16 +270,97 @@ def shifted_cell(position: Point, peers: Sequence[Point], radius: float, reach: 
     The anchor is a point known to keep to the robot's cell: its position, or when it
     commits the end of its nominal move (or the cell's point nearest to that end).
     """
-    judgement = _judgement(tuple(sorted([position] + list(peers))), radius, reach, target,
-                           tuple(obstacles), world)
-    return judgement.cell_of(judgement.index[position])
+    return _step_judgement(position, peers, radius, reach, target, obstacles,
+                           world).cell_of_position(position)
+
+
+def shifted_cell_core(position: Point, peers: Sequence[Point], radius: float, reach: float,
+                      target: Point, obstacles: Sequence[Rectangle],
+                      world: World) -> Tuple[List[HalfPlane], Point, List[HalfPlane]]:
+    """
+    Return :func:`shifted_cell`'s cell and anchor, and the cell's core.
+
+    The core is the cell's half-planes that can bound it: a half-plane whose line lies
+    farther from the robot than the cell of its nearest few lines reaches holds that whole
+    cell, so the core cuts out the very same cell (with the world and obstacles too); the
+    projection onto it runs over a crowd's few binding neighbours instead of all of them.
+    """
+    judgement = _step_judgement(position, peers, radius, reach, target, obstacles, world)
+    index = judgement.index[position]
+    planes, anchor = judgement.cell_of(index)
+    return planes, anchor, judgement.core_of(index)
+
+
+def _step_judgement(position: Point, peers: Sequence[Point], radius: float, reach: float,
+                    target: Point, obstacles: Sequence[Rectangle],
+                    world: World) -> '_Judgement':
+    # The judgement of the step (one for the whole swarm).
+    judgement = _LATEST.find(position, peers, (radius, reach, target, tuple(obstacles), world))
+    if judgement is None:
+        crowd = frozenset((position, *peers))
+        if len(crowd) == len(peers) + 1:
+            judgement = _swarm_judgement(crowd, radius, reach, target, tuple(obstacles), world)
+        else:   # robots on the very same point: the set would lose one
+            judgement = _judgement(tuple(sorted([position] + list(peers))), radius, reach,
+                                   target, tuple(obstacles), world)
+        _LATEST.keep(position, peers, (radius, reach, target, tuple(obstacles), world),
+                     judgement)
+    return judgement
+
+
+class _Latest:
+    """
+    The latest judgement, and the swarm as the robot that asked first listed it.
+
+    In a step every robot lists its peers alike, all positions but its own in one order
+    (the simulator's, say), so a robot whose own position and peers make up that list
+    again is found by comparing two lists (of the very same tuples, mostly), without
+    building a set of the swarm for each robot. Any other listing goes the long way. The
+    entry is one tuple, replaced whole, so a reader never mixes two entries.
+    """
+
+    def __init__(self):
+        """Start with no judgement."""
+        self.entry: Tuple[List[Point], dict, tuple, Optional['_Judgement']] = ([], {}, (), None)
+
+    def find(self, position: Point, peers: Sequence[Point],
+             arguments: tuple) -> Optional['_Judgement']:
+        """Return the latest judgement if it is of this swarm and arguments, else None."""
+        swarm, where, known, judgement = self.entry
+        index = where.get(position)
+        if (index is None or len(peers) + 1 != len(swarm) or arguments != known
+                or swarm[index] != position):
+            return None
+        if not isinstance(peers, list):
+            peers = list(peers)
+        if peers[:index] != swarm[:index] or peers[index:] != swarm[index + 1:]:
+            return None
+        return judgement
+
+    def keep(self, position: Point, peers: Sequence[Point], arguments: tuple,
+             judgement: '_Judgement') -> None:
+        """Remember ``judgement`` of the swarm ``position`` and ``peers``."""
+        swarm = [position, *peers]
+        self.entry = (swarm, {point: index for index, point in enumerate(swarm)}, arguments,
+                      judgement)
+
+
+_LATEST = _Latest()
+
+
+@latest(2)
+def _swarm_judgement(crowd: FrozenSet[Point], radius: float, reach: float, target: Point,
+                     obstacles: Tuple[Rectangle, ...], world: World) -> '_Judgement':
+    # One judgement per step: every robot's shifted_cell asks it for its own part, from
+    # the same positions (a set, so the order a robot lists its peers in does not matter;
+    # compared, not hashed, see memo).
+    return _judgement(tuple(sorted(crowd)), radius, reach, target, obstacles, world)
 
 
 @functools.lru_cache(maxsize=2)
 def _judgement(everyone: Tuple[Point, ...], radius: float, reach: float, target: Point,
                obstacles: Tuple[Rectangle, ...], world: World) -> '_Judgement':
-    # One judgement per step: every robot's shifted_cell asks it for its own part, from
-    # the same positions (sorted, so the order a robot lists its peers in does not matter).
+    # The judgement of the swarm at ``everyone`` (sorted).
     return _Judgement(everyone, radius, reach, target, obstacles, world)
 
 
@@ -308,15 +401,19 @@ class _Judgement:
         moving = np.unique(pairs[forward.binds & (forward.share + forward.rest != 0.0)])
         self.moves = np.zeros_like(points)
         if len(moving):
-            self.moves[moving] = nominal_moves([everyone[i] for i in moving.tolist()], target,
-                                               reach, obstacles, world, radius)
+            # Every robot's nominal move (its route's waypoint is what a robot's stagnation
+            # escape asks next, detour.detour_waypoint), those of the moving ones kept.
+            self.moves[moving] = np.array(nominal_moves(everyone, target, reach, obstacles,
+                                                        world, radius))[moving]
         forward_shift = pair_shifts(forward, self.moves)
         self.shift = np.concatenate([forward_shift, -forward_shift])[order]
         self.bases = (self.splits.nx * points[self.src, 0]
                       + self.splits.ny * points[self.src, 1])
-        self.anchors: List[Optional[Point]] = [None] * len(points)
+        # Each robot's anchor when it commits (NaN when it does not).
+        self.anchors = np.full_like(points, np.nan)
         self.committed = self._judge()
-        self.cells: Dict[int, Tuple[List[HalfPlane], Point]] = {}
+        self.cells: Optional[List[Tuple[List[HalfPlane], Point]]] = None
+        self.cores: List[List[HalfPlane]] = []
 
     def _judge(self) -> np.ndarray:
         # Every robot's commitment COMMIT_DEPTH levels deep; returns who commits.
@@ -325,14 +422,16 @@ class _Judgement:
         candidates[self.src[self.shift < 0.0]] = True
         if not candidates.any():
             return candidates
-        bounds = np.array([(r.min_x, r.min_y, r.max_x, r.max_y) for r in self.obstacles],
-                          dtype=float).reshape(-1, 4)
+        bounds = _bounds(self.obstacles)
         candidates &= ~_inside(self.points, bounds)
         ends = self.points + self.moves
         world = self.world
         in_world = ((ends[:, 0] >= 0.0) & (ends[:, 0] <= world.width) & (ends[:, 1] >= 0.0)
                     & (ends[:, 1] <= world.height))
-        walls: Dict[int, List[HalfPlane]] = {}
+        # Each robot's half-planes off the known obstacles, and whether its nominal end
+        # keeps to them.
+        walls, near = _packed(*_obstacle_planes(self.points, bounds, self.reach))
+        walls_kept = _keeps(ends, walls, near)
         committed = np.zeros(len(self.points), dtype=bool)
         included = None
         for _ in range(COMMIT_DEPTH + 1):
@@ -352,51 +451,139 @@ class _Judgement:
                                 + self.splits.ny * ends[self.src, 1]
                                 > self.bases + offsets + _FEASIBLE_TOLERANCE)
             clear = in_world & (np.bincount(self.src[outside], minlength=len(ends)) == 0)
-            cut: List[Tuple[int, Point, List[HalfPlane]]] = []
-            fresh = [i for i in np.flatnonzero(todo).tolist() if i not in walls]
-            walls.update(zip(fresh, obstacle_constraints_many(
-                [self.everyone[i] for i in fresh], self.obstacles, self.reach)))
-            for i in np.flatnonzero(todo).tolist():
-                end = (float(ends[i, 0]), float(ends[i, 1]))
-                if clear[i] and _feasible(end, walls[i]):
-                    self.anchors[i] = end
-                    continue
-                edges = slice(self.starts[i], self.starts[i + 1])
-                cut.append((i, end, self._planes(i, offsets[edges], active[edges]) + walls[i]))
-            # The nominal end leaves the cell: the cell's nearest point, if within reach.
-            nearest = project_many([self.everyone[i] for i, _, _ in cut],
-                                   [end for _, end, _ in cut], [cell for _, _, cell in cut],
-                                   world)
-            for (i, _, cell), point in zip(cut, nearest):
-                position = self.everyone[i]
-                self.anchors[i] = point if (math.dist(position, point) <= self.reach
-                                            and world.contains(point)
-                                            and _feasible(point, cell)) else None
-            committed = np.array([anchor is not None for anchor in self.anchors])
+            kept = todo & clear & walls_kept
+            self.anchors[kept] = ends[kept]
+            cut = np.flatnonzero(todo & ~kept)
+            if len(cut):
+                # The nominal end leaves the cell: the cell's nearest point, if within reach.
+                planes, valid = self._tables(cut, offsets, active)
+                planes = np.concatenate([planes, walls[cut]], axis=1)
+                valid = np.concatenate([valid, near[cut]], axis=1)
+                starts = self.points[cut]
+                best_x, best_y, found = _project_table(starts, ends[cut], planes, valid, world)
+                points = np.where(found[:, None], np.stack([best_x, best_y], axis=1), starts)
+                within = np.array([math.dist(p, q) <= self.reach for p, q in
+                                   zip(starts.tolist(), points.tolist())], dtype=bool)
+                good = (within & _keeps(points, planes, valid) & (points[:, 0] >= 0.0)
+                        & (points[:, 0] <= world.width) & (points[:, 1] >= 0.0)
+                        & (points[:, 1] <= world.height))
+                self.anchors[cut] = np.where(good[:, None], points, np.nan)
+            committed = ~np.isnan(self.anchors[:, 0])
         return committed
 
-    def _planes(self, i: int, offsets: np.ndarray, active: np.ndarray) -> List[HalfPlane]:
-        # Robot i's half-planes among its peers: its pairs' shares moved by ``offsets``,
-        # those ``active`` only.
-        edges = slice(self.starts[i], self.starts[i + 1])
-        bounds = self.bases[edges] + offsets
-        return list(zip(self.splits.nx[edges][active].tolist(),
-                        self.splits.ny[edges][active].tolist(), bounds[active].tolist()))
+    def _tables(self, rows: np.ndarray, offsets: np.ndarray,
+                active: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+        # The half-planes among its peers of each robot of ``rows``: its pairs' shares
+        # moved by ``offsets``, those ``active`` only (rows x widest x 3, and which count).
+        begin, count = self.starts[rows], self.starts[rows + 1] - self.starts[rows]
+        columns = np.arange(int(count.max(initial=0)))
+        edges = begin[:, None] + columns
+        valid = columns < count[:, None]
+        edges = np.where(valid, edges, 0)
+        if not len(self.src):
+            return np.zeros(edges.shape + (3,)), valid
+        planes = np.stack([self.splits.nx[edges], self.splits.ny[edges],
+                           (self.bases + offsets)[edges]], axis=-1)
+        return planes, valid & active[edges]
+
+    def cell_of_position(self, position: Point) -> Tuple[List[HalfPlane], Point]:
+        """Return the cell and anchor of the robot at ``position``."""
+        return self.cell_of(self.index[position])
 
     def cell_of(self, i: int) -> Tuple[List[HalfPlane], Point]:
         """Return robot i's cell among its peers and its anchor (see shifted_cell)."""
-        if i not in self.cells:
-            anchor = self.anchors[i] if self.committed[i] else None
-            edges = slice(self.starts[i], self.starts[i + 1])
-            shift = self.shift[edges]
-            counted = (shift <= 0.0) | self.committed[self.dst[edges]]
-            if anchor is None:
-                shift = np.maximum(0.0, shift)
-            offsets = self.splits.share[edges] + np.where(counted, shift, 0.0)
-            active = self.splits.binds[edges] & (offsets < self.reach)
-            self.cells[i] = (self._planes(i, offsets, active),
-                             self.everyone[i] if anchor is None else anchor)
+        if self.cells is None:
+            self.cells, self.cores = self._cells()
         return self.cells[i]
+
+    def core_of(self, i: int) -> List[HalfPlane]:
+        """Return the half-planes of robot i's cell that can bound it (see shifted_cell_core)."""
+        if self.cells is None:
+            self.cells, self.cores = self._cells()
+        return self.cores[i]
+
+    def _cells(self) -> Tuple[List[Tuple[List[HalfPlane], Point]], List[List[HalfPlane]]]:
+        # Every robot's cell and anchor (a robot that does not commit keeps the lines moved
+        # towards its peers only), and the cores of the cells.
+        committed = self.committed[self.src]
+        shift = np.where(committed, self.shift, np.maximum(0.0, self.shift))
+        counted = (self.shift <= 0.0) | self.committed[self.dst]
+        offsets = self.splits.share + np.where(counted, shift, 0.0)
+        active = self.splits.binds & (offsets < self.reach)
+        bounds = self.bases + offsets
+        planes = list(zip(self.splits.nx[active].tolist(), self.splits.ny[active].tolist(),
+                          bounds[active].tolist()))
+        count = len(self.points)
+        ends = np.cumsum(np.bincount(self.src[active], minlength=count)).tolist()
+        cells = [(planes[begin:end], tuple(anchor) if commits else position)
+                 for position, begin, end, anchor, commits in zip(
+                     self.everyone, [0] + ends[:-1], ends, self.anchors.tolist(),
+                     self.committed.tolist())]
+        # A line farther from the robot than its cell reaches cannot bound the cell (looked
+        # for in cells of _CORE_LEAST half-planes or more only).
+        crowded = np.flatnonzero(np.bincount(self.src[active], minlength=count) >= _CORE_LEAST)
+        reach = np.full(count, np.inf)
+        if len(crowded):
+            reach[crowded] = self._extents(crowded, offsets, active)
+        core = active & (offsets <= reach[self.src] + _CORE_MARGIN)
+        kept = list(itertools.compress(planes, core[active].tolist()))
+        ends = np.cumsum(np.bincount(self.src[core], minlength=count)).tolist()
+        return cells, [kept[begin:end] for begin, end in zip([0] + ends[:-1], ends)]
+
+    def _extents(self, robots: np.ndarray, offsets: np.ndarray,
+                 active: np.ndarray) -> np.ndarray:
+        # How far from each robot its cell among its peers reaches at most [units], inf when
+        # not known: the farthest vertex of the cell cut by its nearest line in each of
+        # _CORE_LINES sectors of directions (a line's distance from the robot is its
+        # offset), if that cell is bounded, not empty and without two lines nearly parallel.
+        with np.errstate(divide='ignore', invalid='ignore'):
+            return self._reaches(robots, offsets, active)
+
+    def _reaches(self, robots: np.ndarray, offsets: np.ndarray,
+                 active: np.ndarray) -> np.ndarray:
+        # _extents of ``robots``, with numpy's warnings of the padding's infinities off.
+        count = len(robots)
+        begin = self.starts[robots]
+        width = self.starts[robots + 1] - begin
+        columns = np.arange(int(width.max(initial=0)))
+        valid = columns < width[:, None]
+        if not len(self.src) or len(columns) < 3:
+            return np.full(count, np.inf)
+        edges = np.where(valid, begin[:, None] + columns, 0)
+        distance = np.where(valid & active[edges], offsets[edges], np.inf)
+        # The nearest line of each of _CORE_LINES sectors of directions round the robot.
+        sector = np.floor((np.arctan2(self.splits.ny, self.splits.nx) + math.pi)
+                          * (_CORE_LINES / (2.0 * math.pi))).astype(int)[edges]
+        rows = np.arange(count)[:, None]
+        nearest = np.stack([np.where(sector == s, distance, np.inf).argmin(axis=1)
+                            for s in range(_CORE_LINES)], axis=1)
+        used = np.isfinite(distance[rows, nearest])
+        chosen = edges[rows, nearest]
+        lines = _CORE_LINES
+        nx, ny, d = self.splits.nx[chosen], self.splits.ny[chosen], offsets[chosen]
+        first, second = np.triu_indices(lines, 1)
+        both = used[:, first] & used[:, second]
+        det = nx[:, first] * ny[:, second] - ny[:, first] * nx[:, second]
+        vx = (d[:, first] * ny[:, second] - d[:, second] * ny[:, first]) / det
+        vy = (nx[:, first] * d[:, second] - nx[:, second] * d[:, first]) / det
+        corner = both & (np.abs(det) > _CORE_PARALLEL) & (
+            (nx[:, None, :] * vx[:, :, None] + ny[:, None, :] * vy[:, :, None]
+             <= d[:, None, :] + _CORE_TOLERANCE) | ~used[:, None, :]).all(axis=2)
+        far = np.where(corner, np.hypot(vx, vy), -np.inf).max(axis=1)
+        # Bounded: the normals leave no gap of half a turn between them.
+        angles = np.sort(np.where(used, np.arctan2(ny, nx), np.inf), axis=1)
+        last = angles[np.arange(count), np.maximum(used.sum(axis=1) - 1, 0)]
+        gaps = np.where(np.isfinite(angles[:, 1:]), np.diff(angles, axis=1), 0.0)
+        widest = np.maximum(gaps.max(axis=1, initial=0.0), angles[:, 0] + 2.0 * math.pi - last)
+        known = ((used.sum(axis=1) >= 3) & (widest < math.pi - _CORE_PARALLEL)
+                 & ~(both & (np.abs(det) <= _CORE_PARALLEL)).any(axis=1) & np.isfinite(far))
+        return np.where(known, far, np.inf)
+
+
+def _keeps(points: np.ndarray, planes: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    # Whether each points[r] keeps to the half-planes planes[r, valid[r]] (_feasible).
+    return ((planes[:, :, 0] * points[:, :1] + planes[:, :, 1] * points[:, 1:]
+             <= planes[:, :, 2] + _FEASIBLE_TOLERANCE) | ~valid).all(axis=1)
 
 
 def obstacle_constraints(position: Point, obstacles: Sequence[Rectangle],
@@ -440,9 +627,26 @@ def obstacle_constraints_many(positions: Sequence[Point], obstacles: Sequence[Re
     """
     if not len(positions) or not len(obstacles):
         return [[] for _ in positions]
-    bounds = np.array([(r.min_x, r.min_y, r.max_x, r.max_y) for r in obstacles], dtype=float)
+    planes, near = _obstacle_planes(np.asarray(positions, dtype=float).reshape(-1, 2),
+                                    _bounds(obstacles), reach)
+    rows, columns = np.nonzero(near)
+    result: List[List[HalfPlane]] = [[] for _ in positions]
+    for row, plane in zip(rows.tolist(), planes[rows, columns].tolist()):
+        result[row].append(tuple(plane))
+    return result
+
+
+def _bounds(obstacles: Sequence[Rectangle]) -> np.ndarray:
+    # The rectangles' (min_x, min_y, max_x, max_y), one row each.
+    return np.array([(r.min_x, r.min_y, r.max_x, r.max_y) for r in obstacles],
+                    dtype=float).reshape(-1, 4)
+
+
+def _obstacle_planes(points: np.ndarray, bounds: np.ndarray,
+                     reach: float) -> Tuple[np.ndarray, np.ndarray]:
+    # obstacle_constraints of every point against every rectangle: the half-planes
+    # (points x rectangles x 3) and which of them are within reach.
     low_x, low_y, high_x, high_y = bounds.T
-    points = np.asarray(positions, dtype=float).reshape(-1, 2)
     px, py = points[:, :1], points[:, 1:]
     qx = np.minimum(np.maximum(px, low_x), high_x)
     qy = np.minimum(np.maximum(py, low_y), high_y)
@@ -458,12 +662,16 @@ def obstacle_constraints_many(positions: Sequence[Point], obstacles: Sequence[Re
     qx = np.where(on_edge, np.where(nx < 0, low_x, np.where(nx > 0, high_x, px)), qx)
     qy = np.where(on_edge, np.where(ny < 0, low_y, np.where(ny > 0, high_y, py)), qy)
     offsets = -(nx * qx + ny * qy) - _BUFFER_SLACK
-    rows, columns = np.nonzero(gap <= reach)
-    planes = [[] for _ in positions]
-    for row, a, b, c in zip(rows.tolist(), (-nx[rows, columns]).tolist(),
-                            (-ny[rows, columns]).tolist(), offsets[rows, columns].tolist()):
-        planes[row].append((a, b, c))
-    return planes
+    return np.stack([-nx, -ny, offsets], axis=-1), gap <= reach
+
+
+def _packed(planes: np.ndarray, keep: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
+    # The half-planes ``keep`` of each row moved to its front, in their order, and the
+    # columns no row keeps dropped: (rows x widest x 3) and which entries are kept.
+    widest = int(keep.sum(axis=1).max(initial=0))
+    rows = np.arange(len(keep))[:, None]
+    order = np.argsort(~keep, axis=1, kind='stable')[:, :widest]
+    return planes[rows, order], keep[rows, order]
 
 
 def violated(point: Point, planes: Sequence[HalfPlane]) -> bool:
@@ -472,7 +680,11 @@ def violated(point: Point, planes: Sequence[HalfPlane]) -> bool:
 
 
 def _feasible(point: Point, planes: Sequence[HalfPlane]) -> bool:
-    return all(ax * point[0] + ay * point[1] <= b + _FEASIBLE_TOLERANCE for ax, ay, b in planes)
+    x, y = point
+    for ax, ay, b in planes:
+        if not ax * x + ay * y <= b + _FEASIBLE_TOLERANCE:
+            return False
+    return True
 
 
 def project_into_cell(position: Point, point: Point, planes: Sequence[HalfPlane],
@@ -521,8 +733,8 @@ def _program(position: Point, point: Point, planes: Sequence[HalfPlane],
     cell = [(-1.0, 0.0, 0.0), (1.0, 0.0, world.width), (0.0, -1.0, 0.0),
             (0.0, 1.0, world.height)] + list(planes)
     near = math.dist(position, point) * (1.0 + _NEAR_SLACK) + _NEAR_SLACK
-    return cell, sorted(plane for plane in cell
-                        if plane[0] * x + plane[1] * y > plane[2] - near * math.hypot(*plane[:2]))
+    return cell, sorted(plane for plane in cell if plane[0] * x + plane[1] * y
+                        > plane[2] - near * math.hypot(plane[0], plane[1]))
 
 
 def project_many(positions: Sequence[Point], points: Sequence[Point],
@@ -530,61 +742,149 @@ def project_many(positions: Sequence[Point], points: Sequence[Point],
     """
     Return :func:`project_into_cell` of each ``(position, point, cell)``, all at once.
 
-    The same incremental program, run in lock-step for every robot on numpy arrays (the
-    ``k``-th half-plane of each robot's program at the ``k``-th step), so its Python cost
-    grows with the longest program, not with the number of robots. The answers agree with
-    :func:`project_into_cell`'s up to rounding.
+    On numpy arrays, without a loop over robots or half-planes: a point outside the cell
+    has its nearest point on the line of a half-plane it violates, as that line's nearest
+    point within the other half-planes (a one-dimensional program), so the programs of
+    every robot's violated lines are solved in one pass and each robot's nearest answer is
+    taken. Over the half-planes that can bind, as :func:`project_into_cell`; the answers
+    agree with its answers up to rounding.
     """
     count = len(points)
     if not count:
         return []
-    programs = [_program(p, q, planes, world) for p, q, planes in zip(positions, points, cells)]
-    longest = max(len(binding) for _, binding in programs)
-    table = np.zeros((count, longest, 3))
-    valid = np.zeros((count, longest), dtype=bool)
-    for row, (_, binding) in enumerate(programs):
-        if binding:
-            table[row, :len(binding)] = binding
-            valid[row, :len(binding)] = True
-    x, y = np.array(points, dtype=float).reshape(-1, 2).T
+    widest = max(len(planes) for planes in cells)
+    table = np.zeros((count, widest, 3))
+    valid = np.zeros((count, widest), dtype=bool)
+    for row, planes in enumerate(cells):
+        if planes:
+            table[row, :len(planes)] = planes
+            valid[row, :len(planes)] = True
+    starts = np.array(positions, dtype=float).reshape(-1, 2)
+    ends = np.array(points, dtype=float).reshape(-1, 2)
+    best_x, best_y, kept = _project_table(starts, ends, table, valid, world)
+    return [(float(x), float(y)) if ok else position
+            for position, x, y, ok in zip(positions, best_x.tolist(), best_y.tolist(),
+                                          kept.tolist())]
+
+
+def _project_table(starts: np.ndarray, ends: np.ndarray, table: np.ndarray, valid: np.ndarray,
+                   world: World) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # project_into_cell of each row: from starts[r] (inside the cell) to the cell's point
+    # nearest ends[r]; the cell is the world and the half-planes table[r, valid[r]]. Returns
+    # the nearest points and which of them keep to the cell (the others: use the start).
+    #
+    # An end outside the cell has its nearest point on the line of a half-plane the end
+    # violates (at least one of the half-planes there holds it on its far side), and there
+    # it is the nearest point of that line within all the other half-planes: a
+    # one-dimensional program. So every violated line's program is solved at once (V x P
+    # for V violated of P half-planes, no loop), and the nearest answer is the cell's
+    # nearest point: every answer is a point of the cell. As in _program, only the
+    # half-planes that can bind take part; the answer is tested against all.
+    count = len(ends)
+    sides = np.array([(-1.0, 0.0, 0.0), (1.0, 0.0, world.width), (0.0, -1.0, 0.0),
+                      (0.0, 1.0, world.height)])
+    cell = np.concatenate([np.broadcast_to(sides, (count, 4, 3)), table], axis=1)
+    cell_valid = np.concatenate([np.ones((count, 4), dtype=bool), valid], axis=1)
+    ax, ay, b = cell[:, :, 0], cell[:, :, 1], cell[:, :, 2]
+    x, y = ends[:, 0], ends[:, 1]
+    near = (np.hypot(starts[:, 0] - x, starts[:, 1] - y) * (1.0 + _NEAR_SLACK)
+            + _NEAR_SLACK)[:, None]
+    program, binding = _packed(cell, cell_valid & (ax * x[:, None] + ay * y[:, None]
+                                                   > b - near * np.hypot(ax, ay)))
+    outside = binding & (program[:, :, 0] * x[:, None] + program[:, :, 1] * y[:, None]
+                         > program[:, :, 2] + _FEASIBLE_TOLERANCE)
+    lines, violated = _packed(program, outside)
     best_x, best_y = x.copy(), y.copy()
     failed = np.zeros(count, dtype=bool)
-    with np.errstate(divide='ignore', invalid='ignore'):
-        for k in range(longest):
-            ax, ay, b = table[:, k, 0], table[:, k, 1], table[:, k, 2]
-            rows = np.flatnonzero(valid[:, k] & ~failed
-                                  & (ax * best_x + ay * best_y > b + _FEASIBLE_TOLERANCE))
-            if not len(rows):
+    if lines.shape[1]:
+        with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+            on_x, on_y, dead = _nearest_on_lines(x[:, None], y[:, None], lines,
+                                                 program[:, None], binding[:, None])
+            gaps = np.where(violated & ~dead, np.hypot(on_x - x[:, None], on_y - y[:, None]),
+                            np.inf)
+        pick, across = np.argmin(gaps, axis=1), np.arange(count)
+        moved = violated.any(axis=1)
+        failed = moved & np.isinf(gaps[across, pick])
+        best_x = np.where(moved, on_x[across, pick], x)
+        best_y = np.where(moved, on_y[across, pick], y)
+        # Two lines nearly parallel (not quite) through the nearest point leave a sliver of
+        # points all within rounding of the nearest distance: those robots run
+        # project_into_cell's own program, so that the answer is its answer there too.
+        through = binding & (np.abs(program[:, :, 0] * best_x[:, None]
+                                    + program[:, :, 1] * best_y[:, None] - program[:, :, 2])
+                             <= _THROUGH)
+        rows = np.flatnonzero(moved & (through.sum(axis=1) >= 2))
+        rows = rows[[_nearly_parallel(program[row, through[row], :2].tolist())
+                     for row in rows.tolist()]].reshape(-1)
+        if len(rows):
+            best_x[rows], best_y[rows], failed[rows] = _programs(x[rows], y[rows],
+                                                                 program[rows], binding[rows])
+    best_x = np.minimum(np.maximum(best_x, 0.0), world.width)
+    best_y = np.minimum(np.maximum(best_y, 0.0), world.height)
+    inside = ((ax * best_x[:, None] + ay * best_y[:, None] <= b + _FEASIBLE_TOLERANCE)
+              | ~cell_valid).all(axis=1)
+    return best_x, best_y, inside & ~failed
+
+
+def _nearly_parallel(normals: List[Tuple[float, float]]) -> bool:
+    # Whether two of ``normals`` are less than _ILL_ANGLE apart (the sine of their angle)
+    # but not parallel within rounding, as _nearest_on_line takes them.
+    for (ax, ay), (bx, by) in itertools.combinations(normals, 2):
+        sine = abs(ax * by - ay * bx) / math.hypot(ax, ay) / math.hypot(bx, by)
+        if _PARALLEL <= sine < _ILL_ANGLE and ax * bx + ay * by > 0.0:
+            return True
+    return False
+
+
+def _programs(x: np.ndarray, y: np.ndarray, planes: np.ndarray,
+              valid: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    # project_into_cell's incremental program for each row, in lock-step on arrays (the
+    # k-th half-plane of every row's sorted program at the k-th step): the nearest points
+    # to (x[r], y[r]) within planes[r, valid[r]] and which rows found none.
+    order = np.lexsort((planes[:, :, 2], planes[:, :, 1], planes[:, :, 0], ~valid), axis=-1)
+    rows = np.arange(len(x))[:, None]
+    program, in_program = planes[rows, order], valid[rows, order]
+    best_x, best_y = x.copy(), y.copy()
+    failed = np.zeros(len(x), dtype=bool)
+    with np.errstate(divide='ignore', invalid='ignore', over='ignore'):
+        for k in range(int(valid.sum(axis=1).max(initial=0))):
+            pa, pb, pc = program[:, k, 0], program[:, k, 1], program[:, k, 2]
+            now = np.flatnonzero(in_program[:, k] & ~failed
+                                 & (pa * best_x + pb * best_y > pc + _FEASIBLE_TOLERANCE))
+            if not len(now):
                 continue
-            on_x, on_y, dead = _nearest_on_lines(x[rows], y[rows], table[rows, k],
-                                                 table[rows, :k], valid[rows, :k])
-            failed[rows[dead]] = True
-            best_x[rows], best_y[rows] = on_x, on_y
-    results = []
-    for row, (position, (cell, _)) in enumerate(zip(positions, programs)):
-        best = _into_world((float(best_x[row]), float(best_y[row])), world)
-        results.append(best if not failed[row] and _feasible(best, cell) else position)
-    return results
+            on_x, on_y, dead = _nearest_on_lines(x[now], y[now], program[now, k],
+                                                 program[now, :k], in_program[now, :k])
+            failed[now[dead]] = True
+            best_x[now], best_y[now] = on_x, on_y
+    return best_x, best_y, failed
+
+
+# Normals closer than this (the sine of their angle) make the nearest point ill-conditioned
+# (_nearly_parallel), where their lines pass within this much [units] of it.
+_ILL_ANGLE = 1e-2
+_THROUGH = 1e-9
 
 
 def _nearest_on_lines(x: np.ndarray, y: np.ndarray, line: np.ndarray, earlier: np.ndarray,
                       valid: np.ndarray) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-    # _nearest_on_line for many robots: robot r's point (x[r], y[r]), its line line[r] and
-    # its earlier half-planes earlier[r, valid[r]]; the nearest points and which are dead
-    # (no point of the line within the earlier half-planes).
-    norm = np.hypot(line[:, 0], line[:, 1])
-    ax, ay, b = line[:, 0] / norm, line[:, 1] / norm, line[:, 2] / norm
+    # _nearest_on_line on arrays (broadcast over the leading axes): the point (x, y), the
+    # line line[..., :] and the half-planes earlier[..., valid, :]; the nearest points and
+    # which are dead (no point of the line within the half-planes).
+    norm = np.hypot(line[..., 0], line[..., 1])
+    ax, ay, b = line[..., 0] / norm, line[..., 1] / norm, line[..., 2] / norm
     base_x, base_y = ax * b, ay * b
     dx, dy = -ay, ax
-    cx, cy, d = earlier[:, :, 0], earlier[:, :, 1], earlier[:, :, 2]
-    slope = cx * dx[:, None] + cy * dy[:, None]
-    room = d - (cx * base_x[:, None] + cy * base_y[:, None])
+    cx, cy, d = earlier[..., 0], earlier[..., 1], earlier[..., 2]
+    slope = cx * dx[..., None] + cy * dy[..., None]
+    room = d - (cx * base_x[..., None] + cy * base_y[..., None])
     parallel = np.abs(slope) < _PARALLEL
-    dead = (valid & parallel & (room < -_FEASIBLE_TOLERANCE)).any(axis=1)
+    dead = (valid & parallel & (room < -_FEASIBLE_TOLERANCE)).any(axis=-1)
     ratio = room / slope
-    high = np.where(valid & ~parallel & (slope > 0.0), ratio, np.inf).min(axis=1, initial=np.inf)
-    low = np.where(valid & ~parallel & (slope < 0.0), ratio, -np.inf).max(axis=1,
-                                                                          initial=-np.inf)
+    high = np.where(valid & ~parallel & (slope > 0.0), ratio, np.inf).min(
+        axis=-1, initial=np.inf)
+    low = np.where(valid & ~parallel & (slope < 0.0), ratio, -np.inf).max(
+        axis=-1, initial=-np.inf)
     crossed = low > high
     dead |= crossed & (low - high > _FEASIBLE_TOLERANCE)
     high = np.where(crossed, low, high)
@@ -608,10 +908,12 @@ def _nearest_on_line(x: float, y: float, ax: float, ay: float, b: float,
             if room < -_FEASIBLE_TOLERANCE:
                 return None   # parallel to an earlier line, on its far side
             continue
+        bound = room / slope
         if slope > 0.0:
-            high = min(high, room / slope)
-        else:
-            low = max(low, room / slope)
+            if bound < high:
+                high = bound
+        elif bound > low:
+            low = bound
     if low > high:
         if low - high > _FEASIBLE_TOLERANCE:
             return None

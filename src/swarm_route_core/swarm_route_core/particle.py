@@ -34,8 +34,8 @@ import numpy as np
 
 from .arrival import arrival_radius
 from .cells import (cap_step, cap_towards, HalfPlane, keep_off, keep_to_cell, last_within,
-                    obstacle_constraints, project_into_cell, separation_constraints, shifted_cell,
-                    violated)
+                    obstacle_constraints, project_into_cell, separation_constraints,
+                    shifted_cell_core, violated)
 from .choices import (CHOICES_BY_FIELD, FIRST_STEP, KEEP_VELOCITY, NEARER_TARGET,
                       PER_DIMENSION, RANDOM, SCALAR, SPREAD, START, STOP, ZERO)
 from .detour import (detour_waypoint, JIGGLE_FRACTION, JIGGLE_STEPS, PROGRESS_FRACTION,
@@ -43,6 +43,7 @@ from .detour import (detour_waypoint, JIGGLE_FRACTION, JIGGLE_STEPS, PROGRESS_FR
 from .drift import bounded_drift, circular_drift
 from .flight import flight_plan
 from .geometry import first_containing, Point, Rectangle, World
+from .memo import latest
 from .pso import (CLAMP_NORM, clamp_velocity, CONSTRICTION, CONSTRICTION_CHI, CONSTRICTION_PULL,
                   CONVERGENCE_NONE, fitness, initial_velocity, update_velocity)
 from .safety import arrival_slot, blocking_obstacle, evasion, inflate, last_free_point
@@ -411,10 +412,12 @@ def _layers(known_obstacles: Sequence[Rectangle], ahead: Sequence[Sequence[Recta
     return _grown(tuple(tuple(layer) for layer in [known_obstacles, *ahead]), radius)
 
 
+@latest(2)
 @functools.lru_cache(maxsize=8)
 def _grown(layers: Tuple[Tuple[Rectangle, ...], ...],
            radius: float) -> Tuple[Tuple[Rectangle, ...], ...]:
-    # Cached: every robot of a step grows the same known obstacles.
+    # Cached: every robot of a step grows the same known obstacles (found by equality,
+    # :mod:`memo`, before the hash).
     return tuple(tuple(inflate(layer, radius)) for layer in layers)
 
 
@@ -440,18 +443,20 @@ def _among_peers(state: ParticleState, new_position: Point, peers: Sequence[Poin
         planes = (separation_constraints(position, staying, radius, v_max, params.target)
                   + keep_off(position, [flight[p] for p in peers if p in flight], radius,
                              v_max))
+        core = planes
     elif params.static_cells:
         anchor = position
-        planes = separation_constraints(position, peers, radius, v_max, params.target)
+        core = planes = separation_constraints(position, peers, radius, v_max, params.target)
     else:
-        planes, anchor = shifted_cell(position, peers, radius, v_max, params.target, obstacles,
-                                      world)
-    if not violated(new_position, planes):
+        planes, anchor, core = shifted_cell_core(position, peers, radius, v_max, params.target,
+                                                 obstacles, world)
+    if not violated(new_position, core):
         return planes, anchor, new_position
     # The move leaves the robot's cell among its peers: go to the cell's point nearest the
     # intended one, with the cell cut down to a convex piece free of the known obstacles
-    # too, so the robot slides along peers and walls alike.
-    cell = planes + obstacle_constraints(position, obstacles, v_max)
+    # too, so the robot slides along peers and walls alike. (The cell's core cuts out the
+    # same cell from fewer half-planes.)
+    cell = core + obstacle_constraints(position, obstacles, v_max)
     kept = keep_to_cell(position, new_position, cell, world, anchor)
     if (params.stagnation_escape and state.stalled_steps >= JIGGLE_STEPS
             and math.dist(position, kept) < JIGGLE_FRACTION * v_max):
