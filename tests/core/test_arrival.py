@@ -14,10 +14,12 @@
 
 """Arrival at scale: the disk that packs robots of a radius, and where the rule applies."""
 
+import itertools
 import math
 
 import pytest
-from swarm_route_core.arrival import arrival_radius, ARRIVAL_RULE, packing_radius
+from swarm_route_core.arrival import (arrival_radius, ARRIVAL_RULE, crowded, lattice_slot,
+                                      packing_radius)
 from swarm_route_core.geometry import World
 from swarm_route_core.particle import MethodParameters
 from swarm_route_core.result import result_dict
@@ -45,8 +47,15 @@ def test_arrival_radius_rule():
     # Point robots and swarms the completion disk holds keep the completion distance.
     assert arrival_radius(1.0, 100, 0.0) == 1.0
     assert arrival_radius(1.0, 12, 0.15) == 1.0
-    # 100 robots of radius 0.15 need a disk of about 1.59.
-    assert arrival_radius(1.0, 100, 0.15) == packing_radius(100, 0.15) > 1.5
+    assert arrival_radius(1.0, 37, 0.15) == 1.0      # rings 0..3 of spacing 0.3 reach 0.9
+    assert not crowded(1.0, 37, 0.15) and crowded(1.0, 100, 0.15)
+    # 100 robots of radius 0.15 are crowded: their slots are the 100 points nearest the
+    # target of the lattice of spacing 1.25 x 0.3 = 0.375. The lattice's points i a + j b
+    # lie at spacing x sqrt(i^2 + i j + j^2); the squared norms 0, 1, 3, 4, 7, 9, 12, 13,
+    # 16, 19, 21, 25, 27 hold 1, 6, 6, 6, 12, 6, 6, 12, 6, 12, 12, 6, 6 points (97 in all),
+    # and norm^2 28 the next 12: the 100th slot is at 0.375 sqrt(28). The disk is that plus
+    # a radius.
+    assert arrival_radius(1.0, 100, 0.15) == pytest.approx(0.375 * math.sqrt(28.0) + 0.15)
 
 
 @pytest.mark.parametrize('robots, radius', [(0, 0.15), (5, 0.0), (5, -1.0), (5, math.nan)])
@@ -59,7 +68,7 @@ def test_method_parameters_and_scenario_agree():
     params = MethodParameters(target=(55.0, 55.0), world=World(60.0, 60.0), v_max=1.0,
                               robot_radius=0.15, swarm_size=100)
     assert params.completion_radius == 1.0
-    assert params.arrival_radius == packing_radius(100, 0.15)
+    assert params.arrival_radius == arrival_radius(1.0, 100, 0.15) > packing_radius(100, 0.15)
     with pytest.raises(ValueError, match='swarm size'):
         MethodParameters(target=(1.0, 1.0), world=World(2.0, 2.0), v_max=1.0, swarm_size=0)
     scenario = load_scenario('scenarios/scale/large.yaml')
@@ -72,3 +81,17 @@ def test_result_states_the_rule():
     result = result_dict(simulate(resolve(load_scenario('scenarios/paper.yaml'))))
     assert result['arrival'] == {'radius': 1.0, 'rule': ARRIVAL_RULE}
     assert all(r['reached'] for r in result['robots']) == result['complete']
+
+
+def test_a_crowded_swarm_has_a_slot_a_robot_apart_from_each_other():
+    slots = [lattice_slot(100, 0.15, robot) for robot in range(100)]
+    assert slots[0] == (0.0, 0.0)                        # robot 0 on the target
+    assert slots[1] == pytest.approx((0.375, 0.0))       # then ring 1 from the +x axis on
+    assert slots[2] == pytest.approx((0.375 / 2, 0.375 * math.sqrt(3.0) / 2))
+    assert len(set(slots)) == 100
+    gaps = [math.dist(a, b) for a, b in itertools.combinations(slots, 2)]
+    assert min(gaps) == pytest.approx(0.375)
+    # Every slot lies within the arrival disk, at least a robot radius inside its edge.
+    radius = arrival_radius(1.0, 100, 0.15)
+    assert max(math.hypot(*slot) for slot in slots) == pytest.approx(radius - 0.15)
+    assert lattice_slot(100, 0.15, 100) == slots[0]

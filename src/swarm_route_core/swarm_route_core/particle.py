@@ -329,8 +329,8 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
     obstacles = [rect for layer in layers for rect in layer]
     attractor = global_best
     if params.target_attraction:
-        attractor = arrival_slot(params.target, params.arrival_radius, params.robot_radius,
-                                 state.robot_id)
+        attractor = arrival_slot(params.target, params.completion_radius, params.robot_radius,
+                                 state.robot_id, params.swarm_size)
     if params.convergence == CONSTRICTION:
         inertia, pull = CONSTRICTION_CHI, CONSTRICTION_CHI * CONSTRICTION_PULL
     else:

@@ -25,6 +25,7 @@ import functools
 import math
 from typing import List, Optional, Sequence, Tuple
 
+from .arrival import crowded, lattice_slot, SLOT_SPACING
 from .cells import cap_step, HalfPlane, project_into_cell
 from .geometry import first_containing, Point, Rectangle, World
 
@@ -129,8 +130,6 @@ def evasion(position: Point, obstacles: Sequence[Rectangle], world: World, v_max
 
 # Arrival slots fill a disk of this fraction of the completion radius.
 SLOT_DISK_FRACTION = 0.75
-# Neighbouring slots are at least this many robot diameters apart.
-SLOT_SPACING = 1.25
 _GOLDEN_ANGLE = math.pi * (3.0 - math.sqrt(5.0))
 
 
@@ -151,16 +150,22 @@ def _slot_offsets(completion_radius: float, radius: float) -> Tuple[Point, ...]:
 
 
 def arrival_slot(target: Point, completion_radius: float, radius: float,
-                 robot_id: int) -> Point:
+                 robot_id: int, swarm_size: int = 1) -> Point:
     """
     Return robot ``robot_id``'s own point near ``target``: its slot in the completion disk.
 
-    Robots of radius ``radius`` cannot all stand on the target; the slots are a sunflower
-    pattern inside the completion disk, far enough apart for robots not to jam there (ids
-    beyond the pattern's length share slots). The target itself for point robots.
+    Robots of radius ``radius`` cannot all stand on the target. When the completion disk
+    holds a swarm of ``swarm_size`` two radii apart, the slots are a sunflower pattern inside
+    it, far enough apart for robots not to jam there (ids beyond the pattern's length share
+    slots); when it cannot (:func:`arrival.crowded`), every robot has a slot of its own on a
+    lattice about the target (:func:`arrival.lattice_slot`). The target itself for point
+    robots.
     """
     if radius <= 0.0:
         return target
+    if crowded(completion_radius, swarm_size, radius):
+        dx, dy = lattice_slot(swarm_size, radius, robot_id)
+        return (target[0] + dx, target[1] + dy)
     offsets = _slot_offsets(completion_radius, radius)
     dx, dy = offsets[robot_id % len(offsets)]
     return (target[0] + dx, target[1] + dy)
