@@ -87,7 +87,7 @@ def packing_radius(robots: int, robot_radius: float) -> float:
 
 
 def crowded(completion_radius: float, robots: int, robot_radius: float) -> bool:
-    """Tell whether the completion disk cannot hold ``robots`` of ``robot_radius`` two radii apart."""
+    """Tell whether the completion disk cannot hold ``robots`` robots two radii apart."""
     return robot_radius > 0.0 and packing_radius(robots, robot_radius) > completion_radius
 
 
