@@ -343,3 +343,63 @@ def test_a_driven_base_answers_odometry_in_lock_step_and_shows_its_waypoint(ros_
         executor.shutdown()
         user.destroy_node()
         robot.destroy_node()
+
+
+def test_the_stand_in_resets_for_an_episode_and_refuses_other_limits(ros_context):
+    from rclpy.parameter import Parameter
+    from swarm_route_core.episode import scenario_text
+    from swarm_route_core.scenario import Scenario
+    from swarm_route_msgs.srv import Reset
+    from swarm_route_util.interfaces import DRIVE_QOS
+    from swarm_route_world.bases_node import BasesNode
+
+    bases = BasesNode(context=ros_context, parameter_overrides=[
+        Parameter('robot_count', value=2), Parameter('robot_starts', value=[1.0, 1.0, 3.0, 1.0]),
+        Parameter('base', value='unicycle')])
+    user = Node('user', context=ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(bases)
+    executor.add_node(user)
+    odom = {0: [], 1: []}
+    for robot in (0, 1):
+        user.create_subscription(Odometry, f'/robot_{robot}/odom',
+                                 lambda msg, robot=robot: odom[robot].append(msg), DRIVE_QOS)
+    client = user.create_client(Reset, '/bases/reset')
+
+    def reset(scenario):
+        future = client.call_async(Reset.Request(scenario=scenario_text(scenario), seed=4))
+        spin_until(executor, future.done, what='the reset answer')
+        return future.result()
+    try:
+        spin_until(executor, client.service_is_ready, what='/bases/reset')
+        episode = resolve(Scenario(robots=2, base='unicycle', seed=4))
+        bases.bases.tick = 7    # as after a run: the reset is the next tick
+        answer = reset(episode.scenario)
+        assert answer.success and answer.digest == episode.digest()
+        assert bases.bases.tick == 8 and bases.bases.step == 0
+        starts = [(pose.x, pose.y) for pose in bases.bases.poses]
+        assert starts == [tuple(start) for start in episode.starts] != [(1.0, 1.0), (3.0, 1.0)]
+        # Every base says at once where it stands, at the reset's tick, still.
+        for robot in (0, 1):
+            spin_until(executor, lambda robot=robot: any(
+                m.header.stamp.nanosec == 800_000_000 for m in odom[robot]),
+                what=f"robot {robot}'s odometry of the reset")
+            msg = [m for m in odom[robot] if m.header.stamp.nanosec == 800_000_000][0]
+            assert (msg.pose.pose.position.x, msg.pose.pose.position.y) == starts[robot]
+            assert msg.twist.twist.linear.x == msg.twist.twist.angular.z == 0.0
+        # Another base, robot count or drive limits: refused with the reason, nothing moved.
+        for scenario, reason in (
+                (Scenario(robots=2, seed=4), 'the episode runs base ideal, the swarm unicycle'),
+                (Scenario(robots=3, base='unicycle'), 'the episode has 3 robots, the swarm 2'),
+                (Scenario(robots=2, base='unicycle', drive_rate=20.0),
+                 'the episode drives with drive.rate_hz 20 (ours 10)'),
+                (Scenario(robots=2, base='unicycle', sensor_range=3.0),
+                 'the episode drives with v_max 1.5 (ours 1)')):
+            answer = reset(scenario)
+            assert not answer.success and answer.reason.startswith('refused: ' + reason), (
+                answer.reason)
+        assert bases.bases.tick == 8
+    finally:
+        executor.shutdown()
+        user.destroy_node()
+        bases.destroy_node()
