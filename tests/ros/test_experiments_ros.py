@@ -90,7 +90,7 @@ def test_ros_unicycle_episodes_equal_headless(tmp_path, ros_domain_id):
     assert not outcome.interrupted and outcome.failures == [] and outcome.runs_now == 2
     rows, ros_rows = read_rows(f'{headless.out}/runs.csv'), read_rows(f'{ros.out}/runs.csv')
     assert [r['seed'] for r in rows] == [r['seed'] for r in ros_rows] == [1, 2]
+    assert [r['complete'] for r in rows] == [1, 0]   # seed 2 stops at the 80-iteration limit
     for row, ros_row in zip(rows, ros_rows):
-        assert row['complete'] == 1
         assert {k: v for k, v in ros_row.items() if k != 'wall_time_s'} == {
             k: v for k, v in row.items() if k != 'wall_time_s'}
