@@ -186,7 +186,7 @@ def test_experiments_through_the_nodes_refuse_external_bases(tmp_path, capsys):
     assert main(['experiments', '--ros', '--scenario', str(path), '--seeds', '1']) == 2
     error = capsys.readouterr().err
     assert error.rstrip().endswith(
-        f"{path}: base: experiments moves only ideal and unicycle bases (episodes put only "
+        f'{path}: base: experiments moves only ideal and unicycle bases (episodes put only '
         "the stand-in world's robots back at their starts) (got 'external')")
 
 

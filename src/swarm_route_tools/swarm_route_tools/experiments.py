@@ -717,7 +717,7 @@ def add_experiments_parser(commands) -> argparse.ArgumentParser:
                         '(potential field); default paper')
     parser.add_argument('--base', choices=('ideal', 'unicycle', 'external'),
                         help='what moves the robots: ideal (the paper) or unicycle (the '
-                             'stand-in\'s bases, headless or with --ros; docs/driving.md); '
+                             "stand-in's bases, headless or with --ros; docs/driving.md); "
                              "default: each scenario's own")
     parser.add_argument('--max-iterations', metavar='K', type=_positive_int,
                         help="give up a run after K iterations (default: the scenario's)")
@@ -780,7 +780,7 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
              for n in named]
     refused = next((n for n in named if n.scenario.base not in ('ideal', 'unicycle')), None)
     if refused is not None:
-        how = ('(episodes put only the stand-in world\'s robots back at their starts)'
+        how = ("(episodes put only the stand-in world's robots back at their starts)"
                if args.ros else 'headless')
         raise ExperimentError(f'{refused.file or refused.name}: base: experiments moves only '
                               f'ideal and unicycle bases {how} (got {refused.scenario.base!r})')
