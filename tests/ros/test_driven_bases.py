@@ -232,14 +232,11 @@ def test_limits_a_base_cannot_drive_with_are_refused_naming_the_parameter(ros_do
     assert 'Traceback' not in done.stderr
 
 
-def test_the_stand_in_node_holds_still_counts_strangers_and_draws_the_bases(ros_context):
-    from geometry_msgs.msg import TwistStamped
-    from nav_msgs.msg import Path as PathMsg
+def stand_in(ros_context):
+    """Return the stand-in of 2 bases at (1, 1) and (3, 1), a user node, their executor, odom."""
     from rclpy.parameter import Parameter
-    from swarm_route_msgs.msg import SwarmStatus
-    from swarm_route_util.interfaces import DRIVE_QOS, LATCHED_QOS
+    from swarm_route_util.interfaces import DRIVE_QOS
     from swarm_route_world.bases_node import BasesNode
-    from visualization_msgs.msg import MarkerArray
 
     bases = BasesNode(context=ros_context, parameter_overrides=[
         Parameter('robot_count', value=2), Parameter('robot_starts', value=[1.0, 1.0, 3.0, 1.0]),
@@ -252,6 +249,17 @@ def test_the_stand_in_node_holds_still_counts_strangers_and_draws_the_bases(ros_
     for robot in (0, 1):
         user.create_subscription(Odometry, f'/robot_{robot}/odom',
                                  lambda msg, robot=robot: odom[robot].append(msg), DRIVE_QOS)
+    return bases, user, executor, odom
+
+
+def test_the_stand_in_node_holds_still_counts_strangers_and_draws_the_bases(ros_context):
+    from geometry_msgs.msg import TwistStamped
+    from nav_msgs.msg import Path as PathMsg
+    from swarm_route_msgs.msg import SwarmStatus
+    from swarm_route_util.interfaces import DRIVE_QOS, LATCHED_QOS
+    from visualization_msgs.msg import MarkerArray
+
+    bases, user, executor, odom = stand_in(ros_context)
     drawn, paths = [], []
     user.create_subscription(MarkerArray, '/bases/markers', drawn.append, LATCHED_QOS)
     user.create_subscription(PathMsg, '/robot_0/trajectory', paths.append, LATCHED_QOS)
@@ -346,24 +354,11 @@ def test_a_driven_base_answers_odometry_in_lock_step_and_shows_its_waypoint(ros_
 
 
 def test_the_stand_in_resets_for_an_episode_and_refuses_other_limits(ros_context):
-    from rclpy.parameter import Parameter
     from swarm_route_core.episode import scenario_text
     from swarm_route_core.scenario import Scenario
     from swarm_route_msgs.srv import Reset
-    from swarm_route_util.interfaces import DRIVE_QOS
-    from swarm_route_world.bases_node import BasesNode
 
-    bases = BasesNode(context=ros_context, parameter_overrides=[
-        Parameter('robot_count', value=2), Parameter('robot_starts', value=[1.0, 1.0, 3.0, 1.0]),
-        Parameter('base', value='unicycle')])
-    user = Node('user', context=ros_context)
-    executor = SingleThreadedExecutor(context=ros_context)
-    executor.add_node(bases)
-    executor.add_node(user)
-    odom = {0: [], 1: []}
-    for robot in (0, 1):
-        user.create_subscription(Odometry, f'/robot_{robot}/odom',
-                                 lambda msg, robot=robot: odom[robot].append(msg), DRIVE_QOS)
+    bases, user, executor, odom = stand_in(ros_context)
     client = user.create_client(Reset, '/bases/reset')
 
     def reset(scenario):

@@ -31,6 +31,7 @@ from swarm_route_util.episode_reset import EpisodeReset
 from swarm_route_util.episode_service import LaterAnswers, serve_episode_reset
 from swarm_route_util.interfaces import (RESET_SERVICE, robot_reset_service,
                                          WORLD_RESET_SERVICE)
+from test_driven_bases import EXTERNAL_SCENARIO
 # The fixture of a serving swarm in one process, as the action's tests use it.
 from test_navigate_action import served  # noqa: F401
 
@@ -38,18 +39,8 @@ pytestmark = pytest.mark.ros
 
 Result = NavigateSwarm.Result
 
-# A small world and bases that turn and drive quickly: few ticks a step.
-DRIVEN_SCENARIO = """\
-world: {width: 8.0, height: 8.0}
-target: [6.5, 6.5]
-robots: 3
-start_region: {min: [0.5, 0.5], max: [2.0, 2.0]}
-obstacles:
-  - {min: [3.5, 2.5], max: [4.5, 4.0]}
-base: unicycle
-drive: {rate_hz: 20.0, max_linear_speed: 1.5, max_angular_speed: 6.0, goal_tolerance: 0.1,
-        step_timeout_s: 4.0}
-"""
+# The external bases' small world on the stand-in's bases: few ticks a step.
+DRIVEN_SCENARIO = EXTERNAL_SCENARIO.replace('base: external', 'base: unicycle')
 
 
 def call_reset(s, scenario='', seed=-1, options='', node=None):
