@@ -87,3 +87,28 @@ def sample_robot_state():
     ]
     state.reached = True
     return state
+
+
+def trace_difference(ours, theirs):
+    """
+    Return where two drive traces first differ, in one line (None: they are equal).
+
+    Compared as a whole, a failing ``==`` of two traces of thousands of poses makes pytest
+    compute a diff for many minutes; this names the first difference instead.
+    """
+    if ours.period_ns != theirs.period_ns:
+        return f'tick period {ours.period_ns} ns against {theirs.period_ns} ns'
+    if ours.iterations != theirs.iterations:
+        tick = next((j for j, (a, b) in enumerate(zip(ours.iterations, theirs.iterations))
+                     if a != b), min(len(ours.iterations), len(theirs.iterations)))
+        return (f'{len(ours.iterations)} ticks against {len(theirs.iterations)}; tick {tick} '
+                f'in iteration {ours.iterations[tick:tick + 1]} against '
+                f'{theirs.iterations[tick:tick + 1]}')
+    for robot, (a, b) in enumerate(zip(ours.poses, theirs.poses)):
+        if a != b:
+            tick = next((j for j, (p, q) in enumerate(zip(a, b)) if p != q), min(len(a), len(b)))
+            return (f'robot {robot}: {len(a)} poses against {len(b)}; tick {tick}: '
+                    f'{a[tick:tick + 1]} against {b[tick:tick + 1]}')
+    if len(ours.poses) != len(theirs.poses):
+        return f'{len(ours.poses)} robots against {len(theirs.poses)}'
+    return None

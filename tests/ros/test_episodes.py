@@ -20,7 +20,7 @@ from action_msgs.msg import GoalStatus
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
-from ros_support import spin_until
+from ros_support import spin_until, trace_difference
 from swarm_route_core.episode import broadcast_check_for, scenario_text
 from swarm_route_core.scenario import parse_scenario, resolve, Scenario
 from swarm_route_core.simulator import simulate, simulate_goals
@@ -263,7 +263,9 @@ def test_driven_episodes_equal_the_headless_driven_runs(tmp_path, ros_domain_id)
                                                             expected.iterations)
             assert record.routes == expected.routes
             # Every tick of every base, from the episode's first: the headless trace.
-            assert record.drive == expected.drive and len(record.drive.iterations) > 20
+            difference = trace_difference(record.drive, expected.drive)
+            assert difference is None, difference
+            assert len(record.drive.iterations) > 20
             ticks.append(bases.bases.tick)
         # One clock over the episodes: it never went back.
         assert ticks[0] < ticks[1] < ticks[2]
@@ -280,7 +282,8 @@ def test_driven_episodes_equal_the_headless_driven_runs(tmp_path, ros_domain_id)
                                  'drive.max_linear_speed 1 (ours 1.5): the bases keep the '
                                  'limits they were started with; start another swarm for '
                                  'these')
-        assert swarm.run(runs[1]).drive == simulate(runs[1]).drive
+        difference = trace_difference(swarm.run(runs[1]).drive, simulate(runs[1]).drive)
+        assert difference is None, difference
     finally:
         swarm.close()
 

@@ -20,7 +20,7 @@ import subprocess
 from host_harness import host_command, Hosts
 import pytest
 from rclpy.executors import SingleThreadedExecutor
-from ros_support import spin_until
+from ros_support import spin_until, trace_difference
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate
 from swarm_route_tools.discovery import server_tool
@@ -114,8 +114,8 @@ def test_per_host_commands_run_the_swarm_equal_to_headless(base, seed, ros_conte
         assert all(math.dist(p, q) <= 1e-9 for p, q in zip(ours, theirs))
     if driven:
         # Every tick of every base, as the stand-in's odometry gave it.
-        assert record.drive.poses == headless.drive.poses
-        assert record.drive.iterations == headless.drive.iterations
+        difference = trace_difference(record.drive, headless.drive)
+        assert difference is None, difference
     # The coordinator ends itself after the outcome, status 0 when COMPLETE.
     assert hosts.wait('coordinator', 30.0) == 0
     assert 'ros2 run swarm_route_coordinator coordinator' in hosts.log('coordinator')
