@@ -114,8 +114,7 @@ class WorldNode(Node):
                 lambda request, response, robot=robot: self.sense_callback(request, response,
                                                                            robot),
                 qos_profile=SENSE_QOS)
-        serve_episode_reset(self, WORLD_RESET_SERVICE, self.scenario.robots, self.begin_episode,
-                            base=None)
+        serve_episode_reset(self, WORLD_RESET_SERVICE, self.scenario.robots, self.begin_episode)
         self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback, LATCHED_QOS)
         self._publish_truth()
         self.draw_callback()
