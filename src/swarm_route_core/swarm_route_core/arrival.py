@@ -112,5 +112,4 @@ def arrival_radius(completion_radius: float, robots: int, robot_radius: float) -
     """
     if not crowded(completion_radius, robots, robot_radius):
         return completion_radius
-    slots = _lattice(robots, 2.0 * SLOT_SPACING * robot_radius)
-    return math.hypot(*slots[-1]) + robot_radius
+    return math.hypot(*lattice_slot(robots, robot_radius, robots - 1)) + robot_radius
