@@ -110,6 +110,50 @@ def test_every_genuine_broadcast_is_accepted(seed, angle):
         assert drifts > 0   # the drift rule was exercised, not just plain moves
 
 
+def test_a_driven_base_may_drift_the_papers_long_chords_and_end_near_them():
+    # On a driven base a paper drift is a chord about a corner, longer than v_max when the
+    # corner is far: the base drives it and ends within the slack (its goal tolerance).
+    scenario = Scenario(seed=1, drift_angle_deg=90.0)
+    slack = 0.05
+    starts = resolve(scenario).starts
+    driven = bc.BroadcastCheck(scenario.robots, scenario.world, scenario.target,
+                               scenario.v_max, scenario.velocity_clamp,
+                               scenario.drift_angle_deg, starts, bc.PAPER_MOVES, slack)
+    last, long_drifts, forged = {}, 0, None
+    for claim in genuine_broadcasts(scenario):
+        s = claim.state
+        if s.robot_id in last and s.avoidance == Avoidance.DRIFT:
+            move = math.dist(last[s.robot_id].position, s.position)
+            if move > scenario.v_max + slack:
+                long_drifts += 1
+                # Where the base got to: a little short of the chord's end.
+                x, y = last[s.robot_id].position
+                near = (s.position[0] + 0.9 * slack * (x - s.position[0]) / move,
+                        s.position[1] + 0.9 * slack * (y - s.position[1]) / move)
+                beyond = (s.position[0] - 2.0 * slack * (x - s.position[0]) / move,
+                          s.position[1] - 2.0 * slack * (y - s.position[1]) / move)
+                forged = forged or (claim, near, beyond)
+        assert driven.check(claim)[0] is None, claim.state
+        last[s.robot_id] = s
+    assert long_drifts > 0
+    claim, near, beyond = forged
+    for position, reason in ((near, None), (beyond, bc.TOO_FAST)):
+        check = bc.BroadcastCheck(scenario.robots, scenario.world, scenario.target,
+                                  scenario.v_max, scenario.velocity_clamp,
+                                  scenario.drift_angle_deg, starts, bc.PAPER_MOVES, slack)
+        for genuine in genuine_broadcasts(scenario):
+            if genuine.state.robot_id == claim.state.robot_id and (
+                    genuine.state.iteration == claim.state.iteration):
+                break
+            check.check(genuine)
+        fitness = math.dist(position, scenario.target)
+        moved = forge(claim, position=position, fitness=fitness)
+        if fitness < claim.state.personal_best_fitness or (
+                claim.state.personal_best == claim.state.position):
+            moved = forge(moved, personal_best=position, personal_best_fitness=fitness)
+        assert check.check(moved)[0] == reason, position
+
+
 def forge(claim, **changes):
     return bc.Claim(dataclasses.replace(claim.state, **changes), claim.obstacles)
 

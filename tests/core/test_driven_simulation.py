@@ -179,18 +179,15 @@ def test_simulate_refuses_external_bases_which_only_ros_drives(tmp_path):
         "(got 'external')")
 
 
-@pytest.mark.parametrize('command', [['experiments', '--ros']])
-def test_commands_that_drive_no_base_yet_refuse_a_driven_scenario(command, tmp_path, capsys):
+def test_experiments_through_the_nodes_refuse_external_bases(tmp_path, capsys):
     from swarm_route_tools.cli import main
     path = tmp_path / 'driven.yaml'
-    path.write_text('base: unicycle\nrobots: 2\n')
-    argv = [str(tmp_path / 'out') if word == 'OUT' else word for word in command]
-    status = main(argv + ['--scenario', str(path), '--seeds', '1'] if command[0] ==
-                  'experiments' else argv + ['--scenario', str(path)])
-    assert status == 2
+    path.write_text('base: external\nrobots: 2\n')
+    assert main(['experiments', '--ros', '--scenario', str(path), '--seeds', '1']) == 2
     error = capsys.readouterr().err
-    assert f'{path}: base: {command[0]} moves only ideal bases' in error
-    assert error.rstrip().endswith("so far (got 'unicycle')")
+    assert error.rstrip().endswith(
+        f'{path}: base: experiments moves only ideal and unicycle bases (episodes put only '
+        "the stand-in world's robots back at their starts) (got 'external')")
 
 
 def test_experiments_sweep_unicycle_bases_headless(tmp_path, capsys):

@@ -38,9 +38,9 @@ LIMITS = FollowerLimits(rate=10.0, max_linear_speed=0.5, step_timeout=3.0)
 class Robot:
     """A robot's lock-step side: one leg per step, from the odometry it has been given."""
 
-    def __init__(self, robot_id, start, goal_mode):
+    def __init__(self, robot_id, start, goal_mode, stamp=0):
         self.robot_id, self.goal_mode = robot_id, goal_mode
-        self.odom = (Pose(start[0], start[1], 0.0), 0, False)   # pose, stamp, moved
+        self.odom = (Pose(start[0], start[1], 0.0), stamp, False)   # pose, stamp, moved
         self.leg = None
         self.reached = []
 
@@ -64,10 +64,15 @@ class Robot:
             self.leg = None
 
 
-def run_lock_step(starts, steps, goal_modes, rng):
-    """Drive ``steps`` (a list of waypoint lists) with messages delivered in random order."""
-    bases = LockStepBases(starts, LIMITS)
-    robots = [Robot(i, start, mode) for i, (start, mode) in enumerate(zip(starts, goal_modes))]
+def run_lock_step(starts, steps, goal_modes, rng, bases=None):
+    """
+    Drive ``steps`` (a list of waypoint lists) with messages delivered in random order.
+
+    With ``bases``, on those (an episode after another: restarted at ``starts``).
+    """
+    bases = bases or LockStepBases(starts, LIMITS)
+    robots = [Robot(i, start, mode, bases.tick)
+              for i, (start, mode) in enumerate(zip(starts, goal_modes))]
     # One queue per writer and reader: robot i's commands, the stand-in's odometry of robot
     # i, the status to each robot and to the stand-in.
     commands = [[] for _ in robots]
@@ -135,6 +140,46 @@ def test_lock_step_gives_the_headless_ticks_in_any_delivery_order(starts, steps,
     for i, robot in enumerate(robots):
         assert [(p.x, p.y) for p in robot.reached] == [(r[i].x, r[i].y) for r in reached]
     assert samples == headless_samples
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(points, min_size=1, max_size=3), st.integers(1, 3), st.integers(1, 3),
+       st.data(), st.integers(0, 2**32 - 1))
+def test_an_episode_after_a_run_drives_as_the_headless_from_its_new_starts(
+        starts, first_steps, steps, data, seed):
+    rng = random.Random(seed)
+    modes = [data.draw(st.booleans()) for _ in starts]
+    bases = LockStepBases(starts, LIMITS)
+    run_lock_step(starts, [[data.draw(points) for _ in starts] for _ in range(first_steps)],
+                  modes, rng, bases)
+    last = bases.tick
+    bases.add(0, (0.5, 0.0))   # a command left over from the first run is forgotten
+    new_starts = [data.draw(points) for _ in starts]
+    restarted = bases.restart(new_starts)
+    # The clock goes on, one tick for the restart; the bases stand at the new starts.
+    assert restarted.number == last + 1 and bases.step == 0 and not bases.driving
+    assert restarted.poses == tuple(Pose(x, y, 0.0) for x, y in new_starts)
+    assert restarted.twists == (STOP,) * len(starts)
+    plan = [[data.draw(points) for _ in starts] for _ in range(steps)]
+    robots, samples = run_lock_step(new_starts, plan, modes, rng, bases)
+    reached, headless_samples = run_headless(new_starts, plan)
+    for i, robot in enumerate(robots):
+        assert [(p.x, p.y) for p in robot.reached] == [(r[i].x, r[i].y) for r in reached]
+    assert samples == headless_samples
+    assert bases.tick == restarted.number + len(headless_samples[0]) - 1
+
+
+def test_a_restart_with_another_robot_count_is_refused():
+    with pytest.raises(ValueError, match='1 starts for 2 bases'):
+        LockStepBases([(0.0, 0.0), (1.0, 0.0)], LIMITS).restart([(0.0, 0.0)])
+
+
+def test_free_bases_forget_their_commands_on_a_restart():
+    bases = FreeBases([(0.0, 0.0)], LIMITS)
+    bases.add(0, (0.5, 0.0))
+    bases.advance()
+    tick = bases.restart([(2.0, 2.0)])
+    assert tick.number == 2 and bases.advance().poses == (Pose(2.0, 2.0, 0.0),)
 
 
 def test_a_robot_dropped_mid_step_stops_driving_and_the_next_step_begins():

@@ -232,14 +232,11 @@ def test_limits_a_base_cannot_drive_with_are_refused_naming_the_parameter(ros_do
     assert 'Traceback' not in done.stderr
 
 
-def test_the_stand_in_node_holds_still_counts_strangers_and_draws_the_bases(ros_context):
-    from geometry_msgs.msg import TwistStamped
-    from nav_msgs.msg import Path as PathMsg
+def stand_in(ros_context):
+    """Return the stand-in of 2 bases at (1, 1) and (3, 1), a user node, their executor, odom."""
     from rclpy.parameter import Parameter
-    from swarm_route_msgs.msg import SwarmStatus
-    from swarm_route_util.interfaces import DRIVE_QOS, LATCHED_QOS
+    from swarm_route_util.interfaces import DRIVE_QOS
     from swarm_route_world.bases_node import BasesNode
-    from visualization_msgs.msg import MarkerArray
 
     bases = BasesNode(context=ros_context, parameter_overrides=[
         Parameter('robot_count', value=2), Parameter('robot_starts', value=[1.0, 1.0, 3.0, 1.0]),
@@ -252,6 +249,17 @@ def test_the_stand_in_node_holds_still_counts_strangers_and_draws_the_bases(ros_
     for robot in (0, 1):
         user.create_subscription(Odometry, f'/robot_{robot}/odom',
                                  lambda msg, robot=robot: odom[robot].append(msg), DRIVE_QOS)
+    return bases, user, executor, odom
+
+
+def test_the_stand_in_node_holds_still_counts_strangers_and_draws_the_bases(ros_context):
+    from geometry_msgs.msg import TwistStamped
+    from nav_msgs.msg import Path as PathMsg
+    from swarm_route_msgs.msg import SwarmStatus
+    from swarm_route_util.interfaces import DRIVE_QOS, LATCHED_QOS
+    from visualization_msgs.msg import MarkerArray
+
+    bases, user, executor, odom = stand_in(ros_context)
     drawn, paths = [], []
     user.create_subscription(MarkerArray, '/bases/markers', drawn.append, LATCHED_QOS)
     user.create_subscription(PathMsg, '/robot_0/trajectory', paths.append, LATCHED_QOS)
@@ -343,3 +351,50 @@ def test_a_driven_base_answers_odometry_in_lock_step_and_shows_its_waypoint(ros_
         executor.shutdown()
         user.destroy_node()
         robot.destroy_node()
+
+
+def test_the_stand_in_resets_for_an_episode_and_refuses_other_limits(ros_context):
+    from swarm_route_core.episode import scenario_text
+    from swarm_route_core.scenario import Scenario
+    from swarm_route_msgs.srv import Reset
+
+    bases, user, executor, odom = stand_in(ros_context)
+    client = user.create_client(Reset, '/bases/reset')
+
+    def reset(scenario):
+        future = client.call_async(Reset.Request(scenario=scenario_text(scenario), seed=4))
+        spin_until(executor, future.done, what='the reset answer')
+        return future.result()
+    try:
+        spin_until(executor, client.service_is_ready, what='/bases/reset')
+        episode = resolve(Scenario(robots=2, base='unicycle', seed=4))
+        bases.bases.tick = 7    # as after a run: the reset is the next tick
+        answer = reset(episode.scenario)
+        assert answer.success and answer.digest == episode.digest()
+        assert bases.bases.tick == 8 and bases.bases.step == 0
+        starts = [(pose.x, pose.y) for pose in bases.bases.poses]
+        assert starts == [tuple(start) for start in episode.starts] != [(1.0, 1.0), (3.0, 1.0)]
+        # Every base says at once where it stands, at the reset's tick, still.
+        for robot in (0, 1):
+            spin_until(executor, lambda robot=robot: any(
+                m.header.stamp.nanosec == 800_000_000 for m in odom[robot]),
+                what=f"robot {robot}'s odometry of the reset")
+            msg = [m for m in odom[robot] if m.header.stamp.nanosec == 800_000_000][0]
+            assert (msg.pose.pose.position.x, msg.pose.pose.position.y) == starts[robot]
+            assert msg.twist.twist.linear.x == msg.twist.twist.angular.z == 0.0
+        # Another base, robot count or drive limits: refused with the reason, nothing moved.
+        for scenario, reason in (
+                (Scenario(robots=2, seed=4), 'the episode runs base ideal, the swarm unicycle'),
+                (Scenario(robots=3, base='unicycle'), 'the episode has 3 robots, the swarm 2'),
+                (Scenario(robots=2, base='unicycle', drive_rate=20.0),
+                 'the episode drives with drive.rate_hz 20 (ours 10)'),
+                (Scenario(robots=2, base='unicycle', sensor_range=3.0),
+                 'the episode drives with v_max 1.5 (ours 1)')):
+            answer = reset(scenario)
+            assert not answer.success and answer.reason.startswith('refused: ' + reason), (
+                answer.reason)
+        assert bases.bases.tick == 8
+    finally:
+        executor.shutdown()
+        user.destroy_node()
+        bases.destroy_node()

@@ -20,23 +20,29 @@ from action_msgs.msg import GoalStatus
 import pytest
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
-from ros_support import spin_until
+from ros_support import spin_until, trace_difference
 from swarm_route_core.episode import broadcast_check_for, scenario_text
-from swarm_route_core.scenario import resolve, Scenario
+from swarm_route_core.scenario import parse_scenario, resolve, Scenario
 from swarm_route_core.simulator import simulate, simulate_goals
 from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_msgs.srv import Reset
+from swarm_route_tools.episodes import EpisodeSwarm
+from swarm_route_tools.launcher import create_nodes, swarm_nodes
 from swarm_route_util.episode_reset import EpisodeReset
 from swarm_route_util.episode_service import LaterAnswers, serve_episode_reset
 from swarm_route_util.interfaces import (RESET_SERVICE, robot_reset_service,
                                          WORLD_RESET_SERVICE)
+from test_driven_bases import EXTERNAL_SCENARIO
 # The fixture of a serving swarm in one process, as the action's tests use it.
 from test_navigate_action import served  # noqa: F401
 
 pytestmark = pytest.mark.ros
 
 Result = NavigateSwarm.Result
+
+# The external bases' small world on the stand-in's bases: few ticks a step.
+DRIVEN_SCENARIO = EXTERNAL_SCENARIO.replace('base: external', 'base: unicycle')
 
 
 def call_reset(s, scenario='', seed=-1, options='', node=None):
@@ -240,3 +246,68 @@ def test_a_peer_that_never_answers_refuses_the_reset(ros_context):
         assert peers.begun == [] and peers.released == []
     finally:
         peers.close()
+
+
+def test_driven_episodes_equal_the_headless_driven_runs(tmp_path, ros_domain_id):
+    scenario = parse_scenario(DRIVEN_SCENARIO)
+    runs = [resolve(scenario.with_overrides(seed=seed)) for seed in (1, 2, 1)]
+    swarm = EpisodeSwarm(runs[0], single_process=True, log_dir=str(tmp_path / 'logs'),
+                         domain_id=ros_domain_id)
+    try:
+        bases = next(node for node in swarm.created if node.get_name() == 'bases')
+        ticks = []
+        for resolved in runs:
+            record = swarm.run(resolved)
+            expected = simulate(resolved)
+            assert (record.complete, record.iterations) == (expected.complete,
+                                                            expected.iterations)
+            assert record.routes == expected.routes
+            # Every tick of every base, from the episode's first: the headless trace.
+            difference = trace_difference(record.drive, expected.drive)
+            assert difference is None, difference
+            assert len(record.drive.iterations) > 20
+            ticks.append(bases.bases.tick)
+        # One clock over the episodes: it never went back.
+        assert ticks[0] < ticks[1] < ticks[2]
+        assert runs[1].starts != runs[0].starts
+
+        # Other drive limits: the stand-in refuses, the swarm serves the next episode on.
+        slower = scenario.with_overrides(seed=3, max_linear_speed=1.0)
+        future = swarm.reset_client.call_async(Reset.Request(scenario=scenario_text(slower),
+                                                             seed=3))
+        spin_until(swarm.executor, future.done, what='the reset answer')
+        answer = future.result()
+        assert not answer.success
+        assert answer.reason == ('refused: bases: the episode drives with '
+                                 'drive.max_linear_speed 1 (ours 1.5): the bases keep the '
+                                 'limits they were started with; start another swarm for '
+                                 'these')
+        difference = trace_difference(swarm.run(runs[1]).drive, simulate(runs[1]).drive)
+        assert difference is None, difference
+    finally:
+        swarm.close()
+
+
+def test_a_reset_on_external_bases_is_refused_with_the_reason(ros_context):
+    resolved = resolve(parse_scenario(DRIVEN_SCENARIO.replace('base: unicycle',
+                                                              'base: external')))
+    spec = next(s for s in swarm_nodes(resolved, '', serve=True) if s.label == 'coordinator')
+    (coordinator,) = create_nodes([spec], ros_context)
+    caller = Node('caller', context=ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
+    for node in (coordinator, caller):
+        executor.add_node(node)
+    client = caller.create_client(Reset, RESET_SERVICE)
+    try:
+        spin_until(executor, client.service_is_ready, what=RESET_SERVICE)
+        future = client.call_async(Reset.Request(scenario=DRIVEN_SCENARIO, seed=2))
+        spin_until(executor, future.done, what='the reset answer')
+        answer = future.result()
+        assert not answer.success
+        assert answer.reason == ('refused: base external: only the stand-in world can put '
+                                 'the robots back at their starts; restart the swarm instead')
+        assert coordinator.scenario_digest == resolved.digest()
+    finally:
+        executor.shutdown()
+        caller.destroy_node()
+        coordinator.destroy_node()

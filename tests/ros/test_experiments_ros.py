@@ -74,3 +74,23 @@ def test_ros_safe_planner_equals_headless(tmp_path, ros_domain_id):
         for column in CLOSE:
             assert ros_rows[planner][column] == pytest.approx(
                 rows[planner][column], rel=1e-12, abs=1e-12), (planner, column)
+
+
+@pytest.mark.ros
+def test_ros_unicycle_episodes_equal_headless(tmp_path, ros_domain_id):
+    # Two seeds as episodes of one swarm on the stand-in's bases: every column but the wall
+    # time is the headless driven run's (the lengths and distances come from every tick).
+    cell = {'robots': (3,), 'angles': (90.0,), 'seeds': 2}
+    base = Scenario(max_iterations=80, base='unicycle')
+    headless = ExperimentPlan(base=base, out=str(tmp_path / 'h'), figures=False, **cell)
+    ros = ExperimentPlan(base=base, out=str(tmp_path / 'r'), figures=False, ros=True,
+                         single_process=True, domain_id=ros_domain_id, **cell)
+    assert not run_experiments(headless, io.StringIO()).interrupted
+    outcome = run_experiments(ros, io.StringIO())
+    assert not outcome.interrupted and outcome.failures == [] and outcome.runs_now == 2
+    rows, ros_rows = read_rows(f'{headless.out}/runs.csv'), read_rows(f'{ros.out}/runs.csv')
+    assert [r['seed'] for r in rows] == [r['seed'] for r in ros_rows] == [1, 2]
+    assert [r['complete'] for r in rows] == [1, 0]   # seed 2 stops at the 80-iteration limit
+    for row, ros_row in zip(rows, ros_rows):
+        assert {k: v for k, v in ros_row.items() if k != 'wall_time_s'} == {
+            k: v for k, v in row.items() if k != 'wall_time_s'}

@@ -46,7 +46,7 @@ from swarm_route_core.episode import broadcast_check_for
 from swarm_route_core.geometry import first_containing, Point
 from swarm_route_core.obstacle_map import ObstacleMap
 from swarm_route_core.particle import ParticleState, retarget
-from swarm_route_core.scenario import IDEAL_BASE, ResolvedScenario
+from swarm_route_core.scenario import ResolvedScenario
 from swarm_route_core.simulator import completion_reason, method_parameters
 from swarm_route_core.swarm import global_best, has_reached, is_complete
 from swarm_route_msgs.action import NavigateSwarm
@@ -158,7 +158,7 @@ class CoordinatorNode(Node):
                 cancel_callback=self.cancel_callback)
             self._reset = EpisodeReset(
                 self, self.robot_count, self.step_deadline, self._episode_refusal,
-                self.begin_episode, self.release_episode)
+                self.begin_episode, self.release_episode, base=self.get_parameter('base').value)
         self._publish('waiting for the initial states')
         self.get_logger().info(
             f'coordinator ready: waiting for {self.robot_count} robots, at most '
@@ -327,10 +327,6 @@ class CoordinatorNode(Node):
         """Return why the swarm cannot begin a new episode now (None: it can)."""
         if self.finished:
             return 'refused: the swarm has ended'
-        base = self.get_parameter('base').value
-        if base != IDEAL_BASE:
-            return (f'refused: base {base}: episodes reset ideal bases only so far (the '
-                    'stand-in does not put driven bases back yet); restart the swarm instead')
         if self.goal is not None or self._next is not None:
             return f'refused: {self.goal.describe()} is running; cancel it first'
         if self.phase == SwarmStatus.PHASE_WAITING:

@@ -123,8 +123,9 @@ class BroadcastCheck:
         most ``v_max`` (the safe profile's drift fallback bounds every move), or, for other
         mixes of the safe options, a drift that is not checked beyond the general rules.
         A driven base (``drive_slack``, its goal tolerance, > 0) ends its step near its
-        waypoint, not on it: every move, drift or blocked step, may then be up to ``v_max``
-        plus that slack long, and nothing more is asked of its shape.
+        waypoint, not on it: a move, blocked step included, may then be up to ``v_max`` plus
+        that slack long, and a paper drift (which may be longer) must end within the slack
+        of a chord about a known corner; nothing more is asked of its shape.
         """
         self.robot_count = robot_count
         self.world = world
@@ -162,8 +163,8 @@ class BroadcastCheck:
         """Return the last credible state of ``robot_id`` (KeyError if none)."""
         return self._history[robot_id].last
 
-    def _close(self, a: float, b: float) -> bool:
-        return abs(a - b) <= TOLERANCE * max(1.0, abs(a), abs(b))
+    def _close(self, a: float, b: float, slack: float = 0.0) -> bool:
+        return abs(a - b) <= slack + TOLERANCE * max(1.0, abs(a), abs(b))
 
     def check(self, claim: Claim) -> Tuple[Optional[str], List[Rectangle]]:
         """
@@ -235,23 +236,24 @@ class BroadcastCheck:
 
     def _check_move(self, before: ParticleState, after: ParticleState) -> Optional[str]:
         move = distance(before.position, after.position)
-        if self.drive_slack > 0:
-            limit = self.max_move + self.drive_slack
-            return None if move <= limit * (1.0 + TOLERANCE) else TOO_FAST
-        if after.avoidance == Avoidance.BLOCKED:
+        slack = self.drive_slack
+        if after.avoidance == Avoidance.BLOCKED and not slack:
             return None if move == 0.0 else BAD_BLOCKED
         if after.avoidance == Avoidance.DRIFT and self.profile_moves == FREE_DRIFTS:
             return None
         if after.avoidance == Avoidance.DRIFT and self.profile_moves == PAPER_MOVES:
+            # A chord about a known corner; a driven base ends within its slack of the
+            # chord's end, so its distances to the corner and from the start are that near.
             sighted = [rect for rects in self._moving.values() for rect in rects]
             for rect in list(self.obstacles.values()) + sighted:
                 for corner in rect.corners:
                     radius = distance(before.position, corner)
-                    if (self._close(distance(after.position, corner), radius)
-                            and self._close(move, self.chord_factor * radius)):
+                    if (self._close(distance(after.position, corner), radius, slack)
+                            and self._close(move, self.chord_factor * radius, slack)):
                         return None
-            return BAD_DRIFT
-        return None if move <= self.max_move * (1.0 + TOLERANCE) else TOO_FAST
+            if not slack:
+                return BAD_DRIFT
+        return None if move <= (self.max_move + slack) * (1.0 + TOLERANCE) else TOO_FAST
 
     def _check_personal_best(self, history: Optional[_History],
                              s: ParticleState) -> Optional[str]:

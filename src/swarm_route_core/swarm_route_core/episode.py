@@ -20,8 +20,9 @@ YAML text, a seed and YAML overrides; every node of the swarm turns them into th
 :class:`ResolvedScenario` with :func:`episode_scenario` and the coordinator compares the
 digests. :func:`scenario_text` writes a :class:`Scenario` as that text (``experiments --ros``
 sends every run's scenario so). :func:`episode_refusal` says why a running swarm cannot take
-an episode: one swarm has one robot count and one base, and only the stand-in world can put
-the robots back at their starts.
+an episode: one swarm has one robot count, one base and one set of drive limits, and only the
+stand-in world (ideal bases, or the stand-in's unicycles) can put the robots back at their
+starts.
 """
 
 from typing import Any, Dict, Optional
@@ -29,8 +30,9 @@ from typing import Any, Dict, Optional
 import yaml
 
 from .broadcast_check import BroadcastCheck, profile_moves_of
-from .scenario import (EXTERNAL_BASE, parse_scenario, resolve, ResolvedScenario, Scenario,
-                       scenario_to_dict, ScenarioError)
+from .follower import FollowerLimits
+from .scenario import (EXTERNAL_BASE, limits_difference, parse_scenario, resolve,
+                       ResolvedScenario, Scenario, scenario_to_dict, ScenarioError)
 from .simulator import method_parameters
 
 # The overrides a reset's options may set: option key -> (Scenario field, kind).
@@ -95,8 +97,13 @@ def episode_scenario(text: str, seed: int, options: str = '') -> ResolvedScenari
     return resolve(scenario)
 
 
-def episode_refusal(robots: int, base: str, episode: Scenario) -> Optional[str]:
-    """Return why a swarm of ``robots`` on ``base`` cannot begin ``episode`` (None: it can)."""
+def episode_refusal(robots: int, base: str, episode: Scenario,
+                    limits: Optional[FollowerLimits] = None) -> Optional[str]:
+    """
+    Return why a swarm of ``robots`` on ``base`` cannot begin ``episode`` (None: it can).
+
+    With ``limits`` (the stand-in's bases), a driven episode must drive with those.
+    """
     if episode.robots != robots:
         return (f'the episode has {episode.robots} robots, the swarm {robots}: one swarm '
                 'serves one robot count; start another swarm for that count')
@@ -106,6 +113,11 @@ def episode_refusal(robots: int, base: str, episode: Scenario) -> Optional[str]:
     if episode.base != base:
         return (f'the episode runs base {episode.base}, the swarm {base}: one swarm serves '
                 'one base')
+    difference = (limits_difference(limits, episode.drive_limits)
+                  if limits is not None and episode.is_driven else None)
+    if difference:
+        return (f'the episode drives with {difference}: the bases keep the limits they were '
+                'started with; start another swarm for these')
     return None
 
 

@@ -381,6 +381,23 @@ _DRIVE_KEYS = {
 }
 
 
+def limits_difference(ours: FollowerLimits, theirs: FollowerLimits) -> Optional[str]:
+    """
+    Return the first of ``theirs`` that differs from ``ours``, in the scenario's words.
+
+    As ``drive.<key> <theirs> (ours <ours>)``, ``v_max`` for the longest step (half the sensor
+    range); None when they are the same.
+    """
+    for name, (key, _) in _DRIVE_KEYS.items():
+        mine, other = getattr(ours, name), getattr(theirs, name)
+        if mine != other:
+            if name == 'heading_tolerance':
+                mine, other = math.degrees(mine), math.degrees(other)
+            label = 'v_max' if name == 'max_step' else f'drive.{key}'
+            return f'{label} {other:g} (ours {mine:g})'
+    return None
+
+
 def _limit_values(s: Scenario) -> Dict[str, Any]:
     return _limits_of({key: getattr(s, field_name) for key, field_name in _DRIVE_KEYS.values()},
                       s.v_max)

@@ -25,7 +25,9 @@ tick, the stop ``(0, 0)`` ending its step; or a goal pose (``goal_pose``), which
 stand-in drives with the robot's follower (:class:`driving.LegDriver`) until it is done. A
 robot's inputs after its stop belong to its next step, so no input needs a step number: a
 step begins when the coordinator's status names it (:meth:`LockStepBases.begin`) and the
-step before is over, with the robots active in it.
+step before is over, with the robots active in it. :meth:`LockStepBases.restart` begins a
+new episode: every base back at its start, nothing named or queued, and the clock one tick
+on (it never goes back).
 
 :class:`FreeBases` is the same unicycles at a fixed rate in wall time, for watching
 (``--real-time-factor``): each tick applies each robot's latest command (held for
@@ -85,6 +87,21 @@ class _Bases:
         """Return the current tick's poses and twists."""
         return Tick(self.tick, tuple(self.poses), tuple(self.twists))
 
+    def restart(self, starts: Sequence[Point]) -> Tick:
+        """
+        Put every base back at ``starts`` for a new episode, still; return its tick.
+
+        The clock does not go back: the restart is a tick of its own, one after the last, so
+        the odometry that says where the bases now stand is newer than any before it (the
+        robots follow the clock, and answer only odometry newer than what they hold).
+        """
+        if len(starts) != self.count:
+            raise ValueError(f'{len(starts)} starts for {self.count} bases')
+        self.poses = [Pose(float(x), float(y), START_HEADING) for x, y in starts]
+        self.twists = [STOP] * self.count
+        self.tick += 1
+        return self.snapshot()
+
     def _move(self, moves: Dict[int, Twist]) -> Tick:
         period = self.limits.period
         for robot in range(self.count):
@@ -110,6 +127,15 @@ class LockStepBases(_Bases):
         # them at once, so the coordinator may name several before the current one is over.
         self._next: Deque[Tuple[int, FrozenSet[int]]] = deque()
         self._inputs: List[Deque[Input]] = [deque() for _ in self.poses]
+
+    def restart(self, starts: Sequence[Point]) -> Tick:
+        """Put the bases back at ``starts`` with no step named, driven or queued (see above)."""
+        tick = super().restart(starts)
+        self.step, self.driving = 0, {}
+        self._next.clear()
+        for inputs in self._inputs:
+            inputs.clear()
+        return tick
 
     def add(self, robot: int, given: Input) -> None:
         """Queue robot ``robot``'s velocity command ``(linear, angular)`` or :class:`Goal`."""
@@ -173,6 +199,12 @@ class FreeBases(_Bases):
         super().__init__(starts, limits)
         self._commands: Dict[int, Tuple[Twist, int]] = {}   # robot -> (twist, tick given)
         self._goals: Dict[int, LegDriver] = {}
+
+    def restart(self, starts: Sequence[Point]) -> Tick:
+        """Put the bases back at ``starts``, forgetting every command and goal."""
+        self._commands.clear()
+        self._goals.clear()
+        return super().restart(starts)
 
     def add(self, robot: int, given: Input) -> None:
         """Take robot ``robot``'s velocity command or :class:`Goal` (it replaces the last)."""

@@ -166,7 +166,7 @@ class RobotNode(Node):
                                     self.cmd_vel_stamped, self.odom_timeout,
                                     self._finish_drive, self._base_failed)
         serve_episode_reset(self, robot_reset_service(self.robot_id), self.robot_count,
-                            self.begin_episode)
+                            self.begin_episode, self.base)
         drift = f'{self.params.drift_angle_deg:g} deg' if self.params.drift_enabled else 'off'
         base = '' if self.limits is None else f', base {self.base} ({self.drive_mode})'
         self.get_logger().info(
@@ -297,7 +297,15 @@ class RobotNode(Node):
             self._sense_future = None
         self.get_logger().info(f'robot {self.robot_id}: new episode {self.scenario_digest} at '
                                f'({self.state.position[0]:.3f}, {self.state.position[1]:.3f})')
-        self._sense()
+        if self._base is None:
+            self._sense()
+            return
+        # A driven robot senses once odometry puts its base at the new start (the watchdog
+        # waits for it): its position is stamped with that odometry's tick.
+        self._drive = None
+        self._began = self.steady.now()
+        self._base.begin_episode(self.state.position, self._position_stamp)
+        self.watchdog_callback()
 
     # ------------------------------------------------------------ the swarm
 

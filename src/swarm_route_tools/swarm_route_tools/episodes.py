@@ -31,7 +31,7 @@ import rclpy
 from rclpy.signals import SignalHandlerOptions
 from swarm_route_core.episode import broadcast_check_for, scenario_text
 from swarm_route_core.result import RunRecord
-from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_core.scenario import ResolvedScenario, UNICYCLE_BASE
 from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_msgs.srv import Reset
@@ -64,7 +64,10 @@ class EpisodeSwarm:
         self.executor = create_executor(self.context)
         self.children: List[Child] = []
         self.created: list = []
+        s = first.scenario
         self.monitor = RunMonitor(self.robots, gate=True, check=broadcast_check_for(first),
+                                  period_ns=(s.drive_limits.period_ns
+                                             if s.base == UNICYCLE_BASE else 0),
                                   context=self.context)
         self.executor.add_node(self.monitor)
         self.goal = GoalClient(self.monitor)

@@ -716,8 +716,9 @@ def add_experiments_parser(commands) -> argparse.ArgumentParser:
                         help='planners to run side by side: paper, safe (PSO profiles), apf '
                         '(potential field); default paper')
     parser.add_argument('--base', choices=('ideal', 'unicycle', 'external'),
-                        help='what moves the robots, headless: ideal (the paper) or unicycle '
-                             "(docs/driving.md); default: each scenario's own")
+                        help='what moves the robots: ideal (the paper) or unicycle (the '
+                             "stand-in's bases, headless or with --ros; docs/driving.md); "
+                             "default: each scenario's own")
     parser.add_argument('--max-iterations', metavar='K', type=_positive_int,
                         help="give up a run after K iterations (default: the scenario's)")
     parser.add_argument('--ros', action='store_true',
@@ -777,13 +778,12 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
     named = [replace(n, scenario=n.scenario.with_overrides(max_iterations=args.max_iterations,
                                                            base=args.base))
              for n in named]
-    allowed = ('ideal',) if args.ros else ('ideal', 'unicycle')
-    refused = next((n for n in named if n.scenario.base not in allowed), None)
+    refused = next((n for n in named if n.scenario.base not in ('ideal', 'unicycle')), None)
     if refused is not None:
-        how = ('ideal bases through the nodes so far' if args.ros
-               else 'ideal and unicycle bases headless')
+        how = ("(episodes put only the stand-in world's robots back at their starts)"
+               if args.ros else 'headless')
         raise ExperimentError(f'{refused.file or refused.name}: base: experiments moves only '
-                              f'{how} (got {refused.scenario.base!r})')
+                              f'ideal and unicycle bases {how} (got {refused.scenario.base!r})')
     for n in named:
         # A layout that cannot be realised is bad input: say so before any run starts (the
         # largest swarm of the first seed; other seeds may still fail, and are reported

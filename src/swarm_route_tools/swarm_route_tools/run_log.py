@@ -100,28 +100,32 @@ class RunLog:
         """
         Return the driven bases' samples as the headless simulator traces them.
 
-        Tick 0 is every base at its start; iteration ``k``'s step holds the ticks after
-        iteration ``k - 1``'s positions were taken, up to its own (the stamps of its
-        broadcasts: a driven robot stamps its state with the odometry it was taken from).
+        Tick 0 is every base at its start: the tick of the iteration-0 broadcasts (0 for a
+        swarm's first run; an episode's begins where the stand-in's reset put the clock).
+        Iteration ``k``'s step holds the ticks after iteration ``k - 1``'s positions were
+        taken, up to its own (the stamps of its broadcasts: a driven robot stamps its state
+        with the odometry it was taken from).
         """
         period = resolved.scenario.drive_limits.period_ns
         last = max((len(route) for route in routes), default=1) - 1
         newest: Dict[int, int] = {}   # iteration -> the newest tick of its broadcasts
         for (_, k), stamp in self._stamps.items():
             newest[k] = max(newest.get(k, 0), stamp // period)
+        first = newest.get(0, 0)
         ends = [0]
         for iteration in range(1, last + 1):
-            ends.append(max(ends[-1], newest.get(iteration, 0)))
+            ends.append(max(ends[-1], newest.get(iteration, first) - first))
         iterations = [0]
         for iteration in range(1, last + 1):
             iterations += [iteration] * (ends[iteration] - ends[iteration - 1])
         poses = []
         for robot, start in enumerate(resolved.starts):
-            pose = self.samples[robot].get(0, Pose(start[0], start[1], START_HEADING))
+            samples = self.samples[robot]
+            pose = samples.get(first, Pose(start[0], start[1], START_HEADING))
             track = [pose]
             end = ends[len(routes[robot]) - 1] if routes[robot] else 0
             for tick in range(1, end + 1):
-                pose = self.samples[robot].get(tick, pose)
+                pose = samples.get(first + tick, pose)
                 track.append(pose)
             poses.append(track)
         return DriveTrace(period, iterations, poses)

@@ -24,7 +24,9 @@ follower's rate from its latest pose, gently (:data:`APPROACH_SLACK`), and its s
 within the goal tolerance or after the step timeout on the node's clock. Each step's
 waypoint is also published, latched, on ``waypoint`` (``geometry_msgs/PoseStamped``, frame
 ``world``) for RViz, whatever the mode. When a leg is over, ``reached(pose, stamp)`` is
-called; when the base cannot be driven, ``fail(reason)``.
+called; when the base cannot be driven, ``fail(reason)``. A new episode
+(:meth:`DrivenBase.begin_episode`) forgets the leg and waits for the odometry that puts the
+base back at its new start (the stand-in's reset), newer than the robot's last position.
 """
 
 from dataclasses import replace
@@ -70,6 +72,7 @@ class DrivenBase:
         self._leg: Optional[LockStepLeg] = None   # the stand-in's lock-step leg
         self._waypoint: Optional[Point] = None      # an external base's, with its start
         self._leg_began = None
+        self._episode: Optional[Tuple[Point, int]] = None   # new start, stamp to be newer than
         self._turning = True
         self._gentle = replace(limits, rate=limits.rate / APPROACH_SLACK,
                                step_timeout=max(limits.step_timeout,
@@ -103,6 +106,8 @@ class DrivenBase:
         Fails when no odometry came in ``patience`` [s] (``waited`` so far), or when the base
         is farther than the goal tolerance from its start.
         """
+        if self._episode is not None:
+            return self._back_at_start(waited, patience)
         if self.odom is None:
             if waited > patience:
                 self._fail(f'no odometry on {self.odom_topic} after {patience:g} s: is the '
@@ -115,6 +120,31 @@ class DrivenBase:
                        f'from its start ({start[0]:.3f}, {start[1]:.3f}); place it there')
             return None
         return stamp
+
+    def begin_episode(self, start: Point, after: int) -> None:
+        """
+        Drive no leg; take the base's next start from odometry of a tick after ``after``.
+
+        The stand-in's reset puts the base at ``start`` exactly, standing still, at a tick
+        newer than any before; odometry of the last episode may still be on its way.
+        """
+        self._leg = self._waypoint = None
+        self._episode = ((float(start[0]), float(start[1])), after)
+
+    def _back_at_start(self, waited: float, patience: float) -> Optional[int]:
+        start, after = self._episode
+        if self.odom is not None:
+            pose, stamp, moved = self.odom
+            if stamp > after and not moved and (pose.x, pose.y) == start:
+                self._episode = None
+                return stamp
+        if waited > patience:
+            where = ('none' if self.odom is None
+                     else f'the last at ({self.odom[0].x:.3f}, {self.odom[0].y:.3f})')
+            self._fail(f'no odometry on {self.odom_topic} put the base back at its new start '
+                       f'({start[0]:.3f}, {start[1]:.3f}) within {patience:g} s of the reset '
+                       f'({where}): does the stand-in serve /bases/reset?')
+        return None
 
     def stale(self, step: int) -> Optional[str]:
         """Return why the base is given up while driving step ``step``, if it is."""

@@ -17,27 +17,31 @@ The coordinator's ``/swarm/reset``: a new episode for the whole swarm, or a refu
 
 A reset is made in two rounds, so that a refused one leaves the swarm as it was. The
 coordinator resolves the request's scenario itself and refuses what the swarm cannot take
-(a broken scenario, another robot count or base, a goal running, a swarm not gathered or
-short of robots). Then it asks the world and every robot to resolve it too (``check_only``,
-with its digest): each answers the digest it resolved, and a node that disagrees or does not
-answer within the deadline refuses the reset with its reason. Only then does every node begin
-the episode: the coordinator first (quietly: it publishes nothing until the others have
-begun), the world next (so that no robot senses the old world from its new start), the robots
-last; the coordinator then publishes WAITING at iteration 0 with the new digest, answers the
-caller, and goes IDLE once the robots' initial states are in.
+(a broken scenario, another robot count or base, external bases, a goal running, a swarm not
+gathered or short of robots). Then it asks the world, on the stand-in's unicycles (``base:
+unicycle``) the bases (``/bases/reset``: they refuse other drive limits), and every robot to
+resolve it too (``check_only``, with its digest): each answers the digest it resolved, and a
+node that disagrees or does not answer within the deadline refuses the reset with its reason.
+Only then does every node begin the episode: the coordinator first (quietly: it publishes
+nothing until the others have begun), the world next (so that no robot senses the old world
+from its new start), the bases next (so that every robot finds its base at its new start),
+the robots last; the coordinator then publishes WAITING at iteration 0 with the new digest,
+answers the caller, and goes IDLE once the robots' initial states are in.
 """
 
 from dataclasses import dataclass, field
-from typing import Callable, Optional, Set
+from typing import Callable, List, Optional, Set
 
 from rclpy.node import Node
-from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_core.scenario import IDEAL_BASE, ResolvedScenario, UNICYCLE_BASE
 from swarm_route_msgs.srv import Reset
 
 from .episode_service import LaterAnswers, resolve_request
-from .interfaces import RESET_SERVICE, robot_reset_service, WORLD_RESET_SERVICE
+from .interfaces import (BASES_RESET_SERVICE, RESET_SERVICE, robot_reset_service,
+                         WORLD_RESET_SERVICE)
 
 WORLD = 'world'
+BASES = 'bases'
 # The peers' answers are waited for in checks this often [s]; a check counts at most
 # MAX_CHECK_S of waiting, so time this process itself could not run (a loaded host: the
 # answers were queued, and a timer is taken before them) is not held against the peers.
@@ -56,6 +60,7 @@ class PendingReset:
     check_only: bool = True                        # the round: checking, then beginning
     waited_s: float = 0.0                          # of the round, while this process ran
     waiting: Set[str] = field(default_factory=set)
+    stages: List[List[str]] = field(default_factory=list)   # who begins after them, in turn
 
 
 class EpisodeReset:
@@ -63,9 +68,10 @@ class EpisodeReset:
 
     def __init__(self, node: Node, robot_count: int, timeout_s: float,
                  refusal: Callable[[], Optional[str]],
-                 begin: Callable[[ResolvedScenario], None], release: Callable[[str], None]):
+                 begin: Callable[[ResolvedScenario], None], release: Callable[[str], None],
+                 base: str = IDEAL_BASE):
         """
-        Serve the reset of a swarm of ``robot_count`` robots on ``node``.
+        Serve the reset of a swarm of ``robot_count`` robots on ``base`` on ``node``.
 
         ``refusal()`` says why the swarm cannot begin an episode now (None: it can);
         ``begin(resolved)`` starts the coordinator's own episode without publishing;
@@ -74,11 +80,14 @@ class EpisodeReset:
         """
         self._node = node
         self._robot_count = robot_count
+        self._base = base
         self._timeout_s = timeout_s
         self._refusal, self._begin, self._release = refusal, begin, release
         self._answers = LaterAnswers(node.create_service(Reset, RESET_SERVICE,
                                                          self.reset_callback))
         self._clients = {WORLD: node.create_client(Reset, WORLD_RESET_SERVICE)}
+        if base == UNICYCLE_BASE:
+            self._clients[BASES] = node.create_client(Reset, BASES_RESET_SERVICE)
         for robot in range(robot_count):
             self._clients[f'robot {robot}'] = node.create_client(Reset,
                                                                  robot_reset_service(robot))
@@ -87,11 +96,14 @@ class EpisodeReset:
 
     def reset_callback(self, request: Reset.Request, response: Reset.Response):
         """Refuse at once what cannot be begun; otherwise start the checking round."""
-        reason = ('refused: another reset is under way' if self.pending is not None
-                  else self._refusal())
-        resolved = None
+        resolved, reason = None, None
+        if self.pending is not None:
+            reason = 'refused: another reset is under way'
+        else:
+            # What the swarm can never take (external bases, another robot count) first.
+            resolved, reason = resolve_request(request, self._robot_count, self._base)
         if reason is None:
-            resolved, reason = resolve_request(request, self._robot_count)
+            reason = self._refusal()
         if reason is None:
             missing = [name for name, client in self._clients.items()
                        if not client.service_is_ready()]
@@ -140,11 +152,14 @@ class EpisodeReset:
         if pending.waiting:
             return
         if pending.check_only:
-            # Every node agrees: begin, the coordinator first, then the world.
+            # Every node agrees: begin, the coordinator first, then the world, the bases
+            # and the robots, each once the ones before have begun.
             self._begin(pending.resolved)
-            self._ask(check_only=False, names=[WORLD])
-        elif name == WORLD:
-            self._ask(check_only=False, names=[n for n in self._clients if n != WORLD])
+            peers = [WORLD, BASES]
+            pending.stages = [[n] for n in peers if n in self._clients] + [
+                [n for n in self._clients if n not in peers]]
+        if pending.stages:
+            self._ask(check_only=False, names=pending.stages.pop(0))
         else:
             self._end(True, f'episode {pending.resolved.digest()}: seed '
                             f'{pending.resolved.scenario.seed}, {self._robot_count} robots '

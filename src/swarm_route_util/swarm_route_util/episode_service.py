@@ -13,21 +13,22 @@
 # limitations under the License.
 
 """
-The reset service of an episode's peers (world and robots), and answers that come later.
+The reset service of an episode's peers (world, bases, robots), and answers that come later.
 
-:func:`serve_episode_reset` gives a world or a robot its ``Reset`` service: the node resolves
-the request's scenario itself (:func:`episode.episode_scenario`), refuses what it cannot
-begin, compares its digest with the coordinator's and, unless ``check_only``, hands the
-episode to the node. :class:`LaterAnswers` lets the coordinator's ``/swarm/reset`` answer
+:func:`serve_episode_reset` gives a world, the stand-in bases or a robot its ``Reset`` service:
+the node resolves the request's scenario itself (:func:`episode.episode_scenario`), refuses
+what it cannot begin, compares its digest with the coordinator's and, unless ``check_only``,
+hands the episode to the node. :class:`LaterAnswers` lets the coordinator's ``/swarm/reset`` answer
 only once its peers have: the executors in use here (rclpy's EventsExecutor) do not await a
 coroutine service callback, but both executors send a callback's response through the
 service's ``send_response``, which is where the answer is held back until it is known.
 """
 
-from typing import Callable, Dict
+from typing import Callable, Dict, Optional
 
 from rclpy.node import Node
 from swarm_route_core.episode import episode_refusal, episode_scenario
+from swarm_route_core.follower import FollowerLimits
 from swarm_route_core.scenario import ResolvedScenario, Scenario, ScenarioError
 from swarm_route_msgs.srv import Reset
 
@@ -35,29 +36,35 @@ from swarm_route_msgs.srv import Reset
 DEFAULT_BASE = Scenario.base
 
 
-def resolve_request(request: Reset.Request, robots: int, base: str = DEFAULT_BASE):
+def resolve_request(request: Reset.Request, robots: int, base: Optional[str] = DEFAULT_BASE,
+                    limits: Optional[FollowerLimits] = None):
     """
     Return ``(resolved, None)`` for a reset a swarm of ``robots`` on ``base`` can take.
 
-    Else ``(None, reason)``.
+    Else ``(None, reason)``. ``base`` None takes the episode's (the world: whatever moves the
+    robots, it holds the obstacles); ``limits``, the stand-in's, must be the episode's too.
     """
     try:
         resolved = episode_scenario(request.scenario, int(request.seed), request.options)
     except ScenarioError as error:
         return None, f'refused: {error}'
-    refusal = episode_refusal(robots, base, resolved.scenario)
+    s = resolved.scenario
+    refusal = episode_refusal(robots, s.base if base is None else base, s, limits)
     return (None, f'refused: {refusal}') if refusal else (resolved, None)
 
 
 def serve_episode_reset(node: Node, name: str, robots: int,
-                        begin: Callable[[ResolvedScenario], None]):
+                        begin: Callable[[ResolvedScenario], None],
+                        base: Optional[str] = DEFAULT_BASE,
+                        limits: Optional[FollowerLimits] = None):
     """
-    Serve ``Reset`` on ``name`` for a world or a robot of a swarm of ``robots``.
+    Serve ``Reset`` on ``name`` for a world, the stand-in or a robot of a swarm of ``robots``.
 
-    ``begin(resolved)`` starts the episode. Return the service.
+    ``base`` and ``limits`` are the node's (see :func:`resolve_request`); ``begin(resolved)``
+    starts the episode. Return the service.
     """
     def reset_callback(request: Reset.Request, response: Reset.Response):
-        resolved, reason = resolve_request(request, robots)
+        resolved, reason = resolve_request(request, robots, base, limits)
         if resolved is None:
             response.success, response.reason = False, reason
             return response

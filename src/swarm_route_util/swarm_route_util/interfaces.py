@@ -29,9 +29,10 @@ FAULT_TOPIC = '/swarm/faults'
 # The NavigateSwarm action of a serving coordinator: goals for the whole swarm.
 NAVIGATE_ACTION = '/swarm/navigate'
 # Episodes (swarm_route_msgs/srv/Reset): the coordinator's, which the user calls, and those it
-# calls in turn on the world and on every robot.
+# calls in turn on the world, on the stand-in's bases (base unicycle) and on every robot.
 RESET_SERVICE = '/swarm/reset'
 WORLD_RESET_SERVICE = '/world/reset'
+BASES_RESET_SERVICE = '/bases/reset'
 RESET_SERVICE_OF_ROBOT = 'reset'
 OBSTACLES_TOPIC = '/world/obstacles'
 MARKERS_TOPIC = '/world/markers'

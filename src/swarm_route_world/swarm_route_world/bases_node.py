@@ -32,6 +32,12 @@ at that multiple of real time, applying the latest commands, for watching. Every
 bases' current odometry is published again (for a robot that came late; a base standing
 still says so with a zero twist). Commands on the topics of a robot id the stand-in does not
 have are counted, logged and ignored.
+
+Episodes: ``/bases/reset`` (``swarm_route_msgs/srv/Reset``, from the coordinator's
+``/swarm/reset``) puts every base back at the new episode's start, heading +x and still, with
+no step named or command queued, and refuses an episode of another robot count, base or drive
+limits with the reason. The clock does not go back (the robots follow it): the reset is a
+tick of its own, one after the last, at which every base's odometry is published.
 """
 
 from collections import deque
@@ -47,13 +53,15 @@ from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import Header
 from swarm_route_core.driving import STOP
 from swarm_route_core.follower import Pose
+from swarm_route_core.scenario import ResolvedScenario
 from swarm_route_core.stand_in import FreeBases, Goal, LockStepBases, Tick
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_util.drive_messages import command_of, odometry_msg, pose_msg, time_msg
-from swarm_route_util.interfaces import (BASES_MARKERS_TOPIC, BASES_NODE, CLOCK_TOPIC,
-                                         CMD_VEL_TOPIC, DRIVE_QOS, every_message, FRAME_ID,
-                                         GOAL_POSE_TOPIC, LATCHED_QOS, ODOM_TOPIC, robot_topic,
-                                         STATUS_TOPIC, TRAJECTORY_TOPIC)
+from swarm_route_util.episode_service import serve_episode_reset
+from swarm_route_util.interfaces import (BASES_MARKERS_TOPIC, BASES_NODE, BASES_RESET_SERVICE,
+                                         CLOCK_TOPIC, CMD_VEL_TOPIC, DRIVE_QOS, every_message,
+                                         FRAME_ID, GOAL_POSE_TOPIC, LATCHED_QOS, ODOM_TOPIC,
+                                         robot_topic, STATUS_TOPIC, TRAJECTORY_TOPIC)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import declare_base, declare_robot_count
 from swarm_route_util.parameters import declare, require
@@ -131,6 +139,7 @@ class BasesNode(Node):
                                      every_message(LATCHED_QOS))
         self.create_timer(REPUBLISH_PERIOD_S, self.republish_callback, clock=steady)
         self.create_timer(SCAN_PERIOD_S, self.scan_callback, clock=steady)
+        serve_episode_reset(self, BASES_RESET_SERVICE, count, self.begin_episode, base, limits)
         self._publish(self.bases.snapshot())
         mode = ('lock-step' if self.real_time_factor == 0
                 else f'{self.real_time_factor:g} x real time')
@@ -138,6 +147,16 @@ class BasesNode(Node):
             f'bases ready: {count} unicycles at {limits.rate:g} Hz, {mode}, '
             f'v <= {limits.max_linear_speed:g} units/s, w <= {limits.max_angular_speed:g} '
             f'rad/s, cmd_vel as {self._command_type.__name__}')
+
+    def begin_episode(self, resolved: ResolvedScenario) -> None:
+        """Put every base back at ``resolved``'s starts, a tick on; say where they stand."""
+        tick = self.bases.restart(resolved.starts)
+        for samples, drawn in zip(self._samples, self._drawn_poses):
+            samples.clear()
+            drawn.clear()
+        self._publish(tick, every=True)
+        self.get_logger().info(f'bases: new episode {resolved.digest()} at tick {tick.number}, '
+                               'every base back at its start')
 
     def _take(self, robot: int, given) -> None:
         self.bases.add(robot, given)
@@ -162,18 +181,19 @@ class BasesNode(Node):
         """Say again where every base is (a base standing still with a zero twist)."""
         self._publish(self.bases.snapshot(), again=True)
 
-    def _publish(self, tick: Tick, again: bool = False) -> None:
+    def _publish(self, tick: Tick, again: bool = False, every: bool = False) -> None:
         """
         Publish a tick: /clock, and the odometry of every base that moved in it.
 
         In lock-step a base that stood still is not published again each tick (its robot
         waits for none, the run monitor holds its last sample): the half-second republish
-        says where it stands. In real time, and when republishing, every base is.
+        says where it stands. In real time, when republishing, at the first tick and at an
+        episode's (``every``), every base is.
         """
         nanoseconds = tick.number * self.limits.period_ns
         if not again:
             self._clock_pub.publish(ClockMsg(clock=time_msg(nanoseconds)))
-        every = again or tick.number == 0 or isinstance(self.bases, FreeBases)
+        every = every or again or tick.number == 0 or isinstance(self.bases, FreeBases)
         for robot, publisher in enumerate(self._odom_pubs):
             twist = tick.twists[robot]
             if every or twist != STOP:

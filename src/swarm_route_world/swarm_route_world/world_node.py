@@ -114,7 +114,8 @@ class WorldNode(Node):
                 lambda request, response, robot=robot: self.sense_callback(request, response,
                                                                            robot),
                 qos_profile=SENSE_QOS)
-        serve_episode_reset(self, WORLD_RESET_SERVICE, self.scenario.robots, self.begin_episode)
+        serve_episode_reset(self, WORLD_RESET_SERVICE, self.scenario.robots, self.begin_episode,
+                            base=None)
         self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback, LATCHED_QOS)
         self._publish_truth()
         self.draw_callback()
