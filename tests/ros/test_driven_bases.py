@@ -398,3 +398,37 @@ def test_the_stand_in_resets_for_an_episode_and_refuses_other_limits(ros_context
         executor.shutdown()
         user.destroy_node()
         bases.destroy_node()
+
+
+def test_a_reader_matched_late_is_given_the_ticks_it_missed(ros_context):
+    # A reader's count of matched writers can rise before the writer has matched it, and a
+    # volatile writer sends nothing to a reader it does not know yet: the run monitor once
+    # missed a base's tick 1 that way. The stand-in keeps its ticks for such a reader.
+    from geometry_msgs.msg import TwistStamped
+    from swarm_route_msgs.msg import SwarmStatus
+    from swarm_route_util.interfaces import DRIVE_QOS, keep_all, LATCHED_QOS, STAND_IN_ODOM_QOS
+
+    bases, user, executor, odom = stand_in(ros_context)
+    status = user.create_publisher(SwarmStatus, '/swarm/status', LATCHED_QOS)
+    command = user.create_publisher(TwistStamped, '/robot_0/cmd_vel', DRIVE_QOS)
+    try:
+        status.publish(SwarmStatus(phase=SwarmStatus.PHASE_RUNNING, iteration=1,
+                                   active_robots=[0]))
+        spin_until(executor, lambda: command.get_subscription_count() > 0, what='matching')
+        move = TwistStamped()
+        move.twist.angular.z = -1.0
+        command.publish(move)
+        spin_until(executor, lambda: bases.bases.tick == 1, what='tick 1')
+        late = []
+        user.create_subscription(Odometry, '/robot_0/odom', late.append,
+                                 keep_all(STAND_IN_ODOM_QOS))
+        spin_until(executor, lambda: {0, 100_000_000} <= {m.header.stamp.nanosec for m in late},
+                   what='ticks 0 and 1 for the late reader')
+        first_tick = next(m for m in late if m.header.stamp.nanosec == 100_000_000)
+        assert first_tick.twist.twist.angular.z == -1.0
+        # The volatile readers (robots, Nav2, ros2 topic echo) match the same writer.
+        assert user.count_subscribers('/robot_0/odom') == 2
+    finally:
+        executor.shutdown()
+        user.destroy_node()
+        bases.destroy_node()

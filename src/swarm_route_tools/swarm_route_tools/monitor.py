@@ -29,9 +29,9 @@ from rclpy.node import Node
 from swarm_route_core.broadcast_check import BroadcastCheck
 from swarm_route_msgs.msg import RobotState, SwarmStatus
 from swarm_route_util.drive_messages import odometry_pose
-from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, DRIVE_QOS,
-                                         every_message, keep_all, LATCHED_QOS, ODOM_TOPIC,
-                                         robot_topic, STATUS_TOPIC)
+from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, every_message,
+                                         keep_all, LATCHED_QOS, ODOM_TOPIC, robot_topic,
+                                         STAND_IN_ODOM_QOS, STATUS_TOPIC)
 
 from .run_log import RunLog
 
@@ -85,7 +85,7 @@ class RunMonitor(RunLog, Node):
             (self.create_subscription(
                 Odometry, robot_topic(robot, ODOM_TOPIC),
                 lambda msg, robot=robot: self.odom_callback(robot, msg, period_ns),
-                keep_all(DRIVE_QOS)), 1) for robot in range(robot_count)]
+                keep_all(STAND_IN_ODOM_QOS)), 1) for robot in range(robot_count)]
 
         def subscribe_status():
             self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback,

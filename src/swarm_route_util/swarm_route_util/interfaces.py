@@ -124,6 +124,16 @@ DRIVE_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=BROADCAST_DEPTH,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
 
+# The stand-in's odometry: DRIVE_QOS, but its writer keeps the last BROADCAST_DEPTH ticks for
+# a reader matched late. A reader's count of matched writers can rise before the writer has
+# matched that reader, and a volatile writer sends nothing to a reader it has not matched
+# yet: the run monitor missed tick 1 of a base that way. Offered transient-local suits every
+# volatile reader (the robots, Nav2, ros2 topic echo); the monitor asks for it to be given
+# the ticks it would have missed.
+STAND_IN_ODOM_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=BROADCAST_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
 
 def every_message(profile: QoSProfile) -> QoSProfile:
     """

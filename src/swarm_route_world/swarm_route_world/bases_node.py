@@ -61,7 +61,8 @@ from swarm_route_util.episode_service import serve_episode_reset
 from swarm_route_util.interfaces import (BASES_MARKERS_TOPIC, BASES_NODE, BASES_RESET_SERVICE,
                                          CLOCK_TOPIC, CMD_VEL_TOPIC, DRIVE_QOS, every_message,
                                          FRAME_ID, GOAL_POSE_TOPIC, LATCHED_QOS, ODOM_TOPIC,
-                                         robot_topic, STATUS_TOPIC, TRAJECTORY_TOPIC)
+                                         robot_topic, STAND_IN_ODOM_QOS, STATUS_TOPIC,
+                                         TRAJECTORY_TOPIC)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import declare_base, declare_robot_count
 from swarm_route_util.parameters import declare, require
@@ -119,7 +120,7 @@ class BasesNode(Node):
         self._odom_msgs: List[Optional[Odometry]] = [None] * count
         self._drawn = {'markers': 0.0, 'trajectories': 0.0}
         self._odom_pubs = [self.create_publisher(Odometry, robot_topic(i, ODOM_TOPIC),
-                                                 DRIVE_QOS) for i in range(count)]
+                                                 STAND_IN_ODOM_QOS) for i in range(count)]
         for robot in range(count):
             self.create_subscription(
                 self._command_type, robot_topic(robot, CMD_VEL_TOPIC),
