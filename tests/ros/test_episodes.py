@@ -28,7 +28,7 @@ from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_msgs.srv import Reset
 from swarm_route_tools.episodes import EpisodeSwarm
-from swarm_route_tools.launcher import create_nodes, swarm_nodes
+from swarm_route_tools.launcher import create_nodes, LaunchError, swarm_nodes
 from swarm_route_util.episode_reset import EpisodeReset
 from swarm_route_util.episode_service import LaterAnswers, serve_episode_reset
 from swarm_route_util.interfaces import (RESET_SERVICE, robot_reset_service,
@@ -272,16 +272,13 @@ def test_driven_episodes_equal_the_headless_driven_runs(tmp_path, ros_domain_id)
         assert runs[1].starts != runs[0].starts
 
         # Other drive limits: the stand-in refuses, the swarm serves the next episode on.
-        slower = scenario.with_overrides(seed=3, max_linear_speed=1.0)
-        future = swarm.reset_client.call_async(Reset.Request(scenario=scenario_text(slower),
-                                                             seed=3))
-        spin_until(swarm.executor, future.done, what='the reset answer')
-        answer = future.result()
-        assert not answer.success
-        assert answer.reason == ('refused: bases: the episode drives with '
-                                 'drive.max_linear_speed 1 (ours 1.5): the bases keep the '
-                                 'limits they were started with; start another swarm for '
-                                 'these')
+        slower = resolve(scenario.with_overrides(seed=3, max_linear_speed=1.0))
+        with pytest.raises(LaunchError) as refused:
+            swarm.run(slower)
+        assert str(refused.value) == (
+            '/swarm/reset: refused: bases: the episode drives with drive.max_linear_speed 1 '
+            '(ours 1.5): the bases keep the limits they were started with; start another '
+            'swarm for these')
         difference = trace_difference(swarm.run(runs[1]).drive, simulate(runs[1]).drive)
         assert difference is None, difference
     finally:

@@ -129,14 +129,21 @@ class EpisodeSwarm:
         # The last episode's statuses end with IDLE: only then may the monitor start afresh.
         self._spin_until(lambda: self._idle() and self.reset_client.service_is_ready(),
                          'the idle swarm', self.deadlines.startup_s)
+        idle = list(self.monitor.statuses)
         self.monitor.restart(broadcast_check_for(resolved))
         future = self.reset_client.call_async(Reset.Request(
             scenario=scenario_text(resolved.scenario), seed=resolved.scenario.seed))
         self._spin_until(future.done, f'the answer of {RESET_SERVICE}',
                          4 * self.deadlines.step_s)
         answer = future.result()
-        if not answer.success or answer.digest != resolved.digest():
+        if not answer.success:
+            # Refused, the swarm stays IDLE and says nothing new: the next run's wait for
+            # the idle swarm is answered by the statuses the monitor had.
+            self.monitor.statuses[:0] = idle
             raise LaunchError(f'{RESET_SERVICE}: {answer.reason}')
+        if answer.digest != resolved.digest():
+            raise LaunchError(f'{RESET_SERVICE}: the swarm began scenario {answer.digest}, '
+                              f'not {resolved.digest()}')
 
     def close(self) -> None:
         """Stop every node; leave nothing running."""
