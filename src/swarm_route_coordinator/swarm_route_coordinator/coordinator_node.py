@@ -258,6 +258,11 @@ class CoordinatorNode(Node):
         target = (float(request.target.x), float(request.target.y))
         goal = Goal(0, target, request.max_iterations or self.max_iterations, handle)
         self._accepted[bytes(handle.goal_id.uuid)] = goal
+        # The action's execute callback runs once the goal has ended, and reports it: a
+        # coroutine awaiting the end keeps rclpy's EventsExecutor resuming it without pause,
+        # a core's worth of CPU for as long as the goal runs (the swarm's own steps got the
+        # other core of two: 30 ms an iteration against 17 ms without the action).
+        goal.done.add_done_callback(lambda _: handle.execute())
         refusal = self._refusal(target)
         if refusal is not None:
             self.get_logger().warning(f'refused a goal to ({request.target.x:g}, '
@@ -272,7 +277,6 @@ class CoordinatorNode(Node):
                     reason=f'preempted by {goal.describe()} before it started'))
             self._next = goal
             self.goal.stop = f'preempted by {goal.describe()}'
-        handle.execute()
 
     def cancel_callback(self, handle) -> CancelResponse:
         """End the running goal after the step in progress; a waiting one at once."""
@@ -284,10 +288,10 @@ class CoordinatorNode(Node):
             self._next = None
         return CancelResponse.ACCEPT
 
-    async def execute_callback(self, handle):
-        """Wait (without blocking the executor) for the goal's end; report it."""
+    def execute_callback(self, handle):
+        """Report the goal's end: called once it has ended (see :meth:`accepted_callback`)."""
         goal = self._accepted.pop(bytes(handle.goal_id.uuid))
-        result = await goal.done
+        result = goal.done.result()
         if handle.is_cancel_requested and result.outcome == Result.OUTCOME_CANCELED:
             handle.canceled()
         elif result.outcome == Result.OUTCOME_COMPLETE:
@@ -362,9 +366,19 @@ class CoordinatorNode(Node):
     # ------------------------------------------------------------ lock-step
 
     def _status_listeners(self) -> int:
-        """Return the subscribers of the status besides the world (which draws the goal)."""
-        return sum(info.node_name != WORLD_NODE
-                   for info in self.get_subscriptions_info_by_topic(STATUS_TOPIC))
+        """
+        Return the status readers this node's writer has matched, the world's not counted.
+
+        The world's reader (it draws the goal) is not waited for. The graph can show a reader
+        before the writer has matched it, and a status published in between reaches that
+        reader only as the latched latest one: a recorder, counted in the graph but not yet
+        matched, lost the WAITING status of iteration 0 on a loaded host. So a reader counts
+        once it is both in the graph and matched.
+        """
+        readers = self.get_subscriptions_info_by_topic(STATUS_TOPIC)
+        listeners = sum(info.node_name != WORLD_NODE for info in readers)
+        worlds = len(readers) - listeners
+        return max(0, min(listeners, self._status_pub.get_subscription_count() - worlds))
 
     def _drop(self, robots: List[int], reason: str):
         self.active = [r for r in self.active if r not in robots]
