@@ -18,7 +18,8 @@
 import argparse
 import math
 
-from swarm_route_tools.bench import add_bench_parser, growth_exponent, table
+from swarm_route_tools.bench import (add_bench_parser, cpu_per_iteration_ms, cpu_since,
+                                     growth_exponent, table)
 from swarm_route_tools.scale_bench import (cost_growth, SCALE_ROBOTS, scale_run, SCALE_SCENARIO,
                                            scale_table)
 
@@ -43,7 +44,8 @@ def test_growth_exponent_of_n_squared_plus_5n():
 def test_table_shows_every_mode_and_the_floor():
     row = {'robots': 12, 'per_iteration_s': 0.004, 'floor_s': 0.0002, 'ratio_to_floor': 20.0,
            'startup_s': 1.5, 'memory_per_robot_kib': 51200, 'memory_total_kib': 716800,
-           'routes_equal_headless': True}
+           'routes_equal_headless': True,
+           'cpu_per_iteration_ms': {'coordinator': 2.5, 'world': 1.25, 'robot': None}}
     result = {
         'executor': 'events',
         'headless': {'seeds': '1..20', 'median_run_s': 0.004, 'median_iterations': 500,
@@ -57,10 +59,28 @@ def test_table_shows_every_mode_and_the_floor():
     text = table(result)
     assert 'median 4.00 ms (500 iterations), 900,000 PSO steps/s' in text
     assert 'one process 100 us, across processes 500 us' in text
-    assert '| one process | 12 | 4.00 | 0.200 | 20.0 | 1.50 | 50.0 | 700 | yes |' in text
-    assert '| processes | 12 | 4.00 | 0.200 | 20.0 | 1.50 | 50.0 | 700 | - |' in text
+    assert ('| one process | 12 | 4.00 | 0.200 | 20.0 | 1.50 | 50.0 | 700 | 2.50, 1.25, - | yes |'
+            in text)
+    assert ('| processes | 12 | 4.00 | 0.200 | 20.0 | 1.50 | 50.0 | 700 | 2.50, 1.25, - | - |'
+            in text)
     assert '| 12 | 204 | 1.42 | 4.00 | 20 |' in text
     assert 'failed: run --robots 48: exit 1: boom' in text
+
+
+def test_cpu_per_iteration_counts_from_the_first_step():
+    # Samples at 0.1 s steps; the run's first step at t = 1.05: counted from the sample at 1.0.
+    coordinator = [(1.0, 2.0), (1.1, 2.1), (2.0, 3.0)]
+    assert cpu_since(coordinator, 1.05) == 1.0
+    assert cpu_since([(1.2, 2.5), (2.0, 3.0)], 1.05) == 0.5   # sampled only after the start
+    assert cpu_since([], 1.0) is None
+    peaks = {1: {'label': 'coordinator', 'cpu': coordinator},
+             2: {'label': 'robot', 'cpu': [(1.0, 1.0), (2.0, 1.1)]},
+             3: {'label': 'robot', 'cpu': [(1.0, 1.0), (2.0, 1.3)]},
+             4: {'label': 'robot', 'cpu': [(1.0, 1.0), (2.0, 1.2)]},
+             5: {'label': 'other', 'cpu': [(1.0, 0.0), (2.0, 9.0)]}}
+    per = cpu_per_iteration_ms(peaks, 1.05, 100)
+    assert per['coordinator'] == 10.0 and per['world'] is None
+    assert math.isclose(per['robot'], 2.0)
 
 
 def test_scale_growth_and_table():

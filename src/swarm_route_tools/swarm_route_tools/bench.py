@@ -22,7 +22,9 @@ It measures (medians of several repetitions, printed as a table and written as J
   second (one robot's step is one PSO step);
 - ROS, in one process and as separate processes: the time per iteration at 6, 12, 24 and
   48 robots (one process also at 100), the start-up time to a discovered swarm (start to
-  the first RUNNING status), peak memory per robot process and in total;
+  the first RUNNING status), peak memory per robot process and in total, and (processes)
+  the CPU time per iteration of the coordinator, the world and the median robot from the
+  first step on (sampled from /proc every 0.1 s);
 - the middleware's own floor in the same run: the round trip of a bare rclpy ping-pong in
   one process and across processes (same message type, QoS and executor as the swarm),
   and the ratio of our time per iteration to the hops on an iteration's critical path
@@ -49,7 +51,7 @@ import sys
 import tempfile
 import threading
 import time
-from typing import Any, Dict, List, Optional
+from typing import Any, Dict, List, Optional, Tuple
 
 from .scale_bench import run_scale, scale_load_table, SCALE_SCENARIO, scale_table
 
@@ -119,8 +121,8 @@ def headless(repeats: int) -> Dict[str, Any]:
             'pso_steps_per_s': steps / total}
 
 
-class PeakMemory:
-    """Sample the peak resident memory (VmHWM) of this process's children while it runs."""
+class ChildUsage:
+    """Sample this process's children while it runs: peak memory (VmHWM) and CPU time."""
 
     def __init__(self, period_s: float = 0.1):
         """Start sampling every ``period_s``."""
@@ -131,19 +133,34 @@ class PeakMemory:
         self._thread.start()
 
     def stop(self) -> Dict[int, Dict[str, Any]]:
-        """Stop sampling; return ``pid -> {'label', 'kib'}``."""
+        """Stop sampling; return ``pid -> {'label', 'kib', 'cpu': [(time [s], CPU [s])]}``."""
         self._stop.set()
         self._thread.join()
         return self.peaks
 
     def _sample(self):
         while not self._stop.wait(self._period):
+            now = time.monotonic()
             for pid in _children():
-                peak = _vm_hwm_kib(pid)
-                if peak is None:
+                peak, cpu = _vm_hwm_kib(pid), _cpu_s(pid)
+                if peak is None or cpu is None:
                     continue
-                entry = self.peaks.setdefault(pid, {'label': _label(pid), 'kib': 0})
+                entry = self.peaks.setdefault(pid, {'label': _label(pid), 'kib': 0, 'cpu': []})
                 entry['kib'] = max(entry['kib'], peak)
+                entry['cpu'].append((now, cpu))
+
+
+def cpu_since(samples: List[Tuple[float, float]], since: float) -> Optional[float]:
+    """
+    Return the CPU time [s] a process used from ``since`` to its last sample.
+
+    ``samples`` are ``(time, CPU time)`` pairs in time order; the count starts at the last
+    sample taken by ``since`` (the first, if none was).
+    """
+    if not samples:
+        return None
+    before = [cpu for when, cpu in samples if when <= since]
+    return samples[-1][1] - (before[-1] if before else samples[0][1])
 
 
 def _children() -> List[int]:
@@ -168,6 +185,16 @@ def _vm_hwm_kib(pid: int) -> Optional[int]:
     return None
 
 
+def _cpu_s(pid: int) -> Optional[float]:
+    """Return the user and system CPU time [s] of process ``pid`` so far."""
+    try:
+        with open(f'/proc/{pid}/stat') as stat:
+            fields = stat.read().rsplit(')', 1)[1].split()
+    except (OSError, IndexError):
+        return None
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
 def _label(pid: int) -> str:
     try:
         with open(f'/proc/{pid}/cmdline', 'rb') as cmdline:
@@ -190,13 +217,14 @@ def worker_run(robots: int, single_process: bool, seed: int, max_iterations: int
     from .launcher import Deadlines, run_swarm
     resolved = resolve(Scenario(robots=robots, seed=seed, max_iterations=max_iterations))
     os.environ['ROS_DOMAIN_ID'] = str(domain_id)   # the node processes' domain
-    memory = None if single_process else PeakMemory()
+    usage = None if single_process else ChildUsage()
+    began = time.monotonic()
     with tempfile.TemporaryDirectory(prefix='swarm-route-bench-') as log_dir:
         try:
             record = run_swarm(resolved, '', single_process, log_dir,
                                Deadlines(startup_s=120.0, step_s=30.0), domain_id=domain_id)
         finally:
-            peaks = memory.stop() if memory else {}
+            peaks = usage.stop() if usage else {}
     own_kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     robot_kib = [p['kib'] for p in peaks.values() if p['label'] == 'robot']
     result = {'robots': robots, 'seed': seed, 'iterations': record.iterations,
@@ -210,7 +238,25 @@ def worker_run(robots: int, single_process: bool, seed: int, max_iterations: int
         result['memory_per_robot_kib'] = (statistics.median(robot_kib) if robot_kib
                                           else None)
         result['robot_processes_sampled'] = len(robot_kib)
+        result['cpu_per_iteration_ms'] = cpu_per_iteration_ms(
+            peaks, began + (record.timing or {}).get('startup_s', 0.0), record.iterations)
     return result
+
+
+def cpu_per_iteration_ms(peaks: Dict[int, Dict[str, Any]], running_since: float,
+                         iterations: int) -> Dict[str, Optional[float]]:
+    """
+    Return each node's CPU time per iteration [ms] from ``running_since`` (the first step).
+
+    ``coordinator`` and ``world`` are their processes'; ``robot`` is the median robot's.
+    The count ends at a process's last sample, at most a sampling period before it exited.
+    """
+    per: Dict[str, List[float]] = {'coordinator': [], 'world': [], 'robot': []}
+    for entry in peaks.values():
+        used = cpu_since(entry['cpu'], running_since)
+        if entry['label'] in per and used is not None and iterations:
+            per[entry['label']].append(used / iterations * 1e3)
+    return {label: _median(values) for label, values in per.items()}
 
 
 def worker_deliveries(robots: int, iterations: int, domain_id: int) -> Dict[str, Any]:
@@ -357,6 +403,9 @@ def ros_runs(bench: Bench, robots: int, single_process: bool, profile: Dict[str,
         'startup_s': _median([r['timing']['startup_s'] for r in runs]),
         'memory_per_robot_kib': _median([r['memory_per_robot_kib'] for r in runs]),
         'memory_total_kib': _median([r['memory_total_kib'] for r in runs]),
+        'cpu_per_iteration_ms': {
+            label: _median([r.get('cpu_per_iteration_ms', {}).get(label) for r in runs])
+            for label in ('coordinator', 'world', 'robot')},
         'routes_equal_headless': all(r['routes_equal_headless'] for r in runs) if runs
         else None,
     }
@@ -444,6 +493,12 @@ def _mib(kib: Optional[float], fmt: str) -> str:
     return '-' if kib is None else format(kib / 1024, fmt)
 
 
+def _cpu(per: Optional[Dict[str, Optional[float]]]) -> str:
+    if not per:
+        return '-'
+    return ', '.join(_num(per.get(label), '.2f') for label in ('coordinator', 'world', 'robot'))
+
+
 def table(result: Dict[str, Any]) -> str:
     """Return the bench's results as Markdown tables."""
     h = result['headless']
@@ -460,8 +515,9 @@ def table(result: Dict[str, Any]) -> str:
         f'({"; ".join(result["critical_path"]["path"])}); floor = hops x round trip / 2',
         '',
         '| mode | robots | per iteration [ms] | floor [ms] | ratio | start-up [s] '
-        '| memory per robot [MiB] | memory total [MiB] | routes = headless |',
-        '|---|---|---|---|---|---|---|---|---|']
+        '| memory per robot [MiB] | memory total [MiB] | CPU per iteration [ms]: '
+        'coordinator, world, robot | routes = headless |',
+        '|---|---|---|---|---|---|---|---|---|---|']
     for label, name in (('one_process', 'one process'), ('processes', 'processes')):
         for row in result[label]:
             lines.append(
@@ -470,6 +526,7 @@ def table(result: Dict[str, Any]) -> str:
                 f'{_num(row["startup_s"], ".2f")} | '
                 f'{_mib(row["memory_per_robot_kib"], ".1f")} | '
                 f'{_mib(row["memory_total_kib"], ".0f")} | '
+                f'{_cpu(row.get("cpu_per_iteration_ms"))} | '
                 f'{ {True: "yes", False: "NO", None: "-"}[row["routes_equal_headless"]]} |')
     d = result['deliveries']
     lines += ['', '| robots | deliveries per iteration | per robot^2 | one process: '
