@@ -364,6 +364,12 @@ def _judgement(everyone: Tuple[Point, ...], radius: float, reach: float, target:
     return _Judgement(everyone, radius, reach, target, obstacles, world)
 
 
+def kd_tree():
+    """Return scipy's ``cKDTree``, imported here on first use (see the module's docstring)."""
+    from scipy.spatial import cKDTree
+    return cKDTree
+
+
 class _Judgement:
     """
     The commitments of a swarm at one step, judged for every robot at once.
@@ -386,8 +392,7 @@ class _Judgement:
         self.points = points
         buffer = buffer_width(radius)
         limit = (buffer + 2.0 * reach) * (1.0 + _NEAR_SLACK) + _NEAR_SLACK
-        from scipy.spatial import cKDTree   # here, not at the top: see the module's docstring
-        pairs = cKDTree(points).query_pairs(limit, output_type='ndarray').reshape(-1, 2)
+        pairs = kd_tree()(points).query_pairs(limit, output_type='ndarray').reshape(-1, 2)
         pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
         # Directed pairs, each robot's together: (src, dst) in both orders.
         src = np.concatenate([pairs[:, 0], pairs[:, 1]])

@@ -33,8 +33,8 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .arrival import arrival_radius
-from .cells import (cap_step, cap_towards, HalfPlane, keep_off, keep_to_cell, last_within,
-                    obstacle_constraints, project_into_cell, separation_constraints,
+from .cells import (cap_step, cap_towards, HalfPlane, kd_tree, keep_off, keep_to_cell,
+                    last_within, obstacle_constraints, project_into_cell, separation_constraints,
                     shifted_cell_core, violated)
 from .choices import (CHOICES_BY_FIELD, FIRST_STEP, KEEP_VELOCITY, NEARER_TARGET,
                       PER_DIMENSION, RANDOM, SCALAR, SPREAD, START, STOP, ZERO)
@@ -47,7 +47,7 @@ from .memo import latest
 from .pso import (CLAMP_NORM, clamp_velocity, CONSTRICTION, CONSTRICTION_CHI, CONSTRICTION_PULL,
                   CONVERGENCE_NONE, fitness, initial_velocity, update_velocity)
 from .safety import arrival_slot, blocking_obstacle, evasion, inflate, last_free_point
-from .visibility import line_of_sight
+from .visibility import line_of_sight, sparse_graphs
 
 
 # The open choices (:mod:`choices`) one robot's step follows; ``arrival`` is the swarm's.
@@ -177,14 +177,15 @@ def load_solvers(params: MethodParameters) -> None:
     """
     Import the solvers that steps of ``params`` may use, now rather than in a first step.
 
-    :mod:`cells` and :mod:`visibility` import scipy where they use it, so that a robot of
-    the paper's profile starts without it (about 0.9 s of CPU a process). A robot node calls
-    this before its first step: on a loaded host the import would otherwise eat into that
-    step's deadline.
+    :mod:`cells` and :mod:`visibility` import scipy where they use it, through the
+    functions called here (:func:`cells.kd_tree`, :func:`visibility.sparse_graphs`), so that
+    a robot of the paper's profile starts without it (about 0.9 s of CPU a process). A robot
+    node calls this before its first step: on a loaded host the import would otherwise eat
+    into that step's deadline.
     """
     if not params.is_paper:
-        import scipy.sparse.csgraph  # noqa: F401
-        import scipy.spatial  # noqa: F401
+        kd_tree()
+        sparse_graphs()
 
 
 def initial_state(robot_id: int, start: Point, params: MethodParameters,

@@ -114,6 +114,13 @@ def sight_lines(point: Point, nodes: np.ndarray, bounds: np.ndarray) -> np.ndarr
     return ~crossings(starts, nodes, bounds).any(axis=1)
 
 
+def sparse_graphs():
+    """Return scipy's ``csr_matrix`` and ``dijkstra``, imported here on first use."""
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import dijkstra
+    return csr_matrix, dijkstra
+
+
 class VisibilityGraph:
     """
     The visibility graph of a node list among obstacles: legs that cross no interior.
@@ -162,7 +169,7 @@ class VisibilityGraph:
         # A zero-length leg joins two points at one place; csgraph takes an explicit zero
         # as no edge, so such points share their lengths afterwards instead.
         keep = weight_array > 0.0
-        from scipy.sparse import csr_matrix
+        csr_matrix, _ = sparse_graphs()
         return csr_matrix((weight_array[keep], (np.array(rows, dtype=np.int64)[keep],
                                                 np.array(cols, dtype=np.int64)[keep])),
                           shape=(total, total))
@@ -172,7 +179,7 @@ class VisibilityGraph:
         count = len(self.nodes)
         if not 0 <= source < count:
             raise ValueError(f'source {source} is not a node index below {count}')
-        from scipy.sparse.csgraph import dijkstra
+        _, dijkstra = sparse_graphs()
         lengths = dijkstra(self._graph(np.empty((0, 2))), indices=source)
         return _share_coincident(lengths, self._array)
 
@@ -190,7 +197,7 @@ class VisibilityGraph:
         extra = np.asarray(sources, dtype=float).reshape(-1, 2)
         if not len(extra):
             return np.empty(0)
-        from scipy.sparse.csgraph import dijkstra
+        _, dijkstra = sparse_graphs()
         lengths = dijkstra(self._graph(extra), indices=np.arange(count, count + len(extra)))
         return _share_coincident(lengths, np.vstack([self._array, extra]))[:, goal]
 
