@@ -17,7 +17,7 @@
 import math
 import time
 
-from action_msgs.msg import GoalStatus
+from action_msgs.msg import GoalStatus, GoalStatusArray
 from geometry_msgs.msg import Point
 import pytest
 from rclpy.action import ActionClient
@@ -29,7 +29,7 @@ from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_tools.launcher import create_nodes, swarm_nodes
 from swarm_route_tools.monitor import RunMonitor
-from swarm_route_util.interfaces import NAVIGATE_ACTION
+from swarm_route_util.interfaces import every_message, LATCHED_QOS, NAVIGATE_ACTION
 
 pytestmark = pytest.mark.ros
 
@@ -109,6 +109,27 @@ def served(ros_context):
     yield make
     for s in made:
         s.close()
+
+
+def test_a_running_goal_is_accepted_until_it_ends_then_executing_and_succeeded(served):
+    # The action's execute callback runs once the goal has ended: awaiting the end in it, a
+    # coroutine, kept rclpy's EventsExecutor resuming it without pause (a core of CPU for
+    # the whole goal). Clients see ACCEPTED while it runs, as documented.
+    s = served(resolve(Scenario(robots=6, seed=2)))
+    s.wait_idle()
+    statuses = []
+    s.monitor.create_subscription(GoalStatusArray, NAVIGATE_ACTION + '/_action/status',
+                                  lambda m: statuses.extend(g.status for g in m.status_list),
+                                  every_message(LATCHED_QOS))
+    handle = s.send(18.0, 18.0)
+    s.spin_until(lambda: len(s.feedback) >= 3, 'feedback')
+    assert handle.status == GoalStatus.STATUS_ACCEPTED
+    status, result = s.result(handle)
+    assert (status, result.outcome) == (GoalStatus.STATUS_SUCCEEDED, Result.OUTCOME_COMPLETE)
+    s.spin_until(lambda: GoalStatus.STATUS_SUCCEEDED in statuses, 'the final status')
+    order = [x for i, x in enumerate(statuses) if i == 0 or statuses[i - 1] != x]
+    assert order == [GoalStatus.STATUS_ACCEPTED, GoalStatus.STATUS_EXECUTING,
+                     GoalStatus.STATUS_SUCCEEDED]
 
 
 def test_goals_in_a_row_repeat_the_headless_goals_bit_for_bit(served):
