@@ -25,6 +25,7 @@ import time
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
+from ros_support import spin_until
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 from swarm_route_msgs.msg import SwarmStatus
@@ -161,6 +162,38 @@ def test_sigint_midway_leaves_a_complete_bag(ros_domain_id, ros_context, tmp_pat
     assert set(seen) <= set(recorded)
     running = [k for k, phase in recorded if phase == SwarmStatus.PHASE_RUNNING]
     assert running == list(range(1, len(running) + 1))
+
+
+def test_a_drain_takes_every_message_the_readers_hold(ros_context, tmp_path):
+    # A drain that stopped after idle_s without a delivery lost ten statuses of a bag on a
+    # loaded host (its first turn of a fresh executor took longer than that). idle_s = 0
+    # stands for that host: what the readers hold is taken all the same.
+    from swarm_route_core.scenario import resolve, Scenario
+    from swarm_route_msgs.msg import Fault
+    from swarm_route_tools.recorder import BagRecorder
+    from swarm_route_util.interfaces import FAULT_QOS, FAULT_TOPIC
+
+    recorder = BagRecorder(str(tmp_path / 'bag'), resolve(Scenario(robots=2, seed=1)),
+                           context=ros_context)
+    peer = rclpy.create_node('peer', context=ros_context)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(peer)
+    heard = []
+    peer.create_subscription(Fault, FAULT_TOPIC, heard.append, every_message(FAULT_QOS))
+    faults = peer.create_publisher(Fault, FAULT_TOPIC, FAULT_QOS)
+    try:
+        spin_until(executor, lambda: faults.get_subscription_count() == 2, what='both readers')
+        for iteration in range(50):
+            faults.publish(Fault(robot_id=iteration % 2, iteration=iteration, reason='test'))
+        # The peer's reader, in the same participant, has them all: so has the recorder's.
+        spin_until(executor, lambda: len(heard) == 50, what='the 50 faults')
+        recorder.drain(idle_s=0.0)
+    finally:
+        recorder.close()
+        executor.shutdown()
+        peer.destroy_node()
+        recorder.destroy_node()
+    assert [m.iteration for m in read_bag(tmp_path / 'bag')[FAULT_TOPIC]] == list(range(50))
 
 
 def test_run_log_phases_are_the_messages():

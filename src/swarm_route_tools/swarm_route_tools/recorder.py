@@ -166,18 +166,40 @@ class BagRecorder(Node):
         finally:
             self._writer.close()
 
+    def take_held(self) -> int:
+        """
+        Take every message the readers already hold, as an executor would; return how many.
+
+        No executor and no clock decide when to stop: each reader is taken until it is
+        empty. (A drain that stopped after ``idle_s`` without a delivery lost ten statuses
+        of a bag on a loaded host: its first turn of a fresh executor took longer than that.)
+        """
+        taken = 0
+        for subscription in list(self.subscriptions):
+            while True:
+                with subscription.handle:
+                    held = subscription.handle.take_message(subscription.msg_type,
+                                                            subscription.raw)
+                if held is None:
+                    break
+                subscription.callback(*held)
+                taken += 1
+        return taken
+
     def drain(self, idle_s: float = 0.2, limit_s: float = 2.0) -> None:
         """
-        Take what is still in flight: spin until nothing arrived for ``idle_s`` (bounded).
+        Take what the readers hold, then what still arrives (bounded by ``limit_s``).
 
-        Uses an executor of its own: the run's executor may hold a task that Ctrl-C broke
-        off. Best effort: a failure here is logged, and :meth:`close` still writes the bag.
+        First :meth:`take_held`; then spin until nothing arrived for ``idle_s``. Uses an
+        executor of its own: the run's executor may hold a task that Ctrl-C broke off. Best
+        effort: a failure here is logged, and :meth:`close` still writes the bag.
         """
         executor = SingleThreadedExecutor(context=self.context)
         executor.add_node(self)
         deadline = time.monotonic() + limit_s
-        quiet_since = time.monotonic()
         try:
+            self.take_held()
+            quiet_since = time.monotonic()
             while time.monotonic() < deadline and time.monotonic() - quiet_since < idle_s:
                 before = self.received
                 executor.spin_once(timeout_sec=0.02)
