@@ -86,11 +86,14 @@ def test_the_swarm_waits_for_a_status_reader_its_writer_has_not_matched(ros_cont
         while time.monotonic() < end:
             executor.spin_once(timeout_sec=0.05)
         assert coordinator.phase == SwarmStatus.PHASE_WAITING and coordinator.iteration == 0
-        # A reader the writer matches: the run begins, and this observer hears every step.
+        # A reader the writer matches: the run begins, and this observer, matched last, hears
+        # every status from the WAITING on (said again, live, before the swarm leaves it: its
+        # latched copy was replaced by RUNNING before it reached this reader).
         monitor = RunMonitor(1, check=broadcast_check_for(resolved), context=ros_context)
         nodes.append(monitor)
         executor.add_node(monitor)
         spin_until(executor, lambda: monitor.finished, timeout=60.0, what='the run')
+        assert monitor.statuses[0] == (0, SwarmStatus.PHASE_WAITING)
         running = [k for k, phase in monitor.statuses if phase == SwarmStatus.PHASE_RUNNING]
         assert running == list(range(1, len(running) + 1)) and running
     finally:

@@ -409,6 +409,10 @@ class CoordinatorNode(Node):
             quiet = (self.get_clock().now() - self._last_broadcast).nanoseconds * 1e-9
             if self._episode is not None or (quiet < GATHER_QUIET_S and not self._fresh):
                 return   # the deadline timer (or the episode's release) checks again
+            # WAITING once more before leaving it, live to every listener (all matched now):
+            # its latched copy (depth 1) reaches a reader matched last only if the next
+            # status has not replaced it yet, and a recorder lost it so on a loaded host.
+            self._status_pub.publish(self._last_status)
             self._fresh = False
             self.iteration = iteration
         self._advance()
@@ -547,6 +551,7 @@ class CoordinatorNode(Node):
                                         for s in states)
         self._phase_began = self.get_clock().now()
         self._status_pub.publish(status)
+        self._last_status = status
         return status
 
 
