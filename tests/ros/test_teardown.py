@@ -96,3 +96,44 @@ def test_a_stop_signal_mid_run_ends_every_node_with_status_0(swarm, sig):
     for label in labels:
         assert s.children[label].process.returncode == 0, s.log(label)
         assert f'stopping on {sig.name}' in s.log(label)
+
+
+def test_a_finished_node_waits_for_the_reader_of_a_message_that_must_be_heard(ros_context):
+    # A writer with no reader counts as acknowledged at once: a refused robot exited before
+    # the coordinator had matched its fault writer (under load), and the fault was lost.
+    # Here the reader comes half a second after the node has finished.
+    import threading
+    import time
+
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from ros_support import spin_until
+    from swarm_route_msgs.msg import Fault
+    from swarm_route_util.interfaces import every_message, FAULT_QOS, FAULT_TOPIC
+    from swarm_route_util.node_main import flush
+    from swarm_route_util.signals import DeferredInterrupt
+
+    robot = Node('robot', context=ros_context)
+    faults = robot.create_publisher(Fault, FAULT_TOPIC, FAULT_QOS)
+    faults.publish(Fault(robot_id=3, reason='refused: scenario digest'))
+    robot.must_reach = [faults]
+    coordinator = Node('coordinator', context=ros_context)
+    heard = []
+
+    def subscribe_later():
+        time.sleep(0.5)
+        coordinator.create_subscription(Fault, FAULT_TOPIC, heard.append,
+                                        every_message(FAULT_QOS))
+    later = threading.Thread(target=subscribe_later)
+    later.start()
+    flush(robot, DeferredInterrupt())
+    robot.destroy_node()    # the process exits: its writer, and what it kept, are gone
+    later.join()
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(coordinator)
+    try:
+        spin_until(executor, lambda: heard, what='the fault')
+    finally:
+        executor.shutdown()
+        coordinator.destroy_node()
+    assert heard[0].robot_id == 3 and heard[0].reason == 'refused: scenario digest'

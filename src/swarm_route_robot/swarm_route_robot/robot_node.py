@@ -393,6 +393,7 @@ class RobotNode(Node):
         self.failure = reason
         self.finished = True
         self.exit_code = EXIT_FAILED
+        self.must_reach = [self._fault_pub]   # the coordinator's reader: see node_main.flush
         if self._base is not None:
             self._base.stop()
 

@@ -46,6 +46,9 @@ EXIT_BAD_PARAMETERS = 2
 # often it looks whether a stop signal came meanwhile [s].
 FLUSH_TIMEOUT_S = 2.0
 FLUSH_POLL = Duration(seconds=0.1)
+# How long a finished node waits for a reader of a message that must be heard (a robot's
+# fault, which only a coordinator reads) before it gives up on it [s].
+MATCH_TIMEOUT_S = 10.0
 # The longest a spin_once blocks, so a stop signal is acted on within this [s].
 SPIN_PERIOD_S = 0.1
 
@@ -143,6 +146,15 @@ def flush(node: Node, interrupt: DeferredInterrupt) -> None:
     recorder: the writer must outlive the delivery (a reliable sample lost on the way is
     sent again only by a writer that is still there).
     """
+    # A message that must be heard (``node.must_reach``): its writer may not have matched
+    # the one reader yet, and a writer with no reader counts as acknowledged at once. A
+    # refused robot exited so before the coordinator had matched its fault (under load).
+    deadline = time.monotonic() + MATCH_TIMEOUT_S
+    unheard = list(getattr(node, 'must_reach', ()))
+    while unheard and interrupt.signal is None and time.monotonic() < deadline:
+        unheard = [p for p in unheard if p.get_subscription_count() == 0]
+        if unheard:
+            time.sleep(FLUSH_POLL.nanoseconds * 1e-9)
     deadline = time.monotonic() + FLUSH_TIMEOUT_S
     pending = list(node.publishers)
     while pending and interrupt.signal is None and time.monotonic() < deadline:
