@@ -77,6 +77,7 @@ PROFILES = {
              'one_process': [6, 12, 24, 48, 100], 'processes': [6, 12, 24, 48]},
 }
 BIG_SWARM = 48   # from this many robots on, runs are capped at big_max_iterations
+NODE_LABELS = ('coordinator', 'world', 'robot')   # the node processes the bench tells apart
 
 
 def add_bench_parser(commands) -> None:
@@ -203,7 +204,7 @@ def _label(pid: int) -> str:
         return '?'
     for arg in args:
         name = os.path.basename(arg.decode(errors='replace'))
-        if name in ('robot', 'world', 'coordinator'):
+        if name in NODE_LABELS:
             return name
     return 'other'
 
@@ -251,7 +252,7 @@ def cpu_per_iteration_ms(peaks: Dict[int, Dict[str, Any]], running_since: float,
     ``coordinator`` and ``world`` are their processes'; ``robot`` is the median robot's.
     The count ends at a process's last sample, at most a sampling period before it exited.
     """
-    per: Dict[str, List[float]] = {'coordinator': [], 'world': [], 'robot': []}
+    per: Dict[str, List[float]] = {label: [] for label in NODE_LABELS}
     for entry in peaks.values():
         used = cpu_since(entry['cpu'], running_since)
         if entry['label'] in per and used is not None and iterations:
@@ -405,7 +406,7 @@ def ros_runs(bench: Bench, robots: int, single_process: bool, profile: Dict[str,
         'memory_total_kib': _median([r['memory_total_kib'] for r in runs]),
         'cpu_per_iteration_ms': {
             label: _median([r.get('cpu_per_iteration_ms', {}).get(label) for r in runs])
-            for label in ('coordinator', 'world', 'robot')},
+            for label in NODE_LABELS},
         'routes_equal_headless': all(r['routes_equal_headless'] for r in runs) if runs
         else None,
     }
@@ -496,7 +497,7 @@ def _mib(kib: Optional[float], fmt: str) -> str:
 def _cpu(per: Optional[Dict[str, Optional[float]]]) -> str:
     if not per:
         return '-'
-    return ', '.join(_num(per.get(label), '.2f') for label in ('coordinator', 'world', 'robot'))
+    return ', '.join(_num(per.get(label), '.2f') for label in NODE_LABELS)
 
 
 def table(result: Dict[str, Any]) -> str:
