@@ -22,6 +22,7 @@ plain Twist and odom; bad odometry is a fault naming the robot.
 import json
 import math
 import os
+import re
 from pathlib import Path
 import subprocess
 import sys
@@ -203,7 +204,11 @@ def test_odometry_in_another_frame_is_a_fault_naming_the_robot(ros_domain_id, tm
     assert done.returncode == 1, done.stdout + done.stderr
     # The run fails at once, naming the node that ended it (the robot, or the coordinator
     # that gave up on it before the start); the robot's own log says why.
-    assert not result['complete'] and 'during start-up' in result['reason']
+    # Since a refused robot waits for the coordinator to hear its fault, the coordinator's
+    # reason (which says why) usually ends the run before the launcher sees the exit.
+    assert not result['complete'] and ('during start-up' in result['reason'] or re.match(
+        r"robot \d+ gave up before the start: odometry on /robot_\d+/odom is in frame 'odom', "
+        r"not 'world'", result['reason'])), result['reason']
     logs = {path.stem: path.read_text() for path in Path(tmp_path).glob('log/run/*/robot_*.log')}
     faulted = [label for label, text in logs.items() if (
         f"robot {label[6:]}: odometry on /{label}/odom is in frame 'odom', not 'world': remap "
