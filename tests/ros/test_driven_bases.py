@@ -22,8 +22,8 @@ plain Twist and odom; bad odometry is a fault naming the robot.
 import json
 import math
 import os
-import re
 from pathlib import Path
+import re
 import subprocess
 import sys
 import threading
