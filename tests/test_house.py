@@ -46,6 +46,15 @@ ALLOWED = {
     TOOLS: {CORE, UTIL} | NODE_PACKAGES,
 }
 # What the core must never import: ROS client libraries, messages, plotting.
+# The rooms inside the core and the tools, and which rooms each may import (docs/architecture.md);
+# the package root composes them and may import any. Lower never imports higher.
+ROOMS = {
+    CORE: {'world': set(), 'sense': {'world'}, 'safe': {'world', 'sense'},
+           'method': {'world', 'sense', 'safe'},
+           'drive': {'world', 'sense', 'safe', 'method'},
+           'judge': {'world', 'sense', 'safe', 'method'}},
+    TOOLS: {'running': set(), 'studies': {'running'}, 'benchmarks': {'running'}},
+}
 ROS_ROOTS = ('rclpy', 'rcl_interfaces', 'builtin_interfaces', 'ament_index_python',
              'rosidl_runtime_py', 'rosbags', 'matplotlib', 'swarm_route_msgs')
 # The rosdep key of each third-party import (keys for PyPI-only packages end in -pip).
@@ -111,6 +120,44 @@ def layering_violations(graph: Dict[str, Set[str]]) -> Set[str]:
     return bad
 
 
+def room_of(name: str) -> Tuple[str, str]:
+    """Return (package, room) of a dotted name; the room is '' for the package's root."""
+    parts = name.split('.')
+    package = parts[0]
+    rooms = ROOMS.get(package, {})
+    return package, parts[1] if len(parts) > 2 and parts[1] in rooms else ''
+
+
+def room_violations(graph: Dict[str, Set[str]]) -> Set[str]:
+    """Return one line per import of a room from one it must not import (the root or higher)."""
+    bad = set()
+    for module, imported in graph.items():
+        package, room = room_of(module)
+        if package not in ROOMS or not room:
+            continue
+        for name in imported:
+            their_package, their_room = room_of(name)
+            if their_package != package or their_room == room:
+                continue
+            if their_room not in ROOMS[package][room]:
+                bad.add(f'{module} ({room}/) imports {name} '
+                        f'({their_room + "/" if their_room else "the root"})')
+    return bad
+
+
+def room_cycles(graph: Dict[str, Set[str]]):
+    """Return the circles between rooms (each room one node; networkx's simple cycles)."""
+    edges = networkx.DiGraph()
+    for module, imported in graph.items():
+        package, room = room_of(module)
+        for name in imported:
+            their_package, their_room = room_of(name)
+            if package in ROOMS and their_package == package and their_room != room:
+                edges.add_edge(f'{package}.{room or "(root)"}',
+                               f'{package}.{their_room or "(root)"}')
+    return list(networkx.simple_cycles(edges))
+
+
 def import_cycles(graph: Dict[str, Set[str]]):
     """Return the import circles among our modules (networkx's simple cycles)."""
     edges = networkx.DiGraph()
@@ -134,6 +181,55 @@ def test_no_import_circles():
     assert import_cycles(import_graph()) == []
 
 
+def test_no_room_imports_one_above_it():
+    assert room_violations(import_graph()) == set()
+
+
+def test_no_circles_between_rooms():
+    assert room_cycles(import_graph()) == []
+
+
+def test_every_room_says_what_it_holds():
+    for package, rooms in ROOMS.items():
+        for room in rooms:
+            init = SRC / package / package / room / '__init__.py'
+            docstring = ast.get_docstring(ast.parse(init.read_text(encoding='utf-8')))
+            assert docstring and 2 <= len(docstring.splitlines()) <= 6, init
+
+
+def test_the_room_checks_catch_what_they_are_for():
+    graph = {
+        # world/ is the lowest room: it may import neither sense/ nor the root.
+        'swarm_route_core.world.geometry': {'swarm_route_core.sense.obstacle_map',
+                                            'swarm_route_core.scenario', 'numpy'},
+        # drive/ and judge/ are peers: neither imports the other.
+        'swarm_route_core.judge.metrics': {'swarm_route_core.drive.follower',
+                                           'swarm_route_core.world.geometry'},
+        'swarm_route_core.drive.follower': {'swarm_route_core.judge.metrics'},
+        # The root composes the rooms and may import any of them.
+        'swarm_route_core.simulator': {'swarm_route_core.drive.follower'},
+        'swarm_route_tools.running.launcher': {'swarm_route_tools.studies.plots'},
+        'swarm_route_tools.studies.plots': {'swarm_route_tools.running.launcher'},
+    }
+    assert room_violations(graph) == {
+        'swarm_route_core.world.geometry (world/) imports swarm_route_core.sense.obstacle_map '
+        '(sense/)',
+        'swarm_route_core.world.geometry (world/) imports swarm_route_core.scenario (the root)',
+        'swarm_route_core.judge.metrics (judge/) imports swarm_route_core.drive.follower '
+        '(drive/)',
+        'swarm_route_core.drive.follower (drive/) imports swarm_route_core.judge.metrics '
+        '(judge/)',
+        'swarm_route_tools.running.launcher (running/) imports '
+        'swarm_route_tools.studies.plots (studies/)',
+    }
+    # world -> root -> drive -> judge -> world closes a circle too.
+    assert sorted(map(sorted, room_cycles(graph))) == [
+        ['swarm_route_core.(root)', 'swarm_route_core.drive', 'swarm_route_core.judge',
+         'swarm_route_core.world'],
+        ['swarm_route_core.drive', 'swarm_route_core.judge'],
+        ['swarm_route_tools.running', 'swarm_route_tools.studies']]
+
+
 def test_node_packages_hold_only_their_node_and_its_drawings():
     nodes = {package: sorted(path.name for _, path in modules(package))
              for package in NODE_PACKAGES}
@@ -149,21 +245,22 @@ def test_node_packages_hold_only_their_node_and_its_drawings():
 def test_the_checks_catch_what_they_are_for():
     # A core module importing rclpy, a robot module importing the world, a circle.
     graph = {
-        'swarm_route_core.pso': {'rclpy.node', 'numpy'},
-        'swarm_route_core.geometry': {'geometry_msgs.msg'},
-        'swarm_route_robot.robot_node': {'swarm_route_world.markers', 'swarm_route_core.pso'},
+        'swarm_route_core.method.pso': {'rclpy.node', 'numpy'},
+        'swarm_route_core.world.geometry': {'geometry_msgs.msg'},
+        'swarm_route_robot.robot_node': {'swarm_route_world.markers',
+                                         'swarm_route_core.method.pso'},
         'swarm_route_util.parameters': {'swarm_route_tools.cli'},
-        'swarm_route_tools.cli': {'swarm_route_tools.hosts'},
-        'swarm_route_tools.hosts': {'swarm_route_tools.cli'},
+        'swarm_route_tools.cli': {'swarm_route_tools.running.hosts'},
+        'swarm_route_tools.running.hosts': {'swarm_route_tools.cli'},
     }
     assert layering_violations(graph) == {
-        'swarm_route_core.pso (core) imports rclpy.node',
-        'swarm_route_core.geometry (core) imports geometry_msgs.msg',
+        'swarm_route_core.method.pso (core) imports rclpy.node',
+        'swarm_route_core.world.geometry (core) imports geometry_msgs.msg',
         'swarm_route_robot.robot_node imports swarm_route_world.markers',
         'swarm_route_util.parameters imports swarm_route_tools.cli',
     }
     assert sorted(map(sorted, import_cycles(graph))) == [
-        ['swarm_route_tools.cli', 'swarm_route_tools.hosts']]
+        ['swarm_route_tools.cli', 'swarm_route_tools.running.hosts']]
     assert imports_of('swarm_route_tools.cli', ROOT / 'tests' / 'test_house.py') >= {
         'ast', 'networkx', 'xml.etree.ElementTree'}
 
@@ -208,7 +305,7 @@ sys.meta_path.insert(0, Refuse())
 """.format(roots=ROS_ROOTS)
 IMPORT_CORE = """
 import swarm_route_core
-names = [m.name for m in pkgutil.iter_modules(swarm_route_core.__path__, 'swarm_route_core.')
+names = [m.name for m in pkgutil.walk_packages(swarm_route_core.__path__, 'swarm_route_core.')
          if m.name != 'swarm_route_core.__main__']
 for name in names:
     importlib.import_module(name)
@@ -258,7 +355,7 @@ def test_a_safe_robot_loads_its_solvers_before_its_first_step():
     # The other side of the lazy import: a robot whose steps use scipy imports it while it
     # starts (or begins an episode), not inside its first step's deadline.
     done = python('import sys\n'
-                  'from swarm_route_core.particle import load_solvers\n'
+                  'from swarm_route_core.method.particle import load_solvers\n'
                   'from swarm_route_core.scenario import Scenario\n'
                   'from swarm_route_core.simulator import method_parameters\n'
                   'load_solvers(method_parameters(Scenario()))\n'

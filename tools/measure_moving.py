@@ -29,11 +29,11 @@ from multiprocessing import Pool
 import statistics
 
 import numpy as np
-from swarm_route_core.geometry import Rectangle
-from swarm_route_core.moving import MovingObstacle
 from swarm_route_core.result import result_dict
 from swarm_route_core.scenario import load_scenario, resolve, Scenario, ScenarioError
 from swarm_route_core.simulator import simulate
+from swarm_route_core.world.geometry import Rectangle
+from swarm_route_core.world.moving import MovingObstacle
 
 PROFILES = ('paper', 'safe')
 

@@ -44,11 +44,11 @@ from multiprocessing import Pool
 import statistics
 
 import numpy as np
-from swarm_route_core.geometry import Rectangle
-from swarm_route_core.metrics import shortest_route_length
+from swarm_route_core.judge.metrics import shortest_route_length
 from swarm_route_core.result import result_dict
 from swarm_route_core.scenario import resolve, Scenario, ScenarioError
 from swarm_route_core.simulator import simulate
+from swarm_route_core.world.geometry import Rectangle
 import yaml
 
 SIZE = 20.0

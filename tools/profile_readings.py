@@ -30,7 +30,8 @@ import time
 
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate
-from swarm_route_tools.readings import all_readings, choice_fields, reading_label, reading_row
+from swarm_route_tools.studies.readings import (all_readings, choice_fields, reading_label,
+                                                reading_row)
 
 
 def main() -> None:

@@ -22,7 +22,7 @@ tools/teardown_runs.py [--runs 100] [--out DIR] [--domain 100]``. Run ``i`` has
 robot killed (SIGKILL) mid-run, in turn. The strike comes when ``/swarm/status`` says the
 swarm runs iteration ``2 + i % 7`` (a subscription on the runs' domain, not a guess of time:
 a run killed before its swarm gathered fails by its start-up rules, not by the kind under
-test). Every node log of every run goes through :mod:`swarm_route_tools.node_logs`; prints
+test). Every node log of every run goes through :mod:`swarm_route_tools.running.node_logs`; prints
 the exit statuses per kind, how many strikes landed while the swarm ran, and every problem
 line, and exits 1 if any log has one.
 """
@@ -40,7 +40,7 @@ from typing import Tuple
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from swarm_route_msgs.msg import SwarmStatus
-from swarm_route_tools.node_logs import problems_in_folder
+from swarm_route_tools.running.node_logs import problems_in_folder
 from swarm_route_util.interfaces import every_message, LATCHED_QOS, STATUS_TOPIC
 
 KINDS = ('ends', 'ends', 'ctrl-c', 'sigterm', 'kill-robot')

@@ -17,7 +17,7 @@
 import argparse
 import csv
 
-from swarm_route_tools import experiments
+from swarm_route_tools.studies import experiments
 
 
 class _Exit(Exception):

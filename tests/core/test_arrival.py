@@ -18,13 +18,13 @@ import itertools
 import math
 
 import pytest
-from swarm_route_core.arrival import (arrival_radius, ARRIVAL_RULE, crowded, lattice_slot,
-                                      packing_radius)
-from swarm_route_core.geometry import World
-from swarm_route_core.particle import MethodParameters
+from swarm_route_core.method.particle import MethodParameters
 from swarm_route_core.result import result_dict
+from swarm_route_core.safe.arrival import (arrival_radius, ARRIVAL_RULE, crowded, lattice_slot,
+                                           packing_radius)
 from swarm_route_core.scenario import load_scenario, resolve
 from swarm_route_core.simulator import simulate
+from swarm_route_core.world.geometry import World
 
 
 @pytest.mark.parametrize('robots, rings', [(1, 0.0), (7, 1.0), (19, 2.0), (37, 3.0)])

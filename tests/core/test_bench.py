@@ -18,10 +18,10 @@
 import argparse
 import math
 
-from swarm_route_tools.bench import (add_bench_parser, cpu_per_iteration_ms, cpu_since,
-                                     growth_exponent, table)
-from swarm_route_tools.scale_bench import (cost_growth, SCALE_ROBOTS, scale_run, SCALE_SCENARIO,
-                                           scale_table)
+from swarm_route_tools.benchmarks.bench import (add_bench_parser, cpu_per_iteration_ms, cpu_since,
+                                                growth_exponent, table)
+from swarm_route_tools.benchmarks.scale import (cost_growth, SCALE_ROBOTS, scale_run,
+                                                SCALE_SCENARIO, scale_table)
 
 
 def test_bench_parser_defaults_and_quick():

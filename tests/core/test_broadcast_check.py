@@ -18,12 +18,12 @@ import dataclasses
 import math
 
 import pytest
-from swarm_route_core import broadcast_check as bc
-from swarm_route_core.geometry import sense
-from swarm_route_core.obstacle_map import ObstacleMap
-from swarm_route_core.particle import Avoidance, initial_state, robot_generator, step
+from swarm_route_core.judge import broadcast_check as bc
+from swarm_route_core.method.particle import Avoidance, initial_state, robot_generator, step
 from swarm_route_core.scenario import load_scenario, resolve, Scenario
+from swarm_route_core.sense.obstacle_map import ObstacleMap
 from swarm_route_core.simulator import method_parameters
+from swarm_route_core.world.geometry import sense
 
 
 def genuine_broadcasts(scenario):

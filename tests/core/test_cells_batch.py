@@ -28,13 +28,13 @@ import math
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 import pytest
-from swarm_route_core import cells
-from swarm_route_core.cells import (_split, buffer_width, obstacle_constraints,
-                                    obstacle_constraints_many, project_into_cell, project_many,
-                                    shifted_cell)
-from swarm_route_core.detour import _corner_routes, detour_waypoint, detour_waypoints, towards
-from swarm_route_core.geometry import first_containing, Rectangle, World
-from swarm_route_core.visibility import line_of_sight, rectangle_bounds, sight_lines
+from swarm_route_core.safe import cells
+from swarm_route_core.safe.cells import (_split, buffer_width, obstacle_constraints,
+                                         obstacle_constraints_many, project_into_cell,
+                                         project_many, shifted_cell)
+from swarm_route_core.safe.detour import _corner_routes, detour_waypoint, detour_waypoints, towards
+from swarm_route_core.world.geometry import first_containing, Rectangle, World
+from swarm_route_core.world.visibility import line_of_sight, rectangle_bounds, sight_lines
 
 RADIUS, REACH = 0.15, 1.0
 WORLD = World(20.0, 20.0)

@@ -22,7 +22,7 @@ import time
 from distributed import Client, LocalCluster
 from experiments_support import csv_rows, run
 import pytest
-from swarm_route_tools.report import run_key
+from swarm_route_tools.studies.report import run_key
 
 GRID = ['--robots', '6,9', '--angles', '60,90', '--seeds', '3', '--max-iterations', '150',
         '--no-figures']
@@ -103,7 +103,7 @@ def test_a_resumed_sweep_after_an_interruption_completes_without_duplicates(
 
 
 def test_an_unreachable_scheduler_is_named(tmp_path, monkeypatch, capfd):
-    from swarm_route_tools import cluster as cluster_module
+    from swarm_route_tools.studies import cluster as cluster_module
     monkeypatch.setattr(cluster_module, 'CONNECT_TIMEOUT_S', 1.0)
     assert run([*GRID, '--scheduler', 'tcp://127.0.0.1:9', '--out', str(tmp_path)]) == 2
     err = capfd.readouterr().err

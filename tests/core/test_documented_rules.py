@@ -27,13 +27,13 @@ import math
 
 import numpy as np
 import pytest
-from swarm_route_core.drift import bounded_drift, circular_drift
-from swarm_route_core.geometry import Rectangle, World
-from swarm_route_core.moving import MovingObstacle
-from swarm_route_core.particle import MethodParameters, ParticleState, robot_generator, step
-from swarm_route_core.safety import arrival_slot
+from swarm_route_core.method.drift import bounded_drift, circular_drift
+from swarm_route_core.method.particle import MethodParameters, ParticleState, robot_generator, step
+from swarm_route_core.safe.move_checks import arrival_slot
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate
+from swarm_route_core.world.geometry import Rectangle, World
+from swarm_route_core.world.moving import MovingObstacle
 
 WORLD = World(20.0, 20.0)
 SQUARE = Rectangle(0, 0.0, 0.0, 2.0, 2.0)

@@ -18,10 +18,10 @@ import math
 
 import numpy as np
 import pytest
-from swarm_route_core.drift import circular_drift, drift_points
-from swarm_route_core.geometry import Rectangle, World
-from swarm_route_core.particle import (Avoidance, initial_state, MethodParameters, ParticleState,
-                                       step)
+from swarm_route_core.method.drift import circular_drift, drift_points
+from swarm_route_core.method.particle import (Avoidance, initial_state, MethodParameters,
+                                              ParticleState, step)
+from swarm_route_core.world.geometry import Rectangle, World
 
 WORLD = World(20.0, 20.0)
 # The obstacle [2, 4] x [2, 4]; the robot at P = (1, 2) sits 1 unit left of its lower-left

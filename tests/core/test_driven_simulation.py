@@ -20,8 +20,8 @@ import subprocess
 import sys
 
 import pytest
-from swarm_route_core.follower import planning_margin
-from swarm_route_core.metrics import min_robot_distance
+from swarm_route_core.drive.follower import planning_margin
+from swarm_route_core.judge.metrics import min_robot_distance
 from swarm_route_core.result import result_dict
 from swarm_route_core.scenario import (load_scenario, parse_scenario, resolve, Scenario,
                                        ScenarioError)

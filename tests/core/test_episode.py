@@ -20,10 +20,10 @@ import os
 import pytest
 from swarm_route_core.episode import (episode_refusal, episode_scenario, parse_options,
                                       scenario_text)
-from swarm_route_core.geometry import Rectangle
-from swarm_route_core.moving import MovingObstacle
 from swarm_route_core.scenario import (load_scenario, parse_scenario, resolve, Scenario,
                                        ScenarioError)
+from swarm_route_core.world.geometry import Rectangle
+from swarm_route_core.world.moving import MovingObstacle
 
 SCENARIOS = sorted(glob.glob(os.path.join(os.path.dirname(__file__), '..', '..', 'scenarios',
                                           '**', '*.yaml'), recursive=True))

@@ -19,8 +19,8 @@ import re
 
 from experiments_support import _Exit, csv_rows, parse, run
 import pytest
-from swarm_route_tools import experiments
-from swarm_route_tools.report import cell_stats, NO_DRIFT, RUN_COLUMNS, run_key, trend
+from swarm_route_tools.studies import experiments
+from swarm_route_tools.studies.report import cell_stats, NO_DRIFT, RUN_COLUMNS, run_key, trend
 
 SMALL = ['--robots', '6,9', '--angles', '60,90', '--seeds', '2', '--max-iterations', '150']
 FIGURES = ('iterations_vs_robots.png', 'fig3_no_drift.png', 'fig4_drift60.png',

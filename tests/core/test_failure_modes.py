@@ -15,11 +15,11 @@
 """The failure classifier: a hand-made route for each class and each rule's edge."""
 
 import pytest
-from swarm_route_core.failure_modes import (classify, CROSSING, ORBITING, parse_failure,
-                                            robot_class, TRAP_WINDOW, TRAPPED, UNFINISHED)
-from swarm_route_core.geometry import Rectangle
+from swarm_route_core.judge.failure_modes import (classify, CROSSING, ORBITING, parse_failure,
+                                                  robot_class, TRAP_WINDOW, TRAPPED, UNFINISHED)
 from swarm_route_core.result import result_dict, RunRecord
 from swarm_route_core.scenario import ResolvedScenario, Scenario
+from swarm_route_core.world.geometry import Rectangle
 
 TARGET = (18.0, 18.0)
 RADIUS = 1.0   # completion radius and v_max of the paper's sensor range 2

@@ -19,7 +19,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
-from swarm_route_core.particle import Avoidance
+from swarm_route_core.method.particle import Avoidance
 from swarm_route_core.scenario import load_scenario, resolve, Scenario
 from swarm_route_core.simulator import DRAW_BLOCK, simulate, simulate_per_robot
 

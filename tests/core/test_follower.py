@@ -19,12 +19,12 @@ import math
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import pytest
-from swarm_route_core.driving import drive_leg, drive_swarm, LegDriver, settle
-from swarm_route_core.follower import (arrived, chord_deviation_bound, command, FollowerLimits,
-                                       planning_margin, Pose, wrap_angle)
-from swarm_route_core.particle import ParticleState
-from swarm_route_core.unicycle import (heading_quaternion, integrate, observed,
-                                       quaternion_heading)
+from swarm_route_core.drive.follower import (arrived, chord_deviation_bound, command,
+                                             FollowerLimits, planning_margin, Pose, wrap_angle)
+from swarm_route_core.drive.lockstep import drive_leg, drive_swarm, LegDriver, settle
+from swarm_route_core.drive.unicycle import (heading_quaternion, integrate, observed,
+                                             quaternion_heading)
+from swarm_route_core.method.particle import ParticleState
 
 LIMITS = FollowerLimits()
 

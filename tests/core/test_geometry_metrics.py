@@ -17,9 +17,9 @@
 import math
 
 import pytest
-from swarm_route_core.geometry import first_containing, Rectangle, sense, World
-from swarm_route_core.metrics import (count_crossings, count_inside, lower_bound_iterations,
-                                      min_robot_distance, path_length, shortest_route_length)
+from swarm_route_core.judge.metrics import (count_crossings, count_inside, lower_bound_iterations,
+                                            min_robot_distance, path_length, shortest_route_length)
+from swarm_route_core.world.geometry import first_containing, Rectangle, sense, World
 
 SQUARE = Rectangle(0, 2.0, 2.0, 4.0, 4.0)
 

@@ -18,8 +18,8 @@ import glob
 import statistics
 
 import pytest
-from swarm_route_core.metrics import (count_crossings, longest_step, lower_bound_iterations,
-                                      min_robot_distance, path_length, shortest_route_length)
+from swarm_route_core.judge.metrics import (count_crossings, longest_step, lower_bound_iterations,
+                                            min_robot_distance, path_length, shortest_route_length)
 from swarm_route_core.scenario import load_scenario, resolve
 from swarm_route_core.simulator import simulate
 

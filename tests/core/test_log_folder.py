@@ -18,7 +18,7 @@ from concurrent.futures import ProcessPoolExecutor
 import os
 import re
 
-from swarm_route_tools.log_folder import new_log_folder
+from swarm_route_tools.running.log_folder import new_log_folder
 
 
 def test_folders_claimed_in_one_second_are_all_different(tmp_path):

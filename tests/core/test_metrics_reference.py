@@ -30,15 +30,15 @@ from hypothesis import event, given, settings
 from hypothesis import strategies as st
 import networkx as nx
 import numpy as np
-from swarm_route_core.geometry import Rectangle, World
-from swarm_route_core.metrics import (count_crossings, count_inside, longest_step,
-                                      lower_bound_iterations, min_robot_distance, path_length,
-                                      shortest_route_length)
-from swarm_route_core.moving import MovingObstacle
-from swarm_route_core.particle import Avoidance
+from swarm_route_core.judge.metrics import (count_crossings, count_inside, longest_step,
+                                            lower_bound_iterations, min_robot_distance,
+                                            path_length, shortest_route_length)
+from swarm_route_core.method.particle import Avoidance
 from swarm_route_core.result import result_dict
 from swarm_route_core.scenario import resolve, Scenario, ScenarioError
 from swarm_route_core.simulator import simulate
+from swarm_route_core.world.geometry import Rectangle, World
+from swarm_route_core.world.moving import MovingObstacle
 
 # Lattice points per unit: every coordinate, size and velocity of the lattice worlds is a
 # multiple of 1 / QUARTER, so all the sampling arithmetic below is exact in floating point.

@@ -19,16 +19,16 @@ import math
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import pytest
-from swarm_route_core.flight import flight_plan, safe_until
-from swarm_route_core.geometry import Rectangle, World
-from swarm_route_core.metrics import count_crossings, count_inside
-from swarm_route_core.moving import MovingObstacle, obstacles_at, Sighting
-from swarm_route_core.obstacle_map import LOOKAHEAD, ObstacleMap
+from swarm_route_core.judge.metrics import count_crossings, count_inside
 from swarm_route_core.result import result_dict
-from swarm_route_core.safety import evasion
+from swarm_route_core.safe.flight_plan import flight_plan, safe_until
+from swarm_route_core.safe.move_checks import evasion
 from swarm_route_core.scenario import (load_scenario, parse_scenario, resolve, Scenario,
                                        ScenarioError)
+from swarm_route_core.sense.obstacle_map import LOOKAHEAD, ObstacleMap
 from swarm_route_core.simulator import simulate
+from swarm_route_core.world.geometry import Rectangle, World
+from swarm_route_core.world.moving import MovingObstacle, obstacles_at, Sighting
 
 WORLD = World(10.0, 6.0)
 

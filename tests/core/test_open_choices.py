@@ -18,13 +18,13 @@ import math
 
 import numpy as np
 import pytest
-from swarm_route_core.choices import DEFAULT_READING, OPEN_CHOICES, READING_KEYS
-from swarm_route_core.drift import circular_drift
-from swarm_route_core.geometry import Rectangle, World
-from swarm_route_core.particle import (Avoidance, initial_state, MethodParameters,
-                                       robot_generator, step)
+from swarm_route_core.method.drift import circular_drift
+from swarm_route_core.method.particle import (Avoidance, initial_state, MethodParameters,
+                                              robot_generator, step)
+from swarm_route_core.method.readings import DEFAULT_READING, OPEN_CHOICES, READING_KEYS
 from swarm_route_core.scenario import parse_scenario, resolve, Scenario, ScenarioError
 from swarm_route_core.simulator import DRAW_BLOCK, simulate, simulate_per_robot
+from swarm_route_core.world.geometry import Rectangle, World
 
 OTHER = {choice.field: choice.values[1] for choice in OPEN_CHOICES}
 WORLD = World(20.0, 20.0)

@@ -22,12 +22,13 @@ import re
 
 from experiments_support import _Exit, csv_rows, parse, run
 import pytest
-from swarm_route_core.baselines import PLANNERS, run_planner, simulate_potential_field
+from swarm_route_core.planners import PLANNERS, run_planner, simulate_potential_field
 from swarm_route_core.result import result_dict
 from swarm_route_core.scenario import load_scenario, resolve, Scenario
 from swarm_route_core.simulator import completion_reason, simulate
-from swarm_route_tools import experiments
-from swarm_route_tools.report import failure_sentence, planner_stats, RUN_COLUMNS, summary_sentence
+from swarm_route_tools.studies import experiments
+from swarm_route_tools.studies.report import (failure_sentence, planner_stats, RUN_COLUMNS,
+                                              summary_sentence)
 
 # A U open towards the start region, the target behind its closed corner: the field's
 # local minimum sits inside it.

@@ -19,9 +19,10 @@ import math
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import pytest
-from swarm_route_core.geometry import Rectangle, World
-from swarm_route_core.potential_field import (attraction, field_force, field_step, FieldParameters,
-                                              nearest_point, outward_normal, point_repulsion)
+from swarm_route_core.method.potential_field import (attraction, field_force, field_step,
+                                                     FieldParameters, nearest_point,
+                                                     outward_normal, point_repulsion)
+from swarm_route_core.world.geometry import Rectangle, World
 
 WORLD = World(20.0, 20.0)
 # The rectangle most fixtures push against: its left edge is x = 2, its top y = 2.

@@ -18,9 +18,9 @@ import math
 
 import numpy as np
 import pytest
-from swarm_route_core.geometry import World
-from swarm_route_core.particle import MethodParameters, ParticleState, step
-from swarm_route_core.pso import clamp_velocity, fitness, initial_velocity, update_velocity
+from swarm_route_core.method.particle import MethodParameters, ParticleState, step
+from swarm_route_core.method.pso import clamp_velocity, fitness, initial_velocity, update_velocity
+from swarm_route_core.world.geometry import World
 
 # numpy's default_rng(42) draws 0.7739560485559633, then 0.4388784397520523.
 R1, R2 = 0.7739560485559633, 0.4388784397520523

@@ -17,8 +17,8 @@
 from experiments_support import csv_rows, parse, run
 import pytest
 from swarm_route_core.scenario import Scenario
-from swarm_route_tools import readings
-from swarm_route_tools.report import PAPER_TABLES, run_key
+from swarm_route_tools.studies import readings
+from swarm_route_tools.studies.report import PAPER_TABLES, run_key
 
 SMALL = ['--robots', '6,8', '--seeds', '2', '--max-iterations', '120', '--jobs', '1']
 
@@ -115,14 +115,14 @@ def test_bad_readings_arguments_name_the_problem(extra, message, capsys):
 
 
 def test_the_default_output_folder_of_a_study_is_readings():
-    from swarm_route_tools import experiments
+    from swarm_route_tools.studies import experiments
     assert experiments.plan_from_arguments(parse(['--readings', 'arrival'])).out == 'readings'
     assert experiments.plan_from_arguments(parse([])).out == 'experiments'
 
 
 def test_a_folder_of_the_default_reading_keeps_its_manifest():
     # Folders made before the readings existed resume: their manifest names no reading.
-    from swarm_route_tools import experiments
+    from swarm_route_tools.studies import experiments
     plan = experiments.plan_from_arguments(parse([]))
     assert 'arrival' not in experiments.manifest(plan)['scenarios']['default']
     study = experiments.plan_from_arguments(parse(['--readings', 'arrival']))

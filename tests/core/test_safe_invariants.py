@@ -19,13 +19,13 @@ import math
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import numpy as np
-from swarm_route_core.geometry import Rectangle, World
-from swarm_route_core.metrics import count_crossings, longest_step, min_robot_distance
-from swarm_route_core.moving import MovingObstacle
-from swarm_route_core.particle import ParticleState, step
-from swarm_route_core.safety import inflate
+from swarm_route_core.judge.metrics import count_crossings, longest_step, min_robot_distance
+from swarm_route_core.method.particle import ParticleState, step
+from swarm_route_core.safe.move_checks import inflate
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import method_parameters, simulate
+from swarm_route_core.world.geometry import Rectangle, World
+from swarm_route_core.world.moving import MovingObstacle
 
 RADIUS = 0.15
 

@@ -18,14 +18,15 @@ import math
 
 import numpy as np
 import pytest
-from swarm_route_core.cells import obstacle_constraints, project_into_cell, separation_constraints
-from swarm_route_core.detour import detour_waypoint, STALL_STEPS
-from swarm_route_core.drift import bounded_drift, circular_drift
-from swarm_route_core.geometry import Rectangle, World
-from swarm_route_core.particle import Avoidance, MethodParameters, ParticleState, step
-from swarm_route_core.safety import arrival_slot
+from swarm_route_core.method.drift import bounded_drift, circular_drift
+from swarm_route_core.method.particle import Avoidance, MethodParameters, ParticleState, step
+from swarm_route_core.safe.cells import (obstacle_constraints, project_into_cell,
+                                         separation_constraints)
+from swarm_route_core.safe.detour import detour_waypoint, STALL_STEPS
+from swarm_route_core.safe.move_checks import arrival_slot
 from swarm_route_core.scenario import load_scenario, resolve
 from swarm_route_core.simulator import simulate
+from swarm_route_core.world.geometry import Rectangle, World
 
 WORLD = World(20.0, 20.0)
 SQUARE = Rectangle(0, 2.0, 2.0, 4.0, 4.0)

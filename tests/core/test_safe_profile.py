@@ -16,15 +16,15 @@
 
 import numpy as np
 import pytest
-from swarm_route_core.geometry import Rectangle, World
-from swarm_route_core.moving import MovingObstacle
-from swarm_route_core.obstacle_map import ObstacleMap
-from swarm_route_core.particle import (initial_state, MethodParameters, ParticleState,
-                                       robot_generator, step)
+from swarm_route_core.method.particle import (initial_state, MethodParameters, ParticleState,
+                                              robot_generator, step)
+from swarm_route_core.method.swarm import global_best
 from swarm_route_core.scenario import (parse_scenario, PROFILES, resolve, Scenario,
                                        scenario_from_dict, ScenarioError)
+from swarm_route_core.sense.obstacle_map import ObstacleMap
 from swarm_route_core.simulator import method_parameters, simulate
-from swarm_route_core.swarm import global_best
+from swarm_route_core.world.geometry import Rectangle, World
+from swarm_route_core.world.moving import MovingObstacle
 from swarm_route_tools.cli import build_parser, scenario_from_arguments
 
 SAFE = {'swept_check': True, 'drift_fallback': True, 'robot_radius': 0.15,

@@ -18,10 +18,10 @@ import glob
 import os
 
 import pytest
-from swarm_route_core.geometry import Rectangle
 from swarm_route_core.scenario import (load_scenario, parse_scenario, PLACEMENT_TRIES, resolve,
                                        Scenario, ScenarioError)
 from swarm_route_core.simulator import simulate
+from swarm_route_core.world.geometry import Rectangle
 
 SCENARIOS = os.path.join(os.path.dirname(__file__), '..', '..', 'scenarios')
 

@@ -28,12 +28,12 @@ import random
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import pytest
-from swarm_route_core import cells
-from swarm_route_core.cells import (project_into_cell, project_many, shifted_cell,
-                                    shifted_cell_core)
-from swarm_route_core.detour import detour_waypoint, detour_waypoints
-from swarm_route_core.geometry import Rectangle
-from swarm_route_core.memo import latest
+from swarm_route_core.safe import cells
+from swarm_route_core.safe.cells import (project_into_cell, project_many, shifted_cell,
+                                         shifted_cell_core)
+from swarm_route_core.safe.detour import detour_waypoint, detour_waypoints
+from swarm_route_core.safe.shared_answers import latest
+from swarm_route_core.world.geometry import Rectangle
 from test_cells_batch import (_boxes, _crowd, _nearest_vertex, _obstacles, _target, RADIUS,
                               REACH, WORLD)
 

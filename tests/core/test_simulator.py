@@ -21,12 +21,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
-from swarm_route_core.geometry import Rectangle, World
-from swarm_route_core.metrics import count_inside
-from swarm_route_core.particle import Avoidance, MethodParameters, ParticleState, step
+from swarm_route_core.judge.metrics import count_inside
+from swarm_route_core.method.particle import Avoidance, MethodParameters, ParticleState, step
 from swarm_route_core.result import result_dict
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate
+from swarm_route_core.world.geometry import Rectangle, World
 
 WORLD = World(20.0, 20.0)
 coordinate = st.floats(0.0, 20.0, allow_nan=False)

@@ -27,10 +27,10 @@ import random
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import pytest
-from swarm_route_core.driving import drive_swarm, LockStepLeg, STOP
-from swarm_route_core.follower import FollowerLimits, Pose
-from swarm_route_core.stand_in import FreeBases, Goal, LockStepBases
-from swarm_route_core.unicycle import observed
+from swarm_route_core.drive.follower import FollowerLimits, Pose
+from swarm_route_core.drive.lockstep import drive_swarm, LockStepLeg, STOP
+from swarm_route_core.drive.stand_in import FreeBases, Goal, LockStepBases
+from swarm_route_core.drive.unicycle import observed
 
 LIMITS = FollowerLimits(rate=10.0, max_linear_speed=0.5, step_timeout=3.0)
 

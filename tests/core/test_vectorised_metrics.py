@@ -18,10 +18,10 @@ import math
 
 from hypothesis import example, given, settings, strategies as st
 import numpy as np
-from swarm_route_core.cells import project_into_cell, violated
-from swarm_route_core.geometry import Rectangle, World
-from swarm_route_core.metrics import min_robot_distance
-from swarm_route_core.visibility import crossings, rectangle_bounds
+from swarm_route_core.judge.metrics import min_robot_distance
+from swarm_route_core.safe.cells import project_into_cell, violated
+from swarm_route_core.world.geometry import Rectangle, World
+from swarm_route_core.world.visibility import crossings, rectangle_bounds
 
 # Coordinates on a coarse grid, so segments often run along edges and through corners.
 COORD = st.integers(0, 16).map(lambda v: v * 0.5)

@@ -19,7 +19,7 @@ After every test and its fixtures have stopped what they started, every ``*.log`
 test's ``tmp_path`` (the node logs of the runs it made, the launcher's and the per-host
 commands' alike, and rcl's own log files, which ``ROS_LOG_DIR`` puts there) and what the
 test process itself printed (its in-process nodes) are scanned with
-:mod:`swarm_route_tools.node_logs`. A test that makes a node fail on purpose names the
+:mod:`swarm_route_tools.running.node_logs`. A test that makes a node fail on purpose names the
 ERROR lines it expects with ``@pytest.mark.node_log_errors(regex, ...)``; FATAL lines and
 tracebacks are never expected.
 """
@@ -28,7 +28,7 @@ import re
 import sys
 
 import pytest
-from swarm_route_tools.node_logs import problems, problems_in_folder
+from swarm_route_tools.running.node_logs import problems, problems_in_folder
 
 
 @pytest.fixture(autouse=True)

@@ -313,9 +313,9 @@ def test_the_stand_in_node_holds_still_counts_strangers_and_draws_the_bases(ros_
 def test_a_driven_base_answers_odometry_in_lock_step_and_shows_its_waypoint(ros_context):
     from geometry_msgs.msg import PoseStamped, TwistStamped
     from rclpy.clock import Clock, ClockType
-    from swarm_route_core.follower import FollowerLimits, Pose
-    from swarm_route_util.driven_base import DrivenBase
+    from swarm_route_core.drive.follower import FollowerLimits, Pose
     from swarm_route_util.drive_messages import odometry_msg
+    from swarm_route_util.driven_base import DrivenBase
     from swarm_route_util.interfaces import DRIVE_QOS, LATCHED_QOS
 
     class Robot(Node):

@@ -27,12 +27,11 @@ from swarm_route_core.simulator import simulate, simulate_goals
 from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_msgs.srv import Reset
-from swarm_route_tools.episodes import EpisodeSwarm
-from swarm_route_tools.launcher import create_nodes, LaunchError, swarm_nodes
+from swarm_route_tools.running.episodes import EpisodeSwarm
+from swarm_route_tools.running.launcher import create_nodes, LaunchError, swarm_nodes
 from swarm_route_util.episode_reset import EpisodeReset
 from swarm_route_util.episode_service import LaterAnswers, serve_episode_reset
-from swarm_route_util.interfaces import (RESET_SERVICE, robot_reset_service,
-                                         WORLD_RESET_SERVICE)
+from swarm_route_util.interfaces import RESET_SERVICE, robot_reset_service, WORLD_RESET_SERVICE
 from test_driven_bases import EXTERNAL_SCENARIO
 # The fixture of a serving swarm in one process, as the action's tests use it.
 from test_navigate_action import served  # noqa: F401

@@ -20,7 +20,7 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from ros_support import spin_until
 from swarm_route_msgs.srv import Sense
-from swarm_route_tools.pingpong import measure_rtt
+from swarm_route_tools.benchmarks.pingpong import measure_rtt
 from swarm_route_util.node_main import create_executor, executor_kind, EXECUTOR_VARIABLE
 
 

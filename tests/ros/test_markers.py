@@ -20,7 +20,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.parameter import Parameter
 from ros_support import point, spin_until
-from swarm_route_core.geometry import sense
+from swarm_route_core.world.geometry import sense
 from swarm_route_msgs.srv import Sense
 from swarm_route_util.interfaces import LATCHED_QOS, robot_path_topic, SENSE_SERVICE
 from swarm_route_world.markers import DISCOVERED_COLOUR, UNKNOWN_COLOUR

@@ -30,7 +30,7 @@ from host_harness import (host_command, Hosts, NamespaceError, NamespaceNet, rea
 import pytest
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate
-from swarm_route_tools.discovery import server_tool
+from swarm_route_tools.running.discovery import server_tool
 
 pytestmark = pytest.mark.ros
 

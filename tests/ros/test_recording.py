@@ -29,7 +29,7 @@ from ros_support import spin_until
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import get_types_from_msg, get_typestore, Stores
 from swarm_route_msgs.msg import SwarmStatus
-from swarm_route_tools import run_log
+from swarm_route_tools.running import run_log
 from swarm_route_util.interfaces import every_message, LATCHED_QOS, STATUS_TOPIC
 import yaml
 
@@ -170,7 +170,7 @@ def test_a_drain_takes_every_message_the_readers_hold(ros_context, tmp_path):
     # stands for that host: what the readers hold is taken all the same.
     from swarm_route_core.scenario import resolve, Scenario
     from swarm_route_msgs.msg import Fault
-    from swarm_route_tools.recorder import BagRecorder
+    from swarm_route_tools.running.recorder import BagRecorder
     from swarm_route_util.interfaces import FAULT_QOS, FAULT_TOPIC
 
     recorder = BagRecorder(str(tmp_path / 'bag'), resolve(Scenario(robots=2, seed=1)),

@@ -21,7 +21,7 @@ import resource
 import pytest
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate
-from swarm_route_tools.launcher import run_swarm
+from swarm_route_tools.running.launcher import run_swarm
 
 pytestmark = pytest.mark.ros
 

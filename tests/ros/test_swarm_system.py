@@ -21,16 +21,16 @@ from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from ros_support import point, spin_until
-from swarm_route_core.drift import circular_drift
-from swarm_route_core.geometry import Rectangle, World
-from swarm_route_core.particle import (Avoidance, initial_state, MethodParameters, robot_generator,
-                                       step)
+from swarm_route_core.method.drift import circular_drift
+from swarm_route_core.method.particle import (Avoidance, initial_state, MethodParameters,
+                                              robot_generator, step)
 from swarm_route_core.scenario import load_scenario, parse_scenario, resolve, Scenario
 from swarm_route_core.simulator import simulate
+from swarm_route_core.world.geometry import Rectangle, World
 from swarm_route_msgs.msg import RobotState, SwarmStatus
 from swarm_route_robot.robot_node import EXIT_FAILED, RobotNode
-from swarm_route_tools.launcher import create_nodes, Deadlines, run_swarm, swarm_nodes
-from swarm_route_tools.monitor import RunMonitor
+from swarm_route_tools.running.launcher import create_nodes, Deadlines, run_swarm, swarm_nodes
+from swarm_route_tools.running.monitor import RunMonitor
 from swarm_route_util.conversions import rectangle_to_msg
 from swarm_route_util.interfaces import BROADCAST_QOS, BROADCAST_TOPIC, LATCHED_QOS, STATUS_TOPIC
 from swarm_route_util.parameters import ParameterError

@@ -43,12 +43,12 @@ from rclpy.node import Node
 from rclpy.task import Future
 from std_msgs.msg import Header
 from swarm_route_core.episode import broadcast_check_for
-from swarm_route_core.geometry import first_containing, Point
-from swarm_route_core.obstacle_map import ObstacleMap
-from swarm_route_core.particle import ParticleState, retarget
+from swarm_route_core.method.particle import ParticleState, retarget
+from swarm_route_core.method.swarm import global_best, has_reached, is_complete
 from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_core.sense.obstacle_map import ObstacleMap
 from swarm_route_core.simulator import completion_reason, method_parameters
-from swarm_route_core.swarm import global_best, has_reached, is_complete
+from swarm_route_core.world.geometry import first_containing, Point
 from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import Fault, Obstacle, RobotState, SwarmStatus
 from swarm_route_util.broadcast_judge import BroadcastJudge

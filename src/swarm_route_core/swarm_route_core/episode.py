@@ -29,10 +29,10 @@ from typing import Any, Dict, Optional
 
 import yaml
 
-from .broadcast_check import BroadcastCheck, profile_moves_of
-from .follower import FollowerLimits
-from .scenario import (EXTERNAL_BASE, limits_difference, parse_scenario, resolve,
-                       ResolvedScenario, Scenario, scenario_to_dict, ScenarioError)
+from .drive.follower import FollowerLimits
+from .judge.broadcast_check import BroadcastCheck, profile_moves_of
+from .scenario import (EXTERNAL_BASE, limits_difference, parse_scenario, resolve, ResolvedScenario,
+                       Scenario, scenario_to_dict, ScenarioError)
 from .simulator import method_parameters
 
 # The overrides a reset's options may set: option key -> (Scenario field, kind).

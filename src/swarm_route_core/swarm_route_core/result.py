@@ -23,13 +23,13 @@ from dataclasses import dataclass, field
 import math
 from typing import Any, Dict, List, Optional, Sequence
 
-from .arrival import ARRIVAL_RULE
-from .follower import NANOSECONDS, Pose
-from .geometry import Point
-from .metrics import (count_crossings, count_inside, longest_step, lower_bound_iterations,
-                      min_robot_distance, path_length, shortest_route_lengths)
-from .particle import Avoidance
+from .drive.follower import NANOSECONDS, Pose
+from .judge.metrics import (count_crossings, count_inside, longest_step, lower_bound_iterations,
+                            min_robot_distance, path_length, shortest_route_lengths)
+from .method.particle import Avoidance
+from .safe.arrival import ARRIVAL_RULE
 from .scenario import ResolvedScenario
+from .world.geometry import Point
 
 
 @dataclass

@@ -30,11 +30,11 @@ from typing import Any, Dict, List, Mapping, Optional, Tuple
 import numpy as np
 import yaml
 
-from .arrival import arrival_radius
-from .choices import CHOICES_BY_FIELD, DEFAULT_READING, READING_KEYS
-from .follower import FollowerLimits, limits_problem, planning_radius
-from .geometry import Point, Rectangle, sense, World
-from .moving import MovingObstacle, obstacles_at, Sighting, sightings_at
+from .drive.follower import FollowerLimits, limits_problem, planning_radius
+from .method.readings import CHOICES_BY_FIELD, DEFAULT_READING, READING_KEYS
+from .safe.arrival import arrival_radius
+from .world.geometry import Point, Rectangle, sense, World
+from .world.moving import MovingObstacle, obstacles_at, Sighting, sightings_at
 
 # Independent random streams of one scenario seed. Robot ``i`` uses ``[seed, i]``; these sit
 # far above any robot id so the streams never collide.

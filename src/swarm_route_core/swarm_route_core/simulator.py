@@ -37,19 +37,19 @@ import math
 import time
 from typing import List, Sequence, Tuple
 
-from .choices import AFTER_MOVE, KEEP_VELOCITY, NEARER_TARGET, PER_DIMENSION
-from .drift import circular_drift
-from .driving import drive_swarm, settle, START_HEADING
-from .follower import Pose
-from .geometry import Point
-from .obstacle_map import ObstacleMap
-from .particle import (Avoidance, hold, initial_state, MethodParameters, ParticleState,
-                       retarget, robot_generator, step, STEP_READINGS)
-from .pso import CLAMP_NORM
+from .drive.follower import Pose
+from .drive.lockstep import drive_swarm, settle, START_HEADING
+from .drive.unicycle import observed
+from .method.drift import circular_drift
+from .method.particle import (Avoidance, hold, initial_state, MethodParameters, ParticleState,
+                              retarget, robot_generator, step, STEP_READINGS)
+from .method.pso import CLAMP_NORM
+from .method.readings import AFTER_MOVE, KEEP_VELOCITY, NEARER_TARGET, PER_DIMENSION
+from .method.swarm import global_best, is_complete
 from .result import DriveTrace, RunRecord
 from .scenario import ResolvedScenario, Scenario
-from .swarm import global_best, is_complete
-from .unicycle import observed
+from .sense.obstacle_map import ObstacleMap
+from .world.geometry import Point
 
 # Iterations of random draws taken from a robot's generator at a time.
 DRAW_BLOCK = 256

@@ -46,12 +46,12 @@ import numpy as np
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from std_msgs.msg import Header
-from swarm_route_core.driving import settle
-from swarm_route_core.follower import Pose
-from swarm_route_core.obstacle_map import ObstacleMap
-from swarm_route_core.particle import (initial_state, load_solvers, ParticleState, retarget,
-                                       robot_generator, step)
+from swarm_route_core.drive.follower import Pose
+from swarm_route_core.drive.lockstep import settle
+from swarm_route_core.method.particle import (initial_state, load_solvers, ParticleState, retarget,
+                                              robot_generator, step)
 from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_core.sense.obstacle_map import ObstacleMap
 from swarm_route_core.simulator import method_parameters
 from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_msgs.srv import Sense
@@ -64,8 +64,8 @@ from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_Q
                                          robot_reset_service, robot_sense_service, robot_topic,
                                          SENSE_QOS, STATUS_TOPIC)
 from swarm_route_util.node_main import run_node
-from swarm_route_util.node_parameters import (declare_base, declare_method,
-                                              declare_robot_count, declare_scenario_digest)
+from swarm_route_util.node_parameters import (declare_base, declare_method, declare_robot_count,
+                                              declare_scenario_digest)
 from swarm_route_util.parameters import declare, require
 
 EXIT_FAILED = 1

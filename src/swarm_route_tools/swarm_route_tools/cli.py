@@ -32,13 +32,13 @@ from swarm_route_core.cli import (add_base_option, add_scenario_options, add_sim
 from swarm_route_core.scenario import resolve, UNICYCLE_BASE
 from swarm_route_util.signals import interrupt_on_sigterm
 
-from .bench import add_bench_parser
-from .experiments import add_experiments_parser
-from .hosts import add_host_parsers
-from .log_folder import new_log_folder
-from .options import (add_discovery_server_option, add_drive_options, add_ros_arguments,
-                      driving_from)
-from .soak import add_soak_parser
+from .benchmarks.bench import add_bench_parser
+from .running.hosts import add_host_parsers
+from .running.log_folder import new_log_folder
+from .running.options import (add_discovery_server_option, add_drive_options, add_ros_arguments,
+                              driving_from)
+from .running.soak import add_soak_parser
+from .studies.experiments import add_experiments_parser
 
 
 def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
@@ -72,7 +72,7 @@ def report(record, json_path: Optional[str], plot_path: Optional[str]) -> int:
     """Print the summary, write the JSON and the plot; return the exit status."""
     result = core_report(record, json_path)
     if plot_path:
-        from .plots import plot_routes
+        from .studies.plots import plot_routes
         make_folder(plot_path)
         plot_routes(result, plot_path)
     return exit_status(record)
@@ -96,7 +96,7 @@ def _swarm_text(scenario, single_process: bool) -> str:
 def run_command(args: argparse.Namespace) -> int:
     """Run the swarm through the real ROS 2 nodes and report."""
     from swarm_route_util.parameters import ParameterError
-    from .launcher import Deadlines, LaunchError, run_swarm, RunInterrupted
+    from .running.launcher import Deadlines, LaunchError, run_swarm, RunInterrupted
     resolved = resolve(scenario_from_arguments(args))
     if args.record:
         _check_new_bag(args.record)
@@ -130,7 +130,7 @@ def run_command(args: argparse.Namespace) -> int:
 def serve_command(args: argparse.Namespace) -> int:
     """Start the swarm and keep it up, serving /swarm/navigate, until Ctrl-C."""
     from swarm_route_util.parameters import ParameterError
-    from .launcher import Deadlines, LaunchError, serve_swarm
+    from .running.launcher import Deadlines, LaunchError, serve_swarm
     resolved = resolve(scenario_from_arguments(args))
     log_dir = new_log_folder('serve')
     print(f'serving /swarm/navigate: {_swarm_text(resolved.scenario, args.single_process)}'
@@ -155,7 +155,7 @@ def serve_command(args: argparse.Namespace) -> int:
 
 def goto_command(args: argparse.Namespace) -> int:
     """Send the serving swarm to (X, Y); show the progress; print the result."""
-    from .goal_client import goto
+    from .running.goal_client import goto
     return goto((args.x, args.y), args.max_iterations, args.timeout)
 
 
@@ -174,7 +174,7 @@ def demo_command(args: argparse.Namespace) -> int:
 
 def inspect_command(args: argparse.Namespace) -> int:
     """Rebuild a recorded run from its bag and report it like ``run``."""
-    from .replay import BagError, read_run
+    from .running.replay import BagError, read_run
 
     def scenario_for(robot_count: int):
         if args.robots is None:

@@ -17,8 +17,8 @@
 from typing import List, Optional
 
 from rclpy.node import Node
-from swarm_route_core.broadcast_check import BroadcastCheck, claim_of, RefusalTally, REPEAT
-from swarm_route_core.geometry import Rectangle
+from swarm_route_core.judge.broadcast_check import BroadcastCheck, claim_of, RefusalTally, REPEAT
+from swarm_route_core.world.geometry import Rectangle
 from swarm_route_msgs.msg import RobotState
 
 

@@ -19,10 +19,10 @@ from typing import Iterable, List, Tuple
 from geometry_msgs.msg import Point as PointMsg
 from geometry_msgs.msg import Vector3
 from std_msgs.msg import Header
-from swarm_route_core.geometry import Point, Rectangle
-from swarm_route_core.moving import Sighting
-from swarm_route_core.particle import ParticleState
-from swarm_route_core.rectangles import rectangle_from_corners
+from swarm_route_core.method.particle import ParticleState
+from swarm_route_core.world.geometry import Point, Rectangle
+from swarm_route_core.world.moving import Sighting
+from swarm_route_core.world.rectangles import rectangle_from_corners
 from swarm_route_msgs.msg import Obstacle, RobotState
 
 

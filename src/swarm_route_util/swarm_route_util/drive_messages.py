@@ -27,9 +27,9 @@ from builtin_interfaces.msg import Time
 from geometry_msgs.msg import Pose as PoseMsg, PoseStamped, Quaternion, Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Header
-from swarm_route_core.follower import NANOSECONDS, Pose
-from swarm_route_core.geometry import Point
-from swarm_route_core.unicycle import heading_quaternion, quaternion_heading
+from swarm_route_core.drive.follower import NANOSECONDS, Pose
+from swarm_route_core.drive.unicycle import heading_quaternion, quaternion_heading
+from swarm_route_core.world.geometry import Point
 
 from .interfaces import BASE_FRAME, FRAME_ID, robot_namespace
 

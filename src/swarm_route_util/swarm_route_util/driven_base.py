@@ -17,7 +17,7 @@ A robot's driven base, as its robot node sees it: odometry in, commands out, a l
 
 The robot node's ROS glue for ``base`` unicycle or external (docs/driving.md): the base's
 ``odom`` (frame ``world``), and ``cmd_vel`` (``drive_mode`` velocity: the path follower's
-commands, :mod:`swarm_route_core.driving`) or ``goal_pose`` (``drive_mode`` goal: the base
+commands, :mod:`swarm_route_core.drive.lockstep`) or ``goal_pose`` (``drive_mode`` goal: the base
 drives itself). Under the stand-in (unicycle) each fresh odometry is answered in lock-step
 (:class:`driving.LockStepLeg`); an external base is commanded by a control timer at the
 follower's rate from its latest pose, gently (:data:`APPROACH_SLACK`), and its step ends
@@ -36,10 +36,10 @@ from typing import Callable, Optional, Tuple
 from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
-from swarm_route_core.driving import LockStepLeg, STOP
-from swarm_route_core.follower import arrived, command, FollowerLimits, Pose
-from swarm_route_core.geometry import Point
+from swarm_route_core.drive.follower import arrived, command, FollowerLimits, Pose
+from swarm_route_core.drive.lockstep import LockStepLeg, STOP
 from swarm_route_core.scenario import UNICYCLE_BASE
+from swarm_route_core.world.geometry import Point
 
 from .drive_messages import goal_msg, odometry_pose, twist_msg
 from .interfaces import (CMD_VEL_TOPIC, DRIVE_QOS, FRAME_ID, GOAL_POSE_TOPIC, LATCHED_QOS,

@@ -27,8 +27,8 @@ service's ``send_response``, which is where the answer is held back until it is 
 from typing import Callable, Dict, Optional
 
 from rclpy.node import Node
+from swarm_route_core.drive.follower import FollowerLimits
 from swarm_route_core.episode import episode_refusal, episode_scenario
-from swarm_route_core.follower import FollowerLimits
 from swarm_route_core.scenario import ResolvedScenario, Scenario, ScenarioError
 from swarm_route_msgs.srv import Reset
 

@@ -18,9 +18,9 @@ The kinematic stand-in node (``bases``): every robot's differential-drive base, 
 For robot ``i`` it subscribes ``/robot_<i>/cmd_vel`` (``geometry_msgs/TwistStamped``, or plain
 ``Twist`` with ``cmd_vel_stamped:=false``) and ``/robot_<i>/goal_pose``
 (``geometry_msgs/PoseStamped``), integrates the unicycles
-(:mod:`swarm_route_core.stand_in`) and publishes ``/robot_<i>/odom`` (``nav_msgs/Odometry`` in
-frame ``world``) for every base that moved in a tick and ``/clock`` (``rosgraph_msgs/Clock``)
-every tick. For RViz: an arrow per base at its pose on ``/bases/markers``
+(:mod:`swarm_route_core.drive.stand_in`) and publishes ``/robot_<i>/odom``
+(``nav_msgs/Odometry`` in frame ``world``) for every base that moved in a tick and ``/clock``
+(``rosgraph_msgs/Clock``) every tick. For RViz: an arrow per base at its pose on ``/bases/markers``
 (``visualization_msgs/MarkerArray``, at most every 0.1 s) and each robot's driven trajectory
 on ``/robot_<i>/trajectory`` (``nav_msgs/Path``, at most every second), both latched.
 
@@ -51,10 +51,10 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import Header
-from swarm_route_core.driving import STOP
-from swarm_route_core.follower import Pose
+from swarm_route_core.drive.follower import Pose
+from swarm_route_core.drive.lockstep import STOP
+from swarm_route_core.drive.stand_in import FreeBases, Goal, LockStepBases, Tick
 from swarm_route_core.scenario import ResolvedScenario
-from swarm_route_core.stand_in import FreeBases, Goal, LockStepBases, Tick
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_util.drive_messages import command_of, odometry_msg, pose_msg, time_msg
 from swarm_route_util.episode_service import serve_episode_reset

@@ -30,8 +30,8 @@ from geometry_msgs.msg import Point as PointMsg
 from geometry_msgs.msg import Pose, PoseStamped, Quaternion, Vector3
 from nav_msgs.msg import Path
 from std_msgs.msg import ColorRGBA, Header
-from swarm_route_core.geometry import Point, Rectangle
 from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_core.world.geometry import Point, Rectangle
 from swarm_route_util.drive_messages import pose_msg
 from swarm_route_util.interfaces import FRAME_ID
 from visualization_msgs.msg import Marker, MarkerArray

@@ -37,10 +37,10 @@ from typing import Dict, List, Optional, Set
 from nav_msgs.msg import Path
 from rclpy.node import Node
 from std_msgs.msg import Header
-from swarm_route_core.geometry import Point, Rectangle
-from swarm_route_core.moving import sightings_at
 from swarm_route_core.scenario import (load_scenario, resolve, ResolvedScenario, Scenario,
                                        ScenarioError)
+from swarm_route_core.world.geometry import Point, Rectangle
+from swarm_route_core.world.moving import sightings_at
 from swarm_route_msgs.msg import ObstacleArray, SwarmStatus
 from swarm_route_msgs.srv import Sense
 from swarm_route_util.conversions import msg_to_point, obstacles_to_msgs

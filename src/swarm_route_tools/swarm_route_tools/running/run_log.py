@@ -1,0 +1,198 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+A run rebuilt from its messages: every robot's route and the coordinator's statuses.
+
+Standard library only, and duck-typed: it reads the fields of ``RobotState`` and
+``SwarmStatus`` by name, so the live monitor (rclpy messages) and ``inspect`` (messages
+decoded from a bag by rosbags, without our generated classes) share this one bookkeeping and
+therefore produce the same :class:`RunRecord`.
+"""
+
+from typing import Dict, List, Optional, Tuple
+
+# The launcher, replay and tests import broadcast_check_for from here (it moved to the core).
+from swarm_route_core.drive.follower import NANOSECONDS, Pose
+from swarm_route_core.drive.lockstep import START_HEADING
+from swarm_route_core.episode import broadcast_check_for  # noqa: F401
+from swarm_route_core.judge.broadcast_check import BroadcastCheck, claim_of, RefusalTally, REPEAT
+from swarm_route_core.result import DriveTrace, RunRecord
+from swarm_route_core.scenario import ResolvedScenario, UNICYCLE_BASE
+from swarm_route_core.world.geometry import Point
+
+
+# SwarmStatus.PHASE_* (swarm_route_msgs/msg/SwarmStatus.msg); a test checks they agree.
+PHASE_WAITING, PHASE_RUNNING, PHASE_COMPLETE, PHASE_FAILED = 0, 1, 2, 3
+FINAL_PHASES = (PHASE_COMPLETE, PHASE_FAILED)
+
+
+class RunLog:
+    """Gathers routes from broadcasts and the lock-step's progress from statuses."""
+
+    def __init__(self, robot_count: int, check: Optional[BroadcastCheck] = None,
+                 period_ns: int = 0):
+        """
+        Expect robots ``0 .. robot_count - 1``; broadcasts of other ids are ignored.
+
+        With ``check``, only credible broadcasts count (see :func:`broadcast_check_for`):
+        anyone on the domain can publish one, and a forgery must not enter the record.
+        """
+        self.robot_count = robot_count
+        self.check = check
+        self.period_ns = period_ns   # the stand-in's tick [ns]; 0: no driven bases sampled
+        self.refused = RefusalTally()
+        self.positions: Dict[int, Dict[int, Point]] = {r: {} for r in range(robot_count)}
+        self.avoidance: Dict[int, Dict[int, int]] = {r: {} for r in range(robot_count)}
+        self.broadcasts: Dict[Tuple[int, int], int] = {}   # (robot, iteration) -> count
+        self.statuses: List[Tuple[int, int]] = []          # (iteration, phase) as received
+        self.lost: Dict[int, Tuple[int, str]] = {}
+        self.final = None                                  # the COMPLETE or FAILED status
+        self.running_since: Optional[float] = None         # [s], the caller's clock
+        self.final_since: Optional[float] = None           # [s], the caller's clock
+        self._active: Optional[List[int]] = None
+        self._iteration = 0
+        # Driven bases: every robot's pose by tick, from its odometry, and the tick each
+        # iteration's positions were taken at (the newest of its broadcasts' stamps).
+        self.samples: Dict[int, Dict[int, Pose]] = {r: {} for r in range(robot_count)}
+        self._stamps: Dict[Tuple[int, int], int] = {}     # (robot, iteration) -> stamp [ns]
+
+    def restart(self, check: Optional[BroadcastCheck] = None) -> None:
+        """Forget everything gathered: a new episode of the same swarm, judged by ``check``."""
+        RunLog.__init__(self, self.robot_count, check, self.period_ns)
+
+    def add_broadcast(self, msg) -> None:
+        """Record a robot's position (and how its step avoided obstacles) at an iteration."""
+        robot, iteration = int(msg.robot_id), int(msg.iteration)
+        if self.check is not None:
+            reason, _ = self.check.check(claim_of(msg))
+            if reason is not None:
+                if reason != REPEAT:
+                    self.refused.count(robot, reason)
+                return
+        if robot >= self.robot_count:
+            return
+        key = (robot, iteration)
+        self.broadcasts[key] = self.broadcasts.get(key, 0) + 1
+        self.positions[robot][iteration] = (float(msg.position.x), float(msg.position.y))
+        stamp = msg.header.stamp
+        self._stamps[(robot, iteration)] = int(stamp.sec) * NANOSECONDS + int(stamp.nanosec)
+        if iteration > 0:
+            self.avoidance[robot][iteration] = int(msg.avoidance)
+
+    def add_sample(self, robot: int, tick: int, pose: Pose) -> None:
+        """Record robot ``robot``'s base at ``tick`` of the stand-in's clock (its odometry)."""
+        if 0 <= robot < self.robot_count:
+            self.samples[robot][tick] = pose
+
+    def drive_trace(self, resolved: ResolvedScenario, routes: List[List[Point]]) -> DriveTrace:
+        """
+        Return the driven bases' samples as the headless simulator traces them.
+
+        Tick 0 is every base at its start: the tick of the iteration-0 broadcasts (0 for a
+        swarm's first run; an episode's begins where the stand-in's reset put the clock).
+        Iteration ``k``'s step holds the ticks after iteration ``k - 1``'s positions were
+        taken, up to its own (the stamps of its broadcasts: a driven robot stamps its state
+        with the odometry it was taken from).
+        """
+        period = resolved.scenario.drive_limits.period_ns
+        last = max((len(route) for route in routes), default=1) - 1
+        newest: Dict[int, int] = {}   # iteration -> the newest tick of its broadcasts
+        for (_, k), stamp in self._stamps.items():
+            newest[k] = max(newest.get(k, 0), stamp // period)
+        first = newest.get(0, 0)
+        ends = [0]
+        for iteration in range(1, last + 1):
+            ends.append(max(ends[-1], newest.get(iteration, first) - first))
+        iterations = [0]
+        for iteration in range(1, last + 1):
+            iterations += [iteration] * (ends[iteration] - ends[iteration - 1])
+        poses = []
+        for robot, start in enumerate(resolved.starts):
+            samples = self.samples[robot]
+            pose = samples.get(first, Pose(start[0], start[1], START_HEADING))
+            track = [pose]
+            end = ends[len(routes[robot]) - 1] if routes[robot] else 0
+            for tick in range(1, end + 1):
+                pose = samples.get(first + tick, pose)
+                track.append(pose)
+            poses.append(track)
+        return DriveTrace(period, iterations, poses)
+
+    def add_status(self, msg, now: float) -> None:
+        """Record the lock-step's progress at time ``now`` [s], dropped robots, the outcome."""
+        iteration, phase = int(msg.iteration), int(msg.phase)
+        active = [int(r) for r in msg.active_robots]
+        self.statuses.append((iteration, phase))
+        if phase == PHASE_RUNNING and self.running_since is None:
+            self.running_since = now
+        if self._active is not None:
+            for robot in self._active:
+                if robot not in active and robot not in self.lost:
+                    self.lost[robot] = (self._iteration, str(msg.reason))
+        self._active = active
+        self._iteration = iteration
+        if phase in FINAL_PHASES and self.final is None:
+            self.final = msg
+            self.final_since = now
+
+    @property
+    def final_active_robots(self) -> List[int]:
+        """Return the robots still active in the outcome (empty before it)."""
+        return [] if self.final is None else [int(r) for r in self.final.active_robots]
+
+    @property
+    def finished(self) -> bool:
+        """Return True once the outcome and every active robot's last state are in."""
+        if self.final is None:
+            return False
+        last = int(self.final.iteration)
+        robots = [r for r in self.final_active_robots if r < self.robot_count]
+        if not all(last in self.positions[r] for r in robots):
+            return False
+        # Driven: the odometry a robot's last position came from is in too (it comes from
+        # the stand-in, the broadcast from the robot: either may arrive first).
+        return not self.period_ns or all(
+            self._stamps[(r, last)] // self.period_ns in self.samples[r] for r in robots)
+
+    def record(self, resolved: ResolvedScenario, wall_time_s: float) -> RunRecord:
+        """Return the run as the headless simulator would have recorded it."""
+        routes, avoidance = [], []
+        for robot in range(self.robot_count):
+            positions = self.positions[robot]
+            last = 0
+            while last + 1 in positions:
+                last += 1
+            routes.append([positions[k] for k in range(last + 1)] if 0 in positions else [])
+            avoidance.append([self.avoidance[robot][k] for k in range(1, last + 1)])
+        final = self.final
+        complete = final is not None and int(final.phase) == PHASE_COMPLETE
+        record = RunRecord(
+            resolved, complete, int(final.iteration) if final else self._iteration,
+            str(final.reason) if final else 'the run was interrupted before it ended',
+            routes, avoidance, dict(self.lost), wall_time_s)
+        if resolved.scenario.base == UNICYCLE_BASE and self.period_ns:
+            # The stand-in's ticks, when its odometry was sampled (not from a bag, which has
+            # none yet); an external base's odometry runs on its own clock.
+            record.drive = self.drive_trace(resolved, routes)
+        return record
+
+    def timing(self, began: float) -> Dict[str, float]:
+        """Return start-up and iteration times [s] measured from ``began`` (the same clock)."""
+        if self.running_since is None or self.final_since is None:
+            return {}
+        iterations = max(int(self.final.iteration), 1)
+        loop = self.final_since - self.running_since
+        return {'startup_s': self.running_since - began, 'iterations_s': loop,
+                'per_iteration_s': loop / iterations}
