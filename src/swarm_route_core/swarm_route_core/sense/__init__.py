@@ -15,6 +15,7 @@
 """
 What a robot knows of the unknown world, in the planner's model.
 
-The obstacles it sensed or heard of. Above world/, below everything that plans with that
-knowledge.
+The obstacles it sensed or heard of; with scans, its perception (hits made into obstacle
+estimates) and the swarm's shared belief. Above world/, below everything that plans with
+that knowledge.
 """

@@ -15,6 +15,6 @@
 """
 The world the swarm crosses, as it really is.
 
-Planar geometry, the rectangles and moving obstacles, and the visibility graph of their
-corners. The lowest room of the core: it imports nothing of the others.
+Planar geometry, the rectangles and moving obstacles, the visibility graph of their
+corners, and the ray-caster that makes a robot's range scans. The lowest room of the core: it imports nothing of the others.
 """

@@ -1,0 +1,297 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Perception: a robot's scan and pose turned into obstacle estimates in the planner's model.
+
+Pure module: numpy. The steps, each a function:
+
+1. :func:`hit_points`: the finite ranges of a scan as points in the world frame (``+inf``,
+   ``NaN`` and readings outside ``[range_min, range_max]`` are no hits).
+2. :func:`off_peers`: hits within a robot radius (plus the noise bound) of a peer's
+   position, known from the swarm's status, are dropped: a peer is never an obstacle.
+3. :func:`segments`: the hits in beam order, cut wherever two successive hits lie farther
+   apart than the link distance (the classic breakpoint segmentation of a LiDAR scan; a
+   plain cumulative sum, no search needed).
+4. Each segment's estimate: the bounding box of its hits, each hit grown by the beam
+   spacing at its range (so a face seen between two beams is covered between them, and no
+   estimate is flat). A rectangle holding every hit of one true rectangle lies inside it,
+   grown by the noise bound and that spacing. A segment whose box covers space the scan saw
+   free (a beam runs through it: two abutting walls seen from their inner corner) is split
+   at its deepest hit (a convex obstacle's ranges have no such peak) and the pieces tried
+   again.
+5. :meth:`Perception.perceive`: a new estimate that overlaps what the swarm believes is
+   merged with it into their bounding box, if the scan does not contradict the box; an
+   estimate the belief already covers is nothing new.
+
+Estimates are never changed: a grown or merged estimate is a new one with a new id of the
+robot's own making (``robot_id * ESTIMATE_ID_BLOCK + n``, so robots never collide), which
+covers the ones it grew from. :func:`uncovered` is the belief the planner takes: every
+estimate heard of but those another covers. A merge is therefore reported like any new
+estimate, and the broadcast and the relay carry estimates exactly as they carry sensed
+obstacles, each once by id, in any order: the belief is a function of the set alone.
+"""
+
+from dataclasses import dataclass
+import math
+from typing import Iterable, List, Sequence, Tuple
+
+import numpy as np
+
+from ..world.geometry import Point, Rectangle
+from ..world.raycast import beam_angles, NOISE_BOUND_SIGMAS, Pose, rectangle_entries, Scan
+
+# Estimate ids: robot ``i`` makes ``i * ESTIMATE_ID_BLOCK + n`` for ``n = 0, 1, ...``.
+ESTIMATE_ID_BLOCK = 1_000_000
+# Successive hits farther apart than this [units] are of different obstacles: a gap a
+# robot of the safe profile's radius (0.15) could not pass anyway.
+LINK_DISTANCE = 0.3
+# A hit is grown by the beam spacing at its range, never by more than this share of the
+# range (a sensor of very few beams): the square then never reaches the sensor.
+MAX_GROWTH = 0.5
+# Slack [units] for rounding (ranges travel as float32).
+_SLACK = 1e-6
+
+
+@dataclass(frozen=True)
+class Hits:
+    """A scan's hits in beam order: ``points`` ``(n, 2)`` [units], ``ranges`` and ``beams``."""
+
+    points: np.ndarray
+    ranges: np.ndarray
+    beams: np.ndarray
+
+    def __len__(self) -> int:
+        """Return the number of hits."""
+        return len(self.ranges)
+
+    def subset(self, keep: np.ndarray) -> 'Hits':
+        """Return the hits selected by ``keep`` (a mask or indices), in order."""
+        return Hits(self.points[keep], self.ranges[keep], self.beams[keep])
+
+
+def check_scan(scan: Scan) -> None:
+    """Raise ValueError unless ``scan`` is one perception can read (angles, ranges)."""
+    if not (math.isfinite(scan.angle_min) and math.isfinite(scan.angle_increment)
+            and scan.angle_increment > 0.0):
+        raise ValueError(f'scan: angle_min {scan.angle_min!r} and angle_increment '
+                         f'{scan.angle_increment!r} must be finite, the increment positive')
+    if not (math.isfinite(scan.range_max) and scan.range_max > scan.range_min >= 0.0):
+        raise ValueError(f'scan: range_min {scan.range_min!r} and range_max '
+                         f'{scan.range_max!r} must satisfy 0 <= range_min < range_max')
+    if scan.ranges.ndim != 1 or not len(scan.ranges):
+        raise ValueError(f'scan: ranges must be a non-empty list (got shape '
+                         f'{scan.ranges.shape})')
+    if scan.angle_increment * (len(scan.ranges) - 1) > 2.0 * math.pi + 1e-6:
+        raise ValueError(f'scan: {len(scan.ranges)} beams {scan.angle_increment!r} rad apart '
+                         'span more than a full turn')
+
+
+def hit_points(scan: Scan, pose: Pose) -> Hits:
+    """Return the hits of ``scan`` taken at ``pose``, in the world frame."""
+    ranges = scan.ranges.astype(float)
+    with np.errstate(invalid='ignore'):
+        valid = np.isfinite(ranges) & (ranges >= scan.range_min) & (ranges <= scan.range_max)
+    beams = np.flatnonzero(valid)
+    r = ranges[beams]
+    angles = beam_angles(scan.angle_min, scan.angle_increment, len(ranges))[beams] + pose[2]
+    points = np.column_stack([pose[0] + r * np.cos(angles), pose[1] + r * np.sin(angles)])
+    return Hits(points, r, beams)
+
+
+def off_peers(hits: Hits, peers: Sequence[Point], radius: float, sigma: float) -> Hits:
+    """Return ``hits`` without those within ``radius`` plus the noise bound of a peer."""
+    if not len(peers) or not len(hits):
+        return hits
+    centres = np.asarray(peers, dtype=float).reshape(-1, 2)
+    reach = radius + NOISE_BOUND_SIGMAS * sigma + _SLACK
+    gaps = hits.points[:, None, :] - centres[None, :, :]
+    near = (gaps[..., 0] ** 2 + gaps[..., 1] ** 2 <= reach * reach).any(axis=1)
+    return hits.subset(~near) if near.any() else hits
+
+
+def segments(hits: Hits, link: float, full_circle: bool) -> List[np.ndarray]:
+    """
+    Return the hits' segments as index arrays into ``hits``, in beam order.
+
+    Successive hits (dropouts and misses between them skipped) join when at most ``link``
+    [units] apart. With a full circle the last hit joins the first across the seam.
+    """
+    count = len(hits)
+    if count == 0:
+        return []
+    steps = np.hypot(*np.diff(hits.points, axis=0).T)
+    cuts = np.flatnonzero(steps > link) + 1
+    pieces = np.split(np.arange(count), cuts)
+    if full_circle and len(pieces) > 1 and math.dist(hits.points[-1], hits.points[0]) <= link:
+        pieces = [np.concatenate([pieces[-1], pieces[0]])] + pieces[1:-1]
+    return pieces
+
+
+def _growth(ranges: np.ndarray, increment: float) -> np.ndarray:
+    return ranges * min(increment, MAX_GROWTH)
+
+
+def _box(points: np.ndarray, grow: np.ndarray) -> Tuple[float, float, float, float]:
+    low = (points - grow[:, None]).min(axis=0)
+    high = (points + grow[:, None]).max(axis=0)
+    return float(low[0]), float(low[1]), float(high[0]), float(high[1])
+
+
+class Perception:
+    """
+    One robot's perception: its scans made into estimates with ids of its own.
+
+    ``noise_sigma`` [units] is its sensor's; ``link`` the segmentation's link distance.
+    The only state is the count of estimates made, so a robot that starts afresh makes the
+    same ids again.
+    """
+
+    def __init__(self, robot_id: int, noise_sigma: float = 0.0, link: float = LINK_DISTANCE):
+        """Start having made no estimate."""
+        if not (isinstance(robot_id, int) and 0 <= robot_id < 2 ** 32 // ESTIMATE_ID_BLOCK):
+            raise ValueError(f'perception: robot id must be an integer in [0, '
+                             f'{2 ** 32 // ESTIMATE_ID_BLOCK}) (got {robot_id!r})')
+        if not (math.isfinite(noise_sigma) and noise_sigma >= 0.0):
+            raise ValueError(f'perception: noise_sigma must be >= 0 (got {noise_sigma!r})')
+        if not (math.isfinite(link) and link > 0.0):
+            raise ValueError(f'perception: link distance must be positive (got {link!r})')
+        self.robot_id = robot_id
+        self.noise_sigma = noise_sigma
+        self.link = link
+        self.made = 0
+
+    def _new(self, bounds: Tuple[float, float, float, float]) -> Rectangle:
+        if self.made >= ESTIMATE_ID_BLOCK:
+            raise ValueError(f'perception: robot {self.robot_id} made {self.made} estimates, '
+                             f'the most its id block holds')
+        self.made += 1
+        return Rectangle(self.robot_id * ESTIMATE_ID_BLOCK + self.made - 1, *bounds)
+
+    def perceive(self, scan: Scan, pose: Pose, peers: Sequence[Point] = (),
+                 peer_radius: float = 0.0,
+                 belief: Sequence[Rectangle] = ()) -> List[Rectangle]:
+        """
+        Return the new estimates ``scan`` at ``pose`` gives, merged with ``belief``.
+
+        ``peers`` are the other robots' positions as the scan saw them, discs of
+        ``peer_radius``; ``belief`` is what the robot believes before this scan
+        (:func:`uncovered` of every estimate heard of). The estimates come in the order
+        made (their ids ascending).
+        """
+        check_scan(scan)
+        hits = off_peers(hit_points(scan, pose), peers, peer_radius, self.noise_sigma)
+        if not len(hits):
+            return []
+        view = _View(scan, pose, [(pose[0], pose[1])] + list(peers), self.noise_sigma)
+        full = scan.angle_increment * len(scan.ranges) >= 2.0 * math.pi - 1e-6
+        grow = _growth(hits.ranges, scan.angle_increment)
+        boxes: List[Tuple[float, float, float, float]] = []
+        for piece in segments(hits, self.link, full):
+            boxes.extend(_boxes(hits.points[piece], hits.ranges[piece], grow[piece], view))
+        made: List[Tuple[float, float, float, float]] = []
+        for box in boxes:
+            made = self._merged(box, belief, made, view)
+        return [self._new(box) for box in made]
+
+    @staticmethod
+    def _merged(box: Tuple[float, float, float, float], belief: Sequence[Rectangle],
+                made: List[Tuple[float, float, float, float]],
+                view: '_View') -> List[Tuple[float, float, float, float]]:
+        # Return the boxes made so far with ``box`` merged in (if it is news). A box made
+        # earlier from this scan and merged into this one is dropped: nobody heard of it.
+        low_x, low_y, high_x, high_y = box
+        known = [(r.min_x, r.min_y, r.max_x, r.max_y) for r in belief] + made
+        if any(x0 <= low_x and y0 <= low_y and high_x <= x1 and high_y <= y1
+               for x0, y0, x1, y1 in known):
+            return made   # nothing new
+        touching = [k for k in known if k[0] < high_x and low_x < k[2]
+                    and k[1] < high_y and low_y < k[3]]
+        if touching:
+            merged = (min([low_x] + [k[0] for k in touching]),
+                      min([low_y] + [k[1] for k in touching]),
+                      max([high_x] + [k[2] for k in touching]),
+                      max([high_y] + [k[3] for k in touching]))
+            if view.allows(merged):
+                return [k for k in made if k not in touching] + [merged]
+        return made + [box]
+
+
+class _View:
+    """What one scan saw free: each beam's free stretch, and the robots' positions."""
+
+    def __init__(self, scan: Scan, pose: Pose, robots: List[Point], sigma: float):
+        ranges = scan.ranges.astype(float)
+        with np.errstate(invalid='ignore'):
+            self.free = np.where(np.isnan(ranges), 0.0,
+                                 np.minimum(ranges, scan.range_max))
+        angles = beam_angles(scan.angle_min, scan.angle_increment, len(ranges)) + pose[2]
+        self.cos, self.sin = np.cos(angles), np.sin(angles)
+        self.origin = (pose[0], pose[1])
+        self.robots = robots
+        # A box shrunk by this holds no hit of the obstacle it was built from.
+        self.shrink = (float(_growth(np.array([scan.range_max]), scan.angle_increment)[0])
+                       + 2.0 * NOISE_BOUND_SIGMAS * sigma + _SLACK)
+
+    def allows(self, box: Tuple[float, float, float, float]) -> bool:
+        """Return True if no robot is inside ``box`` and no beam ran free through it."""
+        low_x, low_y, high_x, high_y = box
+        if any(low_x < x < high_x and low_y < y < high_y for x, y in self.robots):
+            return False
+        s = self.shrink
+        if high_x - low_x <= 2.0 * s or high_y - low_y <= 2.0 * s:
+            return True
+        core = np.array([[low_x + s, low_y + s, high_x - s, high_y - s]])
+        enter = rectangle_entries(self.origin, self.cos, self.sin, core)[0][:, 0]
+        return not bool((enter < self.free).any())
+
+
+def _boxes(points: np.ndarray, ranges: np.ndarray, grow: np.ndarray,
+           view: _View) -> List[Tuple[float, float, float, float]]:
+    """Return one segment's boxes: its own, or its pieces' if the scan contradicts it."""
+    box = _box(points, grow)
+    if view.allows(box):
+        return [box]
+    if len(points) == 1:
+        return []   # a lone hit's box holds a robot: nothing to learn from it
+    # Split at the deepest hit (the concave corner of abutting walls), kept on both sides.
+    deepest = int(np.argmax(ranges))
+    if 0 < deepest < len(points) - 1:
+        parts = ((0, deepest + 1), (deepest, len(points)))
+    else:
+        middle = len(points) // 2
+        parts = ((0, middle), (middle, len(points)))
+    return [piece for first, last in parts
+            for piece in _boxes(points[first:last], ranges[first:last], grow[first:last], view)]
+
+
+def uncovered(estimates: Iterable[Rectangle]) -> List[Rectangle]:
+    """
+    Return the estimates no other one covers, by id: the belief the planner takes.
+
+    Of two equal estimates the lower id stays. The result depends only on the set given.
+    """
+    rects = sorted(estimates, key=lambda rect: rect.id)
+    if len(rects) < 2:
+        return rects
+    b = np.array([(r.min_x, r.min_y, r.max_x, r.max_y) for r in rects])
+    covers = ((b[:, None, 0] <= b[None, :, 0]) & (b[:, None, 1] <= b[None, :, 1])
+              & (b[:, None, 2] >= b[None, :, 2]) & (b[:, None, 3] >= b[None, :, 3]))
+    equal = (b[:, None, :] == b[None, :, :]).all(axis=2)
+    order = np.arange(len(rects))
+    # j covers i: a bigger one, or an equal one with a lower id.
+    drops = covers & (~equal | (order[:, None] < order[None, :]))
+    np.fill_diagonal(drops, False)
+    covered = drops.any(axis=0)
+    return [rect for rect, gone in zip(rects, covered) if not gone]

@@ -1,0 +1,169 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The ray-caster: beams, hits, misses, peers as discs, noise and dropouts."""
+
+import math
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+import numpy as np
+import pytest
+from swarm_route_core.world.geometry import Rectangle
+from swarm_route_core.world.raycast import (beam_angles, cast, NOISE_BOUND_SIGMAS, Sensor,
+                                            sensor_generator)
+
+WALL = Rectangle(0, 1.0, -1.0, 2.0, 1.0)   # right of the origin, facing it at x = 1
+
+
+def _beam(sensor, angle):
+    # The index of the beam pointing nearest ``angle`` [rad] at heading 0.
+    angles = beam_angles(sensor.angle_min, sensor.angle_increment, sensor.beams)
+    return int(np.argmin(np.abs(np.angle(np.exp(1j * (angles - angle))))))
+
+
+def test_a_full_circle_starts_behind_the_robot_and_never_repeats_a_beam():
+    sensor = Sensor(beams=4)
+    assert sensor.angle_min == float(np.float32(-math.pi))
+    assert sensor.angle_increment == float(np.float32(math.pi / 2))
+    angles = beam_angles(sensor.angle_min, sensor.angle_increment, 4)
+    assert angles[-1] < math.pi   # the last beam is not the first one again
+
+
+def test_a_narrower_field_of_view_spans_it_end_to_end():
+    sensor = Sensor(beams=3, fov_deg=90.0)
+    assert sensor.angle_min == float(np.float32(-math.pi / 4))
+    assert sensor.angle_increment == float(np.float32(math.pi / 4))
+
+
+def test_the_beam_facing_a_wall_measures_the_distance_to_it_and_the_others_miss():
+    sensor = Sensor(beams=4, range_max=5.0)
+    scan = cast(sensor, (0.0, 0.0, 0.0), [WALL])
+    assert scan.ranges.dtype == np.float32
+    ahead = _beam(sensor, 0.0)
+    assert scan.ranges[ahead] == np.float32(1.0)
+    assert np.isposinf(np.delete(scan.ranges, ahead)).all()   # misses are +inf (REP 117)
+
+
+def test_beyond_range_max_is_a_miss():
+    scan = cast(Sensor(beams=4, range_max=0.99), (0.0, 0.0, 0.0), [WALL])
+    assert np.isposinf(scan.ranges).all()
+
+
+def test_the_heading_turns_the_beams():
+    sensor = Sensor(beams=4, range_max=5.0)
+    scan = cast(sensor, (0.0, 0.0, math.pi / 2), [Rectangle(0, -1.0, 1.5, 1.0, 2.0)])
+    assert scan.ranges[_beam(sensor, 0.0)] == pytest.approx(1.5, abs=1e-6)
+
+
+def test_a_beam_running_along_an_edge_meets_nothing():
+    # The beam at angle 0 runs along y = 0, the bottom edge: the boundary is free space.
+    scan = cast(Sensor(beams=4, range_max=5.0), (0.0, 0.0, 0.0), [Rectangle(0, 1, 0, 2, 1)])
+    assert np.isposinf(scan.ranges[_beam(Sensor(beams=4), 0.0)])
+
+
+def test_a_peer_is_a_disc_of_the_robot_radius_and_a_point_robot_is_invisible():
+    sensor = Sensor(beams=4, range_max=5.0)
+    up = _beam(sensor, math.pi / 2)
+    scan = cast(sensor, (0.0, 0.0, 0.0), [], peers=[(0.0, 1.0)], robot_radius=0.25)
+    assert scan.ranges[up] == pytest.approx(0.75, abs=1e-6)
+    assert np.isposinf(cast(sensor, (0.0, 0.0, 0.0), [], peers=[(0.0, 1.0)]).ranges).all()
+
+
+def test_the_nearest_of_several_things_on_a_beam_is_what_it_measures():
+    sensor = Sensor(beams=4, range_max=5.0)
+    far = Rectangle(1, 3.0, -1.0, 4.0, 1.0)
+    scan = cast(sensor, (0.0, 0.0, 0.0), [far, WALL], peers=[(1.5, 5.0)], robot_radius=0.2)
+    assert scan.ranges[_beam(sensor, 0.0)] == np.float32(1.0)
+
+
+def test_from_inside_an_obstacle_the_range_is_zero():
+    scan = cast(Sensor(beams=8), (1.5, 0.0, 0.0), [WALL])
+    assert (scan.ranges == 0.0).all()
+
+
+def test_noise_stays_within_three_sigma_and_repeats_from_the_same_stream():
+    sensor = Sensor(beams=360, range_max=5.0, noise_sigma=0.05)
+    clean = cast(Sensor(beams=360, range_max=5.0), (0.0, 0.0, 0.0), [WALL]).ranges
+    first = cast(sensor, (0.0, 0.0, 0.0), [WALL], rng=sensor_generator(1, 0)).ranges
+    again = cast(sensor, (0.0, 0.0, 0.0), [WALL], rng=sensor_generator(1, 0)).ranges
+    other = cast(sensor, (0.0, 0.0, 0.0), [WALL], rng=sensor_generator(1, 1)).ranges
+    np.testing.assert_array_equal(first, again)
+    assert not np.array_equal(first, other)
+    hit = np.isfinite(clean)
+    assert hit.sum() > 40
+    np.testing.assert_array_equal(np.isfinite(first), hit)   # a miss stays a miss
+    error = np.abs(first[hit].astype(float) - clean[hit].astype(float))
+    assert error.max() <= NOISE_BOUND_SIGMAS * 0.05 + 1e-6 and error.max() > 0.05
+
+
+def test_dropouts_are_nan_in_their_share_and_take_the_same_draws_hit_or_miss():
+    sensor = Sensor(beams=3600, range_max=5.0, dropout=0.05)
+    ranges = cast(sensor, (0.0, 0.0, 0.0), [WALL], rng=sensor_generator(2, 0)).ranges
+    assert 0.03 < np.isnan(ranges).mean() < 0.07
+    rng = sensor_generator(2, 0)
+    cast(sensor, (0.0, 0.0, 0.0), [WALL], rng=rng)
+    empty = sensor_generator(2, 0)
+    cast(sensor, (0.0, 0.0, 0.0), [], rng=empty)
+    assert rng.random() == empty.random()
+
+
+def test_noise_without_a_generator_is_refused():
+    with pytest.raises(ValueError, match='generator'):
+        cast(Sensor(noise_sigma=0.1), (0.0, 0.0, 0.0), [WALL])
+
+
+@pytest.mark.parametrize('values, key', [
+    ({'beams': 0}, 'sensor.beams'), ({'beams': 2.5}, 'sensor.beams'),
+    ({'beams': True}, 'sensor.beams'), ({'fov_deg': 0.0}, 'sensor.fov_deg'),
+    ({'fov_deg': 400.0}, 'sensor.fov_deg'), ({'fov_deg': 90.0, 'beams': 1}, 'sensor.beams'),
+    ({'range_max': -1.0}, 'sensor.range_max'), ({'range_max': math.inf}, 'sensor.range_max'),
+    ({'noise_sigma': -0.1}, 'sensor.noise_sigma'), ({'noise_sigma': math.nan},
+                                                    'sensor.noise_sigma'),
+    ({'dropout': 1.0}, 'sensor.dropout'), ({'dropout': -0.5}, 'sensor.dropout'),
+])
+def test_a_sensor_that_cannot_scan_is_refused_naming_the_key(values, key):
+    with pytest.raises(ValueError, match=key.replace('.', r'\.')):
+        Sensor(**values)
+
+
+coordinate = st.floats(-5.0, 5.0, allow_nan=False)
+
+
+@st.composite
+def rectangles(draw):
+    x, y = draw(coordinate), draw(coordinate)
+    w, h = draw(st.floats(0.05, 3.0)), draw(st.floats(0.05, 3.0))
+    return Rectangle(draw(st.integers(0, 99)), x, y, x + w, y + h)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(rectangles(), min_size=1, max_size=5), coordinate, coordinate,
+       st.floats(-math.pi, math.pi))
+def test_every_range_is_the_first_entry_along_its_beam(obstacles, x, y, heading):
+    # Against the scalar Liang-Barsky of Rectangle.entry_fraction along each whole beam.
+    if any(rect.contains((x, y)) for rect in obstacles):
+        return
+    sensor = Sensor(beams=36, range_max=6.0)
+    scan = cast(sensor, (x, y, heading), obstacles)
+    angles = beam_angles(sensor.angle_min, sensor.angle_increment, sensor.beams) + heading
+    for angle, measured in zip(angles, scan.ranges.astype(float)):
+        end = (x + 6.0 * math.cos(angle), y + 6.0 * math.sin(angle))
+        entries = [rect.entry_fraction((x, y), end) for rect in obstacles]
+        entries = [6.0 * t for t in entries if t is not None]
+        expected = min(entries, default=math.inf)
+        if math.isinf(expected):
+            assert math.isinf(measured)
+        else:
+            assert measured == pytest.approx(expected, rel=1e-6, abs=1e-6)
