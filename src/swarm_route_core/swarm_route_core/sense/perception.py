@@ -100,14 +100,26 @@ def check_scan(scan: Scan) -> None:
 
 def hit_points(scan: Scan, pose: Pose) -> Hits:
     """Return the hits of ``scan`` taken at ``pose``, in the world frame."""
-    ranges = scan.ranges.astype(float)
-    with np.errstate(invalid='ignore'):
-        valid = np.isfinite(ranges) & (ranges >= scan.range_min) & (ranges <= scan.range_max)
-    beams = np.flatnonzero(valid)
-    r = ranges[beams]
-    angles = beam_angles(scan.angle_min, scan.angle_increment, len(ranges))[beams] + pose[2]
-    points = np.column_stack([pose[0] + r * np.cos(angles), pose[1] + r * np.sin(angles)])
-    return Hits(points, r, beams)
+    return _Frame(scan, pose).hits
+
+
+class _Frame:
+    """One scan in the world frame: its beams' directions, hits and free stretches."""
+
+    def __init__(self, scan: Scan, pose: Pose):
+        ranges = scan.ranges.astype(float)
+        angles = beam_angles(scan.angle_min, scan.angle_increment, len(ranges)) + pose[2]
+        self.cos, self.sin = np.cos(angles), np.sin(angles)
+        with np.errstate(invalid='ignore'):
+            valid = (ranges >= scan.range_min) & (ranges <= scan.range_max)
+        beams = np.flatnonzero(valid)
+        r = ranges[beams]
+        points = np.empty((len(beams), 2))
+        points[:, 0] = pose[0] + r * self.cos[beams]
+        points[:, 1] = pose[1] + r * self.sin[beams]
+        self.hits = Hits(points, r, beams)
+        # What each beam saw free: up to its hit, all its range for a miss, nothing for NaN.
+        self.free = np.where(np.isnan(ranges), 0.0, np.minimum(ranges, scan.range_max))
 
 
 def off_peers(hits: Hits, peers: Sequence[Point], radius: float, sigma: float) -> Hits:
@@ -131,16 +143,18 @@ def segments(hits: Hits, link: float, full_circle: bool) -> List[np.ndarray]:
     count = len(hits)
     if count == 0:
         return []
-    steps = np.hypot(*np.diff(hits.points, axis=0).T)
-    cuts = np.flatnonzero(steps > link) + 1
-    pieces = np.split(np.arange(count), cuts)
+    steps = np.diff(hits.points, axis=0)
+    cuts = np.flatnonzero(steps[:, 0] ** 2 + steps[:, 1] ** 2 > link * link) + 1
+    edges = [0] + cuts.tolist() + [count]
+    pieces = [np.arange(first, last) for first, last in zip(edges[:-1], edges[1:])]
     if full_circle and len(pieces) > 1 and math.dist(hits.points[-1], hits.points[0]) <= link:
         pieces = [np.concatenate([pieces[-1], pieces[0]])] + pieces[1:-1]
     return pieces
 
 
 def _growth(ranges: np.ndarray, increment: float) -> np.ndarray:
-    return ranges * min(increment, MAX_GROWTH)
+    # At least the slack: a hit at range 0 (an obstacle touching the robot) still makes a box.
+    return np.maximum(ranges * min(increment, MAX_GROWTH), _SLACK)
 
 
 def _box(points: np.ndarray, grow: np.ndarray) -> Tuple[float, float, float, float]:
@@ -191,10 +205,11 @@ class Perception:
         made (their ids ascending).
         """
         check_scan(scan)
-        hits = off_peers(hit_points(scan, pose), peers, peer_radius, self.noise_sigma)
+        frame = _Frame(scan, pose)
+        hits = off_peers(frame.hits, peers, peer_radius, self.noise_sigma)
         if not len(hits):
             return []
-        view = _View(scan, pose, [(pose[0], pose[1])] + list(peers), self.noise_sigma)
+        view = _View(scan, frame, pose, [(pose[0], pose[1])] + list(peers), self.noise_sigma)
         full = scan.angle_increment * len(scan.ranges) >= 2.0 * math.pi - 1e-6
         grow = _growth(hits.ranges, scan.angle_increment)
         boxes: List[Tuple[float, float, float, float]] = []
@@ -231,13 +246,9 @@ class Perception:
 class _View:
     """What one scan saw free: each beam's free stretch, and the robots' positions."""
 
-    def __init__(self, scan: Scan, pose: Pose, robots: List[Point], sigma: float):
-        ranges = scan.ranges.astype(float)
-        with np.errstate(invalid='ignore'):
-            self.free = np.where(np.isnan(ranges), 0.0,
-                                 np.minimum(ranges, scan.range_max))
-        angles = beam_angles(scan.angle_min, scan.angle_increment, len(ranges)) + pose[2]
-        self.cos, self.sin = np.cos(angles), np.sin(angles)
+    def __init__(self, scan: Scan, frame: _Frame, pose: Pose, robots: List[Point],
+                 sigma: float):
+        self.free, self.cos, self.sin = frame.free, frame.cos, frame.sin
         self.origin = (pose[0], pose[1])
         self.robots = robots
         # A box shrunk by this holds no hit of the obstacle it was built from.

@@ -186,14 +186,21 @@ def cast(sensor: Sensor, pose: Pose, obstacles: Sequence[Rectangle],
     ``rng`` (the robot's own sensor stream) is needed only for noise or dropouts.
     """
     x, y, heading = pose
-    cos, sin = directions(sensor, heading)
+    reach = sensor.range_max
+    # Only what lies within range can be seen: the rest costs nothing.
+    near = [r for r in obstacles if r.min_x - x <= reach and x - r.max_x <= reach
+            and r.min_y - y <= reach and y - r.max_y <= reach]
+    reach += robot_radius
+    close = [p for p in peers if abs(p[0] - x) <= reach and abs(p[1] - y) <= reach]
     ranges = np.full(sensor.beams, np.inf)
-    if obstacles:
-        ranges = rectangle_entries((x, y), cos, sin, _bounds(tuple(obstacles)))[0].min(axis=1)
-    if robot_radius > 0.0 and len(peers):
-        centres = np.asarray(peers, dtype=float).reshape(-1, 2)
-        ranges = np.minimum(ranges, disc_entries((x, y), cos, sin, centres,
-                                                 robot_radius).min(axis=1))
+    if near or (robot_radius > 0.0 and close):
+        cos, sin = directions(sensor, heading)
+        if near:
+            ranges = rectangle_entries((x, y), cos, sin, _bounds(tuple(near)))[0].min(axis=1)
+        if robot_radius > 0.0 and close:
+            centres = np.asarray(close, dtype=float).reshape(-1, 2)
+            ranges = np.minimum(ranges, disc_entries((x, y), cos, sin, centres,
+                                                     robot_radius).min(axis=1))
     if sensor.noise_sigma > 0.0 or sensor.dropout > 0.0:
         if rng is None:
             raise ValueError('cast: a sensor with noise or dropouts needs a generator')
