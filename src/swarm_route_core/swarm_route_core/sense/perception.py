@@ -44,6 +44,7 @@ obstacles, each once by id, in any order: the belief is a function of the set al
 """
 
 from dataclasses import dataclass
+import functools
 import math
 from typing import Iterable, List, Sequence, Tuple
 
@@ -103,23 +104,47 @@ def hit_points(scan: Scan, pose: Pose) -> Hits:
     return _Frame(scan, pose).hits
 
 
+@functools.lru_cache(maxsize=16)
+def _unit(angle_min: float, angle_increment: float, beams: int) -> Tuple[np.ndarray, np.ndarray]:
+    # The beams' directions at heading 0, computed once per scan geometry.
+    angles = beam_angles(angle_min, angle_increment, beams)
+    return np.cos(angles), np.sin(angles)
+
+
 class _Frame:
-    """One scan in the world frame: its beams' directions, hits and free stretches."""
+    """One scan in the world frame: its hits, and (on demand) every beam's free stretch."""
 
     def __init__(self, scan: Scan, pose: Pose):
-        ranges = scan.ranges.astype(float)
-        angles = beam_angles(scan.angle_min, scan.angle_increment, len(ranges)) + pose[2]
-        self.cos, self.sin = np.cos(angles), np.sin(angles)
+        self.scan, self.pose = scan, pose
+        self.ranges = ranges = scan.ranges.astype(float)
         with np.errstate(invalid='ignore'):
             valid = (ranges >= scan.range_min) & (ranges <= scan.range_max)
         beams = np.flatnonzero(valid)
         r = ranges[beams]
+        cos, sin = self._directions(beams)
         points = np.empty((len(beams), 2))
-        points[:, 0] = pose[0] + r * self.cos[beams]
-        points[:, 1] = pose[1] + r * self.sin[beams]
+        points[:, 0] = pose[0] + r * cos
+        points[:, 1] = pose[1] + r * sin
         self.hits = Hits(points, r, beams)
-        # What each beam saw free: up to its hit, all its range for a miss, nothing for NaN.
-        self.free = np.where(np.isnan(ranges), 0.0, np.minimum(ranges, scan.range_max))
+
+    def _directions(self, beams=None) -> Tuple[np.ndarray, np.ndarray]:
+        scan = self.scan
+        cos, sin = _unit(scan.angle_min, scan.angle_increment, len(scan.ranges))
+        if beams is not None:
+            cos, sin = cos[beams], sin[beams]
+        heading = self.pose[2]
+        if heading == 0.0:
+            return cos, sin
+        ch, sh = math.cos(heading), math.sin(heading)
+        return cos * ch - sin * sh, sin * ch + cos * sh
+
+    @functools.cached_property
+    def rays(self) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Return every beam's direction and free stretch (up to its hit; 0 for NaN)."""
+        cos, sin = self._directions()
+        free = np.where(np.isnan(self.ranges), 0.0,
+                        np.minimum(self.ranges, self.scan.range_max))
+        return cos, sin, free
 
 
 def off_peers(hits: Hits, peers: Sequence[Point], radius: float, sigma: float) -> Hits:
@@ -248,7 +273,7 @@ class _View:
 
     def __init__(self, scan: Scan, frame: _Frame, pose: Pose, robots: List[Point],
                  sigma: float):
-        self.free, self.cos, self.sin = frame.free, frame.cos, frame.sin
+        self.frame = frame
         self.origin = (pose[0], pose[1])
         self.robots = robots
         # A box shrunk by this holds no hit of the obstacle it was built from.
@@ -264,8 +289,9 @@ class _View:
         if high_x - low_x <= 2.0 * s or high_y - low_y <= 2.0 * s:
             return True
         core = np.array([[low_x + s, low_y + s, high_x - s, high_y - s]])
-        enter = rectangle_entries(self.origin, self.cos, self.sin, core)[0][:, 0]
-        return not bool((enter < self.free).any())
+        cos, sin, free = self.frame.rays
+        enter = rectangle_entries(self.origin, cos, sin, core)[0][:, 0]
+        return not bool((enter < free).any())
 
 
 def _boxes(points: np.ndarray, ranges: np.ndarray, grow: np.ndarray,
