@@ -29,7 +29,8 @@ from .judge.metrics import (count_crossings, count_inside, longest_step, lower_b
 from .method.particle import Avoidance
 from .safe.arrival import ARRIVAL_RULE
 from .scenario import ResolvedScenario
-from .world.geometry import Point
+from .sense.perception import ESTIMATE_ID_BLOCK
+from .world.geometry import Point, Rectangle
 
 
 @dataclass
@@ -63,7 +64,9 @@ class RunRecord:
 
     ``routes[i]`` is robot ``i``'s positions from iteration 0; ``avoidance[i][k]`` is what
     its step ``k + 1`` did; ``lost`` maps a dropped robot to ``(iteration, reason)``. A run
-    of driven bases has their samples in ``drive``; the ground truth then counts those.
+    of driven bases has their samples in ``drive``; the ground truth then counts those. A
+    run with scans has the swarm's final belief (:func:`perception.uncovered` of every
+    estimate made) in ``believed``.
     """
 
     resolved: ResolvedScenario
@@ -77,6 +80,7 @@ class RunRecord:
     timing: Dict[str, float] = field(default_factory=dict)
     interrupted: bool = False
     drive: Optional[DriveTrace] = None
+    believed: Optional[List[Rectangle]] = None
 
 
 def result_dict(record: RunRecord) -> Dict[str, Any]:
@@ -112,6 +116,12 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
             robots[-1]['trajectory'] = _trajectory(drive, robot_id)
     for robot_id, (iteration, reason) in sorted(record.lost.items()):
         robots[robot_id]['lost'] = {'iteration': iteration, 'reason': reason}
+    believed = None
+    if record.believed is not None:
+        # What the swarm believed at the end, beside what was there; each robot's own part.
+        believed = [_estimate_dict(rect) for rect in record.believed]
+        for robot in robots:
+            robot['believed'] = [e for e in believed if e['robot'] == robot['id']]
     min_distance = min_robot_distance(occupied)
     driven = {} if drive is None else {
         'base': scenario.base, 'sim_time_s': drive.sim_time_s,
@@ -131,6 +141,7 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
                               'max': [m.rect.max_x, m.rect.max_y],
                               'velocity': list(m.velocity)} for m in resolved.moving],
         'robots': robots,
+        **({} if believed is None else {'believed': believed}),
         'violations': {
             'inside_obstacle': count_inside(occupied, truth),
             'segment_crossings': count_crossings(occupied, truth),
@@ -147,6 +158,11 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
         'timing': record.timing,
         **driven,
     }
+
+
+def _estimate_dict(rect: Rectangle) -> Dict[str, Any]:
+    return {'id': rect.id, 'robot': rect.id // ESTIMATE_ID_BLOCK,
+            'min': [rect.min_x, rect.min_y], 'max': [rect.max_x, rect.max_y]}
 
 
 def _trajectory(drive: DriveTrace, robot_id: int) -> List[List[float]]:

@@ -81,10 +81,13 @@ class SwarmScans:
             scan = self.scan(i, poses[i], peers, obstacles)
             made[i] = self.perceptions[i].perceive(scan, poses[i], peers, self.robot_radius,
                                                    belief)
-        new = [rect for i in robots for rect in made[i]]
-        if self.estimates.add(new):
-            self._belief = uncovered(self.estimates.known)
+        self.share([rect for i in robots for rect in made[i]])
         return made
+
+    def share(self, estimates: Sequence[Rectangle]) -> None:
+        """Add ``estimates`` to the belief (what the status of the next step relays)."""
+        if self.estimates.add(estimates):
+            self._belief = uncovered(self.estimates.known)
 
     @property
     def belief(self) -> List[Rectangle]:
