@@ -221,3 +221,19 @@ def test_estimates_hold_their_hits_and_lie_inside_one_true_rectangle_grown(
         margin = NOISE_BOUND_SIGMAS * sigma + own.max() * sensor.angle_increment + 1e-6
         assert any(_within(estimate, rect, margin) for rect in rects)
         assert not estimate.contains((x, y))
+
+
+def test_a_box_grown_towards_a_robot_backs_off_to_its_clearance_but_keeps_its_hits():
+    # Robot 0 stands 0.17 below the wall's face; robot 1 scans the face from farther away,
+    # where the beam spacing grows a box 0.03 towards robot 0: within its radius 0.15.
+    # (Robot 0 is left out of the scan so that it shadows no beam: one box either way.)
+    wall = Rectangle(0, 0.0, 5.0, 10.0, 6.0)
+    near, pose = (4.0, 4.83), (4.5, 3.3, 0.0)
+    scan = cast(SENSOR, pose, [wall])
+    hits = hit_points(scan, pose)
+    [estimate] = Perception(1).perceive(scan, pose, [near], 0.15)
+    assert estimate.distance_to(near) == pytest.approx(0.15)   # as far back as it needs
+    assert all(_contains(estimate, p) for p in hits.points)
+    [grown] = Perception(1).perceive(scan, pose)
+    assert grown.distance_to(near) < 0.15
+    assert (grown.min_x, grown.max_x) == (estimate.min_x, estimate.max_x)

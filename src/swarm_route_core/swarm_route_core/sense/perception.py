@@ -234,7 +234,8 @@ class Perception:
         hits = off_peers(frame.hits, peers, peer_radius, self.noise_sigma)
         if not len(hits):
             return []
-        view = _View(scan, frame, pose, [(pose[0], pose[1])] + list(peers), self.noise_sigma)
+        view = _View(scan, frame, pose, [(pose[0], pose[1])] + list(peers), self.noise_sigma,
+                     peer_radius)
         full = scan.angle_increment * len(scan.ranges) >= 2.0 * math.pi - 1e-6
         grow = _growth(hits.ranges, scan.angle_increment)
         boxes: List[Tuple[float, float, float, float]] = []
@@ -263,7 +264,7 @@ class Perception:
                       min([low_y] + [k[1] for k in touching]),
                       max([high_x] + [k[2] for k in touching]),
                       max([high_y] + [k[3] for k in touching]))
-            if view.allows(merged):
+            if view.allows(merged) and view.clear_of_robots(merged):
                 return [k for k in made if k not in touching] + [merged]
         return made + [box]
 
@@ -272,10 +273,11 @@ class _View:
     """What one scan saw free: each beam's free stretch, and the robots' positions."""
 
     def __init__(self, scan: Scan, frame: _Frame, pose: Pose, robots: List[Point],
-                 sigma: float):
+                 sigma: float, clearance: float):
         self.frame = frame
         self.origin = (pose[0], pose[1])
         self.robots = robots
+        self.clearance = clearance
         # A box shrunk by this holds no hit of the obstacle it was built from.
         self.shrink = (float(_growth(np.array([scan.range_max]), scan.angle_increment)[0])
                        + 2.0 * NOISE_BOUND_SIGMAS * sigma + _SLACK)
@@ -293,11 +295,50 @@ class _View:
         enter = rectangle_entries(self.origin, cos, sin, core)[0][:, 0]
         return not bool((enter < free).any())
 
+    def clear_of_robots(self, box: Tuple[float, float, float, float]) -> bool:
+        """Return True if every robot keeps the clearance (the robot radius) off ``box``."""
+        low_x, low_y, high_x, high_y = box
+        return all(math.hypot(max(low_x - x, 0.0, x - high_x), max(low_y - y, 0.0, y - high_y))
+                   >= self.clearance for x, y in self.robots)
+
+    def backed_off(self, box: Tuple[float, float, float, float],
+                   bare: Tuple[float, float, float, float]) -> Tuple[float, float, float, float]:
+        """
+        Return ``box`` with its growth taken back where it would come near a robot.
+
+        A robot keeps the robot radius off what it knows; a box grown towards it (the beam
+        spacing of a farther scan) would put it inside the known obstacle as the safe profile
+        inflates it. Each side goes back as far as the robot's clearance needs, never past
+        the hits (``bare``, their own bounding box).
+        """
+        low_x, low_y, high_x, high_y = box
+        reach = self.clearance
+        for x, y in self.robots:
+            gap_x = max(low_x - x, 0.0, x - high_x)
+            gap_y = max(low_y - y, 0.0, y - high_y)
+            if math.hypot(gap_x, gap_y) >= reach:
+                continue
+            if gap_x < reach and not low_y < y < high_y:
+                need = math.sqrt(reach * reach - gap_x * gap_x)
+                if y <= low_y:
+                    low_y = min(bare[1], max(low_y, y + need))
+                else:
+                    high_y = max(bare[3], min(high_y, y - need))
+            if gap_y < reach and not low_x < x < high_x:
+                need = math.sqrt(reach * reach - gap_y * gap_y)
+                if x <= low_x:
+                    low_x = min(bare[0], max(low_x, x + need))
+                else:
+                    high_x = max(bare[2], min(high_x, x - need))
+        if not (high_x > low_x and high_y > low_y):
+            return box
+        return low_x, low_y, high_x, high_y
+
 
 def _boxes(points: np.ndarray, ranges: np.ndarray, grow: np.ndarray,
            view: _View) -> List[Tuple[float, float, float, float]]:
     """Return one segment's boxes: its own, or its pieces' if the scan contradicts it."""
-    box = _box(points, grow)
+    box = view.backed_off(_box(points, grow), _box(points, np.zeros(len(points))))
     if view.allows(box):
         return [box]
     if len(points) == 1:
