@@ -17,7 +17,7 @@
 import argparse
 import csv
 
-from swarm_route_tools.studies import experiments
+from swarm_route_tools.studies import experiments_cli
 
 
 class _Exit(Exception):
@@ -34,13 +34,13 @@ def parse(argv):
     """Parse ``experiments argv`` as the CLI would, errors raised as :class:`_Exit`."""
     parser = _Parser(prog='swarm-route')
     commands = parser.add_subparsers(dest='command', parser_class=_Parser)
-    experiments.add_experiments_parser(commands)
+    experiments_cli.add_experiments_parser(commands)
     return parser.parse_args(['experiments', *argv])
 
 
 def run(argv):
     """Run ``experiments argv``; return its exit status."""
-    return experiments.experiments_command(parse(argv))
+    return experiments_cli.experiments_command(parse(argv))
 
 
 def csv_rows(path):

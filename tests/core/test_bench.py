@@ -18,8 +18,9 @@
 import argparse
 import math
 
-from swarm_route_tools.benchmarks.bench import (add_bench_parser, cpu_per_iteration_ms, cpu_since,
-                                                growth_exponent, table)
+from swarm_route_tools.benchmarks.bench import add_bench_parser, growth_exponent
+from swarm_route_tools.benchmarks.bench_table import table
+from swarm_route_tools.benchmarks.process_usage import cpu_per_iteration_ms, cpu_since
 from swarm_route_tools.benchmarks.scale import (cost_growth, SCALE_ROBOTS, scale_run,
                                                 SCALE_SCENARIO, scale_table)
 

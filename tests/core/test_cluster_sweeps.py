@@ -22,7 +22,7 @@ import time
 from distributed import Client, LocalCluster
 from experiments_support import csv_rows, run
 import pytest
-from swarm_route_tools.studies.report import run_key
+from swarm_route_tools.studies.run_rows import run_key
 
 GRID = ['--robots', '6,9', '--angles', '60,90', '--seeds', '3', '--max-iterations', '150',
         '--no-figures']

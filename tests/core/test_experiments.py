@@ -19,8 +19,10 @@ import re
 
 from experiments_support import _Exit, csv_rows, parse, run
 import pytest
-from swarm_route_tools.studies import experiments
-from swarm_route_tools.studies.report import cell_stats, NO_DRIFT, RUN_COLUMNS, run_key, trend
+from swarm_route_tools.studies import headless_runs
+from swarm_route_tools.studies.report_sentences import trend
+from swarm_route_tools.studies.report_stats import cell_stats
+from swarm_route_tools.studies.run_rows import NO_DRIFT, RUN_COLUMNS, run_key
 
 SMALL = ['--robots', '6,9', '--angles', '60,90', '--seeds', '2', '--max-iterations', '150']
 FIGURES = ('iterations_vs_robots.png', 'fig3_no_drift.png', 'fig4_drift60.png',
@@ -75,7 +77,7 @@ def test_small_grid_writes_every_file_with_the_right_rows(tmp_path, capsys):
 def test_an_interrupted_run_resumes_without_repeating_finished_runs(tmp_path, monkeypatch):
     out = tmp_path / 'exp'
     argv = [*SMALL, '--jobs', '1', '--no-figures', '--out', str(out)]
-    real = experiments.headless_row
+    real = headless_runs.headless_row
     calls = []
 
     def interrupted_after_three(scenario, *how):
@@ -84,7 +86,7 @@ def test_an_interrupted_run_resumes_without_repeating_finished_runs(tmp_path, mo
         calls.append((scenario.robots, scenario.drift_angle_deg, scenario.seed))
         return real(scenario, *how)
 
-    monkeypatch.setattr(experiments, 'headless_row', interrupted_after_three)
+    monkeypatch.setattr(headless_runs, 'headless_row', interrupted_after_three)
     assert run(argv) == 130
     first = (out / 'runs.csv').read_text(encoding='utf-8')
     assert len(first.splitlines()) == 1 + 3
@@ -93,7 +95,7 @@ def test_an_interrupted_run_resumes_without_repeating_finished_runs(tmp_path, mo
     with open(out / 'runs.csv', 'a', encoding='utf-8') as stream:
         stream.write('9,60,2,1,4')
     calls.clear()
-    monkeypatch.setattr(experiments, 'headless_row', lambda s, *how: (
+    monkeypatch.setattr(headless_runs, 'headless_row', lambda s, *how: (
         calls.append((s.robots, s.drift_angle_deg, s.seed)) or real(s, *how)))
     assert run(argv) == 0
     assert len(calls) == 5

@@ -26,9 +26,10 @@ from swarm_route_core.planners import PLANNERS, run_planner, simulate_potential_
 from swarm_route_core.result import result_dict
 from swarm_route_core.scenario import load_scenario, resolve, Scenario
 from swarm_route_core.simulator import completion_reason, simulate
-from swarm_route_tools.studies import experiments
-from swarm_route_tools.studies.report import (failure_sentence, planner_stats, RUN_COLUMNS,
-                                              summary_sentence)
+from swarm_route_tools.studies import experiments_cli, headless_runs
+from swarm_route_tools.studies.report_sentences import failure_sentence, summary_sentence
+from swarm_route_tools.studies.report_stats import planner_stats
+from swarm_route_tools.studies.run_rows import RUN_COLUMNS
 
 # A U open towards the start region, the target behind its closed corner: the field's
 # local minimum sits inside it.
@@ -127,7 +128,7 @@ def test_paper_and_apf_side_by_side_on_two_scenarios(tmp_path, u_trap, capsys):
     # A row is what the planner gives on its own.
     apf = next(r for r in rows if (r['scenario'], r['planner'], r['seed']) == (
         'u_trap', 'apf', '1'))
-    alone = experiments.headless_row(
+    alone = headless_runs.headless_row(
         load_scenario(str(u_trap)).with_overrides(robots=6, seed=1, drift_enabled=False),
         'apf', 'u_trap')
     assert apf['complete'] == '0' and apf['iterations'] == '150'
@@ -210,15 +211,15 @@ def test_a_folder_names_each_of_its_files(tmp_path, u_trap):
     (folder / 'b_open.yaml').write_text('random_obstacles: {count: 0}\n', encoding='utf-8')
     (folder / 'a_trap.yaml').write_text(U_TRAP, encoding='utf-8')
     (folder / 'notes.txt').write_text('not a scenario', encoding='utf-8')
-    plan = experiments.plan_from_arguments(parse([*SMALL, '--scenario', str(folder),
-                                                  '--out', str(tmp_path / 'exp')]))
+    plan = experiments_cli.plan_from_arguments(parse([*SMALL, '--scenario', str(folder),
+                                                      '--out', str(tmp_path / 'exp')]))
     assert [n.name for n in plan.named] == ['a_trap', 'b_open']
     assert plan.named[1].scenario.random_obstacles[0] == 0
 
 
 def test_files_of_the_same_name_are_told_apart_by_their_folders():
-    assert experiments.scenario_names(['scenarios/open.yaml', 'scenarios/hard/open.yaml',
-                                       'x/u.yaml']) == ['scenarios/open', 'hard/open', 'u']
+    assert experiments_cli.scenario_names(['scenarios/open.yaml', 'scenarios/hard/open.yaml',
+                                           'x/u.yaml']) == ['scenarios/open', 'hard/open', 'u']
 
 
 def test_apf_through_ros_is_refused_in_one_line(tmp_path, capsys):

@@ -18,7 +18,8 @@ from experiments_support import csv_rows, parse, run
 import pytest
 from swarm_route_core.scenario import Scenario
 from swarm_route_tools.studies import readings
-from swarm_route_tools.studies.report import PAPER_TABLES, run_key
+from swarm_route_tools.studies.report_stats import PAPER_TABLES
+from swarm_route_tools.studies.run_rows import run_key
 
 SMALL = ['--robots', '6,8', '--seeds', '2', '--max-iterations', '120', '--jobs', '1']
 
@@ -115,15 +116,16 @@ def test_bad_readings_arguments_name_the_problem(extra, message, capsys):
 
 
 def test_the_default_output_folder_of_a_study_is_readings():
-    from swarm_route_tools.studies import experiments
-    assert experiments.plan_from_arguments(parse(['--readings', 'arrival'])).out == 'readings'
-    assert experiments.plan_from_arguments(parse([])).out == 'experiments'
+    from swarm_route_tools.studies import experiments_cli
+    assert experiments_cli.plan_from_arguments(parse(['--readings', 'arrival'])).out == 'readings'
+    assert experiments_cli.plan_from_arguments(parse([])).out == 'experiments'
 
 
 def test_a_folder_of_the_default_reading_keeps_its_manifest():
     # Folders made before the readings existed resume: their manifest names no reading.
-    from swarm_route_tools.studies import experiments
-    plan = experiments.plan_from_arguments(parse([]))
-    assert 'arrival' not in experiments.manifest(plan)['scenarios']['default']
-    study = experiments.plan_from_arguments(parse(['--readings', 'arrival']))
-    assert experiments.manifest(study)['scenarios']['after_move']['arrival'] == 'after_move'
+    from swarm_route_tools.studies.experiment_folder import manifest
+    from swarm_route_tools.studies.experiments_cli import plan_from_arguments
+    plan = plan_from_arguments(parse([]))
+    assert 'arrival' not in manifest(plan)['scenarios']['default']
+    study = plan_from_arguments(parse(['--readings', 'arrival']))
+    assert manifest(study)['scenarios']['after_move']['arrival'] == 'after_move'

@@ -20,9 +20,10 @@ import time
 
 from rclpy.executors import SingleThreadedExecutor
 from ros_support import spin_until
-from swarm_route_tools.running.launcher import (Deadlines, start_processes, stop_processes,
-                                                swarm_nodes, use_discovery_profile)
 from swarm_route_tools.running.monitor import RunMonitor
+from swarm_route_tools.running.node_specs import Deadlines, swarm_nodes
+from swarm_route_tools.running.processes import (start_processes, stop_processes,
+                                                 use_discovery_profile)
 
 # Long enough that a loaded 2-core machine drops no healthy robot; short enough for quick
 # fault tests.

@@ -28,7 +28,8 @@ from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_msgs.srv import Reset
 from swarm_route_tools.running.episodes import EpisodeSwarm
-from swarm_route_tools.running.launcher import create_nodes, LaunchError, swarm_nodes
+from swarm_route_tools.running.node_specs import create_nodes, swarm_nodes
+from swarm_route_tools.running.run_end import LaunchError
 from swarm_route_util.episode_reset import EpisodeReset
 from swarm_route_util.episode_service import LaterAnswers, serve_episode_reset
 from swarm_route_util.interfaces import RESET_SERVICE, robot_reset_service, WORLD_RESET_SERVICE

@@ -18,7 +18,9 @@ import io
 
 import pytest
 from swarm_route_core.scenario import Scenario
-from swarm_route_tools.studies.experiments import ExperimentPlan, read_rows, run_experiments
+from swarm_route_tools.studies.experiment_folder import read_rows
+from swarm_route_tools.studies.experiment_plan import ExperimentPlan
+from swarm_route_tools.studies.experiments import run_experiments
 
 # Seed 1 with 9 robots at 90 deg completes in 35 iterations with 12 drifts: every part of
 # the method (PSO, sensing, broadcast obstacles, drift) shapes these numbers.

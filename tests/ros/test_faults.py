@@ -18,7 +18,7 @@ import pytest
 from swarm_harness import STEP_DEADLINE_S, SwarmProcesses
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_msgs.msg import SwarmStatus
-from swarm_route_tools.running.launcher import Deadlines
+from swarm_route_tools.running.node_specs import Deadlines
 
 pytestmark = pytest.mark.ros
 

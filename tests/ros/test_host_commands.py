@@ -24,8 +24,9 @@ from ros_support import spin_until, trace_difference
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate
 from swarm_route_tools.running.discovery import server_tool
-from swarm_route_tools.running.launcher import swarm_nodes, use_discovery_profile
 from swarm_route_tools.running.monitor import RunMonitor
+from swarm_route_tools.running.node_specs import swarm_nodes
+from swarm_route_tools.running.processes import use_discovery_profile
 from swarm_route_tools.running.run_log import broadcast_check_for
 
 pytestmark = pytest.mark.ros

@@ -24,8 +24,8 @@ from swarm_route_core.judge import broadcast_check as bc
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate
 from swarm_route_msgs.msg import Obstacle, RobotState
-from swarm_route_tools.running.launcher import create_nodes, swarm_nodes
 from swarm_route_tools.running.monitor import RunMonitor
+from swarm_route_tools.running.node_specs import create_nodes, swarm_nodes
 from swarm_route_tools.running.run_log import broadcast_check_for
 from swarm_route_util.interfaces import BROADCAST_QOS, BROADCAST_TOPIC
 

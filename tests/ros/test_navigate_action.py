@@ -27,8 +27,8 @@ from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate, simulate_goals
 from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import SwarmStatus
-from swarm_route_tools.running.launcher import create_nodes, swarm_nodes
 from swarm_route_tools.running.monitor import RunMonitor
+from swarm_route_tools.running.node_specs import create_nodes, swarm_nodes
 from swarm_route_util.interfaces import every_message, LATCHED_QOS, NAVIGATE_ACTION
 
 pytestmark = pytest.mark.ros

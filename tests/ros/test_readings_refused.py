@@ -16,7 +16,7 @@
 
 import pytest
 from swarm_route_core.scenario import resolve, Scenario
-from swarm_route_tools.running.launcher import swarm_nodes
+from swarm_route_tools.running.node_specs import swarm_nodes
 from swarm_route_util.parameters import ParameterError
 
 

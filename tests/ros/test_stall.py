@@ -22,8 +22,8 @@ from rclpy.node import Node
 from ros_support import spin_until
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate
-from swarm_route_tools.running.launcher import create_nodes, Deadlines, swarm_nodes
 from swarm_route_tools.running.monitor import RunMonitor
+from swarm_route_tools.running.node_specs import create_nodes, Deadlines, swarm_nodes
 from swarm_route_tools.running.run_log import broadcast_check_for
 
 pytestmark = pytest.mark.ros

@@ -29,8 +29,9 @@ from swarm_route_core.simulator import simulate
 from swarm_route_core.world.geometry import Rectangle, World
 from swarm_route_msgs.msg import RobotState, SwarmStatus
 from swarm_route_robot.robot_node import EXIT_FAILED, RobotNode
-from swarm_route_tools.running.launcher import create_nodes, Deadlines, run_swarm, swarm_nodes
+from swarm_route_tools.running.launcher import run_swarm
 from swarm_route_tools.running.monitor import RunMonitor
+from swarm_route_tools.running.node_specs import create_nodes, Deadlines, swarm_nodes
 from swarm_route_util.conversions import rectangle_to_msg
 from swarm_route_util.interfaces import BROADCAST_QOS, BROADCAST_TOPIC, LATCHED_QOS, STATUS_TOPIC
 from swarm_route_util.parameters import ParameterError

@@ -30,8 +30,9 @@ import time
 import rclpy
 from swarm_route_core.result import result_dict
 from swarm_route_core.scenario import resolve, Scenario
-from swarm_route_tools.running.launcher import FINAL_GRACE_S, use_discovery_profile
 from swarm_route_tools.running.monitor import RunMonitor
+from swarm_route_tools.running.processes import use_discovery_profile
+from swarm_route_tools.running.run_end import FINAL_GRACE_S
 from swarm_route_tools.running.run_log import broadcast_check_for
 from swarm_route_util.node_main import create_executor
 

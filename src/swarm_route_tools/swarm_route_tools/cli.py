@@ -38,7 +38,7 @@ from .running.log_folder import new_log_folder
 from .running.options import (add_discovery_server_option, add_drive_options, add_ros_arguments,
                               driving_from)
 from .running.soak import add_soak_parser
-from .studies.experiments import add_experiments_parser
+from .studies.experiments_cli import add_experiments_parser
 
 
 def add_scenario_arguments(parser: argparse.ArgumentParser) -> None:
@@ -96,7 +96,9 @@ def _swarm_text(scenario, single_process: bool) -> str:
 def run_command(args: argparse.Namespace) -> int:
     """Run the swarm through the real ROS 2 nodes and report."""
     from swarm_route_util.parameters import ParameterError
-    from .running.launcher import Deadlines, LaunchError, run_swarm, RunInterrupted
+    from .running.launcher import run_swarm
+    from .running.node_specs import Deadlines
+    from .running.run_end import LaunchError, RunInterrupted
     resolved = resolve(scenario_from_arguments(args))
     if args.record:
         _check_new_bag(args.record)
@@ -130,7 +132,9 @@ def run_command(args: argparse.Namespace) -> int:
 def serve_command(args: argparse.Namespace) -> int:
     """Start the swarm and keep it up, serving /swarm/navigate, until Ctrl-C."""
     from swarm_route_util.parameters import ParameterError
-    from .running.launcher import Deadlines, LaunchError, serve_swarm
+    from .running.launcher import serve_swarm
+    from .running.node_specs import Deadlines
+    from .running.run_end import LaunchError
     resolved = resolve(scenario_from_arguments(args))
     log_dir = new_log_folder('serve')
     print(f'serving /swarm/navigate: {_swarm_text(resolved.scenario, args.single_process)}'

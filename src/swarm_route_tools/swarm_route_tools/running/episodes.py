@@ -40,9 +40,11 @@ from swarm_route_util.node_main import create_executor
 from swarm_route_util.signals import DeferredInterrupt
 
 from .goal_client import GoalClient
-from .launcher import (_check_children, _launch, Child, Deadlines, FINAL_GRACE_S, LaunchError,
-                       stop_processes, swarm_nodes, use_discovery_profile)
+from .launcher import launch_nodes
 from .monitor import RunMonitor
+from .node_specs import Deadlines, swarm_nodes
+from .processes import Child, stop_processes, use_discovery_profile
+from .run_end import check_children, FINAL_GRACE_S, LaunchError
 
 SPIN_S = 0.02   # the longest one turn of the loop blocks [s]
 
@@ -73,7 +75,7 @@ class EpisodeSwarm:
         self.goal = GoalClient(self.monitor)
         self.reset_client = self.monitor.create_client(Reset, RESET_SERVICE)
         try:
-            self.created, self.children = _launch(
+            self.created, self.children = launch_nodes(
                 swarm_nodes(first, '', self.deadlines, observers=1, serve=True),
                 single_process, self.context, self.executor, log_dir, domain_id)
         except BaseException:
@@ -88,7 +90,7 @@ class EpisodeSwarm:
             self.executor.spin_once(timeout_sec=SPIN_S)
             self.interrupt.check()
             if self.monitor.final is None:
-                _check_children(self.children, self.executor, self.monitor)
+                check_children(self.children, self.executor, self.monitor)
 
     def _idle(self) -> bool:
         phases = [phase for _, phase in self.monitor.statuses]

@@ -100,7 +100,7 @@ def ros2_run_line(spec) -> str:
 
 def node_command(args: argparse.Namespace):
     """Resolve the scenario of ``args``; return the NodeSpec of the requested node."""
-    from .launcher import Deadlines, swarm_nodes
+    from .node_specs import Deadlines, swarm_nodes
     resolved = resolve(scenario_from_arguments(args))
     robots = resolved.scenario.robots
     if args.node == 'robot' and args.robot_id >= robots:
@@ -119,7 +119,7 @@ def node_command(args: argparse.Namespace):
 
 def host_command(args: argparse.Namespace) -> int:
     """Print the node's ``ros2 run`` line, then exec the node (never returns on success)."""
-    from .launcher import use_discovery_profile
+    from .processes import use_discovery_profile
     try:
         spec, resolved = node_command(args)
     except ScenarioError as error:

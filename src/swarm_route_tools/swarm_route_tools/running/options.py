@@ -61,5 +61,5 @@ def add_drive_options(parser: argparse.ArgumentParser) -> None:
 
 def driving_from(args: argparse.Namespace):
     """Return the :class:`launcher.Driving` the options ask for."""
-    from .launcher import Driving
+    from .node_specs import Driving
     return Driving(args.drive_mode, not args.cmd_vel_twist, args.real_time_factor)

@@ -133,7 +133,8 @@ class GoalSoak:
 def soak_command(args: argparse.Namespace) -> int:
     """Run the soak; print the goals, the resource samples and the growth."""
     from .goal_client import Result
-    from .launcher import Deadlines, serve_swarm
+    from .launcher import serve_swarm
+    from .node_specs import Deadlines
     resolved = resolve(scenario_from_arguments(args))
     goals = [TARGETS[k % len(TARGETS)] for k in range(args.goals)]
     _, expected = simulate_goals(resolved, [(g, resolved.scenario.max_iterations)

@@ -40,7 +40,8 @@ from swarm_route_core.simulator import simulate
 from swarm_route_core.world.geometry import distance, Point, Rectangle
 
 from .plots import plot_routes, plot_side_by_side
-from .report import angle_key, angle_text, cell_stats, NO_DRIFT, PAPER_TABLES
+from .report_stats import cell_stats, PAPER_TABLES
+from .run_rows import angle_key, angle_text, NO_DRIFT
 
 # A close-up wants a circle big enough to see and small enough to stay near its corner.
 CLOSEUP_RADIUS = (0.4, 1.5)   # [units]

@@ -41,7 +41,9 @@ from swarm_route_core.method.readings import CHOICES_BY_FIELD, OPEN_CHOICES
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate
 
-from .report import angle_text, cell_stats, CellStats, NO_DRIFT, PAPER_TABLES, TABLE_NAMES, trend
+from .report_sentences import trend
+from .report_stats import cell_stats, CellStats, PAPER_TABLES, TABLE_NAMES
+from .run_rows import angle_text, NO_DRIFT
 
 READINGS_MD = 'readings.md'
 READINGS_CSV = 'readings.csv'
