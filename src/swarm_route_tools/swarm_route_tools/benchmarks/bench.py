@@ -30,6 +30,8 @@ It measures (medians of several repetitions, printed as a table and written as J
   and the ratio of our time per iteration to the hops on an iteration's critical path
   times the one-way time (half the round trip);
 - the deliveries per iteration against the robot count (counted in one process);
+- scans: a robot's scan (360 beams) and its perception per robot-step, replayed along
+  the paper scenario's routes with scans (:mod:`scans`; ``--scans-only`` alone);
 - scale: headless paper and safe runs of 25, 50, 100 and 200 robots in a 60 x 60 world
   (:mod:`scale`): cost per robot-step, whole-command time and the growth exponent
   (``--scale-only`` runs this section alone).
@@ -53,6 +55,7 @@ from typing import Any, Dict, List, Optional
 from .bench_table import table
 from .process_usage import median_known, NODE_LABELS
 from .scale import run_scale, scale_load_table, SCALE_SCENARIO, scale_table
+from .scans import run_scans, scans_table
 from .workers import worker_main, WORKER_TIMEOUT_S
 
 
@@ -90,6 +93,8 @@ def add_bench_parser(commands) -> None:
                        help='where to write the measurements (default: bench.json)')
     bench.add_argument('--scale-only', action='store_true',
                        help='only the scale section (headless, no ROS)')
+    bench.add_argument('--scans-only', action='store_true',
+                       help='only the scans section: scan and perception per robot-step')
     bench.add_argument('--scale-scenario', metavar='FILE', default=SCALE_SCENARIO,
                        help=f'the world of the scale section (default: {SCALE_SCENARIO})')
     bench.set_defaults(handler=bench_command)
@@ -207,6 +212,8 @@ def run_bench(quick: bool, progress=print,
         'load_average_at_start': os.getloadavg()[0], 'executor': executor_kind(),
         'python_optimize': os.environ.get('PYTHONOPTIMIZE', ''),
         'headless': headless(profile['headless_repeats'])}
+    progress('scans ...')
+    result['scans'] = run_scans(profile['headless_repeats'])
     floor = {}
     for label, across in (('one_process', False), ('processes', True)):
         rtts = []
@@ -258,7 +265,12 @@ def bench_command(args) -> int:
     def progress(text):
         print(f'  {text}', file=sys.stderr, flush=True)
 
-    if args.scale_only:
+    if args.scans_only:
+        began = time.monotonic()
+        result = {'scans': run_scans(1 if args.quick else PROFILES['full']['headless_repeats'])}
+        result['bench_s'] = time.monotonic() - began
+        print(scans_table(result['scans']))
+    elif args.scale_only:
         began = time.monotonic()
         result = {'scale': run_scale(args.quick, progress, args.scale_scenario)}
         result['bench_s'] = time.monotonic() - began

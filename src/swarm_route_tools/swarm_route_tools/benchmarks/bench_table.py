@@ -15,15 +15,16 @@
 """
 The bench's results as text: the Markdown tables ``swarm-route bench`` prints.
 
-One line each for the headless run, the middleware floor and the critical path; a table of
-the ROS runs (one process and processes); one of the deliveries per iteration; then the
-scale section's tables (:mod:`scale`) and every failure.
+One line each for the headless run, the scans, the middleware floor and the critical path; a
+table of the ROS runs (one process and processes); one of the deliveries per iteration; then
+the scale section's tables (:mod:`scale`) and every failure.
 """
 
 from typing import Any, Dict, Optional
 
 from .process_usage import NODE_LABELS
 from .scale import scale_load_table, scale_table
+from .scans import scans_table
 
 
 def _ms(value: Optional[float], digits: int = 2) -> str:
@@ -51,6 +52,7 @@ def table(result: Dict[str, Any]) -> str:
     lines = [
         f'headless paper run, 9 robots, seeds {h["seeds"]}: median {_ms(h["median_run_s"])} ms '
         f'({h["median_iterations"]:g} iterations), {h["pso_steps_per_s"]:,.0f} PSO steps/s',
+        *([scans_table(result['scans'])] if 'scans' in result else []),
         f'middleware floor (ping-pong round trip, RobotState, broadcast QoS, '
         f'{result["executor"]} executor): one process '
         f'{_num(floor["one_process"]["rtt_s"] and floor["one_process"]["rtt_s"] * 1e6, ".0f")}'

@@ -1,0 +1,104 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The cost of seeing: a robot's scan and its perception, per robot-step (issue 28).
+
+The paper scenario's routes of a run with scans (safe profile, 9 robots) are replayed:
+at every iteration every robot scans at its position (its peers where they were the
+iteration before) and perceives against the swarm's belief, exactly as the headless run
+did, timed on their own. A calibration figure (the time of one numpy addition of 360
+floats) says how loaded the machine was. A benchmark: it prints, it asserts nothing.
+"""
+
+import statistics
+import time
+from typing import Any, Dict, List
+
+import numpy as np
+
+SEEDS = range(1, 6)
+
+
+def _replay(resolved, routes, beams: int) -> Dict[str, float]:
+    # Time scan + perception along ``routes``: (seconds of casting, of perceiving, steps).
+    from swarm_route_core.sense.swarm_scans import heading_after, SwarmScans
+    from swarm_route_core.world.raycast import Sensor
+    scenario = resolved.scenario
+    scans = SwarmScans(Sensor(beams=beams, range_max=scenario.sensor_range),
+                       scenario.robots, scenario.seed, scenario.robot_radius)
+    cast_s = perceive_s = 0.0
+    steps = 0
+    headings = [0.0] * len(routes)
+    for k in range(max(len(route) for route in routes)):
+        here = [route[min(k, len(route) - 1)] for route in routes]
+        before = [route[max(min(k, len(route) - 1) - 1, 0)] for route in routes]
+        headings = [heading_after(b, h, old) for b, h, old in zip(before, here, headings)]
+        obstacles = resolved.obstacles_at(k)
+        belief = scans.belief
+        made = []
+        for i, (x, y) in enumerate(here):
+            peers = before[:i] + before[i + 1:]
+            began = time.perf_counter()
+            scan = scans.scan(i, (x, y, headings[i]), peers, obstacles)
+            middle = time.perf_counter()
+            made += scans.perceptions[i].perceive(scan, (x, y, headings[i]), peers,
+                                                  scans.robot_radius, belief)
+            cast_s += middle - began
+            perceive_s += time.perf_counter() - middle
+            steps += 1
+        scans.share(made)
+    return {'cast_s': cast_s, 'perceive_s': perceive_s, 'steps': steps}
+
+
+def calibration_us() -> float:
+    """Return the median time [us] of one numpy addition of 360 floats (the load's gauge)."""
+    a = np.ones(360)
+    times = []
+    for _ in range(5):
+        began = time.perf_counter()
+        for _ in range(2000):
+            a + a
+        times.append((time.perf_counter() - began) / 2000 * 1e6)
+    return statistics.median(times)
+
+
+def run_scans(repeats: int, beams: int = 360) -> Dict[str, Any]:
+    """Return the cost per robot-step [ms] of a scan, its perception and both."""
+    from swarm_route_core.scenario import load_scenario, resolve
+    from swarm_route_core.simulator import simulate
+    base = load_scenario('scenarios/paper.yaml').with_profile('safe')
+    base = base.with_overrides(sensing='scan', sensor_beams=beams)
+    runs: List[Dict[str, float]] = []
+    for seed in SEEDS:
+        resolved = resolve(base, seed)
+        routes = simulate(resolved).routes
+        runs += [_replay(resolved, routes, beams) for _ in range(repeats)]
+    per_step = [(r['cast_s'] + r['perceive_s']) / r['steps'] * 1e3 for r in runs]
+    return {'beams': beams, 'robots': base.robots, 'seeds': f'{SEEDS[0]}..{SEEDS[-1]}',
+            'robot_steps': sum(r['steps'] for r in runs) // repeats, 'repeats': repeats,
+            'cast_ms': statistics.median(r['cast_s'] / r['steps'] * 1e3 for r in runs),
+            'perceive_ms': statistics.median(r['perceive_s'] / r['steps'] * 1e3 for r in runs),
+            'per_robot_step_ms': statistics.median(per_step),
+            'calibration_us': calibration_us()}
+
+
+def scans_table(result: Dict[str, Any]) -> str:
+    """Return the section's lines."""
+    return (f"scans ({result['beams']} beams, paper scenario, safe profile, "
+            f"{result['robots']} robots, seeds {result['seeds']}, "
+            f"{result['robot_steps']} robot-steps):\n"
+            f"  scan + perception {result['per_robot_step_ms']:.3f} ms per robot-step "
+            f"(cast {result['cast_ms']:.3f}, perception {result['perceive_ms']:.3f}); "
+            f"calibration: 360-float numpy add {result['calibration_us']:.2f} us")
