@@ -15,7 +15,7 @@
 """
 The safe step's swarm-wide (numpy) parts against one-robot references.
 
-The commitments judged for the whole swarm at once (cells.shifted_cell) against the
+The commitments judged for the whole swarm at once (commitments.shifted_cell) against the
 recursive one-robot judgement they replaced, written out here as the reference; the batched
 projection against project_into_cell and against the nearest vertex of the cell; the batched
 detour waypoints and obstacle half-planes against their one-robot loops.
@@ -28,11 +28,12 @@ import math
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 import pytest
-from swarm_route_core.safe import cells
+from swarm_route_core.safe import cells, commitments
 from swarm_route_core.safe.cells import (_split, buffer_width, obstacle_constraints,
-                                         obstacle_constraints_many, project_into_cell,
-                                         project_many, shifted_cell)
+                                         obstacle_constraints_many)
+from swarm_route_core.safe.commitments import shifted_cell
 from swarm_route_core.safe.detour import _corner_routes, detour_waypoint, detour_waypoints, towards
+from swarm_route_core.safe.projection import project_into_cell, project_many
 from swarm_route_core.world.geometry import first_containing, Rectangle, World
 from swarm_route_core.world.visibility import line_of_sight, rectangle_bounds, sight_lines
 
@@ -134,8 +135,8 @@ def _reference_cell(everyone, target, obstacles):
         return None
 
     def cell(i):
-        anchor = commits(i, cells.COMMIT_DEPTH)
-        shifts = shifts_of(i, cells.COMMIT_DEPTH)
+        anchor = commits(i, commitments.COMMIT_DEPTH)
+        shifts = shifts_of(i, commitments.COMMIT_DEPTH)
         if anchor is None:
             shifts = {j: max(0.0, t) for j, t in shifts.items()}
         return planes(i, shifts), everyone[i] if anchor is None else anchor

@@ -49,7 +49,7 @@ def test_safe_runs_never_cross_never_jump_never_touch(seed, robots, count, size_
 
 _coordinate = st.floats(0.5, 19.5)
 # A corner of the world 3 units wide, the target in the far corner: crowded robots whose
-# separating lines move along with them (cells.shifted_cell).
+# separating lines move along with them (commitments.shifted_cell).
 _crowded = st.floats(0.2, 3.2)
 
 

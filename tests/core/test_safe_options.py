@@ -20,10 +20,10 @@ import numpy as np
 import pytest
 from swarm_route_core.method.drift import bounded_drift, circular_drift
 from swarm_route_core.method.particle import Avoidance, MethodParameters, ParticleState, step
-from swarm_route_core.safe.cells import (obstacle_constraints, project_into_cell,
-                                         separation_constraints)
+from swarm_route_core.safe.cells import obstacle_constraints, separation_constraints
 from swarm_route_core.safe.detour import detour_waypoint, STALL_STEPS
 from swarm_route_core.safe.move_checks import arrival_slot
+from swarm_route_core.safe.projection import project_into_cell
 from swarm_route_core.scenario import load_scenario, resolve
 from swarm_route_core.simulator import simulate
 from swarm_route_core.world.geometry import Rectangle, World

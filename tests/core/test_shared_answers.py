@@ -28,10 +28,10 @@ import random
 from hypothesis import given, settings
 from hypothesis import strategies as st
 import pytest
-from swarm_route_core.safe import cells
-from swarm_route_core.safe.cells import (project_into_cell, project_many, shifted_cell,
-                                         shifted_cell_core)
+from swarm_route_core.safe import cells, commitments
+from swarm_route_core.safe.commitments import shifted_cell, shifted_cell_core
 from swarm_route_core.safe.detour import detour_waypoint, detour_waypoints
+from swarm_route_core.safe.projection import project_into_cell, project_many
 from swarm_route_core.safe.shared_answers import latest
 from swarm_route_core.world.geometry import Rectangle
 from test_cells_batch import (_boxes, _crowd, _nearest_vertex, _obstacles, _target, RADIUS,
@@ -52,19 +52,21 @@ def test_a_robots_cell_is_the_same_whatever_order_the_swarm_lists_its_peers(
         shuffle.shuffle(peers)
         assert shifted_cell(position, peers, RADIUS, REACH, target, obstacles,
                             WORLD) == in_order[i]
-        fresh = cells._Judgement(tuple(sorted(crowd)), RADIUS, REACH, target, obstacles, WORLD)
+        fresh = commitments._Judgement(tuple(sorted(crowd)), RADIUS, REACH, target, obstacles,
+                                       WORLD)
         assert fresh.cell_of(fresh.index[position]) == in_order[i]
 
 
 def test_robots_on_the_very_same_point_share_one_judgement_of_the_whole_swarm():
     crowd = [(2.0, 2.0), (2.0, 2.0), (2.5, 2.0), (3.0, 2.6)]
     cell = shifted_cell(crowd[0], crowd[1:], RADIUS, REACH, (15.0, 15.0), (), WORLD)
-    fresh = cells._Judgement(tuple(sorted(crowd)), RADIUS, REACH, (15.0, 15.0), (), WORLD)
+    fresh = commitments._Judgement(tuple(sorted(crowd)), RADIUS, REACH, (15.0, 15.0), (), WORLD)
     assert cell == fresh.cell_of(fresh.index[crowd[0]])
     # The same swarm listed by another robot, and a swarm that lost the duplicate.
     assert shifted_cell(crowd[2], crowd[:2] + crowd[3:], RADIUS, REACH, (15.0, 15.0), (),
                         WORLD) == fresh.cell_of(fresh.index[crowd[2]])
-    fewer = cells._Judgement(tuple(sorted(crowd[1:])), RADIUS, REACH, (15.0, 15.0), (), WORLD)
+    fewer = commitments._Judgement(tuple(sorted(crowd[1:])), RADIUS, REACH, (15.0, 15.0), (),
+                                   WORLD)
     assert shifted_cell(crowd[2], [crowd[1], crowd[3]], RADIUS, REACH, (15.0, 15.0), (),
                         WORLD) == fewer.cell_of(fewer.index[crowd[2]])
 

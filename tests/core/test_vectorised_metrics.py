@@ -19,7 +19,8 @@ import math
 from hypothesis import example, given, settings, strategies as st
 import numpy as np
 from swarm_route_core.judge.metrics import min_robot_distance
-from swarm_route_core.safe.cells import project_into_cell, violated
+from swarm_route_core.safe.cells import violated
+from swarm_route_core.safe.projection import project_into_cell
 from swarm_route_core.world.geometry import Rectangle, World
 from swarm_route_core.world.visibility import crossings, rectangle_bounds
 

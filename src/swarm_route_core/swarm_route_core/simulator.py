@@ -35,7 +35,7 @@ safe-profile option on, or with moving obstacles, runs through :func:`simulate_p
 from dataclasses import dataclass, replace
 import math
 import time
-from typing import List, Sequence, Tuple
+from typing import List, NamedTuple, Optional, Sequence, Tuple
 
 from .drive.follower import Pose
 from .drive.lockstep import drive_swarm, settle, START_HEADING
@@ -49,7 +49,7 @@ from .method.swarm import global_best, is_complete
 from .result import DriveTrace, RunRecord
 from .scenario import ResolvedScenario, Scenario
 from .sense.obstacle_map import ObstacleMap
-from .world.geometry import Point
+from .world.geometry import Point, Rectangle, World
 
 # Iterations of random draws taken from a robot's generator at a time.
 DRAW_BLOCK = 256
@@ -190,32 +190,16 @@ def simulate(resolved: ResolvedScenario) -> RunRecord:
 
     Gives exactly the routes of :func:`simulate_per_robot` (and of the nodes), faster; a
     scenario with safe-profile options, moving obstacles or a driven base is left to
-    :func:`simulate_per_robot`.
+    :func:`simulate_per_robot`. The phases: the rules of the run (:func:`_fast_rules`),
+    the robots' starts, the first look round (:class:`_Sensing`), then the iterations
+    (:func:`_fast_iterations`), each one :func:`_fast_step` of all robots.
     """
     if not resolved.scenario.is_paper or resolved.moving or resolved.scenario.is_driven:
         return simulate_per_robot(resolved)
     began = time.perf_counter()
     scenario = resolved.scenario
     params = method_parameters(scenario)
-    radius = scenario.arrival_radius
-    sensor_range = scenario.sensor_range
-    world = params.world
-    width, height = world.width, world.height
-    target_x, target_y = params.target
-    inertia, pull = params.inertia, params.correction_factor
-    v_max, clamp_norm = params.v_max, params.velocity_clamp == CLAMP_NORM
-    low_v = -v_max
-    drift_enabled = params.drift_enabled
-    angle_rad = math.radians(params.drift_angle_deg)
-    hypot = math.hypot
-    drift_code, blocked_code = int(Avoidance.DRIFT), int(Avoidance.BLOCKED)
-    # The open choices (:mod:`choices`): per step a robot draws 2 numbers, or 4 per axis.
-    per_dimension = params.random_coefficients == PER_DIMENSION
-    draws_per_step = 4 if per_dimension else 2
-    toward = params.target if params.drift_choice == NEARER_TARGET else None
-    keep_blocked = params.blocked == KEEP_VELOCITY
-    holding = scenario.arrival == AFTER_MOVE
-
+    rules = _fast_rules(scenario, params)
     generators = [robot_generator(scenario.seed, i) for i in range(scenario.robots)]
     initial = [initial_state(i, start, params, generators[i])
                for i, start in enumerate(resolved.starts)]
@@ -225,31 +209,92 @@ def simulate(resolved: ResolvedScenario) -> RunRecord:
               for s in initial]
     routes = [[s.position] for s in initial]
     avoidance: List[List[int]] = [[] for _ in initial]
-    records = list(zip(routes, avoidance))
+    sensing = _Sensing(resolved.obstacles, scenario.sensor_range)
+    sensing.first_look(robots)
+    complete, iteration = _fast_iterations(rules, generators, robots,
+                                           list(zip(routes, avoidance)), sensing,
+                                           scenario.max_iterations)
+    return RunRecord(resolved, complete, iteration,
+                     completion_reason(complete, iteration, scenario.max_iterations),
+                     routes, avoidance, wall_time_s=time.perf_counter() - began)
 
-    # The known obstacles by id with their bounds, and the unknown ones with their box
-    # grown by a margin beyond the sensor range: a robot outside it certainly senses
-    # nothing there; inside it, geometry.sense's own test decides.
-    known = ObstacleMap()
-    margin = sensor_range * (1.0 + 1e-9) + 1e-9
-    unknown = [(rect, rect.min_x - margin, rect.min_y - margin, rect.max_x + margin,
-                rect.max_y + margin) for rect in resolved.obstacles]
-    bounds: list = []
 
-    def learn(found):
-        nonlocal unknown, bounds
-        if known.add(found):
-            unknown = [entry for entry in unknown if entry[0] not in found]
-            bounds = [(r.min_x, r.max_x, r.min_y, r.max_y, r) for r in known.known]
+class _FastRules(NamedTuple):
+    """The constants of the fast loop, as plain values (unpacked once a step)."""
 
-    found = [entry[0] for entry in unknown for robot in robots
-             if entry[0].distance_to((robot[0], robot[1])) <= sensor_range]
-    if found:
-        learn(found)
+    radius: float
+    sensor_range: float
+    world: World
+    width: float
+    height: float
+    target_x: float
+    target_y: float
+    inertia: float
+    pull: float
+    v_max: float
+    clamp_norm: bool
+    drift_enabled: bool
+    angle_rad: float
+    draws_per_step: int
+    per_dimension: bool
+    toward: Optional[Point]
+    keep_blocked: bool
+    holding: bool
 
+
+def _fast_rules(scenario: Scenario, params: MethodParameters) -> _FastRules:
+    # The rules of the run, from the scenario and the method parameters.
+    world = params.world
+    # The open choices (:mod:`readings`): per step a robot draws 2 numbers, or 4 per axis.
+    per_dimension = params.random_coefficients == PER_DIMENSION
+    return _FastRules(
+        scenario.arrival_radius, scenario.sensor_range, world, world.width, world.height,
+        params.target[0], params.target[1], params.inertia, params.correction_factor,
+        params.v_max, params.velocity_clamp == CLAMP_NORM, params.drift_enabled,
+        math.radians(params.drift_angle_deg), 4 if per_dimension else 2, per_dimension,
+        params.target if params.drift_choice == NEARER_TARGET else None,
+        params.blocked == KEEP_VELOCITY, scenario.arrival == AFTER_MOVE)
+
+
+class _Sensing:
+    """
+    What the fast loop's robots know of the static obstacles, and what they do not yet.
+
+    The known obstacles with their bounds, and the unknown ones with their box grown by a
+    margin beyond the sensor range: a robot outside it certainly senses nothing there;
+    inside it, geometry.sense's own test decides.
+    """
+
+    def __init__(self, obstacles: Sequence[Rectangle], sensor_range: float):
+        """Start knowing none of ``obstacles``."""
+        self.sensor_range = sensor_range
+        self.known = ObstacleMap()
+        margin = sensor_range * (1.0 + 1e-9) + 1e-9
+        self.unknown = [(rect, rect.min_x - margin, rect.min_y - margin, rect.max_x + margin,
+                         rect.max_y + margin) for rect in obstacles]
+        self.bounds: list = []
+
+    def first_look(self, robots: Sequence[tuple]) -> None:
+        """Learn the obstacles the robots sense at their starts."""
+        found = [entry[0] for entry in self.unknown for robot in robots
+                 if entry[0].distance_to((robot[0], robot[1])) <= self.sensor_range]
+        if found:
+            self.learn(found)
+
+    def learn(self, found: List[Rectangle]) -> None:
+        """Add the obstacles ``found`` to the known ones."""
+        if self.known.add(found):
+            self.unknown = [entry for entry in self.unknown if entry[0] not in found]
+            self.bounds = [(r.min_x, r.max_x, r.min_y, r.max_y, r) for r in self.known.known]
+
+
+def _fast_iterations(rules: _FastRules, generators: list, robots: List[tuple],
+                     records: list, sensing: _Sensing, max_iterations: int) -> Tuple[bool, int]:
+    # The iterations until the swarm completes or max_iterations; returns whether it did
+    # and the last iteration. Draws are taken from the generators in blocks.
     iteration = 0
-    complete = all(robot[7] <= radius for robot in robots)
-    max_iterations = scenario.max_iterations
+    complete = all(robot[7] <= rules.radius for robot in robots)
+    draws_per_step = rules.draws_per_step
     draws: list = []
     draw_at = draws_per_step * DRAW_BLOCK
     best = min(range(len(robots)), key=lambda i: robots[i][6])
@@ -259,82 +304,90 @@ def simulate(resolved: ResolvedScenario) -> RunRecord:
             block = min(DRAW_BLOCK, max_iterations - iteration + 1)
             draws = [g.random(draws_per_step * block).tolist() for g in generators]
             draw_at = 0
-        global_x, global_y = robots[best][4:6]
-        # No personal best yet (first_personal_best: first_step): no social pull.
-        no_best = robots[best][6] == math.inf
-        top = math.inf   # the lowest personal best so far this step (ties: lowest id)
-        obstacles = known.known
-        found = []
-        complete = True
-        moved = []
-        for index, ((x, y, vx, vy, best_x, best_y, best_value, value), robot_draws,
-                    (route, steps)) in enumerate(zip(robots, draws, records)):
-            if holding and value <= radius:
-                # particle.hold: an arrived robot stays, draws nothing, velocity zero.
-                if best_value < top:
-                    top, best = best_value, index
-                moved.append((x, y, 0.0, 0.0, best_x, best_y, best_value, value))
-                route.append((x, y))
-                steps.append(0)
-                continue
-            if no_best:
-                global_x, global_y = x, y
-            pull_personal = pull_personal_y = pull * robot_draws[draw_at]
-            pull_global = pull_global_y = pull * robot_draws[draw_at + 1]
-            if per_dimension:
-                pull_personal_y = pull_global
-                pull_global = pull * robot_draws[draw_at + 2]
-                pull_global_y = pull * robot_draws[draw_at + 3]
-            vx = inertia * vx + pull_personal * (best_x - x) + pull_global * (global_x - x)
-            vy = (inertia * vy + pull_personal_y * (best_y - y)
-                  + pull_global_y * (global_y - y))
-            if clamp_norm:
-                speed = hypot(vx, vy)
-                if speed > v_max:
-                    scale = v_max / speed
-                    vx, vy = vx * scale, vy * scale
-            else:
-                # min(max(v, -v_max), v_max), spelled out.
-                vx = low_v if low_v > vx else (v_max if v_max < vx else vx)
-                vy = low_v if low_v > vy else (v_max if v_max < vy else vy)
-            # World.clip, min(max(c, 0.0), size), spelled out.
-            new_x = x + vx
-            new_x = 0.0 if 0.0 > new_x else (width if width < new_x else new_x)
-            new_y = y + vy
-            new_y = 0.0 if 0.0 > new_y else (height if height < new_y else new_y)
-            code = 0
-            if drift_enabled:
-                for low_x, high_x, low_y, high_y, rect in bounds:
-                    if low_x < new_x < high_x and low_y < new_y < high_y:
-                        point = circular_drift((x, y), rect, obstacles, angle_rad, world,
-                                               toward=toward).point
-                        if point is None:
-                            code, new_x, new_y = blocked_code, x, y
-                        else:
-                            code, (new_x, new_y) = drift_code, point
-                        break
-            value = hypot(target_x - new_x, target_y - new_y)
-            if value < best_value:
-                best_x, best_y, best_value = new_x, new_y, value
-            if best_value < top:
-                top, best = best_value, index
-            if code == blocked_code and keep_blocked:
-                moved.append((new_x, new_y, vx, vy, best_x, best_y, best_value, value))
-            else:
-                moved.append((new_x, new_y, new_x - x, new_y - y, best_x, best_y, best_value,
-                              value))
-            route.append((new_x, new_y))
-            steps.append(code)
-            if value > radius:
-                complete = False
-            for rect, low_x, low_y, high_x, high_y in unknown:
-                if (low_x <= new_x <= high_x and low_y <= new_y <= high_y
-                        and rect.distance_to((new_x, new_y)) <= sensor_range):
-                    found.append(rect)
-        robots = moved
+        robots, best, complete, found = _fast_step(rules, robots, draws, draw_at, records,
+                                                   best, sensing)
         draw_at += draws_per_step
         if found:
-            learn(found)
-    return RunRecord(resolved, complete, iteration,
-                     completion_reason(complete, iteration, max_iterations),
-                     routes, avoidance, wall_time_s=time.perf_counter() - began)
+            sensing.learn(found)
+    return complete, iteration
+
+
+def _fast_step(rules: _FastRules, robots: List[tuple], draws: list, draw_at: int,
+               records: list, best: int,
+               sensing: _Sensing) -> Tuple[List[tuple], int, bool, List[Rectangle]]:
+    # One iteration of every robot: their new tuples, the best robot, whether all are in,
+    # the obstacles sensed. particle.step's arithmetic over plain floats, spelled out.
+    (radius, sensor_range, world, width, height, target_x, target_y, inertia, pull, v_max,
+     clamp_norm, drift_enabled, angle_rad, _, per_dimension, toward, keep_blocked,
+     holding) = rules
+    low_v, hypot = -v_max, math.hypot
+    drift_code, blocked_code = int(Avoidance.DRIFT), int(Avoidance.BLOCKED)
+    obstacles, bounds, unknown = sensing.known.known, sensing.bounds, sensing.unknown
+    global_x, global_y = robots[best][4:6]
+    # No personal best yet (first_personal_best: first_step): no social pull.
+    no_best = robots[best][6] == math.inf
+    top = math.inf   # the lowest personal best so far this step (ties: lowest id)
+    found, complete, moved = [], True, []
+    for index, ((x, y, vx, vy, best_x, best_y, best_value, value), robot_draws,
+                (route, steps)) in enumerate(zip(robots, draws, records)):
+        if holding and value <= radius:
+            # particle.hold: an arrived robot stays, draws nothing, velocity zero.
+            if best_value < top:
+                top, best = best_value, index
+            moved.append((x, y, 0.0, 0.0, best_x, best_y, best_value, value))
+            route.append((x, y))
+            steps.append(0)
+            continue
+        if no_best:
+            global_x, global_y = x, y
+        pull_personal = pull_personal_y = pull * robot_draws[draw_at]
+        pull_global = pull_global_y = pull * robot_draws[draw_at + 1]
+        if per_dimension:
+            pull_personal_y = pull_global
+            pull_global = pull * robot_draws[draw_at + 2]
+            pull_global_y = pull * robot_draws[draw_at + 3]
+        vx = inertia * vx + pull_personal * (best_x - x) + pull_global * (global_x - x)
+        vy = (inertia * vy + pull_personal_y * (best_y - y)
+              + pull_global_y * (global_y - y))
+        if clamp_norm:
+            speed = hypot(vx, vy)
+            if speed > v_max:
+                scale = v_max / speed
+                vx, vy = vx * scale, vy * scale
+        else:
+            # min(max(v, -v_max), v_max), spelled out.
+            vx = low_v if low_v > vx else (v_max if v_max < vx else vx)
+            vy = low_v if low_v > vy else (v_max if v_max < vy else vy)
+        # World.clip, min(max(c, 0.0), size), spelled out.
+        new_x = x + vx
+        new_x = 0.0 if 0.0 > new_x else (width if width < new_x else new_x)
+        new_y = y + vy
+        new_y = 0.0 if 0.0 > new_y else (height if height < new_y else new_y)
+        code = 0
+        if drift_enabled:
+            for low_x, high_x, low_y, high_y, rect in bounds:
+                if low_x < new_x < high_x and low_y < new_y < high_y:
+                    point = circular_drift((x, y), rect, obstacles, angle_rad, world,
+                                           toward=toward).point
+                    if point is None:
+                        code, new_x, new_y = blocked_code, x, y
+                    else:
+                        code, (new_x, new_y) = drift_code, point
+                    break
+        value = hypot(target_x - new_x, target_y - new_y)
+        if value < best_value:
+            best_x, best_y, best_value = new_x, new_y, value
+        if best_value < top:
+            top, best = best_value, index
+        if code != blocked_code or not keep_blocked:
+            vx, vy = new_x - x, new_y - y
+        moved.append((new_x, new_y, vx, vy, best_x, best_y, best_value, value))
+        route.append((new_x, new_y))
+        steps.append(code)
+        if value > radius:
+            complete = False
+        for rect, low_x, low_y, high_x, high_y in unknown:
+            if (low_x <= new_x <= high_x and low_y <= new_y <= high_y
+                    and rect.distance_to((new_x, new_y)) <= sensor_range):
+                found.append(rect)
+    return moved, best, complete, found

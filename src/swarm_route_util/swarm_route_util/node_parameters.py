@@ -27,7 +27,8 @@ from swarm_route_core.drive.follower import FollowerLimits, planning_radius
 from swarm_route_core.judge.broadcast_check import BroadcastCheck, profile_moves_of
 from swarm_route_core.method.particle import MethodParameters
 from swarm_route_core.method.pso import CLAMP_COMPONENT, CLAMP_NORM, CONSTRICTION, CONVERGENCE_NONE
-from swarm_route_core.scenario import BASES, drive_limits, IDEAL_BASE, Scenario
+from swarm_route_core.scenario import BASES, IDEAL_BASE, Scenario
+from swarm_route_core.scenario_checks import drive_limits
 from swarm_route_core.world.geometry import World
 
 from .parameters import declare, ParameterError, require

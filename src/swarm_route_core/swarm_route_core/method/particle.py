@@ -38,13 +38,15 @@ from .pso import (CLAMP_NORM, clamp_velocity, CONSTRICTION, CONSTRICTION_CHI, CO
 from .readings import (CHOICES_BY_FIELD, FIRST_STEP, KEEP_VELOCITY, NEARER_TARGET, PER_DIMENSION,
                        RANDOM, SCALAR, SPREAD, START, STOP, ZERO)
 from ..safe.arrival import arrival_radius
-from ..safe.cells import (cap_step, cap_towards, HalfPlane, kd_tree, keep_off, keep_to_cell,
-                          last_within, obstacle_constraints, project_into_cell,
-                          separation_constraints, shifted_cell_core, violated)
+from ..safe.cells import (HalfPlane, keep_off, obstacle_constraints, separation_constraints,
+                          violated)
+from ..safe.commitments import kd_tree, shifted_cell_core
 from ..safe.detour import (detour_waypoint, JIGGLE_FRACTION, JIGGLE_STEPS, PROGRESS_FRACTION,
                            STALL_STEPS, towards)
 from ..safe.flight_plan import flight_plan
 from ..safe.move_checks import arrival_slot, blocking_obstacle, evasion, inflate, last_free_point
+from ..safe.projection import (cap_step, cap_towards, keep_to_cell, last_within,
+                               project_into_cell)
 from ..safe.shared_answers import latest
 from ..world.geometry import first_containing, Point, Rectangle, World
 from ..world.visibility import line_of_sight, sparse_graphs
@@ -177,8 +179,8 @@ def load_solvers(params: MethodParameters) -> None:
     """
     Import the solvers that steps of ``params`` may use, now rather than in a first step.
 
-    :mod:`cells` and :mod:`visibility` import scipy where they use it, through the
-    functions called here (:func:`cells.kd_tree`, :func:`visibility.sparse_graphs`), so that
+    :mod:`commitments` and :mod:`visibility` import scipy where they use it, through the
+    functions called here (:func:`commitments.kd_tree`, :func:`visibility.sparse_graphs`), so that
     a robot of the paper's profile starts without it (about 0.9 s of CPU a process). A robot
     node calls this before its first step: on a loaded host the import would otherwise eat
     into that step's deadline.
@@ -271,7 +273,7 @@ def step(state: ParticleState, global_best: Optional[Point],
       (:func:`safety.evasion`), within the robot's cell among its peers as far as that goes;
     - ``robot_radius`` > 0: known obstacles count as grown by the radius, and the new
       position keeps to the robot's buffered Voronoi cell among ``peers``, whose lines move
-      along with robots heading the same way (:func:`cells.shifted_cell`; not while moving
+      along with robots heading the same way (:func:`commitments.shifted_cell`; not while moving
       obstacles are in view: then robots in their way flee by the flight plan);
     - ``convergence='constriction'``: Clerc and Kennedy's constriction replaces the inertia
       and correction factor, so the swarm settles instead of orbiting;
@@ -346,27 +348,7 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
         if waypoint is not None:
             velocity = towards(position, waypoint, v_max)
     candidate = world.clip((position[0] + velocity[0], position[1] + velocity[1]))
-    avoidance, corner, new_position = Avoidance.NONE, None, candidate
-    if params.drift_enabled:
-        obstacle = blocking_obstacle(position, candidate, obstacles, params.swept_check)
-        if obstacle is not None:
-            angle = math.radians(params.drift_angle_deg)
-            toward = params.target if params.target_attraction else None
-            if params.drift_fallback:
-                choice = bounded_drift(position, obstacle, obstacles, angle, world, v_max,
-                                       swept=params.swept_check, toward=toward)
-            else:
-                choice = circular_drift(position, obstacle, obstacles, angle, world,
-                                        swept=params.swept_check, toward=toward)
-            corner = choice.corner
-            if choice.point is not None:
-                avoidance, new_position = Avoidance.DRIFT, choice.point
-            elif params.drift_fallback and last_free_point(position, candidate,
-                                                           obstacles) != position:
-                avoidance = Avoidance.DRIFT
-                new_position = last_free_point(position, candidate, obstacles)
-            else:
-                avoidance, new_position = Avoidance.BLOCKED, position
+    avoidance, corner, new_position = _safe_drift(position, candidate, obstacles, params)
     flight = {}
     if params.drift_fallback and params.robot_radius > 0 and ahead:
         flight = flight_plan([position] + list(peers), layers, world, v_max,
@@ -405,6 +387,35 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
         (new_position[0] - position[0], new_position[1] - position[1]),
         personal_best, personal_best_fitness, value, avoidance, **memory)
     return new_state, StepOutcome(avoidance, candidate, corner)
+
+
+def _safe_drift(position: Point, candidate: Point, obstacles: Sequence[Rectangle],
+                params: MethodParameters) -> Tuple[Avoidance, Optional[Point], Point]:
+    # The safe step's drift round a known obstacle that blocks the move to ``candidate``:
+    # the avoidance, the drift's corner and the new position (``candidate`` if none blocks).
+    avoidance, corner, new_position = Avoidance.NONE, None, candidate
+    if params.drift_enabled:
+        obstacle = blocking_obstacle(position, candidate, obstacles, params.swept_check)
+        if obstacle is not None:
+            world, v_max = params.world, params.v_max
+            angle = math.radians(params.drift_angle_deg)
+            toward = params.target if params.target_attraction else None
+            if params.drift_fallback:
+                choice = bounded_drift(position, obstacle, obstacles, angle, world, v_max,
+                                       swept=params.swept_check, toward=toward)
+            else:
+                choice = circular_drift(position, obstacle, obstacles, angle, world,
+                                        swept=params.swept_check, toward=toward)
+            corner = choice.corner
+            if choice.point is not None:
+                avoidance, new_position = Avoidance.DRIFT, choice.point
+            elif params.drift_fallback and last_free_point(position, candidate,
+                                                           obstacles) != position:
+                avoidance = Avoidance.DRIFT
+                new_position = last_free_point(position, candidate, obstacles)
+            else:
+                avoidance, new_position = Avoidance.BLOCKED, position
+    return avoidance, corner, new_position
 
 
 def _layers(known_obstacles: Sequence[Rectangle], ahead: Sequence[Sequence[Rectangle]],

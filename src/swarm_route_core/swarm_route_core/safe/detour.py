@@ -153,7 +153,7 @@ def _recent_waypoints(target: Point, obstacles: Tuple[Rectangle, ...], world: Wo
                       margin: float) -> Dict[Point, Optional[Point]]:
     # The waypoints found lately on one known map, by position: detour_waypoints' answer
     # is each position's own, so a robot whose waypoint the swarm's nominal moves found
-    # this step (cells.nominal_moves) looks it up.
+    # this step (commitments.nominal_moves) looks it up.
     return {}
 
 

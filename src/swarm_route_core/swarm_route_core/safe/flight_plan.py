@@ -35,7 +35,8 @@ import functools
 import math
 from typing import Dict, List, Sequence, Tuple
 
-from .cells import buffer_width, cap_step
+from .cells import buffer_width
+from .projection import cap_step
 from ..world.geometry import Point, Rectangle, World
 
 # Directions tried for a way out, and the fractions of v_max along each.

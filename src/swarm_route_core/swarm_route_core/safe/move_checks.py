@@ -26,7 +26,8 @@ import math
 from typing import List, Optional, Sequence, Tuple
 
 from .arrival import crowded, lattice_slot, SLOT_SPACING
-from .cells import cap_step, HalfPlane, project_into_cell
+from .cells import HalfPlane
+from .projection import cap_step, project_into_cell
 from ..world.geometry import first_containing, Point, Rectangle, World
 
 # Rounding guard: a shortened move backs off this fraction before an obstacle's edge, so
