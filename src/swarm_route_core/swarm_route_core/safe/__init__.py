@@ -15,7 +15,8 @@
 """
 The safe profile's parts, beyond the paper.
 
-Buffered Voronoi cells between peers, the checks of one move, the stagnation detour, the
-flight from moving obstacles, the arrival slots, and the memo of the answers the whole swarm
-shares within a step. Imports world/ and sense/.
+Buffered Voronoi cells between peers (their half-planes, the swarm's commitments that move
+their lines, the cores of crowded cells, where a move ends in its cell), the checks of one
+move, the stagnation detour, the flight from moving obstacles, the arrival slots, and the
+memo of the answers the whole swarm shares within a step. Imports world/ and sense/.
 """
