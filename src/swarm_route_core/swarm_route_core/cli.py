@@ -32,7 +32,8 @@ import sys
 from typing import Any, Callable, Dict, List, Optional
 
 from .result import result_dict, RunRecord, summary_text
-from .scenario import BASES, load_scenario, PROFILES, resolve, Scenario, ScenarioError
+from .scenario import (BASES, load_scenario, PROFILES, resolve, SCAN, Scenario, ScenarioError,
+                       SENSING_MODES)
 from .simulator import simulate
 
 EXIT_COMPLETE = 0
@@ -44,6 +45,8 @@ EXIT_INTERRUPTED = 130
 # driven through ROS, never headless.
 COMMAND_BASES = {'simulate': ('ideal', 'unicycle'), **{command: BASES for command in (
     'run', 'demo', 'serve', 'robot', 'world', 'coordinator', 'bases')}}
+# The commands whose robots see by scans; the nodes do not yet (docs/sensing.md).
+SCAN_COMMANDS = ('simulate',)
 
 
 class UsageError(Exception):
@@ -111,7 +114,7 @@ def scenario_from_arguments(args: argparse.Namespace) -> Scenario:
         scenario = scenario.with_profile(args.profile)
     scenario = scenario.with_overrides(
         robots=args.robots, seed=args.seed, max_iterations=args.max_iterations,
-        base=getattr(args, 'base', None),
+        base=getattr(args, 'base', None), sensing=getattr(args, 'sensing', None),
         drift_enabled=False if args.no_drift else (True if args.drift_angle else None),
         drift_angle_deg=args.drift_angle)
     command = getattr(args, 'command', None)
@@ -119,6 +122,10 @@ def scenario_from_arguments(args: argparse.Namespace) -> Scenario:
     if scenario.base not in bases:
         raise ScenarioError(f'{scenario.source}: base: {command} moves only {" and ".join(bases)} '
                             f'bases so far (got {scenario.base!r})')
+    if scenario.sensing == SCAN and command not in SCAN_COMMANDS:
+        raise ScenarioError(f'{scenario.source}: sensing: {command} senses by corners only so '
+                            f"far; scans run headless, in {', '.join(SCAN_COMMANDS)} "
+                            f'(docs/sensing.md) (got {scenario.sensing!r})')
     return scenario
 
 
@@ -171,6 +178,10 @@ def add_simulate_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``simulate``: the scenario's, the base and the JSON result file."""
     add_scenario_options(parser)
     add_base_option(parser)
+    parser.add_argument('--sensing', choices=SENSING_MODES,
+                        help='how robots learn obstacles: corners (the world tells every corner '
+                             "within range, the paper) or scan (each robot's range scans and "
+                             "perception, docs/sensing.md); default: the scenario's own (corners)")
     parser.add_argument('--json', metavar='FILE', help='write the JSON result to FILE')
 
 

@@ -196,6 +196,11 @@ def summary_text(result: Dict[str, Any]) -> str:
         f"blocked {sum(r['blocked'] for r in robots)}, "
         f"mean path {sum(r['path_length'] for r in robots) / len(robots):.2f} units",
     ]
+    if 'believed' in result:
+        sensor = scenario['sensor']
+        lines.append(f"  sensing by scans ({sensor['beams']} beams, {sensor['fov_deg']:g} deg, "
+                     f"range {sensor['range_max']:g}): {len(result['believed'])} estimates "
+                     'believed at the end')
     v = result['violations']
     distance_text = 'n/a' if v['min_robot_distance'] is None else (
         f"{v['min_robot_distance']:.3f}")

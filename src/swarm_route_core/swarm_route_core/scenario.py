@@ -35,12 +35,15 @@ from .drive.follower import FollowerLimits, planning_radius
 from .method.readings import DEFAULT_READING, READING_KEYS
 from .safe.arrival import arrival_radius
 from .scenario_checks import (_DRIVE_KEYS, _limit_values, _moving_dict, _Reader, _rect_dict,
-                              _validate, IDEAL_BASE, ScenarioError)
+                              _validate, CORNERS, IDEAL_BASE, ScenarioError, sensing_dict,
+                              SENSOR_KEYS, sensor_of)
 # The choices and limits_difference, imported by callers from here too.
 from .scenario_checks import BASES, CONVERGENCE_RULES, VELOCITY_CLAMPS  # noqa: F401
 from .scenario_checks import EXTERNAL_BASE, limits_difference, UNICYCLE_BASE  # noqa: F401
+from .scenario_checks import SCAN, SENSING_MODES  # noqa: F401
 from .world.geometry import Point, Rectangle, sense, World
 from .world.moving import MovingObstacle, obstacles_at, Sighting, sightings_at
+from .world.raycast import Sensor
 
 # Independent random streams of one scenario seed. Robot ``i`` uses ``[seed, i]``; these sit
 # far above any robot id so the streams never collide.
@@ -67,6 +70,8 @@ class Scenario:
     ``safety``); their defaults are the paper's method. ``base`` is what moves the robots
     (one of :data:`BASES`); the fields from ``drive_rate`` on are the driven bases' limits
     (YAML section ``drive``, :class:`follower.FollowerLimits`), unused by the ideal base.
+    ``sensing`` is corners (the paper's oracle) or scan; the ``sensor_`` fields are the
+    range sensor's (YAML section ``sensor``, docs/sensing.md), read only with scans.
     """
 
     width: float = 20.0
@@ -107,6 +112,12 @@ class Scenario:
     heading_tolerance_deg: float = 5.0
     goal_tolerance: float = 0.05
     step_timeout: float = 30.0
+    sensing: str = CORNERS
+    sensor_beams: int = 360
+    sensor_fov_deg: float = 360.0
+    sensor_range_max: Optional[float] = None   # None: the sensor_range
+    sensor_noise_sigma: float = 0.0
+    sensor_dropout: float = 0.0
     source: str = field(default='<paper defaults>', compare=False)
 
     def __post_init__(self):
@@ -142,6 +153,11 @@ class Scenario:
     def is_driven(self) -> bool:
         """Return True if a base drives each step (any base but the ideal one)."""
         return self.base != IDEAL_BASE
+
+    @property
+    def sensor(self) -> Sensor:
+        """Return the range sensor of ``sensing: scan`` (:class:`raycast.Sensor`)."""
+        return sensor_of(self)
 
     @property
     def drive_limits(self) -> FollowerLimits:
@@ -260,6 +276,7 @@ class ResolvedScenario:
         if not s.is_default_reading:
             # Only then, like the safety section: the default reading keeps its digest.
             data['reading'] = s.reading
+        data.update(sensing_dict(s))   # only with scans, like the sections above
         return data
 
     def digest(self) -> str:
@@ -345,7 +362,7 @@ def numbered_moving(scenario: Scenario, static_count: int) -> Tuple[MovingObstac
 
 _TOP_KEYS = ('world', 'target', 'start_region', 'robots', 'sensor_range', 'obstacles',
              'random_obstacles', 'moving_obstacles', 'pso', 'drift', 'safety', 'reading',
-             'max_iterations', 'seed', 'base', 'drive')
+             'max_iterations', 'seed', 'base', 'drive', 'sensing', 'sensor')
 # The plain values: (YAML section or None for the top level, key, Scenario field, kind).
 _FIELDS = (
     ('world', 'width', 'width', 'number'),
@@ -371,8 +388,9 @@ _FIELDS = (
     (None, 'max_iterations', 'max_iterations', 'integer'),
     (None, 'seed', 'seed', 'integer'),
     (None, 'base', 'base', 'string'),
+    (None, 'sensing', 'sensing', 'string'),
 ) + tuple(('drive', key, field_name, 'number') for key, field_name in _DRIVE_KEYS.values()
-          if key != 'max_step')
+          if key != 'max_step') + tuple(('sensor', *item) for item in SENSOR_KEYS)
 _SUB_KEYS = {
     'world': ('width', 'height'),
     'start_region': ('min', 'max'),
@@ -382,6 +400,7 @@ _SUB_KEYS = {
     'safety': tuple(key for section, key, _, _ in _FIELDS if section == 'safety'),
     'drive': tuple(key for section, key, _, _ in _FIELDS if section == 'drive'),
     'reading': READING_KEYS,
+    'sensor': tuple(key for key, _, _ in SENSOR_KEYS),
 }
 # The safety section's (YAML key, Scenario field) pairs, in the table's order.
 _SAFETY_KEYS = tuple((key, name) for section, key, name, _ in _FIELDS if section == 'safety')
@@ -462,6 +481,8 @@ def scenario_to_dict(scenario: Scenario) -> Dict[str, Any]:
     data: Dict[str, Any] = {}
     for section, key, name, _ in _FIELDS:
         value = getattr(scenario, name)
+        if value is None:
+            continue   # a default that follows another field (sensor.range_max)
         value = list(value) if isinstance(value, tuple) else value
         (data.setdefault(section, {}) if section else data)[key] = value
     count, size_x, size_y = scenario.random_obstacles

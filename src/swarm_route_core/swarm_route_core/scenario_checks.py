@@ -28,6 +28,7 @@ from .drive.follower import FollowerLimits, limits_problem
 from .method.readings import CHOICES_BY_FIELD, READING_KEYS
 from .world.geometry import Point, Rectangle, World
 from .world.moving import MovingObstacle
+from .world.raycast import Sensor
 
 # The checks' subject is a scenario.Scenario, typed Any here: scenario imports this module.
 VELOCITY_CLAMPS = ('norm', 'component')
@@ -40,6 +41,16 @@ BASES = ('ideal', 'unicycle', 'external')
 IDEAL_BASE = 'ideal'
 UNICYCLE_BASE = 'unicycle'
 EXTERNAL_BASE = 'external'
+# How a robot learns obstacles: corners (the paper: the world tells it every corner within
+# range) or scan (its own range sensor and perception, docs/sensing.md).
+CORNERS = 'corners'
+SCAN = 'scan'
+SENSING_MODES = (CORNERS, SCAN)
+# The section ``sensor``: (YAML key, Scenario field, kind).
+SENSOR_KEYS = (('beams', 'sensor_beams', 'integer'), ('fov_deg', 'sensor_fov_deg', 'number'),
+               ('range_max', 'sensor_range_max', 'number'),
+               ('noise_sigma', 'sensor_noise_sigma', 'number'),
+               ('dropout', 'sensor_dropout', 'number'))
 
 
 class ScenarioError(ValueError):
@@ -123,6 +134,37 @@ def _check_options(s: Any) -> None:
         name, text = problem
         key, field_name = _DRIVE_KEYS[name]
         _fail(s, f'drive.{key}', text, getattr(s, field_name))
+    _check_sensing(s)
+
+
+def _check_sensing(s: Any) -> None:
+    # The sensing mode and the sensor (the sensor's own checks name its keys).
+    if s.sensing not in SENSING_MODES:
+        _fail(s, 'sensing', f'must be one of {", ".join(SENSING_MODES)}', s.sensing)
+    try:
+        sensor_of(s)
+    except ValueError as error:
+        raise ScenarioError(f'{s.source}: {error}') from None
+    if s.sensing == SCAN and s.moving_obstacles:
+        _fail(s, 'sensing', 'scans do not track moving obstacles yet (docs/sensing.md); use '
+              'sensing: corners with moving_obstacles', s.sensing)
+
+
+def sensor_of(s: Any) -> Sensor:
+    """Return the :class:`raycast.Sensor` of scenario ``s`` (ValueError naming a key)."""
+    range_max = s.sensor_range if s.sensor_range_max is None else s.sensor_range_max
+    return Sensor(s.sensor_beams, s.sensor_fov_deg, range_max, s.sensor_noise_sigma,
+                  s.sensor_dropout)
+
+
+def sensing_dict(s: Any) -> Dict[str, Any]:
+    """Return the sections ``sensing`` and ``sensor`` of a scenario with scans, else none."""
+    if s.sensing != SCAN:
+        return {}   # corners keep the digest they had before scans
+    sensor = sensor_of(s)
+    return {'sensing': s.sensing, 'sensor': {
+        'beams': sensor.beams, 'fov_deg': sensor.fov_deg, 'range_max': sensor.range_max,
+        'noise_sigma': sensor.noise_sigma, 'dropout': sensor.dropout}}
 
 
 def _check_obstacles(s: Any, world: World) -> None:

@@ -40,6 +40,7 @@ from typing import List, NamedTuple, Optional, Sequence, Tuple
 from .drive.follower import Pose
 from .drive.lockstep import drive_swarm, settle, START_HEADING
 from .drive.unicycle import observed
+from .headless_sensing import knowledge
 from .method.drift import circular_drift
 from .method.particle import (Avoidance, hold, initial_state, MethodParameters, ParticleState,
                               retarget, robot_generator, step, STEP_READINGS)
@@ -47,7 +48,7 @@ from .method.pso import CLAMP_NORM
 from .method.readings import AFTER_MOVE, KEEP_VELOCITY, NEARER_TARGET, PER_DIMENSION
 from .method.swarm import global_best, is_complete
 from .result import DriveTrace, RunRecord
-from .scenario import ResolvedScenario, Scenario
+from .scenario import ResolvedScenario, SCAN, Scenario
 from .sense.obstacle_map import ObstacleMap
 from .world.geometry import Point, Rectangle, World
 
@@ -111,9 +112,8 @@ def simulate_goals(resolved: ResolvedScenario, goals: Sequence[Tuple[Point, int]
     generators = [robot_generator(scenario.seed, i) for i in range(scenario.robots)]
     states: List[ParticleState] = [initial_state(i, start, params, generators[i])
                                    for i, start in enumerate(resolved.starts)]
-    known = ObstacleMap()
-    for state in states:
-        known.learn(*resolved.sense(state.position, 0))
+    known = knowledge(resolved)
+    known.look(states, None, 0)
     routes = [[state.position] for state in states]
     avoidance: List[List[int]] = [[] for _ in states]
     driven = Driven(resolved) if scenario.is_driven else None
@@ -131,8 +131,7 @@ def simulate_goals(resolved: ResolvedScenario, goals: Sequence[Tuple[Point, int]
             best, value, _ = global_best(states)
             if math.isinf(value):
                 best = None   # no personal best yet (reading first_personal_best: first_step)
-            obstacles = known.believed(iteration, scenario.world, scenario.predict_motion)
-            ahead = known.ahead(iteration, scenario.world, scenario.predict_motion)
+            obstacles, ahead = known.planning(iteration)
             # Every robot steps from the iteration k-1 positions of its peers (lock-step).
             positions = [state.position for state in states]
             stepped = [hold(state) if holding and state.fitness <= radius
@@ -144,8 +143,8 @@ def simulate_goals(resolved: ResolvedScenario, goals: Sequence[Tuple[Point, int]
                 stepped = [settle(before, after, point, params.target, params.world)
                            for before, after, point in zip(states, stepped, reached)]
             states = stepped
+            known.look(states, positions, iteration, driven and driven.poses)
             for state in states:
-                known.learn(*resolved.sense(state.position, iteration))
                 routes[state.robot_id].append(state.position)
                 avoidance[state.robot_id].append(int(state.avoidance))
             complete = is_complete(states, radius)
@@ -155,6 +154,7 @@ def simulate_goals(resolved: ResolvedScenario, goals: Sequence[Tuple[Point, int]
                        routes, avoidance, wall_time_s=time.perf_counter() - began)
     if driven is not None:
         record.drive = driven.trace()
+    record.believed = known.believed
     return record, outcomes
 
 
@@ -194,10 +194,10 @@ def simulate(resolved: ResolvedScenario) -> RunRecord:
     the robots' starts, the first look round (:class:`_Sensing`), then the iterations
     (:func:`_fast_iterations`), each one :func:`_fast_step` of all robots.
     """
-    if not resolved.scenario.is_paper or resolved.moving or resolved.scenario.is_driven:
+    scenario = resolved.scenario
+    if not scenario.is_paper or resolved.moving or scenario.is_driven or scenario.sensing == SCAN:
         return simulate_per_robot(resolved)
     began = time.perf_counter()
-    scenario = resolved.scenario
     params = method_parameters(scenario)
     rules = _fast_rules(scenario, params)
     generators = [robot_generator(scenario.seed, i) for i in range(scenario.robots)]

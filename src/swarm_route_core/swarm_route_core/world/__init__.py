@@ -16,5 +16,6 @@
 The world the swarm crosses, as it really is.
 
 Planar geometry, the rectangles and moving obstacles, the visibility graph of their
-corners, and the ray-caster that makes a robot's range scans. The lowest room of the core: it imports nothing of the others.
+corners, and the ray-caster that makes a robot's range scans. The lowest room of the core:
+it imports nothing of the others.
 """
