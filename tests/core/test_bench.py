@@ -13,16 +13,18 @@
 # limitations under the License.
 
 
-"""The bench's command line, its growth estimate and its table (no measurement run)."""
+"""The bench's command line, its growth estimate and its tables; the scans and scale runs."""
 
 import argparse
 import math
 
+import pytest
 from swarm_route_tools.benchmarks.bench import add_bench_parser, growth_exponent
 from swarm_route_tools.benchmarks.bench_table import table
 from swarm_route_tools.benchmarks.process_usage import cpu_per_iteration_ms, cpu_since
 from swarm_route_tools.benchmarks.scale import (cost_growth, SCALE_ROBOTS, scale_run,
                                                 SCALE_SCENARIO, scale_table)
+from swarm_route_tools.benchmarks.scans import run_scans, scans_table
 
 
 def test_bench_parser_defaults_and_quick():
@@ -108,3 +110,13 @@ def test_scale_run_times_a_real_simulation():
     assert run['whole_s'] > run['simulation_s'] > 0.0
     assert math.isclose(run['per_robot_step_s'], run['simulation_s'] / (25 * 5))
     assert run['crossings'] >= 0 and run['longest_step'] > 0.0
+
+
+def test_the_scans_section_times_a_real_replay_and_prints_one_line():
+    section = run_scans(1, beams=36, seeds=range(4, 5))
+    assert section['robot_steps'] > 9 and section['per_robot_step_ms'] > 0.0
+    assert section['per_robot_step_ms'] == pytest.approx(
+        section['cast_ms'] + section['perceive_ms'], rel=0.5)
+    text = scans_table(section)
+    assert text.startswith('scans (36 beams, paper scenario, safe profile, 9 robots, seeds 4..4')
+    assert f"scan + perception {section['per_robot_step_ms']:.3f} ms per robot-step" in text

@@ -75,9 +75,9 @@ class Scans:
         """
         Scan and perceive at the positions ``states`` reached at ``iteration``.
 
-        ``before`` are the positions at ``iteration - 1`` (where each robot's peers are
-        seen; None at the start, where they stand); ``poses`` a driven base's, whose
-        heading is its own (an ideal base faces the way it moved).
+        ``before`` are the positions at ``iteration - 1`` (None at the start), which give
+        an ideal base's heading (it faces the way it moved); ``poses`` a driven base's,
+        whose heading is its own. Every robot sees its peers where they are now.
         """
         here = [state.position for state in states]
         before = here if before is None else before
@@ -87,7 +87,7 @@ class Scans:
             at = [(x, y, heading) for (x, y), heading in zip(here, self.headings)]
         else:
             at = [(pose.x, pose.y, pose.heading) for pose in poses]
-        self.scans.sense(at, before, self.resolved.obstacles_at(iteration))
+        self.scans.sense(at, here, self.resolved.obstacles_at(iteration))
 
     def planning(self, iteration: int) -> Planning:
         """Return the belief (static estimates; nothing is predicted to move)."""

@@ -16,12 +16,13 @@
 A swarm that sees: every robot's scan and perception in one lock-step iteration.
 
 Pure module: numpy. The headless twin of the nodes in ``sensing: scan``. At iteration
-``k`` robot ``i`` scans at the position its step reached, seeing the obstacles where they
-are at ``k`` and its peers where the status of step ``k`` put them (their positions at
-``k - 1``: every robot's scan is then fixed before any other robot finishes its step, as in
-the distributed system); it perceives against the belief of step ``k`` (every estimate
-made up to ``k - 1``) and the estimates it makes join the belief of step ``k + 1``, exactly
-as a robot's broadcast of ``k`` reaches its peers through the status of ``k + 1``.
+``k`` every robot scans at the position its step reached, seeing the obstacles where they
+are at ``k`` and its peers where their steps of ``k`` took them (the scans of a step are
+taken once the whole swarm has moved, in lock-step); it perceives against the belief of
+step ``k`` (every estimate made up to ``k - 1``) and backs its estimates off every robot's
+position (:meth:`perception.Perception.perceive`), and the estimates it makes join the
+belief of step ``k + 1``, exactly as a robot's broadcast of ``k`` reaches its peers through
+the status of ``k + 1``.
 """
 
 import math

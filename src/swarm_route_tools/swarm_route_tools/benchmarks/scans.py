@@ -16,10 +16,10 @@
 The cost of seeing: a robot's scan and its perception, per robot-step (issue 28).
 
 The paper scenario's routes of a run with scans (safe profile, 9 robots) are replayed:
-at every iteration every robot scans at its position (its peers where they were the
-iteration before) and perceives against the swarm's belief, exactly as the headless run
-did, timed on their own. A calibration figure (the time of one numpy addition of 360
-floats) says how loaded the machine was. A benchmark: it prints, it asserts nothing.
+at every iteration every robot scans at its position (its peers where they are then) and
+perceives against the swarm's belief, exactly as the headless run did, timed on their own.
+A calibration figure (the time of one numpy addition of 360 floats) says how loaded the
+machine was. A benchmark: it prints, it asserts nothing.
 """
 
 import statistics
@@ -49,7 +49,7 @@ def _replay(resolved, routes, beams: int) -> Dict[str, float]:
         belief = scans.belief
         made = []
         for i, (x, y) in enumerate(here):
-            peers = before[:i] + before[i + 1:]
+            peers = here[:i] + here[i + 1:]
             began = time.perf_counter()
             scan = scans.scan(i, (x, y, headings[i]), peers, obstacles)
             middle = time.perf_counter()
@@ -74,19 +74,19 @@ def calibration_us() -> float:
     return statistics.median(times)
 
 
-def run_scans(repeats: int, beams: int = 360) -> Dict[str, Any]:
+def run_scans(repeats: int, beams: int = 360, seeds: range = SEEDS) -> Dict[str, Any]:
     """Return the cost per robot-step [ms] of a scan, its perception and both."""
     from swarm_route_core.scenario import load_scenario, resolve
     from swarm_route_core.simulator import simulate
     base = load_scenario('scenarios/paper.yaml').with_profile('safe')
     base = base.with_overrides(sensing='scan', sensor_beams=beams)
     runs: List[Dict[str, float]] = []
-    for seed in SEEDS:
+    for seed in seeds:
         resolved = resolve(base, seed)
         routes = simulate(resolved).routes
         runs += [_replay(resolved, routes, beams) for _ in range(repeats)]
     per_step = [(r['cast_s'] + r['perceive_s']) / r['steps'] * 1e3 for r in runs]
-    return {'beams': beams, 'robots': base.robots, 'seeds': f'{SEEDS[0]}..{SEEDS[-1]}',
+    return {'beams': beams, 'robots': base.robots, 'seeds': f'{seeds[0]}..{seeds[-1]}',
             'robot_steps': sum(r['steps'] for r in runs) // repeats, 'repeats': repeats,
             'cast_ms': statistics.median(r['cast_s'] / r['steps'] * 1e3 for r in runs),
             'perceive_ms': statistics.median(r['perceive_s'] / r['steps'] * 1e3 for r in runs),
