@@ -70,6 +70,12 @@ def draw_routes(axes, result: Dict[str, Any], title: Optional[str] = None,
                                  edgecolor='black', alpha=0.8))
         axes.annotate(str(obstacle['id']), ((x0 + x1) / 2, (y0 + y1) / 2), color='white',
                       ha='center', va='center', fontsize=8)
+    believed_label = 'believed (scans)'
+    for estimate in result.get('believed', ()):
+        (x0, y0), (x1, y1) = estimate['min'], estimate['max']
+        axes.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, hatch='////',
+                                 edgecolor='tab:blue', linewidth=0.8, label=believed_label))
+        believed_label = None
     target = result['target']
     radius = result.get('arrival', {}).get('radius', 0.5 * scenario['sensor_range'])
     axes.add_patch(Circle(target, radius, fill=False,
