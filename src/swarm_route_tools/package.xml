@@ -20,6 +20,7 @@
   <exec_depend>swarm_route_robot</exec_depend>
   <exec_depend>swarm_route_coordinator</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-rosbags-pip</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>

@@ -16,6 +16,7 @@
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>swarm_route_msgs</exec_depend>
   <exec_depend>swarm_route_core</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
 
   <test_depend>ament_flake8</test_depend>
   <test_depend>ament_pep257</test_depend>
