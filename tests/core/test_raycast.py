@@ -21,7 +21,8 @@ from hypothesis import strategies as st
 import numpy as np
 import pytest
 from swarm_route_core.world.geometry import Rectangle
-from swarm_route_core.world.raycast import (beam_angles, cast, NOISE_BOUND_SIGMAS, Sensor,
+from swarm_route_core.world.raycast import (beam_angles, cast, directions, disc_entries,
+                                            disc_ranges, NOISE_BOUND_SIGMAS, Sensor,
                                             sensor_generator)
 
 WALL = Rectangle(0, 1.0, -1.0, 2.0, 1.0)   # right of the origin, facing it at x = 1
@@ -167,3 +168,17 @@ def test_every_range_is_the_first_entry_along_its_beam(obstacles, x, y, heading)
             assert math.isinf(measured)
         else:
             assert measured == pytest.approx(expected, rel=1e-6, abs=1e-6)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.tuples(coordinate, coordinate), min_size=1, max_size=8), coordinate,
+       coordinate, st.floats(-math.pi, math.pi), st.sampled_from([360.0, 270.0, 90.0]),
+       st.sampled_from([7, 90, 360]), st.floats(0.01, 0.5))
+def test_the_discs_windowed_ranges_are_every_beams_own_to_the_bit(
+        peers, x, y, heading, fov, beams, radius):
+    sensor = Sensor(beams=beams, fov_deg=fov, range_max=20.0)
+    cos, sin = directions(sensor, heading)
+    centres = np.asarray(peers, dtype=float)
+    every = disc_entries((x, y), cos, sin, centres, radius).min(axis=1)
+    np.testing.assert_array_equal(disc_ranges(sensor, (x, y, heading), cos, sin, centres,
+                                              radius), every)

@@ -169,6 +169,41 @@ def disc_entries(origin: Point, cos: np.ndarray, sin: np.ndarray, centres: np.nd
     return np.where(inside, 0.0, np.where(met, near, np.inf))
 
 
+def disc_ranges(sensor: Sensor, pose: Pose, cos: np.ndarray, sin: np.ndarray,
+                centres: np.ndarray, radius: float) -> np.ndarray:
+    """
+    Return where each beam first meets any of the discs, ``(B,)`` [units], ``+inf`` if never.
+
+    :func:`disc_entries`' very arithmetic, only for the beams within each disc's angular
+    width (and one beam more each side), which a disc of a robot's radius keeps to a few.
+    """
+    x, y, heading = pose
+    rel_x, rel_y = centres[:, 0] - x, centres[:, 1] - y
+    square_distance = rel_x * rel_x + rel_y * rel_y
+    if (square_distance < radius * radius).any():
+        return np.zeros(sensor.beams)   # inside a peer: everything is there
+    increment, beams = sensor.angle_increment, sensor.beams
+    half = np.arcsin(np.minimum(radius / np.sqrt(square_distance), 1.0)) + increment
+    bearing = np.mod(np.arctan2(rel_y, rel_x) - heading - sensor.angle_min, 2.0 * math.pi)
+    low = np.ceil((bearing - half) / increment).astype(int)
+    counts = np.maximum(np.floor((bearing + half) / increment).astype(int) - low + 1, 0)
+    disc = np.repeat(np.arange(len(centres)), counts)
+    beam = low[disc] + np.arange(len(disc)) - np.repeat(np.cumsum(counts) - counts, counts)
+    if sensor.fov_deg >= 360.0:
+        beam = np.mod(beam, beams)
+    else:
+        keep = (beam >= 0) & (beam < beams)
+        beam, disc = beam[keep], disc[keep]
+    along = cos[beam] * rel_x[disc] + sin[beam] * rel_y[disc]
+    square = along * along - (square_distance[disc] - radius * radius)
+    with np.errstate(invalid='ignore'):
+        near = along - np.sqrt(square)
+    met = (square >= 0.0) & (near >= 0.0)
+    ranges = np.full(beams, np.inf)
+    np.minimum.at(ranges, beam[met], near[met])
+    return ranges
+
+
 @functools.lru_cache(maxsize=64)
 def _bounds(obstacles: Tuple[Rectangle, ...]) -> np.ndarray:
     return np.array([(r.min_x, r.min_y, r.max_x, r.max_y) for r in obstacles],
@@ -199,8 +234,8 @@ def cast(sensor: Sensor, pose: Pose, obstacles: Sequence[Rectangle],
             ranges = rectangle_entries((x, y), cos, sin, _bounds(tuple(near)))[0].min(axis=1)
         if robot_radius > 0.0 and close:
             centres = np.asarray(close, dtype=float).reshape(-1, 2)
-            ranges = np.minimum(ranges, disc_entries((x, y), cos, sin, centres,
-                                                     robot_radius).min(axis=1))
+            ranges = np.minimum(ranges, disc_ranges(sensor, pose, cos, sin, centres,
+                                                    robot_radius))
     if sensor.noise_sigma > 0.0 or sensor.dropout > 0.0:
         if rng is None:
             raise ValueError('cast: a sensor with noise or dropouts needs a generator')

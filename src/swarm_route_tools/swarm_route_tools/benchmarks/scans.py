@@ -40,6 +40,7 @@ def _replay(resolved, routes, beams: int) -> Dict[str, float]:
                        scenario.robots, scenario.seed, scenario.robot_radius)
     cast_s = perceive_s = 0.0
     steps = 0
+    cpu_began = time.process_time()
     headings = [0.0] * len(routes)
     for k in range(max(len(route) for route in routes)):
         here = [route[min(k, len(route) - 1)] for route in routes]
@@ -59,7 +60,10 @@ def _replay(resolved, routes, beams: int) -> Dict[str, float]:
             perceive_s += time.perf_counter() - middle
             steps += 1
         scans.share(made)
-    return {'cast_s': cast_s, 'perceive_s': perceive_s, 'steps': steps}
+    # The CPU time of the whole replay (bookkeeping included): on a loaded machine the wall
+    # time also counts the waits for a core, which the process time does not.
+    return {'cast_s': cast_s, 'perceive_s': perceive_s, 'steps': steps,
+            'cpu_s': time.process_time() - cpu_began}
 
 
 def calibration_us() -> float:
@@ -91,6 +95,8 @@ def run_scans(repeats: int, beams: int = 360, seeds: range = SEEDS) -> Dict[str,
             'cast_ms': statistics.median(r['cast_s'] / r['steps'] * 1e3 for r in runs),
             'perceive_ms': statistics.median(r['perceive_s'] / r['steps'] * 1e3 for r in runs),
             'per_robot_step_ms': statistics.median(per_step),
+            'cpu_per_robot_step_ms': statistics.median(r['cpu_s'] / r['steps'] * 1e3
+                                                       for r in runs),
             'calibration_us': calibration_us()}
 
 
@@ -100,5 +106,6 @@ def scans_table(result: Dict[str, Any]) -> str:
             f"{result['robots']} robots, seeds {result['seeds']}, "
             f"{result['robot_steps']} robot-steps):\n"
             f"  scan + perception {result['per_robot_step_ms']:.3f} ms per robot-step "
-            f"(cast {result['cast_ms']:.3f}, perception {result['perceive_ms']:.3f}); "
-            f"calibration: 360-float numpy add {result['calibration_us']:.2f} us")
+            f"(cast {result['cast_ms']:.3f}, perception {result['perceive_ms']:.3f}), "
+            f"CPU {result['cpu_per_robot_step_ms']:.3f} ms per robot-step with the replay's "
+            f"bookkeeping; calibration: 360-float numpy add {result['calibration_us']:.2f} us")
