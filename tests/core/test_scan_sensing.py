@@ -108,3 +108,9 @@ def test_noise_comes_from_the_sensor_streams_and_leaves_the_routes_repeatable():
     clean = simulate(resolve(scenario.with_overrides(sensor_noise_sigma=0.0,
                                                      sensor_dropout=0.0)))
     assert first.believed != clean.believed
+
+
+def test_a_reset_to_an_episode_with_scans_is_refused_rather_than_run_by_corners():
+    from swarm_route_core.episode import episode_refusal
+    assert 'sense by corners only' in episode_refusal(9, 'ideal', Scenario(sensing='scan'))
+    assert episode_refusal(9, 'ideal', Scenario()) is None

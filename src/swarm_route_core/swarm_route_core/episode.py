@@ -32,7 +32,7 @@ import yaml
 from .drive.follower import FollowerLimits
 from .judge.broadcast_check import BroadcastCheck, profile_moves_of
 from .scenario import (EXTERNAL_BASE, limits_difference, parse_scenario, resolve, ResolvedScenario,
-                       Scenario, scenario_to_dict, ScenarioError)
+                       SCAN, Scenario, scenario_to_dict, ScenarioError)
 from .simulator import method_parameters
 
 # The overrides a reset's options may set: option key -> (Scenario field, kind).
@@ -110,6 +110,9 @@ def episode_refusal(robots: int, base: str, episode: Scenario,
     if EXTERNAL_BASE in (episode.base, base):
         return (f'base {EXTERNAL_BASE}: only the stand-in world can put the robots back at '
                 'their starts; restart the swarm instead')
+    if episode.sensing == SCAN:
+        return ('sensing scan: the nodes sense by corners only so far; scans run headless, '
+                'in simulate (docs/sensing.md)')
     if episode.base != base:
         return (f'the episode runs base {episode.base}, the swarm {base}: one swarm serves '
                 'one base')

@@ -27,7 +27,7 @@ from typing import Any, Dict, List, Optional
 
 from ament_index_python.packages import get_package_prefix
 from rclpy.parameter import Parameter
-from swarm_route_core.scenario import ResolvedScenario, UNICYCLE_BASE
+from swarm_route_core.scenario import ResolvedScenario, SCAN, UNICYCLE_BASE
 from swarm_route_robot.robot_node import SENSE_RETRIES
 from swarm_route_util.interfaces import robot_namespace
 from swarm_route_util.parameters import ParameterError
@@ -113,6 +113,10 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
         raise ParameterError(f'{s.source}: reading: the open choices other than the defaults '
                              f'run headless only (got {s.reading!r}); use simulate or '
                              'experiments without --ros')
+    if s.sensing == SCAN:
+        # The nodes sense by corners only: refuse rather than run the paper's oracle.
+        raise ParameterError(f'{s.source}: sensing: scans run headless only so far (got '
+                             f'{s.sensing!r}); use simulate (docs/sensing.md)')
     deadlines = deadlines or Deadlines()
     # The method the robots run and the coordinator judges their broadcasts by.
     rules = {
