@@ -16,7 +16,7 @@
 
 import math
 
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
@@ -170,9 +170,12 @@ def test_every_range_is_the_first_entry_along_its_beam(obstacles, x, y, heading)
             assert measured == pytest.approx(expected, rel=1e-6, abs=1e-6)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=400, deadline=None)
+@example(peers=[(0.0, -1.0)], x=0.0, y=0.0, heading=1.0, fov=270.0, beams=7, radius=0.5)
+@example(peers=[(-1.0, 0.05)], x=0.0, y=0.0, heading=0.0, fov=359.0, beams=359, radius=0.3)
 @given(st.lists(st.tuples(coordinate, coordinate), min_size=1, max_size=8), coordinate,
-       coordinate, st.floats(-math.pi, math.pi), st.sampled_from([360.0, 270.0, 90.0]),
+       coordinate, st.floats(-math.pi, math.pi),
+       st.sampled_from([360.0, 359.0, 270.0, 90.0]),
        st.sampled_from([7, 90, 360]), st.floats(0.01, 0.5))
 def test_the_discs_windowed_ranges_are_every_beams_own_to_the_bit(
         peers, x, y, heading, fov, beams, radius):

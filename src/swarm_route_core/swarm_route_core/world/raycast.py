@@ -184,12 +184,21 @@ def disc_ranges(sensor: Sensor, pose: Pose, cos: np.ndarray, sin: np.ndarray,
         return np.zeros(sensor.beams)   # inside a peer: everything is there
     increment, beams = sensor.angle_increment, sensor.beams
     half = np.arcsin(np.minimum(radius / np.sqrt(square_distance), 1.0)) + increment
+    # Each disc's bearing from the first beam, in [0, 2 pi); a full circle wraps its beam
+    # numbers, a narrower view also tries the window a turn lower and higher.
     bearing = np.mod(np.arctan2(rel_y, rel_x) - heading - sensor.angle_min, 2.0 * math.pi)
+    index = np.arange(len(centres))
+    full = sensor.fov_deg >= 360.0
+    if not full:
+        turn = 2.0 * math.pi
+        bearing = np.concatenate([bearing, bearing - turn, bearing + turn])
+        half, index = np.tile(half, 3), np.tile(index, 3)
     low = np.ceil((bearing - half) / increment).astype(int)
     counts = np.maximum(np.floor((bearing + half) / increment).astype(int) - low + 1, 0)
-    disc = np.repeat(np.arange(len(centres)), counts)
-    beam = low[disc] + np.arange(len(disc)) - np.repeat(np.cumsum(counts) - counts, counts)
-    if sensor.fov_deg >= 360.0:
+    window = np.repeat(np.arange(len(bearing)), counts)
+    beam = low[window] + np.arange(len(window)) - np.repeat(np.cumsum(counts) - counts, counts)
+    disc = index[window]
+    if full:
         beam = np.mod(beam, beams)
     else:
         keep = (beam >= 0) & (beam < beams)
