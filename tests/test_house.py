@@ -238,7 +238,10 @@ def test_node_packages_hold_only_their_node_and_its_drawings():
         # bodies with (DESIGN: the world package holds the stand-in and the sim clock).
         'swarm_route_world': ['__init__.py', 'bases_node.py', 'markers.py', 'world_node.py'],
         'swarm_route_robot': ['__init__.py', 'robot_node.py'],
-        'swarm_route_coordinator': ['__init__.py', 'coordinator_node.py'],
+        # The coordinator node and the parts mixed into it or kept by it: its goals (the
+        # NavigateSwarm action), its episodes, the history of accepted broadcasts it serves.
+        'swarm_route_coordinator': ['__init__.py', 'coordinator_node.py', 'episodes.py',
+                                    'goals.py', 'history.py'],
     }
 
 

@@ -20,6 +20,7 @@ set(msg_files
 )
 
 set(srv_files
+  "srv/History.srv"
   "srv/Reset.srv"
   "srv/Sense.srv"
 )

@@ -32,7 +32,8 @@ STEP_DEADLINE_S = 3.0
 class SwarmProcesses:
     """World, coordinator and robots as processes, watched from the test's own node."""
 
-    def __init__(self, context, resolved, log_dir, deadlines=None, robot_parameters=None):
+    def __init__(self, context, resolved, log_dir, deadlines=None, robot_parameters=None,
+                 monitor_factory=RunMonitor, **monitor_options):
         self.resolved = resolved
         self.log_dir = str(log_dir)
         deadlines = deadlines or Deadlines(startup_s=30.0, step_s=STEP_DEADLINE_S)
@@ -45,7 +46,8 @@ class SwarmProcesses:
         use_discovery_profile()
         # Gated: it subscribes to the status only once every robot's broadcast has matched,
         # and the coordinator waits for it, so a short run cannot end before it sees it all.
-        self.monitor = RunMonitor(resolved.scenario.robots, gate=True, context=context)
+        self.monitor = monitor_factory(resolved.scenario.robots, gate=True, context=context,
+                                       **monitor_options)
         self.executor = SingleThreadedExecutor(context=context)
         self.executor.add_node(self.monitor)
 

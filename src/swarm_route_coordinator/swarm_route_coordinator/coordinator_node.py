@@ -33,35 +33,37 @@ and a cancel ends it, both once the step in progress is done, so every robot sta
 last broadcast says.
 """
 
-from dataclasses import dataclass, field
-import math
 import sys
 from typing import Dict, List, Optional
 
-from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.action import ActionServer
 from rclpy.node import Node
-from rclpy.task import Future
 from std_msgs.msg import Header
-from swarm_route_core.episode import broadcast_check_for
 from swarm_route_core.method.particle import ParticleState, retarget
 from swarm_route_core.method.swarm import global_best, has_reached, is_complete
-from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_core.scenario import UNICYCLE_BASE
 from swarm_route_core.sense.obstacle_map import ObstacleMap
-from swarm_route_core.simulator import completion_reason, method_parameters
-from swarm_route_core.world.geometry import first_containing, Point
+from swarm_route_core.simulator import completion_reason
+from swarm_route_core.world.geometry import Point
 from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_msgs.msg import Fault, Obstacle, RobotState, SwarmStatus
 from swarm_route_util.broadcast_judge import BroadcastJudge
 from swarm_route_util.conversions import obstacles_to_msgs, point_to_msg, split_obstacles
 from swarm_route_util.episode_reset import EpisodeReset
-from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDINATOR_NODE,
-                                         FAULT_QOS, FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
-                                         NAVIGATE_ACTION, STATUS_TOPIC, WORLD_NODE)
+from swarm_route_util.interfaces import (BASES_NODE, BASES_PRESENCE_TOPIC, BROADCAST_QOS,
+                                         BROADCAST_TOPIC, COORDINATOR_NODE, FAULT_QOS,
+                                         FAULT_TOPIC, FRAME_ID, LATCHED_QOS, LIVELINESS_LEASE_S,
+                                         NAVIGATE_ACTION, PRESENCE_TOPIC, robot_topic,
+                                         STATUS_TOPIC, WORLD_NODE, WORLD_PRESENCE_TOPIC)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import (declare_method, declare_scenario_digest,
                                               declare_swarm_check)
 from swarm_route_util.parameters import declare
+from swarm_route_util.presence import PresenceWatch
 
+from .episodes import EpisodeServing
+from .goals import Goal, GoalServing
+from .history import BroadcastHistory
 
 EXIT_FAILED = 1
 Result = NavigateSwarm.Result
@@ -74,25 +76,7 @@ DEADLINE_CHECK_S = 0.1
 STALL_S = 1.0
 
 
-@dataclass
-class Goal:
-    """A goal of the swarm: its target, its iteration limit and how it ends."""
-
-    number: int
-    target: Point
-    limit: int                        # the most steps it may take [iterations]
-    handle: object = None             # the action's goal handle; None for the scenario's goal
-    start: int = 0                    # the lock-step iteration it starts from [iterations]
-    done: Future = field(default_factory=Future)   # its NavigateSwarm.Result
-    stop: Optional[str] = None        # why it is to end after the step in progress
-
-    def describe(self) -> str:
-        """Return e.g. ``goal 2 to (18, 3)`` (``the goal to (18, 3)`` before it starts)."""
-        name = f'goal {self.number}' if self.number else 'the goal'
-        return f'{name} to ({self.target[0]:g}, {self.target[1]:g})'
-
-
-class CoordinatorNode(Node):
+class CoordinatorNode(GoalServing, EpisodeServing, Node):
     """Drives the swarm's iterations, publishes the latched status, serves the goals."""
 
     def __init__(self, **kwargs):
@@ -149,6 +133,19 @@ class CoordinatorNode(Node):
         self.create_subscription(Fault, FAULT_TOPIC, self.fault_callback, FAULT_QOS)
         self._last_check = self._began
         self.create_timer(DEADLINE_CHECK_S, self.deadline_callback)
+        self.history = BroadcastHistory(self, lambda: self.scenario_digest, declare(
+            self, 'history_linger_s', 3.0,
+            'after the outcome, serve the history until a reader asked or this long [s]', 0.0))
+        self._serve()
+        self.presence = PresenceWatch(self, self._watched(), self.presence_lost)
+        self._publish('waiting for the initial states')
+        self.get_logger().info(
+            f'coordinator ready: waiting for {self.robot_count} robots, at most '
+            f'{self.max_iterations} iterations, step deadline {self.step_deadline:g} s'
+            + (f', serving {NAVIGATE_ACTION}' if self.serving else ''))
+
+    def _serve(self):
+        """Serving: create the NavigateSwarm action server and the episodes' reset."""
         self._action = self._reset = None
         if self.serving:
             self._action = ActionServer(
@@ -159,11 +156,18 @@ class CoordinatorNode(Node):
             self._reset = EpisodeReset(
                 self, self.robot_count, self.step_deadline, self._episode_refusal,
                 self.begin_episode, self.release_episode, base=self.get_parameter('base').value)
-        self._publish('waiting for the initial states')
-        self.get_logger().info(
-            f'coordinator ready: waiting for {self.robot_count} robots, at most '
-            f'{self.max_iterations} iterations, step deadline {self.step_deadline:g} s'
-            + (f', serving {NAVIGATE_ACTION}' if self.serving else ''))
+
+    def _watched(self):
+        """Return the (name, presence topic) of every node the swarm needs: see presence."""
+        watched = [(str(r), robot_topic(r, PRESENCE_TOPIC)) for r in range(self.robot_count)]
+        watched.append((WORLD_NODE, WORLD_PRESENCE_TOPIC))
+        if self.get_parameter('base').value == UNICYCLE_BASE:
+            watched.append((BASES_NODE, BASES_PRESENCE_TOPIC))
+        return watched
+
+    def lingers(self) -> bool:
+        """Tell whether the finished coordinator still serves its history (node_main)."""
+        return self.history.lingers()
 
     def destroy_node(self):
         """Take the action server down with the node."""
@@ -180,6 +184,7 @@ class CoordinatorNode(Node):
             return
         if self.judge.credible(msg) is None:
             return
+        self.history.keep(msg)
         if self.phase == SwarmStatus.PHASE_WAITING:
             # A robot's latest state: its initial one, or (taking a swarm over) the last
             # of the history its broadcasts keep for late subscribers.
@@ -214,6 +219,40 @@ class CoordinatorNode(Node):
             self._finish(SwarmStatus.PHASE_FAILED, f'robot {msg.robot_id} gave up before the '
                                                    f'start: {msg.reason}')
 
+    def presence_lost(self, name: str):
+        """Drop a robot whose process is gone; FAILED when the world's or the bases' is."""
+        if self.finished:
+            return
+        gone = (f'its liveliness was lost (no sign of its process within the '
+                f'{LIVELINESS_LEASE_S:g} s lease)')
+        if name in (WORLD_NODE, BASES_NODE):
+            what = 'the world (sensing)' if name == WORLD_NODE else 'the stand-in bases'
+            self._lose_essential(f'{what} lost: {gone}')
+            return
+        robot = int(name)
+        if robot not in self.active:
+            return
+        self.get_logger().warning(f'robot {robot}: {gone}')
+        if self.phase == SwarmStatus.PHASE_RUNNING:
+            self._drop([robot], f'robot {robot} dropped at iteration {self.iteration}: {gone}')
+        elif self.phase == SwarmStatus.PHASE_IDLE:
+            self.active = [r for r in self.active if r != robot]
+            self._publish(f'robot {robot} left while idle: {gone}')
+        elif self.phase == SwarmStatus.PHASE_WAITING:
+            self._finish(SwarmStatus.PHASE_FAILED, f'robot {robot} lost before the start: '
+                                                   f'{gone}')
+
+    def _lose_essential(self, reason: str):
+        """End the swarm FAILED with ``reason``: a node it cannot do without is gone."""
+        self.serving = False
+        if self._next is not None:
+            self._next.done.set_result(Result(outcome=Result.OUTCOME_FAILED, reason=reason))
+            self._next = None
+        if self.goal is not None:
+            self._end(Result.OUTCOME_FAILED, reason)
+        else:
+            self._finish(SwarmStatus.PHASE_FAILED, reason)
+
     def deadline_callback(self):
         """Fail a swarm that never gathers; drop robots that miss the step deadline."""
         if self.finished or self._episode is not None:
@@ -245,123 +284,6 @@ class CoordinatorNode(Node):
             missing = [r for r in self.active if r not in self._pending]
             self._drop(missing, f'robots {missing} dropped at iteration {self.iteration}: no '
                                 f'broadcast within the {self.step_deadline:g} s step deadline')
-
-    # ------------------------------------------------------------ goals
-
-    def goal_callback(self, request) -> GoalResponse:
-        """Accept every goal: one the swarm cannot take ends at once, with the reason."""
-        return GoalResponse.ACCEPT
-
-    def accepted_callback(self, handle):
-        """Start a goal now (IDLE), after the step in progress (preempting), or refuse it."""
-        request = handle.request
-        target = (float(request.target.x), float(request.target.y))
-        goal = Goal(0, target, request.max_iterations or self.max_iterations, handle)
-        self._accepted[bytes(handle.goal_id.uuid)] = goal
-        # The action's execute callback runs once the goal has ended, and reports it: a
-        # coroutine awaiting the end keeps rclpy's EventsExecutor resuming it without pause,
-        # a core's worth of CPU for as long as the goal runs (the swarm's own steps got the
-        # other core of two: 30 ms an iteration against 17 ms without the action).
-        goal.done.add_done_callback(lambda _: handle.execute())
-        refusal = self._refusal(target)
-        if refusal is not None:
-            self.get_logger().warning(f'refused a goal to ({request.target.x:g}, '
-                                      f'{request.target.y:g}): {refusal}')
-            goal.done.set_result(Result(outcome=Result.OUTCOME_REJECTED, reason=refusal))
-        elif self.goal is None:
-            self._start(goal)
-        else:
-            if self._next is not None:
-                self._next.done.set_result(Result(
-                    outcome=Result.OUTCOME_CANCELED,
-                    reason=f'preempted by {goal.describe()} before it started'))
-            self._next = goal
-            self.goal.stop = f'preempted by {goal.describe()}'
-
-    def cancel_callback(self, handle) -> CancelResponse:
-        """End the running goal after the step in progress; a waiting one at once."""
-        if self.goal is not None and self.goal.handle == handle:
-            self.goal.stop = self.goal.stop or 'canceled by the client'
-        elif self._next is not None and self._next.handle == handle:
-            self._next.done.set_result(Result(outcome=Result.OUTCOME_CANCELED,
-                                              reason='canceled by the client before it started'))
-            self._next = None
-        return CancelResponse.ACCEPT
-
-    def execute_callback(self, handle):
-        """Report the goal's end: called once it has ended (see :meth:`accepted_callback`)."""
-        goal = self._accepted.pop(bytes(handle.goal_id.uuid))
-        result = goal.done.result()
-        if handle.is_cancel_requested and result.outcome == Result.OUTCOME_CANCELED:
-            handle.canceled()
-        elif result.outcome == Result.OUTCOME_COMPLETE:
-            handle.succeed()
-        else:
-            handle.abort()
-        return result
-
-    def _refusal(self, target: Point) -> Optional[str]:
-        """Return why the swarm cannot take a goal to ``target`` now (None: it can)."""
-        world = self.params.world
-        if not all(math.isfinite(v) for v in target):
-            return f'malformed goal: the target ({target[0]}, {target[1]}) is not a finite point'
-        if self.finished:
-            return 'the swarm has ended'
-        if self._reset is not None and self._reset.pending is not None:
-            return 'a reset of the swarm (/swarm/reset) is under way'
-        if self.phase == SwarmStatus.PHASE_WAITING:
-            missing = [r for r in self.active if r not in self._pending]
-            return ('the swarm has not gathered yet: waiting for '
-                    + (f'robots {missing}' if missing else 'its status subscribers'))
-        if not self.active:
-            return 'no robot is left in the swarm'
-        if not world.contains(target):
-            return (f'the target ({target[0]:g}, {target[1]:g}) lies outside the world '
-                    f'[0, {world.width:g}] x [0, {world.height:g}]')
-        inside = first_containing(self.known.believed(self.iteration, world, False), target)
-        if inside is not None:
-            return (f'the target ({target[0]:g}, {target[1]:g}) lies inside known obstacle '
-                    f'{inside.id} [{inside.min_x:g}, {inside.max_x:g}] x '
-                    f'[{inside.min_y:g}, {inside.max_y:g}]')
-        return None
-
-    # ------------------------------------------------------------ episodes
-
-    def _episode_refusal(self) -> Optional[str]:
-        """Return why the swarm cannot begin a new episode now (None: it can)."""
-        if self.finished:
-            return 'refused: the swarm has ended'
-        if self.goal is not None or self._next is not None:
-            return f'refused: {self.goal.describe()} is running; cancel it first'
-        if self.phase == SwarmStatus.PHASE_WAITING:
-            return 'refused: the swarm has not gathered yet'
-        lost = [r for r in range(self.robot_count) if r not in self.active]
-        if lost:
-            return (f'refused: robots {lost} left the swarm; an episode needs all '
-                    f'{self.robot_count}: restart the swarm')
-        return None
-
-    def begin_episode(self, resolved: ResolvedScenario) -> None:
-        """Begin ``resolved`` at iteration 0, WAITING, but publish nothing until released."""
-        s = resolved.scenario
-        self._episode = resolved.digest()
-        self.params = method_parameters(s)
-        self.judge = BroadcastJudge(self, broadcast_check_for(resolved))
-        self.check, self.refused = self.judge.check, self.judge.refused
-        self.scenario_digest = resolved.digest()
-        self.completion_radius = s.arrival_radius
-        self.max_iterations = s.max_iterations
-        self.phase, self.iteration = SwarmStatus.PHASE_WAITING, 0
-        self.active = list(range(self.robot_count))
-        self.states, self._pending, self._faults, self._notes = {}, {}, {}, []
-        self.known, self._relay = ObstacleMap(), []
-        self.target, self._goals = s.target, 0
-
-    def release_episode(self, reason: str) -> None:
-        """Publish the episode begun: WAITING at iteration 0 for the initial states."""
-        self._episode, self._fresh = None, True
-        self._publish(reason)
-        self._advance_if_ready()
 
     # ------------------------------------------------------------ lock-step
 
@@ -528,6 +450,7 @@ class CoordinatorNode(Node):
         if sum(self.refused.counts.values()):
             self.get_logger().warning(f'refused broadcasts by reason: {self.refused.counts}')
         self.finished = True
+        self.history.end()
         self.exit_code = 0 if complete else EXIT_FAILED
 
     def _publish(self, reason: str) -> SwarmStatus:

@@ -60,13 +60,15 @@ from swarm_route_util.drive_messages import time_msg
 from swarm_route_util.driven_base import DRIVE_MODES, DrivenBase
 from swarm_route_util.episode_service import serve_episode_reset
 from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_QOS, FAULT_TOPIC,
-                                         FRAME_ID, LATCHED_QOS, robot_namespace, ROBOT_NODE,
+                                         FRAME_ID, LATCHED_QOS, PRESENCE_TOPIC,
+                                         robot_namespace, ROBOT_NODE,
                                          robot_reset_service, robot_sense_service, robot_topic,
                                          SENSE_QOS, STATUS_TOPIC)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import (declare_base, declare_method, declare_robot_count,
                                               declare_scenario_digest)
 from swarm_route_util.parameters import declare, require
+from swarm_route_util.presence import announce_presence
 
 EXIT_FAILED = 1
 SENSE_RETRIES = 2           # a lost answer is asked for again this many times
@@ -82,6 +84,59 @@ class RobotNode(Node):
     def __init__(self, **kwargs):
         """Declare parameters, set up the initial state, then sense at the start."""
         super().__init__(ROBOT_NODE, **kwargs)
+        start, seed, loss = self._declare_parameters()
+
+        self.finished = False
+        self.exit_code = 0
+        self.failure: Optional[str] = None
+        self._rng = robot_generator(seed, self.robot_id)
+        self._loss = loss
+        self._loss_rng = np.random.default_rng([seed, self.robot_id, LOSS_STREAM])
+        self.state: ParticleState = initial_state(self.robot_id, tuple(start), self.params,
+                                                  self._rng)
+        load_solvers(self.params)
+        self.known = ObstacleMap()
+        self._goal = 0                                 # the goal the robot last stepped for
+        self._aimed = False                            # aimed at that goal's target
+        self._goals_run = 0                            # goals it has stepped for
+        self._joined = False                           # it has seen its swarm gathered
+        self._sent: Dict[int, RobotState] = {}         # iteration -> our own broadcast
+        self._status: Optional[SwarmStatus] = None
+        self._sense_future = None
+        self._sense_started = None
+        self._sense_attempts = 0
+        # Deadlines are kept on a steady clock: the stand-in's /clock (use_sim_time) stands
+        # still between steps.
+        self.steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._began = self._status_since = self.steady.now()
+        # A driven base, the step it drives (the state before and the one stepped to), and
+        # the stamp of the odometry the robot's position came from.
+        self._base: Optional[DrivenBase] = None
+        self._drive = None
+        self._position_stamp = 0
+
+        self._broadcast_pub = self.create_publisher(RobotState, BROADCAST_TOPIC, BROADCAST_QOS)
+        self._fault_pub = self.create_publisher(Fault, FAULT_TOPIC, FAULT_QOS)
+        announce_presence(self, self._own(PRESENCE_TOPIC))   # its liveliness: see presence
+        self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback, LATCHED_QOS)
+        self._sense_service = robot_sense_service(self.robot_id)
+        self._sense_client = self.create_client(Sense, self._sense_service,
+                                                qos_profile=SENSE_QOS)
+        self._timer = self.create_timer(0.1, self.watchdog_callback, clock=self.steady)
+        if self.limits is not None:
+            self._base = DrivenBase(self, self._own, self.base, self.limits, self.drive_mode,
+                                    self.cmd_vel_stamped, self.odom_timeout,
+                                    self._finish_drive, self._base_failed)
+        serve_episode_reset(self, robot_reset_service(self.robot_id), self.robot_count,
+                            self.begin_episode, self.base)
+        drift = f'{self.params.drift_angle_deg:g} deg' if self.params.drift_enabled else 'off'
+        base = '' if self.limits is None else f', base {self.base} ({self.drive_mode})'
+        self.get_logger().info(
+            f'robot {self.robot_id} ready at ({start[0]:.3f}, {start[1]:.3f}), drift {drift}, '
+            f'v_max {self.params.v_max:g}{base}')
+
+    def _declare_parameters(self):
+        """Declare and check the parameters; return the start, the seed and the loss share."""
         self.robot_id = declare(self, 'robot_id', 0, "this robot's id [-]", 0)
         start = declare(self, 'start', [1.0, 1.0], 'start position [units]')
         seed = declare(self, 'seed', 1, 'scenario seed; the robot draws from [seed, id] [-]',
@@ -124,54 +179,7 @@ class RobotNode(Node):
         require(namespace in ('/', '/' + robot_namespace(self.robot_id)), 'robot_id',
                 f'does not match the namespace {namespace}; start robot {self.robot_id} '
                 f'with -r __ns:=/{robot_namespace(self.robot_id)}', self.robot_id)
-
-        self.finished = False
-        self.exit_code = 0
-        self.failure: Optional[str] = None
-        self._rng = robot_generator(seed, self.robot_id)
-        self._loss = loss
-        self._loss_rng = np.random.default_rng([seed, self.robot_id, LOSS_STREAM])
-        self.state: ParticleState = initial_state(self.robot_id, tuple(start), self.params,
-                                                  self._rng)
-        load_solvers(self.params)
-        self.known = ObstacleMap()
-        self._goal = 0                                 # the goal the robot last stepped for
-        self._aimed = False                            # aimed at that goal's target
-        self._goals_run = 0                            # goals it has stepped for
-        self._joined = False                           # it has seen its swarm gathered
-        self._sent: Dict[int, RobotState] = {}         # iteration -> our own broadcast
-        self._status: Optional[SwarmStatus] = None
-        self._sense_future = None
-        self._sense_started = None
-        self._sense_attempts = 0
-        # Deadlines are kept on a steady clock: the stand-in's /clock (use_sim_time) stands
-        # still between steps.
-        self.steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self._began = self._status_since = self.steady.now()
-        # A driven base, the step it drives (the state before and the one stepped to), and
-        # the stamp of the odometry the robot's position came from.
-        self._base: Optional[DrivenBase] = None
-        self._drive = None
-        self._position_stamp = 0
-
-        self._broadcast_pub = self.create_publisher(RobotState, BROADCAST_TOPIC, BROADCAST_QOS)
-        self._fault_pub = self.create_publisher(Fault, FAULT_TOPIC, FAULT_QOS)
-        self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback, LATCHED_QOS)
-        self._sense_service = robot_sense_service(self.robot_id)
-        self._sense_client = self.create_client(Sense, self._sense_service,
-                                                qos_profile=SENSE_QOS)
-        self._timer = self.create_timer(0.1, self.watchdog_callback, clock=self.steady)
-        if self.limits is not None:
-            self._base = DrivenBase(self, self._own, self.base, self.limits, self.drive_mode,
-                                    self.cmd_vel_stamped, self.odom_timeout,
-                                    self._finish_drive, self._base_failed)
-        serve_episode_reset(self, robot_reset_service(self.robot_id), self.robot_count,
-                            self.begin_episode, self.base)
-        drift = f'{self.params.drift_angle_deg:g} deg' if self.params.drift_enabled else 'off'
-        base = '' if self.limits is None else f', base {self.base} ({self.drive_mode})'
-        self.get_logger().info(
-            f'robot {self.robot_id} ready at ({start[0]:.3f}, {start[1]:.3f}), drift {drift}, '
-            f'v_max {self.params.v_max:g}{base}')
+        return start, seed, loss
 
     def _own(self, name: str) -> str:
         # Relative to the node's namespace (remappable); robot_<id>'s when started bare.

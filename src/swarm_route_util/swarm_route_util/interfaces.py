@@ -21,7 +21,9 @@ namespace ``robot_<id>``. Publisher and subscriber of a channel use the same pro
 
 import copy
 
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.duration import Duration
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile,
+                       ReliabilityPolicy)
 
 BROADCAST_TOPIC = '/swarm/broadcast'
 STATUS_TOPIC = '/swarm/status'
@@ -34,6 +36,14 @@ RESET_SERVICE = '/swarm/reset'
 WORLD_RESET_SERVICE = '/world/reset'
 BASES_RESET_SERVICE = '/bases/reset'
 RESET_SERVICE_OF_ROBOT = 'reset'
+# The coordinator's history of accepted broadcasts (swarm_route_msgs/srv/History), for a
+# monitor or recorder that missed some.
+HISTORY_SERVICE = '/swarm/history'
+# Every node the swarm cannot do without keeps a writer on its presence topic, with a DDS
+# liveliness lease: robot_<i>/presence (relative), /world/presence, /bases/presence.
+PRESENCE_TOPIC = 'presence'
+WORLD_PRESENCE_TOPIC = '/world/presence'
+BASES_PRESENCE_TOPIC = '/bases/presence'
 OBSTACLES_TOPIC = '/world/obstacles'
 MARKERS_TOPIC = '/world/markers'
 SENSE_SERVICE = '/world/sense'
@@ -95,14 +105,31 @@ LATCHED_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=1,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
 
+# A writer's liveliness lease: DDS itself (AUTOMATIC: the process's DDS participant, not
+# the node's callbacks) asserts it while the process lives; a reader with the same lease
+# hears within it that a writer's process is gone (killed, crashed, its host off) [s].
+LIVELINESS_LEASE_S = 1.0
+LIVELINESS_LEASE = Duration(seconds=LIVELINESS_LEASE_S)
+
 # Per-iteration broadcasts. Reliable, and transient-local so that a subscriber matched late
 # (discovery is not instantaneous) still gets every state it needs: in lock-step no robot
 # runs more than one iteration ahead of another, so a few states per writer are enough.
-# The depth also holds a full iteration of a large swarm on the reading side.
+# The depth also holds a full iteration of a large swarm on the reading side. Each robot's
+# writer carries the liveliness lease (a reader asking for none, or a longer one, matches).
 BROADCAST_DEPTH = 1000
 BROADCAST_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=BROADCAST_DEPTH,
-    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+    liveliness=LivelinessPolicy.AUTOMATIC, liveliness_lease_duration=LIVELINESS_LEASE)
+
+# A node's presence (std_msgs/Header, stamped when it started, frame_id its name): latched,
+# with the liveliness lease. Its only writer is that node, so a reader's liveliness events on
+# it say which node's process is gone: a shared topic's (the broadcasts') count only how
+# many of its writers are, not which (rmw gives no writer in the event).
+PRESENCE_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+    liveliness=LivelinessPolicy.AUTOMATIC, liveliness_lease_duration=LIVELINESS_LEASE)
 
 # /world/sense and /robot_<id>/sense. All clients of a service share one response topic, so
 # the world's response writer must keep a whole burst of answers: with the default depth of

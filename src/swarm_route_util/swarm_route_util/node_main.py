@@ -103,6 +103,11 @@ def run_node(factory: Callable[[], Node], name: str,
         while (interrupt.signal is None and rclpy.ok()
                and not getattr(node, 'finished', False)):
             executor.spin_once(timeout_sec=SPIN_PERIOD_S)
+        # A finished node may go on serving a while (the coordinator's history, for readers
+        # whose last requests come after the outcome); a stop signal cuts it short.
+        lingers = getattr(node, 'lingers', None)
+        while interrupt.signal is None and rclpy.ok() and lingers is not None and lingers():
+            executor.spin_once(timeout_sec=SPIN_PERIOD_S)
         executor.remove_node(node)
         stop_callbacks(node)
         if interrupt.signal is not None:

@@ -58,7 +58,8 @@ from swarm_route_core.scenario import ResolvedScenario
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_util.drive_messages import command_of, odometry_msg, pose_msg, time_msg
 from swarm_route_util.episode_service import serve_episode_reset
-from swarm_route_util.interfaces import (BASES_MARKERS_TOPIC, BASES_NODE, BASES_RESET_SERVICE,
+from swarm_route_util.interfaces import (BASES_MARKERS_TOPIC, BASES_NODE, BASES_PRESENCE_TOPIC,
+                                         BASES_RESET_SERVICE,
                                          CLOCK_TOPIC, CMD_VEL_TOPIC, DRIVE_QOS, every_message,
                                          FRAME_ID, GOAL_POSE_TOPIC, LATCHED_QOS, ODOM_TOPIC,
                                          robot_topic, STAND_IN_ODOM_QOS, STATUS_TOPIC,
@@ -66,6 +67,7 @@ from swarm_route_util.interfaces import (BASES_MARKERS_TOPIC, BASES_NODE, BASES_
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import declare_base, declare_robot_count
 from swarm_route_util.parameters import declare, require
+from swarm_route_util.presence import announce_presence
 from visualization_msgs.msg import MarkerArray
 
 from .markers import base_markers
@@ -109,6 +111,7 @@ class BasesNode(Node):
         self._command_type = TwistStamped if stamped else Twist
         self._clock_pub = self.create_publisher(ClockMsg, CLOCK_TOPIC, DRIVE_QOS)
         self._markers_pub = self.create_publisher(MarkerArray, BASES_MARKERS_TOPIC, LATCHED_QOS)
+        announce_presence(self, BASES_PRESENCE_TOPIC)   # its liveliness: see presence
         self._trajectory_pubs = [self.create_publisher(Path, robot_topic(i, TRAJECTORY_TOPIC),
                                                        LATCHED_QOS) for i in range(count)]
         # Each base's driven samples (stamp [ns], pose), and those drawn as PoseStamped: a

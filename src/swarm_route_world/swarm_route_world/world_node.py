@@ -48,9 +48,10 @@ from swarm_route_util.episode_service import serve_episode_reset
 from swarm_route_util.interfaces import (FRAME_ID, LATCHED_QOS, MARKERS_TOPIC, OBSTACLES_TOPIC,
                                          robot_path_topic, robot_sense_service, SENSE_QOS,
                                          SENSE_SERVICE, STATUS_TOPIC, WORLD_NODE,
-                                         WORLD_RESET_SERVICE)
+                                         WORLD_PRESENCE_TOPIC, WORLD_RESET_SERVICE)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.parameters import declare, ParameterError
+from swarm_route_util.presence import announce_presence
 from visualization_msgs.msg import MarkerArray
 
 from .markers import route_path, route_pose, scene_markers
@@ -105,6 +106,7 @@ class WorldNode(Node):
         self._obstacles_pub = self.create_publisher(ObstacleArray, OBSTACLES_TOPIC,
                                                     LATCHED_QOS)
         self._markers_pub = self.create_publisher(MarkerArray, MARKERS_TOPIC, LATCHED_QOS)
+        announce_presence(self, WORLD_PRESENCE_TOPIC)   # its liveliness: see presence
         self._path_pubs = {r: self.create_publisher(Path, robot_path_topic(r), LATCHED_QOS)
                            for r in range(self.scenario.robots)}
         self.create_service(Sense, SENSE_SERVICE, self.sense_callback, qos_profile=SENSE_QOS)

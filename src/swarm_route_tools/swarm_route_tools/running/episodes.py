@@ -116,13 +116,11 @@ class EpisodeSwarm:
             'the last broadcasts', 2 * FINAL_GRACE_S)
         self.episodes += 1
         record = self.monitor.record(resolved, time.monotonic() - began)
-        last = record.iterations
-        short = [r for r in self.monitor.final_active_robots
-                 if len(record.routes[r]) != last + 1]
-        if short:
+        gap = self.monitor.gap_reason()
+        if gap is not None:
             # A row from a route with a gap would differ from the headless one: a failure.
-            raise LaunchError(f'the monitor missed broadcasts of robots {short} (routes end '
-                              f'at {[len(record.routes[r]) - 1 for r in short]} of {last})')
+            raise LaunchError(f'the result has a gap the coordinator\'s history did not fill: '
+                              f'{gap}')
         return record
 
     def _reset(self, resolved: ResolvedScenario) -> None:

@@ -19,6 +19,11 @@ It reads only ``/swarm/broadcast`` and ``/swarm/status`` (and, for driven bases,
 robot's ``odom``), exactly what ``ros2 topic echo`` or a bag would show, and turns them into
 the same :class:`RunRecord` as the headless simulator; the bookkeeping is :class:`RunLog`'s,
 which ``inspect`` uses on a bag.
+
+What it missed (a gap in a robot's sequence, or the last states not in at the outcome) it
+asks the coordinator for, on ``/swarm/history``: the coordinator accepted every broadcast of
+the run and keeps them. What neither came nor could be recovered leaves the record not
+complete, with the robots and iterations it lacks in the reason (:meth:`RunLog.record`).
 """
 
 import time
@@ -28,10 +33,11 @@ from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from swarm_route_core.judge.broadcast_check import BroadcastCheck
 from swarm_route_msgs.msg import RobotState, SwarmStatus
+from swarm_route_msgs.srv import History
 from swarm_route_util.drive_messages import odometry_pose
-from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, every_message, keep_all,
-                                         LATCHED_QOS, ODOM_TOPIC, robot_topic, STAND_IN_ODOM_QOS,
-                                         STATUS_TOPIC)
+from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, every_message,
+                                         HISTORY_SERVICE, keep_all, LATCHED_QOS, ODOM_TOPIC,
+                                         robot_topic, STAND_IN_ODOM_QOS, STATUS_TOPIC)
 
 from .run_log import RunLog
 
@@ -80,6 +86,9 @@ class RunMonitor(RunLog, Node):
         # not matched between writer and reader, so the robots' profile stays as it is.
         broadcasts = self.create_subscription(RobotState, BROADCAST_TOPIC,
                                               self.broadcast_callback, keep_all(BROADCAST_QOS))
+        self._history = self.create_client(History, HISTORY_SERVICE)
+        self._asked = set()            # (robot, iteration) pairs asked for
+        self._asked_at_end = False
 
         odometry = [] if not period_ns else [
             (self.create_subscription(
@@ -96,12 +105,41 @@ class RunMonitor(RunLog, Node):
             subscribe_status()
 
     def broadcast_callback(self, msg: RobotState):
-        """Record a robot's position at an iteration."""
+        """Record a robot's position at an iteration; ask for what it came after."""
         self.add_broadcast(msg)
+        robot = int(msg.robot_id)
+        if robot < self.robot_count and self.held[robot]:
+            self.recover()
 
     def status_callback(self, msg: SwarmStatus):
         """Record the lock-step's progress, the robots it dropped and the outcome."""
         self.add_status(msg, time.monotonic())
+        if self.final is not None and not self._asked_at_end:
+            # Asked even for nothing: the coordinator serves its history until a reader
+            # has asked after the outcome (or for a while), then exits.
+            self._asked_at_end = True
+            self.recover(also_asked=True)
+
+    def recover(self, also_asked: bool = False) -> None:
+        """Ask the coordinator's history for every (robot, iteration) the record lacks."""
+        pairs = [(robot, k) for robot, lacking in self.missing().items() for k in lacking
+                 if also_asked or (robot, k) not in self._asked]
+        if not pairs and not also_asked:
+            return
+        self._asked.update(pairs)
+        future = self._history.call_async(History.Request(
+            robot_ids=[robot for robot, _ in pairs], iterations=[k for _, k in pairs]))
+        future.add_done_callback(self.recovered_callback)
+
+    def recovered_callback(self, future) -> None:
+        """Take the recovered states, in order."""
+        response = future.result()
+        if response is None or response.error_code != History.Response.ERROR_NONE:
+            return
+        for msg in sorted(response.states, key=lambda m: (m.robot_id, m.iteration)):
+            robot = int(msg.robot_id)
+            if robot < self.robot_count and int(msg.iteration) not in self.positions[robot]:
+                self.add_broadcast(msg, recovered=True)
 
     def odom_callback(self, robot: int, msg: Odometry, period_ns: int):
         """Record where a driven base is at a tick of the stand-in's clock."""

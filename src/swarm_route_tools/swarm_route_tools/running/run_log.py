@@ -27,7 +27,8 @@ from typing import Dict, List, Optional, Tuple
 from swarm_route_core.drive.follower import NANOSECONDS, Pose
 from swarm_route_core.drive.lockstep import START_HEADING
 from swarm_route_core.episode import broadcast_check_for  # noqa: F401
-from swarm_route_core.judge.broadcast_check import BroadcastCheck, claim_of, RefusalTally, REPEAT
+from swarm_route_core.judge.broadcast_check import (BroadcastCheck, claim_of, OUT_OF_SEQUENCE,
+                                                     RefusalTally, REPEAT)
 from swarm_route_core.result import DriveTrace, RunRecord
 from swarm_route_core.scenario import ResolvedScenario, UNICYCLE_BASE
 from swarm_route_core.world.geometry import Point
@@ -35,7 +36,22 @@ from swarm_route_core.world.geometry import Point
 
 # SwarmStatus.PHASE_* (swarm_route_msgs/msg/SwarmStatus.msg); a test checks they agree.
 PHASE_WAITING, PHASE_RUNNING, PHASE_COMPLETE, PHASE_FAILED = 0, 1, 2, 3
+PHASE_IDLE = 4
 FINAL_PHASES = (PHASE_COMPLETE, PHASE_FAILED)
+
+
+def spans(iterations: List[int]) -> str:
+    """Return sorted ``iterations`` as spans: ``[3, 4, 5, 9]`` -> ``3-5, 9``."""
+    parts, values = [], sorted(iterations)
+    start = previous = None
+    for value in values + [None]:
+        if previous is not None and value == previous + 1:
+            previous = value
+            continue
+        if start is not None:
+            parts.append(str(start) if start == previous else f'{start}-{previous}')
+        start = previous = value
+    return ', '.join(parts)
 
 
 class RunLog:
@@ -63,6 +79,11 @@ class RunLog:
         self.final_since: Optional[float] = None           # [s], the caller's clock
         self._active: Optional[List[int]] = None
         self._iteration = 0
+        self.gathered = False                              # a RUNNING or IDLE status came
+        # Broadcasts that came after a gap in their robot's sequence (the check refuses them
+        # until the gap is filled): robot -> iteration -> message.
+        self.held: Dict[int, Dict[int, object]] = {r: {} for r in range(robot_count)}
+        self.recovered = 0                                 # states filled in from history
         # Driven bases: every robot's pose by tick, from its odometry, and the tick each
         # iteration's positions were taken at (the newest of its broadcasts' stamps).
         self.samples: Dict[int, Dict[int, Pose]] = {r: {} for r in range(robot_count)}
@@ -72,17 +93,32 @@ class RunLog:
         """Forget everything gathered: a new episode of the same swarm, judged by ``check``."""
         RunLog.__init__(self, self.robot_count, check, self.period_ns)
 
-    def add_broadcast(self, msg) -> None:
-        """Record a robot's position (and how its step avoided obstacles) at an iteration."""
-        robot, iteration = int(msg.robot_id), int(msg.iteration)
-        if self.check is not None:
-            reason, _ = self.check.check(claim_of(msg))
-            if reason is not None:
-                if reason != REPEAT:
-                    self.refused.count(robot, reason)
+    def add_broadcast(self, msg, recovered: bool = False) -> None:
+        """
+        Record a robot's position (and how its step avoided obstacles) at an iteration.
+
+        A broadcast that comes after a gap in its robot's sequence is held until the gap is
+        filled (by broadcasts heard late, or ``recovered`` ones from the coordinator's
+        history, :meth:`missing` says which), then taken in order.
+        """
+        while msg is not None:
+            robot, iteration = int(msg.robot_id), int(msg.iteration)
+            if self.check is not None:
+                reason, _ = self.check.check(claim_of(msg))
+                if reason == OUT_OF_SEQUENCE and 0 <= robot < self.robot_count:
+                    self.held[robot][iteration] = msg
+                    return
+                if reason is not None:
+                    if reason != REPEAT:
+                        self.refused.count(robot, reason)
+                    return
+            if not 0 <= robot < self.robot_count:
                 return
-        if robot >= self.robot_count:
-            return
+            self.recovered += recovered
+            self._take(robot, iteration, msg)
+            msg, recovered = self.held[robot].pop(iteration + 1, None), False
+
+    def _take(self, robot: int, iteration: int, msg) -> None:
         key = (robot, iteration)
         self.broadcasts[key] = self.broadcasts.get(key, 0) + 1
         self.positions[robot][iteration] = (float(msg.position.x), float(msg.position.y))
@@ -135,6 +171,7 @@ class RunLog:
         iteration, phase = int(msg.iteration), int(msg.phase)
         active = [int(r) for r in msg.active_robots]
         self.statuses.append((iteration, phase))
+        self.gathered = self.gathered or phase in (PHASE_RUNNING, PHASE_IDLE)
         if phase == PHASE_RUNNING and self.running_since is None:
             self.running_since = now
         if self._active is not None:
@@ -159,12 +196,46 @@ class RunLog:
             return False
         last = int(self.final.iteration)
         robots = [r for r in self.final_active_robots if r < self.robot_count]
-        if not all(last in self.positions[r] for r in robots):
+        if not all(last in self.positions[r] for r in robots) or self.missing():
             return False
         # Driven: the odometry a robot's last position came from is in too (it comes from
         # the stand-in, the broadcast from the robot: either may arrive first).
         return not self.period_ns or all(
             self._stamps[(r, last)] // self.period_ns in self.samples[r] for r in robots)
+
+    def _owed(self, robot: int) -> int:
+        """Return the last iteration robot ``robot``'s route must reach (-1: none yet)."""
+        heard = list(self.positions[robot]) + list(self.held[robot])
+        # Anything heard of a robot means it held every iteration before it.
+        owed = max(heard, default=0) - 1
+        if self.final is not None and self.gathered:
+            if robot in self.final_active_robots:
+                owed = max(owed, int(self.final.iteration))
+            elif robot in self.lost:
+                # Dropped while iteration k ran: it had broadcast up to k - 1.
+                owed = max(owed, self.lost[robot][0] - 1)
+        return owed
+
+    def missing(self) -> Dict[int, List[int]]:
+        """
+        Return every robot's iterations the record lacks: robot -> sorted iterations.
+
+        Before the outcome, the gaps below what was heard of each robot; from the outcome
+        on, also what its route must reach: the final iteration for a robot active at the
+        end, the iteration before its drop for one dropped.
+        """
+        gaps = {}
+        for robot in range(self.robot_count):
+            lacking = [k for k in range(self._owed(robot) + 1) if k not in self.positions[robot]]
+            if lacking:
+                gaps[robot] = lacking
+        return gaps
+
+    def gap_reason(self) -> Optional[str]:
+        """Return why the record is not whole, naming robots and iterations (None: whole)."""
+        parts = [f'robot {robot} lacks iterations {spans(lacking)}'
+                 for robot, lacking in self.missing().items()]
+        return '; '.join(parts) or None
 
     def record(self, resolved: ResolvedScenario, wall_time_s: float) -> RunRecord:
         """Return the run as the headless simulator would have recorded it."""
@@ -178,10 +249,16 @@ class RunLog:
             avoidance.append([self.avoidance[robot][k] for k in range(1, last + 1)])
         final = self.final
         complete = final is not None and int(final.phase) == PHASE_COMPLETE
+        reason = str(final.reason) if final else 'the run was interrupted before it ended'
+        gap = self.gap_reason()
+        if gap is not None:
+            # A result with a gap is not a result: no route is cut short in silence.
+            complete = False
+            reason = (f'not complete: the result has a gap ({gap}; neither heard nor '
+                      f'recovered from the coordinator\'s history); the swarm said: {reason}')
         record = RunRecord(
             resolved, complete, int(final.iteration) if final else self._iteration,
-            str(final.reason) if final else 'the run was interrupted before it ended',
-            routes, avoidance, dict(self.lost), wall_time_s)
+            reason, routes, avoidance, dict(self.lost), wall_time_s)
         if resolved.scenario.base == UNICYCLE_BASE and self.period_ns:
             # The stand-in's ticks, when its odometry was sampled (not from a bag, which has
             # none yet); an external base's odometry runs on its own clock.

@@ -1,0 +1,77 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+Liveliness: each essential node announces its presence; the coordinator watches it.
+
+A node's process that dies (SIGKILL, a crash, its host switched off) sends nothing more, and
+in lock-step its silence looks like slowness until the step deadline ends it. DDS tells the
+difference itself: a writer declares a liveliness lease (AUTOMATIC, ``LIVELINESS_LEASE_S``),
+the DDS participant asserts it for as long as the process lives, and a reader hears the
+lease lapse. Each node the swarm cannot do without keeps a writer on a presence topic of its
+own (:data:`PRESENCE_QOS`), so that the reader's ``liveliness_changed`` event (rclpy's
+``SubscriptionEventCallbacks``) names the node whose process is gone.
+"""
+
+from typing import Callable, Dict, Iterable, Tuple
+
+from rclpy.event_handler import QoSLivelinessChangedInfo, SubscriptionEventCallbacks
+from rclpy.node import Node
+from rclpy.publisher import Publisher
+from std_msgs.msg import Header
+
+from .interfaces import PRESENCE_QOS
+
+
+def announce_presence(node: Node, topic: str) -> Publisher:
+    """Publish ``node``'s presence on ``topic`` once (latched); its writer holds the lease."""
+    publisher = node.create_publisher(Header, topic, PRESENCE_QOS)
+    publisher.publish(Header(stamp=node.get_clock().now().to_msg(),
+                             frame_id=node.get_fully_qualified_name()))
+    return publisher
+
+
+class PresenceWatch:
+    """
+    Watch the presence of named nodes; call ``lost(name)`` when one's process is gone.
+
+    A node counts once its presence writer has been alive; ``lost`` is called once per
+    loss (a node whose writer comes back, e.g. restarted, counts again).
+    """
+
+    def __init__(self, node: Node, watched: Iterable[Tuple[str, str]],
+                 lost: Callable[[str], None]):
+        """Subscribe to each ``(name, presence topic)`` of ``watched``."""
+        self._lost = lost
+        self.alive: Dict[str, bool] = {}
+        self._subscriptions = []
+        for name, topic in watched:
+            events = SubscriptionEventCallbacks(
+                liveliness=lambda info, name=name: self.liveliness_callback(name, info))
+            self._subscriptions.append(node.create_subscription(
+                Header, topic, lambda _: None, PRESENCE_QOS, event_callbacks=events))
+
+    def liveliness_callback(self, name: str, info: QoSLivelinessChangedInfo) -> None:
+        """Note a node alive; report one whose every presence writer lost its liveliness."""
+        if info.alive_count > 0:
+            self.alive[name] = True
+        elif self.alive.get(name):
+            self.alive[name] = False
+            self._lost(name)
+
+    def close(self, node: Node) -> None:
+        """Stop watching."""
+        for subscription in self._subscriptions:
+            node.destroy_subscription(subscription)
+        self._subscriptions = []
