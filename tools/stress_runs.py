@@ -187,7 +187,7 @@ def serve_kind(index: int, folder: Path, watcher: Watcher, expected) -> Dict:
 
 
 def hosts_kind(index: int, folder: Path, watcher: Watcher, expected) -> Dict:
-    """The per-host commands, each its own process; a monitor here."""
+    """Run the per-host commands, each its own process, with a monitor here."""
     resolved = expected.resolved
     s = resolved.scenario
     commands = {'world': ['world'], 'coordinator': ['coordinator', '--observers', '1']}

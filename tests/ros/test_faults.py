@@ -48,22 +48,22 @@ def test_killed_robot_is_dropped_and_the_rest_finish(swarm):
     s.start_and_kill('robot_3', at_iteration=5)
     s.spin_until(lambda: s.monitor.finished, 60.0, 'the end of the run')
     lost_at, reason = s.monitor.lost[3]
-    assert lost_at >= 5 and 'robots [3] dropped' in reason
+    # Its liveliness lease (1 s) runs out before the 3 s step deadline: see test_liveliness.
+    assert lost_at >= 5 and f'robot 3 dropped at iteration {lost_at}: its liveliness' in reason
     assert s.monitor.final.active_robots.tolist() == [0, 1, 2]
     s.wait_exit(['coordinator', 'robot_0', 'robot_1', 'robot_2'], 10.0)
 
 
-@pytest.mark.node_log_errors(r'sensing failed', r'FAILED at iteration \d+: every robot was lost')
-def test_killed_world_fails_the_run_with_the_sensing_error(swarm):
-    # Three asks of a quarter of the step deadline each, timed by a 0.1 s watchdog, end
-    # just before the deadline; a 4 s deadline leaves the robots' reports room to arrive
-    # first (with 3 s, a loaded machine once saw a robot dropped by the deadline instead).
+@pytest.mark.node_log_errors(r'sensing failed', r'FAILED at iteration \d+: the world')
+def test_killed_world_fails_the_run_naming_the_world(swarm):
+    # The world's liveliness lease (1 s) runs out before the robots' sense calls time out
+    # (three asks of a quarter of the step deadline each): the run ends FAILED naming it.
     s = swarm(deadlines=Deadlines(startup_s=30.0, step_s=4.0))
     s.start_and_kill('world', at_iteration=3)
     s.spin_until(lambda: s.monitor.final is not None, 30.0, 'the outcome')
     final = s.monitor.final
     assert final.phase == SwarmStatus.PHASE_FAILED
-    assert 'every robot was lost' in final.reason and 'sensing failed' in final.reason
+    assert final.reason.startswith('the world (sensing) lost: its liveliness was lost')
     s.wait_exit(['coordinator', 'robot_0', 'robot_1', 'robot_2'], 10.0)
 
 

@@ -13,8 +13,10 @@
 # limitations under the License.
 
 """
-No result with a gap: what the monitor missed comes back from the coordinator, or the run is
-not complete, naming the robot and the iterations.
+No result with a gap: what is missed is recovered, or the run says what it lacks.
+
+What the monitor missed comes back from the coordinator, or the run is not complete, naming
+the robot and the iterations.
 
 The live tests run real nodes in separate processes over real DDS, watched by a monitor that
 throws away some broadcasts on purpose (as a reader starved of CPU, or a robot gone before its
@@ -25,7 +27,7 @@ from types import SimpleNamespace
 
 import pytest
 from swarm_harness import SwarmProcesses
-from swarm_route_core.cli import exit_status, EXIT_NOT_COMPLETE
+from swarm_route_core.cli import EXIT_NOT_COMPLETE, exit_status
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate
 from swarm_route_tools.running.monitor import RunMonitor
@@ -85,6 +87,7 @@ def test_a_gap_nothing_fills_ends_the_run_not_complete_naming_robot_and_iteratio
     resolved, expected = headless
 
     class Unrecovered(_discarding(lambda r, k: r == 2 and 5 <= k <= 7)):
+
         def recover(self, also_asked=False):
             """Ask nobody: as if the coordinator had gone before the question."""
 

@@ -145,7 +145,7 @@ class CoordinatorNode(GoalServing, EpisodeServing, Node):
             + (f', serving {NAVIGATE_ACTION}' if self.serving else ''))
 
     def _serve(self):
-        """Serving: create the NavigateSwarm action server and the episodes' reset."""
+        """Create the NavigateSwarm action server and the episodes' reset when serving."""
         self._action = self._reset = None
         if self.serving:
             self._action = ActionServer(

@@ -47,7 +47,7 @@ class PresenceWatch:
     Watch the presence of named nodes; call ``lost(name)`` when one's process is gone.
 
     A node counts once its presence writer has been alive; ``lost`` is called once per
-    loss (a node whose writer comes back, e.g. restarted, counts again).
+    lapsed lease (a node whose writer comes back, e.g. restarted, counts again).
     """
 
     def __init__(self, node: Node, watched: Iterable[Tuple[str, str]],
@@ -63,12 +63,21 @@ class PresenceWatch:
                 Header, topic, lambda _: None, PRESENCE_QOS, event_callbacks=events))
 
     def liveliness_callback(self, name: str, info: QoSLivelinessChangedInfo) -> None:
-        """Note a node alive; report one whose every presence writer lost its liveliness."""
+        """
+        Note a node alive; report one whose presence writer's lease lapsed.
+
+        Only a lapsed lease is a loss (the writer is still matched, but not alive: its
+        process died without a word). A node that exits cleanly deletes its writer, which
+        unmatches it without raising the not-alive count: on Ctrl-C to the whole swarm the
+        world may go a moment before the coordinator, and that is no failure.
+        """
         if info.alive_count > 0:
             self.alive[name] = True
-        elif self.alive.get(name):
+        elif self.alive.get(name) and info.not_alive_count_change > 0:
             self.alive[name] = False
             self._lost(name)
+        elif info.alive_count == 0:
+            self.alive[name] = False   # gone cleanly
 
     def close(self, node: Node) -> None:
         """Stop watching."""

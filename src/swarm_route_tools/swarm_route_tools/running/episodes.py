@@ -119,7 +119,7 @@ class EpisodeSwarm:
         gap = self.monitor.gap_reason()
         if gap is not None:
             # A row from a route with a gap would differ from the headless one: a failure.
-            raise LaunchError(f'the result has a gap the coordinator\'s history did not fill: '
+            raise LaunchError("the result has a gap the coordinator's history did not fill: "
                               f'{gap}')
         return record
 

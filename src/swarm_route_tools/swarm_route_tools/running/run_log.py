@@ -28,7 +28,7 @@ from swarm_route_core.drive.follower import NANOSECONDS, Pose
 from swarm_route_core.drive.lockstep import START_HEADING
 from swarm_route_core.episode import broadcast_check_for  # noqa: F401
 from swarm_route_core.judge.broadcast_check import (BroadcastCheck, claim_of, OUT_OF_SEQUENCE,
-                                                     RefusalTally, REPEAT)
+                                                    RefusalTally, REPEAT)
 from swarm_route_core.result import DriveTrace, RunRecord
 from swarm_route_core.scenario import ResolvedScenario, UNICYCLE_BASE
 from swarm_route_core.world.geometry import Point
@@ -255,7 +255,7 @@ class RunLog:
             # A result with a gap is not a result: no route is cut short in silence.
             complete = False
             reason = (f'not complete: the result has a gap ({gap}; neither heard nor '
-                      f'recovered from the coordinator\'s history); the swarm said: {reason}')
+                      f"recovered from the coordinator's history); the swarm said: {reason}")
         record = RunRecord(
             resolved, complete, int(final.iteration) if final else self._iteration,
             reason, routes, avoidance, dict(self.lost), wall_time_s)
