@@ -18,7 +18,7 @@ Runs under load, each against the headless simulator: ``run``, ``serve`` + a goa
 Run in the project's environment: ``eval "$(./swarm-route env)"; python3 tools/stress_runs.py
 [--runs 20] [--kinds run,serve,hosts] [--load 4] [--out DIR] [--domain 110]``. Beside the
 runs, ``--load`` busy loops (``while :; do :; done``) keep the cores busy. Run ``i`` of a kind
-has ``3 + i % 3`` robots and seed ``1 + i % 11`` (at most 60 iterations):
+has ``3 + i % 3`` robots and seed ``1 + i % 11`` (at most 100 iterations):
 
 - ``run``: ``./swarm-route run --json``; the JSON's routes;
 - ``serve``: ``./swarm-route serve``, a monitor node here, the scenario's target as a goal on
@@ -63,7 +63,7 @@ GAP = 'the result has a gap'
 
 def scenario_of(index: int) -> Scenario:
     """Return run ``index``'s scenario."""
-    return Scenario(robots=3 + index % 3, seed=1 + index % 11, max_iterations=60)
+    return Scenario(robots=3 + index % 3, seed=1 + index % 11, max_iterations=100)
 
 
 def options_of(s: Scenario) -> List[str]:
@@ -247,7 +247,7 @@ def main(argv=None) -> int:
     try:
         for index in range(args.runs):
             for kind in kinds:
-                folder = Path(args.out) / f'{kind}{index:03d}'
+                folder = Path(args.out).resolve() / f'{kind}{index:03d}'
                 folder.mkdir(parents=True, exist_ok=True)
                 expected = simulate(resolve(scenario_of(index)))
                 found = RUNNERS[kind](index, folder, watcher, expected)
@@ -256,16 +256,18 @@ def main(argv=None) -> int:
                               for p in folder.glob('*.out') if problems(p.read_text(
                                   errors='replace'))})
                 gap = GAP in (found.get('reason') or '')
-                counts[kind].update(runs=1, differ=bool(found.get('differ')), gap=gap,
-                                    hang=bool(found.get('hang')), noisy=bool(noisy))
+                counts[kind].update(runs=1, differ=int(bool(found.get('differ'))),
+                                    gap=int(gap), hang=int(bool(found.get('hang'))),
+                                    noisy=int(bool(noisy)))
                 if found.get('stop') is not None:
                     stops[kind].append(found['stop'])
                 print(f'{kind} {index}: {scenario_of(index).robots} robots, seed '
                       f'{scenario_of(index).seed}: headless {expected.iterations} iterations '
                       f'({"COMPLETE" if expected.complete else "not complete"}); '
-                      + ('; '.join(f'{key} {value}' for key, value in found.items()
+                      + ('; '.join(f'{key} {value:.2f}' if isinstance(value, float)
+                                   else f'{key} {value}' for key, value in found.items()
                                    if key not in ('reason',) and value is not None))
-                      + (f'; reason: {found["reason"]}' if found.get('differ') or gap else '')
+                      + (f'; reason: {found.get("reason")}' if found.get('differ') or gap else '')
                       + (f'; noisy: {list(noisy.items())[:2]}' if noisy else ''), flush=True)
     finally:
         watcher.close()

@@ -26,6 +26,7 @@ Every node of the swarm spins on :func:`create_executor`'s executor, in its own 
 all together in one.
 """
 
+import faulthandler
 import os
 import signal
 import time
@@ -51,6 +52,9 @@ FLUSH_POLL = Duration(seconds=0.1)
 MATCH_TIMEOUT_S = 10.0
 # The longest a spin_once blocks, so a stop signal is acted on within this [s].
 SPIN_PERIOD_S = 0.1
+# A node stopped by a signal is out within this, whatever its teardown meets [s]: past it,
+# every thread's stack goes to the log (where it hung) and the process ends with status 1.
+TEARDOWN_LIMIT_S = 4.0
 
 # Which executor the nodes spin on: 'events' (rclpy.experimental.EventsExecutor, the
 # default) or 'single' (rclpy's SingleThreadedExecutor), e.g. to compare the two.
@@ -111,6 +115,9 @@ def run_node(factory: Callable[[], Node], name: str,
         executor.remove_node(node)
         stop_callbacks(node)
         if interrupt.signal is not None:
+            # Armed until the process ends: a teardown that hangs (DDS, the executor, the
+            # interpreter's own exit) shows where, and cannot outlive the limit.
+            faulthandler.dump_traceback_later(TEARDOWN_LIMIT_S, exit=True)
             node.get_logger().info(f'stopping on {signal.Signals(interrupt.signal).name}')
         if getattr(node, 'finished', False):
             # The last messages (a final status, a final state) must reach the others before
