@@ -173,7 +173,8 @@ def serve_kind(index: int, folder: Path, watcher: Watcher, expected) -> Dict:
                 return {'hang': 'the serving swarm did not come up', 'stop': stop(process)}
             watcher.goal.send(s.target, s.max_iterations)
             ended = watcher.spin_until(lambda: watcher.goal.done and (
-                monitor.finished or time.monotonic() - monitor.final_since > 2.0), 120.0)
+                monitor.final_since is not None and (
+                    monitor.finished or time.monotonic() - monitor.final_since > 2.0)), 120.0)
             if not ended:
                 return {'hang': 'the goal did not end', 'stop': stop(process)}
             record = monitor.record(resolved, 0.0)

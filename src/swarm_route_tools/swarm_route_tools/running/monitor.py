@@ -104,6 +104,12 @@ class RunMonitor(RunLog, Node):
         else:
             subscribe_status()
 
+    def restart(self, check: Optional[BroadcastCheck] = None) -> None:
+        """Forget everything gathered and asked for: a new episode (see RunLog.restart)."""
+        RunLog.restart(self, check)
+        self._asked = set()
+        self._asked_at_end = False
+
     def broadcast_callback(self, msg: RobotState):
         """Record a robot's position at an iteration; ask for what it came after."""
         self.add_broadcast(msg)
