@@ -28,7 +28,8 @@ has ``3 + i % 3`` robots and seed ``1 + i % 11`` (at most 100 iterations):
 
 Each result is compared with :func:`simulate` of the same scenario: the outcome and every
 route must be equal. Counted: differences, results with a gap (a reason saying so), hangs
-(no end within the time limit; for ``serve`` also a process not out within 5 s of SIGINT),
+(no end within the time limit; for ``serve`` also the command not out within 10 s of SIGINT,
+its nodes stopped first),
 and noisy logs (a FATAL, ERROR or traceback line in any node's output,
 :mod:`swarm_route_tools.running.node_logs`). Prints a line per run and the counts per kind;
 exits 1 if any count is not 0.
@@ -57,6 +58,8 @@ from swarm_route_tools.running.run_log import broadcast_check_for
 KINDS = ('run', 'serve', 'hosts')
 RUN_TIMEOUT_S = 240.0
 STOP_WITHIN_S = 5.0     # a node must be out this soon after SIGINT [s]
+# ``serve`` stops its nodes (SIGTERM, up to 2 s, then SIGKILL) before it exits itself [s].
+COMMAND_STOP_S = 10.0
 CLI = [sys.executable, '-m', 'swarm_route_tools.cli']
 GAP = 'the result has a gap'
 
@@ -124,13 +127,14 @@ class Watcher:
         rclpy.try_shutdown(context=self.context)
 
 
-def stop(process: subprocess.Popen, sig=signal.SIGINT) -> Optional[float]:
-    """Signal ``process``; return how long it took to exit [s] (None: not within 5 s)."""
+def stop(process: subprocess.Popen, sig=signal.SIGINT,
+         within_s: float = STOP_WITHIN_S) -> Optional[float]:
+    """Signal ``process``; return how long it took to exit [s] (None: not within it)."""
     began = time.monotonic()
     if process.poll() is None:
         process.send_signal(sig)
     try:
-        process.wait(timeout=STOP_WITHIN_S)
+        process.wait(timeout=within_s)
     except subprocess.TimeoutExpired:
         process.kill()
         process.wait()
@@ -170,20 +174,20 @@ def serve_kind(index: int, folder: Path, watcher: Watcher, expected) -> Dict:
             ready = watcher.spin_until(lambda: watcher.goal.ready() and any(
                 phase == 4 for _, phase in monitor.statuses), 60.0)
             if not ready:
-                return {'hang': 'the serving swarm did not come up', 'stop': stop(process)}
+                return {'hang': 'the serving swarm did not come up'}
             watcher.goal.send(s.target, s.max_iterations)
             ended = watcher.spin_until(lambda: watcher.goal.done and (
                 monitor.final_since is not None and (
                     monitor.finished or time.monotonic() - monitor.final_since > 2.0)), 120.0)
             if not ended:
-                return {'hang': 'the goal did not end', 'stop': stop(process)}
+                return {'hang': 'the goal did not end'}
             record = monitor.record(resolved, 0.0)
         finally:
-            took = stop(process)
+            took = stop(process, within_s=COMMAND_STOP_S)
     found = {'exit': process.returncode, 'reason': record.reason, 'stop': took,
              'differ': compare(record.routes, record.complete, expected)}
     if took is None:
-        found['hang'] = f'serve not out within {STOP_WITHIN_S:g} s of SIGINT'
+        found['hang'] = f'serve not out within {COMMAND_STOP_S:g} s of SIGINT'
     return found
 
 
@@ -222,7 +226,12 @@ RUNNERS = {'run': run_kind, 'serve': serve_kind, 'hosts': hosts_kind}
 
 
 def busy_loops(count: int) -> List[subprocess.Popen]:
-    """Start ``count`` busy loops (``while :; do :; done``) beside the runs."""
+    """
+    Start ``count`` busy loops (``while :; do :; done``) beside the runs.
+
+    SIGTERM to this process then ends it through its ``finally`` blocks, which stop them.
+    """
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(1))
     return [subprocess.Popen(['sh', '-c', 'while :; do :; done']) for _ in range(count)]
 
 
