@@ -152,8 +152,9 @@ def run_kind(index: int, folder: Path, watcher: Watcher, expected) -> Dict:
         try:
             process.wait(timeout=RUN_TIMEOUT_S)
         except subprocess.TimeoutExpired:
-            stop(process, signal.SIGKILL)
             return {'hang': 'no end within the time limit'}
+        finally:
+            stop(process, within_s=COMMAND_STOP_S)   # if still running: it stops its nodes
     if not out.exists():
         return {'differ': f'no result (exit {process.returncode})'}
     result = json.loads(out.read_text())
