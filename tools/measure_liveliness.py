@@ -34,6 +34,7 @@ import subprocess
 import sys
 import time
 
+from measure_teardown import stacks
 from stress_runs import busy_loops, CLI
 from teardown_runs import node_pids, StatusWatch
 
@@ -60,7 +61,7 @@ def start(mode: str, folder: Path):
     return processes
 
 
-def one_try(mode: str, folder: Path, watch: StatusWatch):
+def one_try(mode: str, folder: Path, watch: StatusWatch, dump_after_s: float = 0.0):
     """Make one try; return (seconds from kill to drop, reason) or (None, why not)."""
     watch.begin()
     processes = start(mode, folder)
@@ -84,6 +85,13 @@ def one_try(mode: str, folder: Path, watch: StatusWatch):
         for process in processes:
             if process.poll() is None:
                 process.send_signal(signal.SIGINT)
+        if dump_after_s:
+            end = time.monotonic() + dump_after_s
+            while time.monotonic() < end and any(p.poll() is None for p in processes):
+                time.sleep(0.05)
+            for number, process in enumerate(processes):
+                if process.poll() is None:
+                    stacks(process.pid, folder / f'process{number}.stacks.txt')
         for process in processes:
             try:
                 process.wait(timeout=10.0)
@@ -99,6 +107,9 @@ def main(argv=None) -> int:
     parser.add_argument('--load', type=int, default=0, help='busy loops beside the runs')
     parser.add_argument('--out', default='log/measure_liveliness')
     parser.add_argument('--domain', type=int, default=120)
+    parser.add_argument('--dump-after', type=float, default=0.0, metavar='S',
+                        help='after the SIGINT that ends a try, write the stacks of a process '
+                             'still running this long after [s] (gdb); 0: never')
     args = parser.parse_args(argv)
     os.environ.update(ROS_DOMAIN_ID=str(args.domain), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
     loops = busy_loops(args.load)
@@ -108,7 +119,8 @@ def main(argv=None) -> int:
         for mode in args.modes.split(','):
             times = []
             for index in range(args.tries):
-                took, reason = one_try(mode, Path(args.out) / f'{mode}{index:02d}', watch)
+                took, reason = one_try(mode, Path(args.out) / f'{mode}{index:02d}', watch,
+                                       args.dump_after)
                 ok = took is not None and took < WITHIN_S and 'liveliness' in reason
                 bad += not ok
                 times.append(took)

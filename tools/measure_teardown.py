@@ -19,7 +19,8 @@ Run in the project's environment: ``eval "$(./swarm-route env)"; python3
 tools/measure_teardown.py [--tries 10] [--load 4] [--signal INT|TERM] [--domain 130]``. As
 ``tests/ros/test_teardown.py`` does (and Ctrl-C in a terminal): world, coordinator and three
 robots (seed 4, not complete within 500 iterations) run as processes; once ``/swarm/status``
-says iteration 5, every one of them gets the signal at once. Printed per try: each node's
+says iteration 5, every one of them gets the signal at once (with ``--kill robot_1``, that
+one is SIGKILLed 2 s before). Printed per try: each node's
 time from the signal to its exit [s], its exit status, and whether its log says ``stopping
 on``; a node still running after 5 s gets its threads' stacks written beside its log (gdb)
 before the wait goes on, up to 20 s. Then the slowest exit per node over all tries. Exits 1
@@ -53,7 +54,8 @@ def stacks(pid: int, path: Path) -> None:
                        stdout=out, stderr=subprocess.STDOUT, timeout=60)
 
 
-def one_try(folder: Path, watch: StatusWatch, sig: int):
+def one_try(folder: Path, watch: StatusWatch, sig: int, kill: str = '',
+            dump_after_s: float = WITHIN_S):
     """Make one try; return {label: (seconds or None, exit status, said stopping, problems)}."""
     resolved = resolve(Scenario(robots=3, seed=4))
     children = start_processes(swarm_nodes(resolved, '', Deadlines(30.0, 3.0)), str(folder))
@@ -62,6 +64,14 @@ def one_try(folder: Path, watch: StatusWatch, sig: int):
         deadline = time.monotonic() + 120.0
         while not watch.running_at(5) and time.monotonic() < deadline:
             watch.spin(0.01)
+        if kill:
+            # A peer gone without a word first (SIGKILL), as when a robot was killed.
+            victim = next(c for c in children if c.spec.label == kill)
+            victim.process.kill()
+            end = time.monotonic() + 2.0
+            while time.monotonic() < end:
+                watch.spin(0.05)
+            children = [c for c in children if c is not victim]
         began = time.monotonic()
         for child in children:
             child.process.send_signal(sig)
@@ -72,7 +82,7 @@ def one_try(folder: Path, watch: StatusWatch, sig: int):
                 if label not in took and child.process.poll() is not None:
                     took[label] = time.monotonic() - began
                 elif (label not in took and label not in dumped
-                      and time.monotonic() - began > WITHIN_S):
+                      and time.monotonic() - began > dump_after_s):
                     dumped.add(label)
                     stacks(child.process.pid, folder / f'{label}.stacks.txt')
             time.sleep(0.01)
@@ -92,6 +102,10 @@ def main(argv=None) -> int:
     parser.add_argument('--tries', type=int, default=10)
     parser.add_argument('--load', type=int, default=4, help='busy loops beside the runs')
     parser.add_argument('--signal', choices=('INT', 'TERM'), default='INT')
+    parser.add_argument('--kill', default='', metavar='LABEL',
+                        help='SIGKILL this node (e.g. robot_1) 2 s before the signal')
+    parser.add_argument('--dump-after', type=float, default=WITHIN_S, metavar='S',
+                        help='write the stacks of a node still running this long after [s]')
     parser.add_argument('--out', default='log/measure_teardown')
     parser.add_argument('--domain', type=int, default=130)
     args = parser.parse_args(argv)
@@ -104,7 +118,8 @@ def main(argv=None) -> int:
     bad = 0
     try:
         for index in range(args.tries):
-            found = one_try(Path(args.out) / f'try{index:02d}', watch, sig)
+            found = one_try(Path(args.out) / f'try{index:02d}', watch, sig, args.kill,
+                            args.dump_after)
             parts = []
             for label, (took, status, said, lines) in found.items():
                 ok = took is not None and took < WITHIN_S and status == 0 and said and not lines

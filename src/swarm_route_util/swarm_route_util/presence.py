@@ -26,12 +26,16 @@ own (:data:`PRESENCE_QOS`), so that the reader's ``liveliness_changed`` event (r
 
 from typing import Callable, Dict, Iterable, Tuple
 
+from rclpy.clock import Clock, ClockType
 from rclpy.event_handler import QoSLivelinessChangedInfo, SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from std_msgs.msg import Header
 
 from .interfaces import PRESENCE_QOS
+
+# A lapsed lease counts as a loss once it is still lapsed this long after [s].
+CONFIRM_S = 0.3
 
 
 def announce_presence(node: Node, topic: str) -> Publisher:
@@ -54,6 +58,8 @@ class PresenceWatch:
                  lost: Callable[[str], None]):
         """Subscribe to each ``(name, presence topic)`` of ``watched``."""
         self._lost = lost
+        self._node = node
+        self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.alive: Dict[str, bool] = {}
         self._subscriptions = []
         for name, topic in watched:
@@ -75,9 +81,19 @@ class PresenceWatch:
             self.alive[name] = True
         elif self.alive.get(name) and info.not_alive_count_change > 0:
             self.alive[name] = False
-            self._lost(name)
+            # A live process starved of CPU (a host loaded far beyond its cores) can miss
+            # an assertion and assert again a moment later: only a lease still lapsed after
+            # CONFIRM_S is a loss.
+            self._confirm(name)
         elif info.alive_count == 0:
             self.alive[name] = False   # gone cleanly
+
+    def _confirm(self, name: str) -> None:
+        def confirm_callback():
+            self._node.destroy_timer(timer)
+            if self.alive.get(name) is False:
+                self._lost(name)
+        timer = self._node.create_timer(CONFIRM_S, confirm_callback, clock=self._steady)
 
     def close(self, node: Node) -> None:
         """Stop watching."""
