@@ -134,8 +134,9 @@ class CoordinatorNode(GoalServing, EpisodeServing, Node):
         self._last_check = self._began
         self.create_timer(DEADLINE_CHECK_S, self.deadline_callback)
         self.history = BroadcastHistory(self, lambda: self.scenario_digest, declare(
-            self, 'history_linger_s', 3.0,
-            'after the outcome, serve the history until a reader asked or this long [s]', 0.0))
+            self, 'history_linger_s', 10.0,
+            'after the outcome, serve the history until 1 s after a reader asked, or this '
+            'long [s]', 0.0))
         self._serve()
         self.presence = PresenceWatch(self, self._watched(), self.presence_lost)
         self._publish('waiting for the initial states')

@@ -19,8 +19,8 @@ The coordinator checks every broadcast before it believes it, so it holds each r
 iteration of the run. A run monitor (or anything else that writes a result) that missed some
 asks for them (``swarm_route_msgs/srv/History``) rather than write a route with a gap. A
 finished coordinator keeps serving for a while (:meth:`BroadcastHistory.lingers`), until a
-reader has asked after the outcome or ``linger_s`` has passed: the readers' last requests
-come after the final status.
+second after it answered a request that came after the outcome, or ``linger_s`` has passed:
+the readers' last requests come after the final status.
 """
 
 import time
@@ -30,6 +30,9 @@ from rclpy.node import Node
 from swarm_route_msgs.msg import RobotState
 from swarm_route_msgs.srv import History
 from swarm_route_util.interfaces import HISTORY_SERVICE
+
+# After answering a request that came after the end, go on serving this long [s].
+REPLY_S = 1.0
 
 
 class BroadcastHistory:
@@ -41,7 +44,7 @@ class BroadcastHistory:
         self._digest = digest
         self.linger_s = linger_s
         self._ended: Optional[float] = None     # when the run ended [s, monotonic]
-        self._asked_after_end = False
+        self._answered: Optional[float] = None  # the last answer after the end [s, monotonic]
         self._service = node.create_service(History, HISTORY_SERVICE, self.history_callback)
 
     def keep(self, msg: RobotState) -> None:
@@ -64,7 +67,7 @@ class BroadcastHistory:
                            zip(map(int, request.robot_ids), map(int, request.iterations))
                            if key in self._states]
         if self._ended is not None:
-            self._asked_after_end = True
+            self._answered = time.monotonic()
         return response
 
     def end(self) -> None:
@@ -72,6 +75,14 @@ class BroadcastHistory:
         self._ended = time.monotonic()
 
     def lingers(self) -> bool:
-        """Tell whether a finished coordinator should still serve the history."""
-        return (self._ended is not None and not self._asked_after_end
-                and time.monotonic() - self._ended < self.linger_s)
+        """
+        Tell whether a finished coordinator should still serve the history.
+
+        Until ``linger_s`` after the end; once asked, only ``REPLY_S`` more: the answer is on
+        its way, and a service's reply writer, unlike a publisher, is not flushed when the
+        node goes (an answer given just before the exit was lost so).
+        """
+        now = time.monotonic()
+        if self._ended is None or now - self._ended >= self.linger_s:
+            return False
+        return self._answered is None or now - self._answered < REPLY_S
