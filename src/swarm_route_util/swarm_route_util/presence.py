@@ -36,6 +36,8 @@ from .interfaces import PRESENCE_QOS
 
 # A lapsed lease counts as a loss once it is still lapsed this long after [s].
 CONFIRM_S = 0.3
+# The bytes of a DDS GUID that name its participant (the GUID prefix) [-].
+PREFIX = 12
 
 
 def announce_presence(node: Node, topic: str) -> Publisher:
@@ -62,7 +64,8 @@ class PresenceWatch:
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.alive: Dict[str, bool] = {}
         self._subscriptions = []
-        for name, topic in watched:
+        self._topics = dict(watched)
+        for name, topic in self._topics.items():
             events = SubscriptionEventCallbacks(
                 liveliness=lambda info, name=name: self.liveliness_callback(name, info))
             self._subscriptions.append(node.create_subscription(
@@ -79,7 +82,8 @@ class PresenceWatch:
         """
         if info.alive_count > 0:
             self.alive[name] = True
-        elif self.alive.get(name) and info.not_alive_count_change > 0:
+        elif (self.alive.get(name) and info.not_alive_count_change > 0
+                and not self._in_this_process(name)):
             self.alive[name] = False
             # A live process starved of CPU (a host loaded far beyond its cores) can miss
             # an assertion and assert again a moment later: only a lease still lapsed after
@@ -87,6 +91,22 @@ class PresenceWatch:
             self._confirm(name)
         elif info.alive_count == 0:
             self.alive[name] = False   # gone cleanly
+
+    def _in_this_process(self, name: str) -> bool:
+        """
+        Tell whether ``name``'s presence writer lives in this very process (one-process swarm).
+
+        A process that can tell cannot have lost it; yet a busy one-process swarm saw its
+        own writers' leases lapse. A writer's GUID begins with its participant's prefix
+        (12 bytes), as does that of this node's ``/rosout`` writer.
+        """
+        node = self._node
+        own = [bytes(i.endpoint_gid[:PREFIX]) for i in node.get_publishers_info_by_topic(
+            '/rosout') if i.node_name == node.get_name()
+            and i.node_namespace == node.get_namespace()]
+        theirs = [bytes(i.endpoint_gid[:PREFIX])
+                  for i in node.get_publishers_info_by_topic(self._topics[name])]
+        return bool(own and theirs) and all(t in own for t in theirs)
 
     def _confirm(self, name: str) -> None:
         def confirm_callback():
