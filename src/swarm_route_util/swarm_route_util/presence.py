@@ -63,6 +63,7 @@ class PresenceWatch:
         self._node = node
         self._steady = Clock(clock_type=ClockType.STEADY_TIME)
         self.alive: Dict[str, bool] = {}
+        self._local: Dict[str, bool] = {}    # its writer is in this very process
         self._subscriptions = []
         self._topics = dict(watched)
         for name, topic in self._topics.items():
@@ -81,9 +82,13 @@ class PresenceWatch:
         world may go a moment before the coordinator, and that is no failure.
         """
         if info.alive_count > 0:
+            if not self.alive.get(name):
+                # Asked once a writer comes alive (the graph holds it by then), not on
+                # every event: a stalled one-process swarm has many, all at once.
+                self._local[name] = self._in_this_process(name)
             self.alive[name] = True
         elif (self.alive.get(name) and info.not_alive_count_change > 0
-                and not self._in_this_process(name)):
+                and not self._local.get(name)):
             self.alive[name] = False
             # A live process starved of CPU (a host loaded far beyond its cores) can miss
             # an assertion and assert again a moment later: only a lease still lapsed after
