@@ -61,7 +61,8 @@ ROS_ROOTS = ('rclpy', 'rcl_interfaces', 'builtin_interfaces', 'ament_index_pytho
 ROSDEP_KEYS = {'numpy': 'python3-numpy', 'yaml': 'python3-yaml',
                'matplotlib': 'python3-matplotlib', 'rosbags': 'python3-rosbags-pip',
                'scipy': 'python3-scipy', 'networkx': 'python3-networkx',
-               'tqdm': 'python3-tqdm', 'distributed': 'python3-distributed'}
+               'tqdm': 'python3-tqdm', 'distributed': 'python3-distributed',
+               'irsim': 'python3-ir-sim-pip', 'loguru': 'python3-loguru'}
 
 
 def is_ros_import(name: str) -> bool:
@@ -235,8 +236,10 @@ def test_node_packages_hold_only_their_node_and_its_drawings():
              for package in NODE_PACKAGES}
     assert nodes == {
         # The world simulator: the world node and the stand-in bases it drives the robots'
-        # bodies with (DESIGN: the world package holds the stand-in and the sim clock).
-        'swarm_route_world': ['__init__.py', 'bases_node.py', 'markers.py', 'world_node.py'],
+        # bodies with (DESIGN: the world package holds the stand-in and the sim clock), and
+        # the IR-SIM bridge (the stand-in's protocol on IR-SIM's world) with its IR-SIM glue.
+        'swarm_route_world': ['__init__.py', 'bases_node.py', 'irsim_node.py',
+                              'irsim_world.py', 'markers.py', 'world_node.py'],
         'swarm_route_robot': ['__init__.py', 'robot_node.py'],
         'swarm_route_coordinator': ['__init__.py', 'coordinator_node.py'],
     }

@@ -16,6 +16,7 @@ set(msg_files
   "msg/Obstacle.msg"
   "msg/ObstacleArray.msg"
   "msg/RobotState.msg"
+  "msg/SimulatorContacts.msg"
   "msg/SwarmStatus.msg"
 )
 

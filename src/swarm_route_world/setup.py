@@ -32,7 +32,7 @@ setup(
     maintainer_email='swarm-route@example.com',
     description=(
         'The world node of swarm_route: obstacle sensing, ground truth and the RViz '
-        'drawings.'
+        'drawings; the stand-in bases; the IR-SIM bridge.'
     ),
     license='Apache-2.0',
     tests_require=['pytest'],
@@ -40,6 +40,7 @@ setup(
         'console_scripts': [
             'world = swarm_route_world.world_node:main',
             'bases = swarm_route_world.bases_node:main',
+            'irsim = swarm_route_world.irsim_node:main',
         ],
     },
 )

@@ -29,7 +29,7 @@ from hypothesis import strategies as st
 import pytest
 from swarm_route_core.drive.follower import FollowerLimits, Pose
 from swarm_route_core.drive.lockstep import drive_swarm, LockStepLeg, STOP
-from swarm_route_core.drive.stand_in import FreeBases, Goal, LockStepBases
+from swarm_route_core.drive.stand_in import FreeBases, Goal, LockStepBases, UnicycleMotion
 from swarm_route_core.drive.unicycle import observed
 
 LIMITS = FollowerLimits(rate=10.0, max_linear_speed=0.5, step_timeout=3.0)
@@ -167,6 +167,54 @@ def test_an_episode_after_a_run_drives_as_the_headless_from_its_new_starts(
         assert [(p.x, p.y) for p in robot.reached] == [(r[i].x, r[i].y) for r in reached]
     assert samples == headless_samples
     assert bases.tick == restarted.number + len(headless_samples[0]) - 1
+
+
+class HeardMotion(UnicycleMotion):
+    """The unicycle, noting every placing and every base at rest as the bases tell it."""
+
+    def __init__(self, period):
+        super().__init__(period)
+        self.heard = []
+
+    def place(self, poses, tick):
+        self.heard.append(('place', tick, tuple(poses)))
+
+    def rest(self, robot, tick):
+        self.heard.append(('rest', robot, tick))
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(points, min_size=1, max_size=3), st.integers(1, 3), st.data(),
+       st.integers(0, 2**32 - 1), st.integers(0, 2**32 - 1))
+def test_a_motion_moves_the_bases_and_hears_each_step_end_at_the_same_tick_in_any_order(
+        starts, steps, data, seed, other_seed):
+    plan = [[data.draw(points) for _ in starts] for _ in range(steps)]
+    plan[0][0] = starts[0]   # a step with no move rests at once
+    modes = [data.draw(st.booleans()) for _ in starts]
+    runs = []
+    for order in (seed, other_seed):
+        motion = HeardMotion(LIMITS.period)
+        bases = LockStepBases(starts, LIMITS, motion)
+        robots, samples = run_lock_step(starts, plan, modes, random.Random(order), bases)
+        runs.append((sorted(motion.heard[1:], key=lambda h: (h[2], h[1])), samples))
+        assert motion.heard[0] == ('place', 0, tuple(Pose(x, y, 0.0) for x, y in starts))
+        rests = [h for h in motion.heard if h[0] == 'rest']
+        # One rest per robot and step, where the robot's base reached its step's end.
+        assert len(rests) == steps * len(starts)
+        for robot in range(len(starts)):
+            ticks = [tick for _, r, tick in rests if r == robot]
+            assert ticks == sorted(ticks)
+            assert [samples[robot][tick] for tick in ticks] == robots[robot].reached
+    assert runs[0] == runs[1]
+
+
+def test_free_bases_tell_their_motion_where_a_base_came_to_rest():
+    motion = HeardMotion(LIMITS.period)
+    bases = FreeBases([(0.0, 0.0)], LIMITS, motion)
+    bases.add(0, (0.5, 0.0))
+    ticks = [bases.advance() for _ in range(8)]
+    # Held for COMMAND_HOLD_TICKS (5) ticks, still from tick 6 on.
+    assert motion.heard[1:] == [('rest', 0, 6)] and ticks[5].twists == (STOP,)
 
 
 def test_a_restart_with_another_robot_count_is_refused():

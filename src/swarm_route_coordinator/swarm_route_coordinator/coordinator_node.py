@@ -42,6 +42,7 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.node import Node
 from rclpy.task import Future
 from std_msgs.msg import Header
+from swarm_route_core.drive.follower import driven_step_deadline
 from swarm_route_core.episode import broadcast_check_for
 from swarm_route_core.method.particle import ParticleState, retarget
 from swarm_route_core.method.swarm import global_best, has_reached, is_complete
@@ -58,8 +59,8 @@ from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDIN
                                          FAULT_QOS, FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
                                          NAVIGATE_ACTION, STATUS_TOPIC, WORLD_NODE)
 from swarm_route_util.node_main import run_node
-from swarm_route_util.node_parameters import (declare_method, declare_scenario_digest,
-                                              declare_swarm_check)
+from swarm_route_util.node_parameters import (declare_base, declare_method,
+                                              declare_scenario_digest, declare_swarm_check)
 from swarm_route_util.parameters import declare
 
 
@@ -109,8 +110,11 @@ class CoordinatorNode(Node):
                                       'FAILED after this many steps [iterations]', 1)
         self.startup_timeout = declare(self, 'startup_timeout_s', 60.0,
                                        'FAILED if a robot sent no initial state by then [s]', 0.1)
-        self.step_deadline = declare(self, 'step_deadline_s', 5.0,
-                                     'drop a robot whose step takes longer [s]', 0.01)
+        # A driven base's step drives up to its step timeout before it is computed and sensed.
+        self.step_deadline = driven_step_deadline(declare(
+            self, 'step_deadline_s', 5.0, 'drop a robot whose step takes longer; a driven '
+            "base's step timeout (drive.step_timeout_s) comes on top [s]", 0.01),
+            declare_base(self, self.params.v_max)[1])
         self.observers = declare(
             self, 'observers', 0,
             'subscribers of /swarm/status besides the robots (monitors, recorders) to wait '

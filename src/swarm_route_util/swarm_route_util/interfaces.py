@@ -51,9 +51,15 @@ TRAJECTORY_TOPIC = 'trajectory'
 # Each driven robot's current waypoint (latched), in its namespace.
 WAYPOINT_TOPIC = 'waypoint'
 BASE_FRAME = 'base_link'
+# A robot's 2-D LiDAR (sensor_msgs/LaserScan, REP 117), in its namespace, frame
+# robot_<i>/base_link.
+SCAN_TOPIC = 'scan'
+# A simulator bridge's own collision check (swarm_route_msgs/SimulatorContacts, latched).
+SIM_CONTACTS_TOPIC = '/irsim/contacts'
 
 WORLD_NODE = 'world'
 BASES_NODE = 'bases'
+IRSIM_NODE = 'irsim'
 ROBOT_NODE = 'robot'
 COORDINATOR_NODE = 'coordinator'
 
@@ -133,6 +139,11 @@ DRIVE_QOS = QoSProfile(
 STAND_IN_ODOM_QOS = QoSProfile(
     history=HistoryPolicy.KEEP_LAST, depth=BROADCAST_DEPTH,
     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+# A simulated LiDAR's scans: as the stand-in's odometry (reliable, the last BROADCAST_DEPTH
+# kept for a reader matched late), since in lock-step a robot senses from the scan taken
+# where its step ended and must not miss it.
+SCAN_QOS = STAND_IN_ODOM_QOS
 
 
 def every_message(profile: QoSProfile) -> QoSProfile:

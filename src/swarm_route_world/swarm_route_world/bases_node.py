@@ -51,10 +51,11 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock as ClockMsg
 from std_msgs.msg import Header
-from swarm_route_core.drive.follower import Pose
+from swarm_route_core.drive.follower import FollowerLimits, Pose
 from swarm_route_core.drive.lockstep import STOP
-from swarm_route_core.drive.stand_in import FreeBases, Goal, LockStepBases, Tick
+from swarm_route_core.drive.stand_in import FreeBases, Goal, LockStepBases, Motion, Tick
 from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_core.world.geometry import Point
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_util.drive_messages import command_of, odometry_msg, pose_msg, time_msg
 from swarm_route_util.episode_service import serve_episode_reset
@@ -81,29 +82,21 @@ ROBOT_TOPIC = re.compile(r'^/robot_(\d+)/(cmd_vel|goal_pose)$')
 class BasesNode(Node):
     """The robots' bases: commands in, odometry and the clock out."""
 
-    def __init__(self, **kwargs):
+    def __init__(self, node_name: str = BASES_NODE, **kwargs):
         """Place every base at its start and listen for commands."""
-        super().__init__(BASES_NODE, **kwargs)
-        count = declare_robot_count(self)
-        flat = declare(self, 'robot_starts', [1.0, 1.0] * count,
-                       "every robot's start as [x0, y0, x1, y1, ...] [units]")
-        require(len(flat) == 2 * count, 'robot_starts',
-                f'must hold 2 x robot_count = {2 * count} numbers', list(flat))
-        v_max = 0.5 * declare(self, 'sensor_range', 2.0,
-                              'sensing radius; v_max, the longest step, is half of it [units]',
-                              1e-6)
-        base, limits = declare_base(self, v_max)
-        require(limits is not None, 'base', 'must be a driven base for the stand-in', base)
+        super().__init__(node_name, **kwargs)
+        starts, base, limits = self.declare_bases()
+        count = len(starts)
         self.real_time_factor = declare(
             self, 'real_time_factor', 0.0,
             '0: lock-step with the robots (deterministic); > 0: ticks at this multiple of '
             'real time [-]', 0.0, 1000.0)
         stamped = declare(self, 'cmd_vel_stamped', True,
                           'cmd_vel is geometry_msgs/TwistStamped (false: plain Twist) [-]')
-        starts = [(flat[2 * i], flat[2 * i + 1]) for i in range(count)]
         self.limits = limits
-        self.bases = (FreeBases(starts, limits) if self.real_time_factor > 0
-                      else LockStepBases(starts, limits))
+        motion = self.build_motion(starts, limits)
+        self.bases = (FreeBases(starts, limits, motion) if self.real_time_factor > 0
+                      else LockStepBases(starts, limits, motion))
         self.ignored: Dict[int, int] = {}        # unknown robot id -> commands ignored
         self._watched: Set[str] = set()
         self._command_type = TwistStamped if stamped else Twist
@@ -145,9 +138,34 @@ class BasesNode(Node):
         mode = ('lock-step' if self.real_time_factor == 0
                 else f'{self.real_time_factor:g} x real time')
         self.get_logger().info(
-            f'bases ready: {count} unicycles at {limits.rate:g} Hz, {mode}, '
+            f'{self.get_name()} ready: {count} {self.BODIES} at {limits.rate:g} Hz, {mode}, '
             f'v <= {limits.max_linear_speed:g} units/s, w <= {limits.max_angular_speed:g} '
             f'rad/s, cmd_vel as {self._command_type.__name__}')
+
+    # What the ready line calls the bases.
+    BODIES = 'unicycles'
+
+    def declare_bases(self) -> Tuple[List[Point], str, FollowerLimits]:
+        """Declare where the bases start and how they drive; return starts, base and limits."""
+        count = declare_robot_count(self)
+        flat = declare(self, 'robot_starts', [1.0, 1.0] * count,
+                       "every robot's start as [x0, y0, x1, y1, ...] [units]")
+        require(len(flat) == 2 * count, 'robot_starts',
+                f'must hold 2 x robot_count = {2 * count} numbers', list(flat))
+        v_max = 0.5 * declare(self, 'sensor_range', 2.0,
+                              'sensing radius; v_max, the longest step, is half of it [units]',
+                              1e-6)
+        base, limits = declare_base(self, v_max)
+        require(limits is not None, 'base', 'must be a driven base for the stand-in', base)
+        return [(flat[2 * i], flat[2 * i + 1]) for i in range(count)], base, limits
+
+    def build_motion(self, starts: List[Point], limits: FollowerLimits) -> Optional[Motion]:
+        """
+        Return what moves the bases: None, the stand-in's own unicycle.
+
+        A simulator bridge returns its simulator (called once, before anything is published).
+        """
+        return None
 
     def begin_episode(self, resolved: ResolvedScenario) -> None:
         """Put every base back at ``resolved``'s starts, a tick on; say where they stand."""

@@ -178,6 +178,22 @@ def planning_margin(limits: FollowerLimits) -> float:
     return chord_deviation_bound(limits.max_step, limits)
 
 
+def driven_step_deadline(deadline: float, limits: Optional[FollowerLimits]) -> float:
+    """
+    Return how long [s, wall clock] a robot's step may take before it is dropped.
+
+    ``deadline`` is the ideal base's allowance (to compute, sense and broadcast a step). A
+    driven base (``limits`` given) drives up to the step timeout on top, so it gets that
+    too: the ideal's 5 s dropped robots in the middle of a normal driven step (issue 29).
+    The timeout is simulated time; it is taken as wall time, which holds where the bases
+    run at least as fast as real time (an external base, or the lock-step stand-in and the
+    IR-SIM bridge on the machines measured, 3 to 6 times real time).
+    """
+    if limits is None:
+        return deadline
+    return deadline + limits.step_timeout
+
+
 def planning_radius(robot_radius: float, swept_check: bool,
                     limits: Optional[FollowerLimits]) -> float:
     """

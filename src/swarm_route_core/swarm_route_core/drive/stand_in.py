@@ -33,11 +33,19 @@ on (it never goes back).
 (``--real-time-factor``): each tick applies each robot's latest command (held for
 ``COMMAND_HOLD_TICKS``, as diff_drive_controller holds its last ``cmd_vel`` for half a second)
 or drives its goal.
+
+Both move their bases by a :class:`Motion`: by default :class:`UnicycleMotion`, the exact
+unicycle (:func:`unicycle.integrate`); a simulator bridge passes its own (the IR-SIM bridge's
+steps IR-SIM's world), so the protocol above drives any simulator's bases unchanged. The
+motion hears when a base comes to rest (``rest``): in lock-step when its robot's step ends
+(its stop taken, or its goal reached), at the very tick the protocol fixes, so what a
+simulator senses there (a LiDAR scan) is the same on every run.
 """
 
 from collections import deque
 from dataclasses import dataclass
-from typing import Deque, Dict, FrozenSet, Iterable, List, Optional, Sequence, Tuple, Union
+from typing import (Deque, Dict, FrozenSet, Iterable, List, Optional, Protocol, Sequence,
+                    Tuple, Union)
 
 from .follower import FollowerLimits, Pose
 from .lockstep import LegDriver, START_HEADING, STOP
@@ -60,6 +68,38 @@ class Goal:
 Input = Union[Twist, Goal]
 
 
+class Motion(Protocol):
+    """What moves the bases: one tick of commands, and a new episode's placing."""
+
+    def move(self, poses: Sequence[Pose], twists: Sequence[Twist]) -> Sequence[Pose]:
+        """Return every base's pose one tick after ``poses`` under ``twists`` (STOP: still)."""
+
+    def place(self, poses: Sequence[Pose], tick: int) -> None:
+        """Put every base at ``poses`` (an episode's start, tick ``tick``), still."""
+
+    def rest(self, robot: int, tick: int) -> None:
+        """Hear that robot ``robot``'s base came to rest at ``tick`` (the end of its step)."""
+
+
+class UnicycleMotion:
+    """The stand-in's own motion: the exact unicycle at the limits' period."""
+
+    def __init__(self, period: float):
+        """Move by ticks of ``period`` [s]."""
+        self.period = period
+
+    def move(self, poses: Sequence[Pose], twists: Sequence[Twist]) -> List[Pose]:
+        """Integrate each base's twist over one tick; a base told STOP stays where it is."""
+        return [pose if twist == STOP else integrate(pose, twist[0], twist[1], self.period)
+                for pose, twist in zip(poses, twists)]
+
+    def place(self, poses: Sequence[Pose], tick: int) -> None:
+        """Nothing to do: the unicycle keeps no state of its own."""
+
+    def rest(self, robot: int, tick: int) -> None:
+        """Nothing to do: the stand-in senses nothing."""
+
+
 @dataclass(frozen=True)
 class Tick:
     """The bases after one tick: its number, every pose and the twist that got it there."""
@@ -72,11 +112,14 @@ class Tick:
 class _Bases:
     """Unicycles at their starts, heading :data:`driving.START_HEADING`, and their clock."""
 
-    def __init__(self, starts: Sequence[Point], limits: FollowerLimits):
+    def __init__(self, starts: Sequence[Point], limits: FollowerLimits,
+                 motion: Optional[Motion] = None):
         self.limits = limits
+        self.motion = motion or UnicycleMotion(limits.period)
         self.poses: List[Pose] = [Pose(float(x), float(y), START_HEADING) for x, y in starts]
         self.twists: List[Twist] = [STOP] * len(self.poses)
         self.tick = 0
+        self.motion.place(self.poses, self.tick)
 
     @property
     def count(self) -> int:
@@ -100,15 +143,12 @@ class _Bases:
         self.poses = [Pose(float(x), float(y), START_HEADING) for x, y in starts]
         self.twists = [STOP] * self.count
         self.tick += 1
+        self.motion.place(self.poses, self.tick)
         return self.snapshot()
 
     def _move(self, moves: Dict[int, Twist]) -> Tick:
-        period = self.limits.period
-        for robot in range(self.count):
-            twist = moves.get(robot, STOP)
-            if twist != STOP:
-                self.poses[robot] = integrate(self.poses[robot], twist[0], twist[1], period)
-            self.twists[robot] = twist
+        self.twists = [moves.get(robot, STOP) for robot in range(self.count)]
+        self.poses = [Pose(*pose) for pose in self.motion.move(self.poses, self.twists)]
         self.tick += 1
         return self.snapshot()
 
@@ -116,9 +156,10 @@ class _Bases:
 class LockStepBases(_Bases):
     """The bases in lock-step with the robots' steps (see the module docstring)."""
 
-    def __init__(self, starts: Sequence[Point], limits: FollowerLimits):
-        """Place the bases; no step is being driven yet."""
-        super().__init__(starts, limits)
+    def __init__(self, starts: Sequence[Point], limits: FollowerLimits,
+                 motion: Optional[Motion] = None):
+        """Place the bases (moved by ``motion``, the unicycle if None); no step driven yet."""
+        super().__init__(starts, limits, motion)
         self.step = 0
         # The robots still driving the current step: None for a velocity-commanded robot,
         # else the driver of its goal.
@@ -182,6 +223,7 @@ class LockStepBases(_Bases):
                     twist = driver.answer(observed(self.poses[robot])) or STOP
                 if twist == STOP:
                     del self.driving[robot]
+                    self.motion.rest(robot, self.tick)
                 else:
                     moves[robot] = twist
             if moves:
@@ -194,9 +236,10 @@ class LockStepBases(_Bases):
 class FreeBases(_Bases):
     """The bases at a fixed rate: each tick applies the latest commands (watching only)."""
 
-    def __init__(self, starts: Sequence[Point], limits: FollowerLimits):
-        """Place the bases, holding still."""
-        super().__init__(starts, limits)
+    def __init__(self, starts: Sequence[Point], limits: FollowerLimits,
+                 motion: Optional[Motion] = None):
+        """Place the bases (moved by ``motion``, the unicycle if None), holding still."""
+        super().__init__(starts, limits, motion)
         self._commands: Dict[int, Tuple[Twist, int]] = {}   # robot -> (twist, tick given)
         self._goals: Dict[int, LegDriver] = {}
 
@@ -229,4 +272,9 @@ class FreeBases(_Bases):
                 del self._goals[robot]
             else:
                 moves[robot] = twist
-        return self._move(moves)
+        moving = [twist != STOP for twist in self.twists]
+        tick = self._move(moves)
+        for robot, was_moving in enumerate(moving):
+            if was_moving and tick.twists[robot] == STOP:
+                self.motion.rest(robot, tick.number)
+        return tick

@@ -15,6 +15,7 @@
 """
 Judging a run against what was really there.
 
-Metrics against the true obstacles, failure modes read off routes, and the check of a
-broadcast before it is trusted. Imports method/ and below, never drive/.
+Metrics against the true obstacles, a simulator's own contacts counted (contacts), failure
+modes read off routes, and the check of a broadcast before it is trusted.
+Imports method/ and below, never drive/.
 """
