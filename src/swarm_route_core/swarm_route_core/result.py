@@ -77,6 +77,9 @@ class RunRecord:
     timing: Dict[str, float] = field(default_factory=dict)
     interrupted: bool = False
     drive: Optional[DriveTrace] = None
+    # A simulator's own collision check (the IR-SIM bridge's): ``judge.contacts``'
+    # ContactTally.as_dict() with the simulator's name under 'simulator'.
+    simulator_contacts: Optional[Dict[str, Any]] = None
 
 
 def result_dict(record: RunRecord) -> Dict[str, Any]:
@@ -135,6 +138,8 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
             'inside_obstacle': count_inside(occupied, truth),
             'segment_crossings': count_crossings(occupied, truth),
             'min_robot_distance': None if math.isinf(min_distance) else min_distance,
+            **({} if record.simulator_contacts is None
+               else {'simulator': dict(record.simulator_contacts)}),
         },
         # Where every robot must be for the run to complete (arrival.ARRIVAL_RULE).
         'arrival': {'radius': radius, 'rule': ARRIVAL_RULE},
@@ -186,6 +191,11 @@ def summary_text(result: Dict[str, Any]) -> str:
     lines.append(f"  ground truth: {v['inside_obstacle']} positions inside obstacles, "
                  f"{v['segment_crossings']} segments crossing obstacles, "
                  f'min robot distance {distance_text}')
+    sim = v.get('simulator')
+    if sim is not None:
+        lines.append(f"  {sim['simulator']}'s own check: {sim['robot_obstacle']} robot-obstacle "
+                     f"and {sim['robot_robot']} robot-robot contact samples in "
+                     f"{sim['ticks']} ticks")
     for robot in robots:
         if 'lost' in robot:
             lines.append(f"  robot {robot['id']} lost at iteration "

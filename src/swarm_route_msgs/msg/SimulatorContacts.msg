@@ -2,8 +2,8 @@
 #
 # The IR-SIM bridge asks IR-SIM, after every tick it simulates, which robots' discs touch an
 # obstacle or another robot (IR-SIM's collision flags: shapely intersection of the shapes),
-# and counts the samples in contact. It publishes again whenever a count changes, and when an
-# episode begins (all counts 0).
+# and counts the samples in contact. It publishes at every tick (stamped with it), again every
+# half second, and when an episode begins (all counts 0).
 
 # Simulated time of the last tick counted.
 std_msgs/Header header

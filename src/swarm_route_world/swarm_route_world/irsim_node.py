@@ -26,8 +26,8 @@ besides:
   ``lidar2d`` cast where the base came to rest (the end of each of its steps, and at the
   start), and with ``scan_rate_hz`` > 0 also at that rate while it drives;
 - ``/irsim/contacts`` (``swarm_route_msgs/SimulatorContacts``, latched): IR-SIM's own
-  collision flags counted per sample (robot-obstacle, robot-robot), again whenever a count
-  grows and every half second while the ticks go on;
+  collision flags counted per sample (robot-obstacle, robot-robot), at every tick (stamped
+  with it) and again every half second;
 - with ``render_file`` (a ``.gif``), IR-SIM's own drawing of the run, a frame every
   ``render_period_s`` of simulated time, written as it goes and closed at shutdown.
 
@@ -124,7 +124,7 @@ class IrsimNode(BasesNode):
         self._scan_msgs: List[Optional[LaserScan]] = [None] * len(starts)
         self._contacts_pub = self.create_publisher(SimulatorContacts, SIM_CONTACTS_TOPIC,
                                                    LATCHED_QOS)
-        self._contacts_said = (-1, -1, -1)
+        self._contacts_said = (-1, -1, -1, -1)
         return self.world
 
     def _irsim_log(self, level: str, text: str) -> None:
@@ -138,7 +138,7 @@ class IrsimNode(BasesNode):
             # The episode was checked already; a world IR-SIM builds otherwise ends the node.
             self.get_logger().error(f'irsim: {error}')
             raise
-        self._contacts_said = (-1, -1, -1)
+        self._contacts_said = (-1, -1, -1, -1)
         super().begin_episode(resolved)
 
     def _publish(self, tick: Tick, again: bool = False, every: bool = False) -> None:
@@ -168,9 +168,11 @@ class IrsimNode(BasesNode):
         self._scan_pubs[robot].publish(self._scan_msgs[robot])
 
     def _say_contacts(self, tick: Tick, force: bool = False) -> None:
+        # Every tick counted (a run's result waits for the count of its last tick), and
+        # again with the half-second republish.
         tally = self.world.tally
-        said = (tally.ticks, tally.robot_obstacle, tally.robot_robot)
-        if said == self._contacts_said or not force and said[1:] == self._contacts_said[1:]:
+        said = (tick.number, tally.ticks, tally.robot_obstacle, tally.robot_robot)
+        if said == self._contacts_said and not force:
             return
         self._contacts_said = said
         self._contacts_pub.publish(SimulatorContacts(

@@ -229,6 +229,12 @@ class IrsimWorld:
             description = world_description(resolved, self.limits, self.lidar, self.radius)
         except ValueError as error:
             raise IrsimError(str(error)) from None
+        if self.render_file:
+            # A figure gets IR-SIM's keyboard control; matplotlib's needs no pynput.
+            description['gui'] = {'keyboard': {'backend': 'mpl'}}
+            for robot in description['robot']:
+                # The driven trajectory; not the LiDAR, cast only at rest (its last scan).
+                robot['plot'] = {'show_trajectory': True, 'show_sensor': False}
         self.close()
         handle, path = tempfile.mkstemp(prefix='swarm_route_irsim_', suffix='.yaml')
         try:
@@ -245,11 +251,14 @@ class IrsimWorld:
         if self.render_file:
             from irsim.config import path_param
             self._frames = tempfile.mkdtemp(prefix='swarm_route_irsim_frames_')
-            # This environment's paths (IR-SIM binds one path manager per environment).
-            path_param.ani_buffer_path = self._frames
-            path_param.ani_path = os.path.dirname(os.path.abspath(self.render_file))
+            # This environment's paths (IR-SIM binds one path manager per environment; its
+            # default is the working directory's animation/ and animation_buffer/).
+            paths = path_param.path_manager
+            paths.ani_buffer_path = self._frames
+            paths.ani_path = os.path.dirname(os.path.abspath(self.render_file))
+        # Its log records went to _forward already; anything else it printed goes on record.
         for line in captured.getvalue().splitlines():
-            self.log('warning', f'irsim: {line}')
+            self.log('debug', f'irsim: {line}')
         self.env = env
         self._check(resolved, description)
         self.robots = list(env.robot_list)

@@ -27,11 +27,11 @@ from typing import Callable, Optional, Sequence, Tuple
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from swarm_route_core.judge.broadcast_check import BroadcastCheck
-from swarm_route_msgs.msg import RobotState, SwarmStatus
-from swarm_route_util.drive_messages import odometry_pose
+from swarm_route_msgs.msg import RobotState, SimulatorContacts, SwarmStatus
+from swarm_route_util.drive_messages import odometry_pose, stamp_ns
 from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, every_message, keep_all,
-                                         LATCHED_QOS, ODOM_TOPIC, robot_topic, STAND_IN_ODOM_QOS,
-                                         STATUS_TOPIC)
+                                         LATCHED_QOS, ODOM_TOPIC, robot_topic, SIM_CONTACTS_TOPIC,
+                                         STAND_IN_ODOM_QOS, STATUS_TOPIC)
 
 from .run_log import RunLog
 
@@ -63,17 +63,20 @@ class RunMonitor(RunLog, Node):
     """Gathers every robot's route and the coordinator's statuses as they arrive."""
 
     def __init__(self, robot_count: int, gate: bool = False,
-                 check: Optional[BroadcastCheck] = None, period_ns: int = 0, **kwargs):
+                 check: Optional[BroadcastCheck] = None, period_ns: int = 0,
+                 simulator: bool = False, **kwargs):
         """
         Subscribe to the swarm's broadcast and status.
 
         With ``gate``, the status subscription waits until every robot's broadcast writer
         has matched (see :func:`when_matched`); with ``check``, only credible broadcasts
         enter the record. With a tick ``period_ns`` [ns] (driven bases), every robot's
-        odometry is sampled too, and the gate waits for its writer as well.
+        odometry is sampled too, and the gate waits for its writer as well. With
+        ``simulator`` (the IR-SIM bridge), its own contact counts are kept, and the gate
+        waits for their writer too.
         """
         Node.__init__(self, 'run_monitor', **kwargs)
-        RunLog.__init__(self, robot_count, check, period_ns)
+        RunLog.__init__(self, robot_count, check, period_ns, simulator and bool(period_ns))
         # Every robot's broadcasts share one reader: a depth of BROADCAST_DEPTH held fewer
         # than 100 iterations of 12 robots, and a monitor starved of CPU on a loaded host lost
         # the oldest (a route cut short mid-run). KEEP_ALL keeps them until taken; history is
@@ -86,6 +89,11 @@ class RunMonitor(RunLog, Node):
                 Odometry, robot_topic(robot, ODOM_TOPIC),
                 lambda msg, robot=robot: self.odom_callback(robot, msg, period_ns),
                 keep_all(STAND_IN_ODOM_QOS)), 1) for robot in range(robot_count)]
+
+        if simulator:
+            odometry.append((self.create_subscription(
+                SimulatorContacts, SIM_CONTACTS_TOPIC, self.contacts_callback,
+                every_message(LATCHED_QOS)), 1))
 
         def subscribe_status():
             self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback,
@@ -102,6 +110,14 @@ class RunMonitor(RunLog, Node):
     def status_callback(self, msg: SwarmStatus):
         """Record the lock-step's progress, the robots it dropped and the outcome."""
         self.add_status(msg, time.monotonic())
+
+    def contacts_callback(self, msg: SimulatorContacts):
+        """Keep the simulator's latest count of its own contacts (it only grows)."""
+        self.simulator_tick = stamp_ns(msg.header.stamp) // self.period_ns
+        self.simulator_contacts = {
+            'simulator': msg.simulator, 'ticks': int(msg.ticks),
+            'robot_obstacle': int(msg.robot_obstacle), 'robot_robot': int(msg.robot_robot),
+            'robots_in_contact': [int(r) for r in msg.robots_in_contact]}
 
     def odom_callback(self, robot: int, msg: Odometry, period_ns: int):
         """Record where a driven base is at a tick of the stand-in's clock."""

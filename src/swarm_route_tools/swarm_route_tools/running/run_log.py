@@ -21,7 +21,7 @@ decoded from a bag by rosbags, without our generated classes) share this one boo
 therefore produce the same :class:`RunRecord`.
 """
 
-from typing import Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 # The launcher, replay and tests import broadcast_check_for from here (it moved to the core).
 from swarm_route_core.drive.follower import NANOSECONDS, Pose
@@ -42,7 +42,7 @@ class RunLog:
     """Gathers routes from broadcasts and the lock-step's progress from statuses."""
 
     def __init__(self, robot_count: int, check: Optional[BroadcastCheck] = None,
-                 period_ns: int = 0):
+                 period_ns: int = 0, expect_simulator: bool = False):
         """
         Expect robots ``0 .. robot_count - 1``; broadcasts of other ids are ignored.
 
@@ -67,10 +67,16 @@ class RunLog:
         # iteration's positions were taken at (the newest of its broadcasts' stamps).
         self.samples: Dict[int, Dict[int, Pose]] = {r: {} for r in range(robot_count)}
         self._stamps: Dict[Tuple[int, int], int] = {}     # (robot, iteration) -> stamp [ns]
+        # A simulator bridge's own contacts: its latest count (RunRecord.simulator_contacts)
+        # and the tick it counted to; with expect_simulator, a run is finished only once the
+        # count has reached the last position's tick.
+        self.expect_simulator = expect_simulator
+        self.simulator_contacts: Optional[Dict[str, Any]] = None
+        self.simulator_tick = -1
 
     def restart(self, check: Optional[BroadcastCheck] = None) -> None:
         """Forget everything gathered: a new episode of the same swarm, judged by ``check``."""
-        RunLog.__init__(self, self.robot_count, check, self.period_ns)
+        RunLog.__init__(self, self.robot_count, check, self.period_ns, self.expect_simulator)
 
     def add_broadcast(self, msg) -> None:
         """Record a robot's position (and how its step avoided obstacles) at an iteration."""
@@ -163,8 +169,12 @@ class RunLog:
             return False
         # Driven: the odometry a robot's last position came from is in too (it comes from
         # the stand-in, the broadcast from the robot: either may arrive first).
-        return not self.period_ns or all(
-            self._stamps[(r, last)] // self.period_ns in self.samples[r] for r in robots)
+        if not self.period_ns:
+            return True
+        ticks = [self._stamps[(r, last)] // self.period_ns for r in robots]
+        if not all(tick in self.samples[r] for r, tick in zip(robots, ticks)):
+            return False
+        return not self.expect_simulator or self.simulator_tick >= max(ticks, default=0)
 
     def record(self, resolved: ResolvedScenario, wall_time_s: float) -> RunRecord:
         """Return the run as the headless simulator would have recorded it."""
@@ -181,7 +191,8 @@ class RunLog:
         record = RunRecord(
             resolved, complete, int(final.iteration) if final else self._iteration,
             str(final.reason) if final else 'the run was interrupted before it ended',
-            routes, avoidance, dict(self.lost), wall_time_s)
+            routes, avoidance, dict(self.lost), wall_time_s,
+            simulator_contacts=self.simulator_contacts)
         if resolved.scenario.base == UNICYCLE_BASE and self.period_ns:
             # The stand-in's ticks, when its odometry was sampled (not from a bag, which has
             # none yet); an external base's odometry runs on its own clock.
