@@ -43,7 +43,7 @@ EXIT_INTERRUPTED = 130
 # nodes' cmd_vel / odom interfaces are yet to come; docs/driving.md). External bases are
 # driven through ROS, never headless.
 COMMAND_BASES = {'simulate': ('ideal', 'unicycle'), **{command: BASES for command in (
-    'run', 'demo', 'serve', 'robot', 'world', 'coordinator', 'bases')}}
+    'run', 'demo', 'serve', 'robot', 'world', 'coordinator', 'bases', 'irsim')}}
 
 
 class UsageError(Exception):

@@ -36,7 +36,7 @@ from .benchmarks.bench import add_bench_parser
 from .running.hosts import add_host_parsers
 from .running.log_folder import new_log_folder
 from .running.options import (add_discovery_server_option, add_drive_options, add_ros_arguments,
-                              driving_from)
+                              driving_from, sim_problem)
 from .running.soak import add_soak_parser
 from .studies.experiments_cli import add_experiments_parser
 
@@ -84,13 +84,22 @@ def simulate_command(args: argparse.Namespace) -> int:
     return report(simulate(resolve(scenario_from_arguments(args))), args.json, args.plot)
 
 
-def _swarm_text(scenario, single_process: bool) -> str:
+def _swarm_text(scenario, single_process: bool, sim: str = 'stand-in') -> str:
     """Return which nodes a swarm of ``scenario`` has, and in how many processes."""
     stand_in = scenario.base == UNICYCLE_BASE
     nodes = scenario.robots + 2 + stand_in
-    return (f'world, coordinator{", stand-in bases" if stand_in else ""} and '
+    bases = ', stand-in bases' if sim == 'stand-in' else ', the IR-SIM bridge'
+    return (f'world, coordinator{bases if stand_in else ""} and '
             f'{scenario.robots} robots '
             f'({"one process" if single_process else f"{nodes} processes"})')
+
+
+def _driven_scenario(args: argparse.Namespace):
+    """Return the resolved scenario of ``run``, ``demo`` or ``serve`` (``--sim``: its base)."""
+    problem = sim_problem(args)
+    if problem:
+        raise UsageError(problem)
+    return resolve(scenario_from_arguments(args))
 
 
 def run_command(args: argparse.Namespace) -> int:
@@ -99,11 +108,11 @@ def run_command(args: argparse.Namespace) -> int:
     from .running.launcher import run_swarm
     from .running.node_specs import Deadlines
     from .running.run_end import LaunchError, RunInterrupted
-    resolved = resolve(scenario_from_arguments(args))
+    resolved = _driven_scenario(args)
     if args.record:
         _check_new_bag(args.record)
     log_dir = new_log_folder('run')
-    print(f'starting {_swarm_text(resolved.scenario, args.single_process)}'
+    print(f'starting {_swarm_text(resolved.scenario, args.single_process, args.sim)}'
           + ('' if args.single_process else f', node logs in {log_dir}'), flush=True)
     try:
         record = run_swarm(resolved, args.scenario, args.single_process, log_dir,
@@ -135,9 +144,10 @@ def serve_command(args: argparse.Namespace) -> int:
     from .running.launcher import serve_swarm
     from .running.node_specs import Deadlines
     from .running.run_end import LaunchError
-    resolved = resolve(scenario_from_arguments(args))
+    resolved = _driven_scenario(args)
     log_dir = new_log_folder('serve')
-    print(f'serving /swarm/navigate: {_swarm_text(resolved.scenario, args.single_process)}'
+    nodes = _swarm_text(resolved.scenario, args.single_process, args.sim)
+    print(f'serving /swarm/navigate: {nodes}'
           + ('' if args.single_process else f', node logs in {log_dir}')
           + '; send goals with ./swarm-route goto X Y, stop with Ctrl-C', flush=True)
 

@@ -32,11 +32,11 @@ from swarm_route_core.cli import (add_base_option, add_scenario_options, EXIT_BA
                                   scenario_from_arguments)
 from swarm_route_core.scenario import resolve, ScenarioError, UNICYCLE_BASE
 
-from .options import add_deadline_options, add_drive_options, driving_from
+from .options import add_deadline_options, add_drive_options, driving_from, sim_problem
 
 
 def add_host_parsers(commands) -> None:
-    """Add ``robot``, ``world``, ``coordinator`` and ``bases`` to the subcommands."""
+    """Add ``robot``, ``world``, ``coordinator``, ``bases`` and ``irsim`` to the subcommands."""
     def common(parser: argparse.ArgumentParser) -> None:
         add_scenario_options(parser)
         add_base_option(parser)
@@ -69,6 +69,11 @@ def add_host_parsers(commands) -> None:
         'bases', help='start the stand-in bases alone (base unicycle: odom and /clock)')
     common(bases)
     bases.set_defaults(handler=host_command, node='bases')
+    irsim = commands.add_parser(
+        'irsim', help='start the IR-SIM bridge alone (the world, bases and LiDARs in IR-SIM: '
+                      'odom, scan and /clock; docs/irsim.md)')
+    common(irsim)
+    irsim.set_defaults(handler=host_command, node='irsim', sim='irsim')
     server = commands.add_parser(
         'discovery-server', help='start a Fast DDS discovery server (for large swarms)',
         description='Run a Fast DDS discovery server in the foreground. On every host, '
@@ -101,6 +106,11 @@ def ros2_run_line(spec) -> str:
 def node_command(args: argparse.Namespace):
     """Resolve the scenario of ``args``; return the NodeSpec of the requested node."""
     from .node_specs import Deadlines, swarm_nodes
+    if args.node == 'irsim':
+        args.sim = 'irsim'
+    problem = sim_problem(args)
+    if problem:
+        raise ScenarioError(problem)
     resolved = resolve(scenario_from_arguments(args))
     robots = resolved.scenario.robots
     if args.node == 'robot' and args.robot_id >= robots:

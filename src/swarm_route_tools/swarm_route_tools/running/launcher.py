@@ -38,7 +38,7 @@ from swarm_route_util.signals import DeferredInterrupt
 
 from .goal_client import GoalClient
 from .monitor import RunMonitor, StatusWatcher
-from .node_specs import create_nodes, Deadlines, Driving, NodeSpec, swarm_nodes
+from .node_specs import create_nodes, Deadlines, Driving, IRSIM, NodeSpec, swarm_nodes
 from .processes import (Child, exit_text, start_discovery_server, start_processes,
                         stop_processes, use_discovery_profile)
 from .run_end import (await_final_drawing, await_own_exits, check_children, FINAL_GRACE_S,
@@ -92,7 +92,7 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
         monitor = RunMonitor(s.robots, gate=True, check=broadcast_check_for(resolved),
                              period_ns=(s.drive_limits.period_ns if s.base == UNICYCLE_BASE
                                         else 0),
-                             context=context)
+                             simulator=(driving or Driving()).sim == IRSIM, context=context)
         executor.add_node(monitor)
         if record_dir is not None:
             from .recorder import BagRecorder

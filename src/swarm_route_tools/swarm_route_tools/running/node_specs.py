@@ -27,6 +27,7 @@ from typing import Any, Dict, List, Optional
 
 from ament_index_python.packages import get_package_prefix
 from rclpy.parameter import Parameter
+from swarm_route_core.drive.follower import driven_step_deadline
 from swarm_route_core.scenario import ResolvedScenario, UNICYCLE_BASE
 from swarm_route_robot.robot_node import SENSE_RETRIES
 from swarm_route_util.interfaces import robot_namespace
@@ -81,6 +82,11 @@ class Deadlines:
         self.startup_s, self.step_s = float(self.startup_s), float(self.step_s)
 
 
+# What plays the unicycle bases: the stand-in (bases node) or IR-SIM (the irsim bridge).
+STAND_IN, IRSIM = 'stand-in', 'irsim'
+SIMS = (STAND_IN, IRSIM)
+
+
 @dataclass(frozen=True)
 class Driving:
     """How driven bases are commanded (docs/driving.md): ``run --drive-mode`` and friends."""
@@ -88,6 +94,8 @@ class Driving:
     mode: str = 'velocity'           # velocity (cmd_vel) or goal (goal_pose)
     cmd_vel_stamped: bool = True     # TwistStamped, or plain Twist for older bases
     real_time_factor: float = 0.0    # the stand-in: 0 lock-step, else this x real time
+    sim: str = STAND_IN              # what plays the unicycle bases: one of SIMS
+    render_file: str = ''            # the IR-SIM bridge: its drawing of the run (a GIF)
 
 
 def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
@@ -97,7 +105,8 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
     """
     Return the world, the coordinator, every robot (and the stand-in bases) for ``resolved``.
 
-    A scenario on ``base: unicycle`` gets the stand-in ``bases`` node, and its robots follow
+    A scenario on ``base: unicycle`` gets the stand-in ``bases`` node (or, with
+    ``driving.sim`` irsim, the IR-SIM bridge ``irsim`` in its place), and its robots follow
     its ``/clock`` (``use_sim_time``); ``base: external`` starts no base: the robots drive
     whatever serves their ``cmd_vel`` / ``goal_pose`` and publishes their ``odom``.
 
@@ -145,8 +154,10 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
             'startup_timeout_s': deadlines.startup_s,
             # A robot that cannot sense gives up (and says why) before its step is late.
             'sense_timeout_s': deadlines.step_s / (SENSE_RETRIES + 2),
-            # The coordinator may wait a whole step deadline before its next status.
-            'coordinator_timeout_s': 2.0 * deadlines.step_s + 1.0,
+            # The coordinator may wait a whole step deadline before its next status (on a
+            # driven base it adds the drive's step timeout).
+            'coordinator_timeout_s': 2.0 * driven_step_deadline(
+                deadlines.step_s, s.drive_limits if s.is_driven else None) + 1.0,
             **({} if not s.is_driven else {
                 'drive_mode': driving.mode, 'cmd_vel_stamped': driving.cmd_vel_stamped,
                 # A base that stops reporting is named before its step is late.
@@ -154,12 +165,31 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
                 'use_sim_time': s.base == UNICYCLE_BASE})},
             robot_namespace(robot), essential=False))
     if s.base == UNICYCLE_BASE:
-        nodes.append(NodeSpec('swarm_route_world', 'bases', 'bases', {
-            'robot_count': s.robots, 'robot_starts': starts, 'sensor_range': s.sensor_range,
-            'base': s.base, **{k: v for k, v in rules.items() if k.startswith('drive.')},
-            'real_time_factor': float(driving.real_time_factor),
-            'cmd_vel_stamped': driving.cmd_vel_stamped}, ends_with_run=False))
+        nodes.append(_bases_spec(resolved, scenario_file, starts, rules, driving))
+    elif driving.sim != STAND_IN:
+        raise ParameterError(f'{s.source}: base: --sim {driving.sim} plays unicycle bases '
+                             f'(got {s.base!r})')
     return nodes
+
+
+def _bases_spec(resolved: ResolvedScenario, scenario_file: str, starts: List[float],
+                rules: Dict[str, Any], driving: Driving) -> NodeSpec:
+    """Return the stand-in bases, or the IR-SIM bridge in their place (``driving.sim``)."""
+    s = resolved.scenario
+    common = {'robot_starts': starts, 'base': s.base,
+              **{k: v for k, v in rules.items() if k.startswith('drive.')},
+              'real_time_factor': float(driving.real_time_factor),
+              'cmd_vel_stamped': driving.cmd_vel_stamped}
+    if driving.sim == STAND_IN:
+        return NodeSpec('swarm_route_world', 'bases', 'bases', {
+            'robot_count': s.robots, 'sensor_range': s.sensor_range, **common},
+            ends_with_run=False)
+    # The world node's scenario (obstacles), the robots' starts and planning radius.
+    return NodeSpec('swarm_route_world', 'irsim', 'irsim', {
+        'scenario_file': os.path.abspath(scenario_file) if scenario_file else '',
+        'seed': s.seed, 'robots': s.robots, 'robot_radius': s.planning_radius,
+        'render_file': os.path.abspath(driving.render_file) if driving.render_file else '',
+        **common}, ends_with_run=False)
 
 
 def create_nodes(nodes: List[NodeSpec], context) -> list:
@@ -170,6 +200,9 @@ def create_nodes(nodes: List[NodeSpec], context) -> list:
     from swarm_route_world.world_node import WorldNode
     classes = {'world': WorldNode, 'coordinator': CoordinatorNode, 'robot': RobotNode,
                'bases': BasesNode}
+    if any(spec.executable == 'irsim' for spec in nodes):
+        from swarm_route_world.irsim_node import IrsimNode   # IR-SIM only when asked for
+        classes['irsim'] = IrsimNode
     created = []
     for spec in nodes:
         overrides = [Parameter(name, value=value) for name, value in spec.parameters.items()]

@@ -57,9 +57,35 @@ def add_drive_options(parser: argparse.ArgumentParser) -> None:
                         help='the stand-in (base unicycle) ticks at F x real time, for '
                              'watching; 0 (default) runs in lock-step with the robots, as '
                              'fast as they keep up and exactly the headless ticks')
+    parser.add_argument('--sim', choices=('stand-in', 'irsim'), default='stand-in',
+                        help='what plays the unicycle bases: stand-in (default, the bases '
+                             'node) or irsim (the world, bases and LiDARs in IR-SIM, with its '
+                             'own collision check; implies --base unicycle, docs/irsim.md)')
+    parser.add_argument('--render', metavar='FILE.gif', default='',
+                        help='--sim irsim: IR-SIM draws the run into FILE.gif (a frame per '
+                             'simulated second; slow)')
 
 
 def driving_from(args: argparse.Namespace):
     """Return the :class:`launcher.Driving` the options ask for."""
     from .node_specs import Driving
-    return Driving(args.drive_mode, not args.cmd_vel_twist, args.real_time_factor)
+    return Driving(args.drive_mode, not args.cmd_vel_twist, args.real_time_factor, args.sim,
+                   args.render)
+
+
+def sim_problem(args: argparse.Namespace):
+    """
+    Return what is wrong with ``--sim`` and ``--render`` together with ``--base``, or None.
+
+    ``--sim irsim`` plays unicycle bases: it sets ``args.base`` to unicycle when no base was
+    asked for.
+    """
+    if args.render and not args.render.endswith('.gif'):
+        return f'--render must name a .gif file (got {args.render!r})'
+    if args.sim == 'stand-in':
+        return '--render draws IR-SIM\'s figure: it needs --sim irsim' if args.render else None
+    if args.base is None:
+        args.base = 'unicycle'
+    if args.base != 'unicycle':
+        return f'--sim {args.sim} plays unicycle bases (got --base {args.base})'
+    return None
