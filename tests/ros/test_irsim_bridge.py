@@ -192,3 +192,30 @@ def test_a_missing_or_unbuildable_scenario_is_refused_in_one_line(ros_context, t
     lines = [line for line in (done.stdout + done.stderr).splitlines() if line.strip()]
     assert len(lines) == 1 and lines[0].endswith(
         f'{missing}: cannot read scenario file: No such file or directory'), lines
+
+
+def test_irsims_own_drawing_of_the_run_is_written_as_a_gif(tmp_path):
+    import imageio.v2 as imageio
+    from swarm_route_core.scenario import parse_scenario, resolve
+    from swarm_route_world.irsim_world import IrsimError, IrsimWorld, lidar_settings
+
+    resolved = resolve(parse_scenario(SCENARIO + 'base: unicycle\n'))
+    limits = resolved.scenario.drive_limits
+    heard = []
+    with pytest.raises(IrsimError, match=r"render_file must end in \.gif \(got 'run\.png'\)"):
+        IrsimWorld(resolved, limits, lidar_settings(resolved), heard.append,
+                   render_file='run.png')
+    gif = tmp_path / 'drawn' / 'run.gif'
+    gif.parent.mkdir()
+    world = IrsimWorld(resolved, limits, lidar_settings(resolved),
+                       lambda level, text: heard.append((level, text)), render_file=str(gif))
+    try:
+        for _ in range(2):
+            world.move(world.poses(), [(0.3, 0.0), (0.0, 0.5)])
+            world.draw()
+    finally:
+        world.shutdown()
+    frames = imageio.mimread(str(gif))
+    assert len(frames) == 2 and frames[0].shape[2] in (3, 4)
+    assert not [line for line in heard if line[0] in ('warning', 'error')], heard
+    assert list(gif.parent.iterdir()) == [gif]   # IR-SIM's frames are gone with it

@@ -83,7 +83,7 @@ def sim_problem(args: argparse.Namespace):
     if args.render and not args.render.endswith('.gif'):
         return f'--render must name a .gif file (got {args.render!r})'
     if args.sim == 'stand-in':
-        return '--render draws IR-SIM\'s figure: it needs --sim irsim' if args.render else None
+        return "--render draws IR-SIM's figure: it needs --sim irsim" if args.render else None
     if args.base is None:
         args.base = 'unicycle'
     if args.base != 'unicycle':
