@@ -50,7 +50,7 @@ from swarm_route_core.drive.follower import Pose
 from swarm_route_core.drive.lockstep import settle
 from swarm_route_core.method.particle import (initial_state, load_solvers, ParticleState, retarget,
                                               robot_generator, step)
-from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_core.scenario import ResolvedScenario, UNICYCLE_BASE
 from swarm_route_core.sense.obstacle_map import ObstacleMap
 from swarm_route_core.simulator import method_parameters
 from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
@@ -114,6 +114,10 @@ class RobotNode(Node):
         self.odom_timeout = declare(
             self, 'odom_timeout_s', 5.0,
             'give up when a driven step hears no odometry for this long [s]', 0.01)
+        self.settle_at_rest = declare(
+            self, 'settle_at_rest', self.base != UNICYCLE_BASE,
+            'a velocity-driven step ends where odometry says the base stands still after the '
+            'stop (default: on but for the lock-step stand-in, whose bases stop at once) [-]')
         require(self.drive_mode in DRIVE_MODES, 'drive_mode',
                 f'must be one of {", ".join(DRIVE_MODES)}', self.drive_mode)
         require(len(start) == 2 and self.params.world.contains(tuple(start)), 'start',
@@ -164,7 +168,8 @@ class RobotNode(Node):
         if self.limits is not None:
             self._base = DrivenBase(self, self._own, self.base, self.limits, self.drive_mode,
                                     self.cmd_vel_stamped, self.odom_timeout,
-                                    self._finish_drive, self._base_failed)
+                                    self._finish_drive, self._base_failed,
+                                    settle=self.settle_at_rest)
         serve_episode_reset(self, robot_reset_service(self.robot_id), self.robot_count,
                             self.begin_episode, self.base)
         drift = f'{self.params.drift_angle_deg:g} deg' if self.params.drift_enabled else 'off'

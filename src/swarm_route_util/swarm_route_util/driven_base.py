@@ -54,6 +54,9 @@ DRIVE_MODES = ('velocity', 'goal')
 APPROACH_SLACK = 4.0
 
 Odom = Tuple[Pose, int, bool]   # pose, stamp [ns], whether the base moved
+# A settling base (``settle``) that still reports motion this long after its stop is taken
+# where its odometry last put it [s].
+SETTLE_TIMEOUT_S = 2.0
 
 
 class DrivenBase:
@@ -61,10 +64,21 @@ class DrivenBase:
 
     def __init__(self, node: Node, topic: Callable[[str], str], base: str,
                  limits: FollowerLimits, mode: str, stamped: bool, odom_timeout: float,
-                 reached: Callable[[Pose, int], None], fail: Callable[[str], None]):
-        """Subscribe ``odom`` and advertise the commands on the names ``topic`` gives."""
+                 reached: Callable[[Pose, int], None], fail: Callable[[str], None],
+                 settle: bool = False):
+        """
+        Subscribe ``odom`` and advertise the commands on the names ``topic`` gives.
+
+        With ``settle`` a velocity-driven leg ends only once the base reports it stands
+        still (odometry with a zero twist, newer than the stop), there: a base that applies
+        commands on its own clock (an external base, a free-running stand-in or simulator)
+        may still move after the stop, and the position the swarm plans its next step from
+        (each robot's cell among its peers) must be where the base stays.
+        """
         self.node, self.base, self.limits, self.mode = node, base, limits, mode
         self.odom_timeout = odom_timeout
+        self.settle = settle and mode == 'velocity'
+        self._settling: Optional[Tuple[int, object]] = None   # stop's odometry stamp, when
         self.odom: Optional[Odom] = None
         self._steady = node.steady
         self._odom_at = self._steady.now()
@@ -96,8 +110,9 @@ class DrivenBase:
 
     @property
     def driving(self) -> bool:
-        """Return True while a leg is being driven."""
-        return self._leg is not None or self._waypoint is not None
+        """Return True while a leg is being driven (or its base is settling)."""
+        return (self._leg is not None or self._waypoint is not None
+                or self._settling is not None)
 
     def at_start(self, start: Point, waited: float, patience: float) -> Optional[int]:
         """
@@ -128,7 +143,7 @@ class DrivenBase:
         The stand-in's reset puts the base at ``start`` exactly, standing still, at a tick
         newer than any before; odometry of the last episode may still be on its way.
         """
-        self._leg = self._waypoint = None
+        self._leg = self._waypoint = self._settling = None
         self._episode = ((float(start[0]), float(start[1])), after)
 
     def _back_at_start(self, waited: float, patience: float) -> Optional[int]:
@@ -148,6 +163,13 @@ class DrivenBase:
 
     def stale(self, step: int) -> Optional[str]:
         """Return why the base is given up while driving step ``step``, if it is."""
+        if self._settling is not None and (
+                self._steady.now() - self._settling[1]).nanoseconds * 1e-9 > SETTLE_TIMEOUT_S:
+            self.node.get_logger().warning(
+                f'the base still moves {SETTLE_TIMEOUT_S:g} s after its stop in step {step}: '
+                'taken where its odometry last put it')
+            self._settling = None
+            self._reached(self.odom[0], self.odom[1])
         quiet = (self._steady.now() - self._odom_at).nanoseconds * 1e-9
         if self.driving and quiet > self.odom_timeout:
             return (f'stale odometry: nothing on {self.odom_topic} for {self.odom_timeout:g} s '
@@ -163,13 +185,19 @@ class DrivenBase:
             return
         self.odom = odometry_pose(msg)
         self._odom_at = self._steady.now()
+        if self._settling is not None:
+            pose, stamp, moved = self.odom
+            if stamp > self._settling[0] and not moved:
+                self._settling = None
+                self._reached(pose, stamp)
+            return
         leg = self._leg
         if leg is not None:
             move = leg.offer(*self.odom)
             if move is not None:
                 self._command(move, self.odom[1])
             if leg.done:
-                self._finish(leg.pose, leg.stamp)
+                self._finish(leg.pose, leg.stamp, moved=leg.driver.commands > 0)
 
     def drive(self, waypoint: Point):
         """Drive the base from where it is to ``waypoint``."""
@@ -214,13 +242,17 @@ class DrivenBase:
         elif not there:
             # Timed out: a goal where the base stands stops it.
             self._goal_pub.publish(goal_msg((pose.x, pose.y), now.nanoseconds))
-        self._finish(pose, stamp)
+        self._finish(pose, stamp, moved=True)
 
     def _command(self, move, stamp: int):
         if self.mode == 'velocity':
             self._cmd_msg = twist_msg(move[0], move[1], self._stamped, stamp, self._cmd_msg)
             self._cmd_pub.publish(self._cmd_msg)
 
-    def _finish(self, pose: Pose, stamp: int):
+    def _finish(self, pose: Pose, stamp: int, moved: bool = False):
+        """End the leg at ``pose`` (odometry of ``stamp``); settling, once the base stands."""
         self._leg = self._waypoint = None
-        self._reached(pose, stamp)
+        if self.settle and moved:
+            self._settling = (stamp, self._steady.now())
+        else:
+            self._reached(pose, stamp)

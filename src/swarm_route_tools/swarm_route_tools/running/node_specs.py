@@ -162,6 +162,9 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
                 'drive_mode': driving.mode, 'cmd_vel_stamped': driving.cmd_vel_stamped,
                 # A base that stops reporting is named before its step is late.
                 'odom_timeout_s': 0.6 * deadlines.step_s,
+                # A base on its own clock may move on after the stop: the step ends where
+                # it stands (only the lock-step stand-in or bridge stops at once).
+                'settle_at_rest': s.base != UNICYCLE_BASE or driving.real_time_factor > 0,
                 'use_sim_time': s.base == UNICYCLE_BASE})},
             robot_namespace(robot), essential=False))
     if s.base == UNICYCLE_BASE:
