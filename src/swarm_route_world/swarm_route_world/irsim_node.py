@@ -104,10 +104,13 @@ class IrsimNode(BasesNode):
     def build_motion(self, starts: List[Point], limits: FollowerLimits) -> IrsimWorld:
         """Build the world in IR-SIM, the scan and contact publishers, the recorder."""
         self.scan_every = 0
+        scanning = declare(self, 'publish_scans', True,
+                           "cast and publish every robot's LiDAR (false: robots sensing "
+                           "obstacles' corners read none, and a scan costs more than a tick) [-]")
         rate = declare(self, 'scan_rate_hz', 0.0,
                        'scans while driving at most this often; 0: only where a base comes '
                        'to rest [Hz]', 0.0, limits.rate)
-        if rate > 0:
+        if rate > 0 and scanning:
             self.scan_every = max(1, round(limits.rate / rate))
         render = declare(self, 'render_file', '',
                          "IR-SIM's drawing of the run as a GIF; empty: none [path]")
@@ -116,7 +119,8 @@ class IrsimNode(BasesNode):
         self.render_every = max(1, round(render_period * limits.rate))
         try:
             self.world = IrsimWorld(self.resolved, limits, lidar_settings(self.resolved),
-                                    self._irsim_log, radius=self.radius, render_file=render)
+                                    self._irsim_log, radius=self.radius, render_file=render,
+                                    scanning=scanning)
         except IrsimError as error:
             raise ParameterError(f'irsim: {error}') from None
         self._scan_pubs = [self.create_publisher(LaserScan, robot_topic(i, SCAN_TOPIC), SCAN_QOS)

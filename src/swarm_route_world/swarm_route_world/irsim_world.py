@@ -198,9 +198,9 @@ class IrsimWorld:
 
     def __init__(self, resolved: ResolvedScenario, limits: FollowerLimits,
                  lidar: LidarSettings, log: Log, radius: Optional[float] = None,
-                 render_file: str = ''):
+                 render_file: str = '', scanning: bool = True):
         """Build ``resolved``'s world in IR-SIM; raise IrsimError if it differs from it."""
-        self.limits, self.lidar, self.log = limits, lidar, log
+        self.limits, self.lidar, self.log, self.scanning = limits, lidar, log, scanning
         self.radius, self.render_file = radius, render_file
         if render_file and not render_file.endswith('.gif'):
             raise IrsimError(f'render_file must end in .gif (got {render_file!r})')
@@ -322,7 +322,9 @@ class IrsimWorld:
             self.rest(robot, tick)
 
     def rest(self, robot: int, tick: int) -> None:
-        """Scan robot ``robot``, at rest at ``tick`` (the world as it is now)."""
+        """Scan robot ``robot``, at rest at ``tick`` (the world as it is now; if scanning)."""
+        if not self.scanning:
+            return
         self._scans.append((robot, tick, self.scan(robot)))
 
     def take_scans(self) -> List[Tuple[int, int, Dict[str, Any]]]:
