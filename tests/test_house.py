@@ -62,7 +62,8 @@ ROSDEP_KEYS = {'numpy': 'python3-numpy', 'yaml': 'python3-yaml',
                'matplotlib': 'python3-matplotlib', 'rosbags': 'python3-rosbags-pip',
                'scipy': 'python3-scipy', 'networkx': 'python3-networkx',
                'tqdm': 'python3-tqdm', 'distributed': 'python3-distributed',
-               'irsim': 'python3-ir-sim-pip', 'loguru': 'python3-loguru'}
+               'irsim': 'python3-ir-sim-pip', 'loguru': 'python3-loguru',
+               'imageio': 'python3-imageio'}
 
 
 def is_ros_import(name: str) -> bool:

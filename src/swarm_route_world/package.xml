@@ -18,6 +18,7 @@
   <exec_depend>swarm_route_msgs</exec_depend>
   <exec_depend>swarm_route_core</exec_depend>
   <exec_depend>swarm_route_util</exec_depend>
+  <exec_depend>python3-imageio</exec_depend>
   <exec_depend>python3-ir-sim-pip</exec_depend>
   <exec_depend>python3-loguru</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

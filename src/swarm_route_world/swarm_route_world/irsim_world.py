@@ -191,9 +191,10 @@ class IrsimWorld:
     ``0 .. n-1`` in start order, then the obstacles. ``tally`` counts IR-SIM's own contacts
     per tick. A base at rest (placed, or at its step's end) is scanned at once, as the world
     is then; :meth:`take_scans` hands those scans over, ``(robot, tick, scan)`` in order.
-    With ``render_file`` (a ``.gif``), IR-SIM draws the world off screen: :meth:`draw` adds a
-    frame (IR-SIM's own animation buffer, in a temporary folder), and :meth:`close` has IR-SIM
-    write the animation there.
+    With ``render_file`` (a ``.gif``), IR-SIM draws the world off screen: :meth:`draw` has
+    IR-SIM save a frame (its animation buffer, in a temporary folder) and appends it to the
+    GIF at once, so that the file is whole as soon as :meth:`close` ends it: a node stopped
+    by SIGTERM has 2 s before SIGKILL, too little for IR-SIM to write a run's animation then.
     """
 
     def __init__(self, resolved: ResolvedScenario, limits: FollowerLimits,
@@ -205,6 +206,7 @@ class IrsimWorld:
         if render_file and not render_file.endswith('.gif'):
             raise IrsimError(f'render_file must end in .gif (got {render_file!r})')
         self._frames = None
+        self._gif = None
         self._scans: List[Tuple[int, int, Dict[str, Any]]] = []
         self._irsim = load_irsim(log)
         from loguru import logger
@@ -252,10 +254,12 @@ class IrsimWorld:
             from irsim.config import path_param
             self._frames = tempfile.mkdtemp(prefix='swarm_route_irsim_frames_')
             # This environment's paths (IR-SIM binds one path manager per environment; its
-            # default is the working directory's animation/ and animation_buffer/).
-            paths = path_param.path_manager
-            paths.ani_buffer_path = self._frames
-            paths.ani_path = os.path.dirname(os.path.abspath(self.render_file))
+            # default is the working directory's animation_buffer/).
+            path_param.path_manager.ani_buffer_path = self._frames
+            import imageio.v2 as imageio
+            self._imageio = imageio
+            # A tenth of a second a frame [ms], as IR-SIM's own animations play.
+            self._gif = imageio.get_writer(self.render_file, mode='I', loop=0, duration=100)
         # Its log records went to _forward already; anything else it printed goes on record.
         for line in captured.getvalue().splitlines():
             self.log('debug', f'irsim: {line}')
@@ -285,18 +289,24 @@ class IrsimWorld:
 
     def draw(self) -> None:
         """Add a frame of IR-SIM's drawing of the world as it is now (with ``render_file``)."""
-        if self.render_file:
-            self.env.render(mode='dynamic')
+        if self._gif is None:
+            return
+        self.env.render(mode='dynamic')
+        for name in sorted(os.listdir(self._frames)):
+            frame = os.path.join(self._frames, name)
+            self._gif.append_data(self._imageio.imread(frame))
+            os.remove(frame)
 
     def close(self) -> None:
-        """End the current IR-SIM environment, if any; write its animation (``render_file``)."""
-        if self.env is None:
-            return
-        name = os.path.basename(self.render_file)[:-len('.gif')] if self.render_file else ''
-        with contextlib.redirect_stdout(io.StringIO()):
-            self.env.end(ending_time=0.0, **({'ani_name': name, 'suffix': '.gif'}
-                                             if self.render_file else {}))
-        self.env = None
+        """End the current IR-SIM environment, if any, and its drawing (``render_file``)."""
+        if self._gif is not None:
+            self._gif.close()
+            self._gif = None
+        if self.env is not None:
+            self.env.save_ani = False   # its frames went into the GIF already
+            with contextlib.redirect_stdout(io.StringIO()):
+                self.env.end(ending_time=0.0)
+            self.env = None
         if self._frames:
             shutil.rmtree(self._frames, ignore_errors=True)
             self._frames = None
