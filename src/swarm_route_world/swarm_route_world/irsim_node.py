@@ -29,7 +29,8 @@ besides:
   collision flags counted per sample (robot-obstacle, robot-robot), at every tick (stamped
   with it) and again every half second;
 - with ``render_file`` (a ``.gif``), IR-SIM's own drawing of the run, a frame every
-  ``render_period_s`` of simulated time, written as it goes and closed at shutdown.
+  ``render_period_s`` of simulated time, written when a goal ends (``/swarm/status``
+  COMPLETE, FAILED or IDLE) and at shutdown.
 
 The world comes from the scenario (``scenario_file``, ``seed``, ``robots``, as the world
 node's): its rectangles, and robots as discs of ``robot_radius`` (0: the scenario's planning
@@ -51,11 +52,11 @@ from swarm_route_core.drive.lockstep import STOP
 from swarm_route_core.drive.stand_in import Tick
 from swarm_route_core.scenario import ResolvedScenario, UNICYCLE_BASE
 from swarm_route_core.world.geometry import Point
-from swarm_route_msgs.msg import SimulatorContacts
+from swarm_route_msgs.msg import SimulatorContacts, SwarmStatus
 from swarm_route_util.drive_messages import time_msg
-from swarm_route_util.interfaces import (BASE_FRAME, IRSIM_NODE, LATCHED_QOS, robot_namespace,
-                                         robot_topic, SCAN_QOS, SCAN_TOPIC,
-                                         SIM_CONTACTS_TOPIC)
+from swarm_route_util.interfaces import (BASE_FRAME, every_message, IRSIM_NODE, LATCHED_QOS,
+                                         robot_namespace, robot_topic, SCAN_QOS, SCAN_TOPIC,
+                                         SIM_CONTACTS_TOPIC, STATUS_TOPIC)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import declare_base, DRIVE_DESCRIPTIONS
 from swarm_route_util.parameters import declare, ParameterError, require
@@ -123,6 +124,10 @@ class IrsimNode(BasesNode):
                                     scanning=scanning)
         except IrsimError as error:
             raise ParameterError(f'irsim: {error}') from None
+        if render:
+            # The drawing is written when a goal ends (and again at shutdown, if drawn since).
+            self.create_subscription(SwarmStatus, STATUS_TOPIC, self.drawing_status_callback,
+                                     every_message(LATCHED_QOS))
         self._scan_pubs = [self.create_publisher(LaserScan, robot_topic(i, SCAN_TOPIC), SCAN_QOS)
                            for i in range(len(starts))]
         self._scan_msgs: List[Optional[LaserScan]] = [None] * len(starts)
@@ -130,6 +135,12 @@ class IrsimNode(BasesNode):
                                                    LATCHED_QOS)
         self._contacts_said = (-1, -1, -1, -1)
         return self.world
+
+    def drawing_status_callback(self, msg: SwarmStatus) -> None:
+        """Write IR-SIM's drawing once a goal has ended."""
+        if msg.phase in (SwarmStatus.PHASE_COMPLETE, SwarmStatus.PHASE_FAILED,
+                         SwarmStatus.PHASE_IDLE) and self.world is not None:
+            self.world.write_drawing()
 
     def _irsim_log(self, level: str, text: str) -> None:
         self.get_logger().log(text, LEVELS[level])

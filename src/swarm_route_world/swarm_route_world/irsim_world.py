@@ -192,9 +192,9 @@ class IrsimWorld:
     per tick. A base at rest (placed, or at its step's end) is scanned at once, as the world
     is then; :meth:`take_scans` hands those scans over, ``(robot, tick, scan)`` in order.
     With ``render_file`` (a ``.gif``), IR-SIM draws the world off screen: :meth:`draw` has
-    IR-SIM save a frame (its animation buffer, in a temporary folder) and appends it to the
-    GIF at once, so that the file is whole as soon as :meth:`close` ends it: a node stopped
-    by SIGTERM has 2 s before SIGKILL, too little for IR-SIM to write a run's animation then.
+    IR-SIM save a frame (its animation buffer, in a temporary folder) and keeps it, at half
+    size, for the GIF that :meth:`write_drawing` writes (the bridge does when a goal ends: a
+    node stopped by SIGTERM has 2 s before SIGKILL, too little to write a run's animation).
     """
 
     def __init__(self, resolved: ResolvedScenario, limits: FollowerLimits,
@@ -258,8 +258,7 @@ class IrsimWorld:
             path_param.path_manager.ani_buffer_path = self._frames
             import imageio.v2 as imageio
             self._imageio = imageio
-            # A tenth of a second a frame [ms], as IR-SIM's own animations play.
-            self._gif = imageio.get_writer(self.render_file, mode='I', loop=0, duration=100)
+            self._gif = []
         # Its log records went to _forward already; anything else it printed goes on record.
         for line in captured.getvalue().splitlines():
             self.log('debug', f'irsim: {line}')
@@ -294,13 +293,22 @@ class IrsimWorld:
         self.env.render(mode='dynamic')
         for name in sorted(os.listdir(self._frames)):
             frame = os.path.join(self._frames, name)
-            self._gif.append_data(self._imageio.imread(frame))
+            self._gif.append(self._imageio.imread(frame)[::2, ::2, :3])
             os.remove(frame)
+
+    def write_drawing(self) -> None:
+        """Write the frames drawn so far into ``render_file`` (again, if drawn again since)."""
+        if self._gif:
+            # A tenth of a second a frame [ms], as IR-SIM's own animations play; written
+            # aside and moved into place, so a write cut short leaves the last whole one.
+            partial = f'{self.render_file}.partial.gif'
+            self._imageio.mimsave(partial, self._gif, loop=0, duration=100)
+            os.replace(partial, self.render_file)
 
     def close(self) -> None:
         """End the current IR-SIM environment, if any, and its drawing (``render_file``)."""
         if self._gif is not None:
-            self._gif.close()
+            self.write_drawing()
             self._gif = None
         if self.env is not None:
             self.env.save_ani = False   # its frames went into the GIF already

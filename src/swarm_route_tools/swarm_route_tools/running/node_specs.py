@@ -45,6 +45,7 @@ class NodeSpec:
     namespace: Optional[str] = None
     essential: bool = True   # the run cannot go on without it
     ends_with_run: bool = True   # exits by itself once the run is COMPLETE or FAILED
+    stop_grace_s: float = 0.0    # time it needs after SIGTERM beyond the usual [s]
 
     def command(self) -> List[str]:
         """Return the command line ``ros2 run`` would execute for this node."""
@@ -85,6 +86,8 @@ class Deadlines:
 # What plays the unicycle bases: the stand-in (bases node) or IR-SIM (the irsim bridge).
 STAND_IN, IRSIM = 'stand-in', 'irsim'
 SIMS = (STAND_IN, IRSIM)
+# How long the IR-SIM bridge may take to write its drawing once stopped [s].
+RENDER_STOP_GRACE_S = 120.0
 
 
 @dataclass(frozen=True)
@@ -194,7 +197,9 @@ def _bases_spec(resolved: ResolvedScenario, scenario_file: str, starts: List[flo
         'render_file': os.path.abspath(driving.render_file) if driving.render_file else '',
         # The robots sense corners from the world node: no scan is read (a 360-beam cast
         # costs more than a tick of 9 robots).
-        'publish_scans': False, **common}, ends_with_run=False)
+        'publish_scans': False, **common}, ends_with_run=False,
+        # Writing the drawing: some 0.2 s a frame on the loaded 2-core machine.
+        stop_grace_s=RENDER_STOP_GRACE_S if driving.render_file else 0.0)
 
 
 def create_nodes(nodes: List[NodeSpec], context) -> list:

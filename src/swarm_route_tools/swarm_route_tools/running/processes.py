@@ -100,10 +100,14 @@ def stop_processes(children: List[Child]) -> None:
                 child.process.send_signal(sig)
             except ProcessLookupError:
                 pass
-        deadline = time.monotonic() + STOP_GRACE_S
+        began = time.monotonic()
         for child in alive:
+            # A node that writes a file as it stops (the IR-SIM bridge's drawing) asks for
+            # longer after SIGTERM.
+            grace = max(STOP_GRACE_S, child.spec.stop_grace_s) \
+                if sig == signal.SIGTERM else STOP_GRACE_S
             try:
-                child.process.wait(max(0.0, deadline - time.monotonic()))
+                child.process.wait(max(0.0, began + grace - time.monotonic()))
             except subprocess.TimeoutExpired:
                 pass
 
