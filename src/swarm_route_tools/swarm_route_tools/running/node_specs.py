@@ -194,7 +194,8 @@ def _bases_spec(resolved: ResolvedScenario, scenario_file: str, starts: List[flo
     return NodeSpec('swarm_route_world', 'irsim', 'irsim', {
         'scenario_file': os.path.abspath(scenario_file) if scenario_file else '',
         'seed': s.seed, 'robots': s.robots, 'robot_radius': s.planning_radius,
-        'render_file': os.path.abspath(driving.render_file) if driving.render_file else '',
+        **({'render_file': os.path.abspath(driving.render_file)} if driving.render_file
+           else {}),
         # The robots sense corners from the world node: no scan is read (a 360-beam cast
         # costs more than a tick of 9 robots).
         'publish_scans': False, **common}, ends_with_run=False,
