@@ -118,14 +118,18 @@ def test_a_robot_commanded_on_cmd_vel_moves_in_odom_and_its_scans_see_the_world(
         assert first.header.frame_id == 'robot_0/base_link' and first.header.stamp.sec == 0
         assert len(first.ranges) == 360 and first.range_max == 3.0
         # LaserScan holds float32: exact to some 1e-7 relative.
-        assert (first.angle_min, first.angle_max) == pytest.approx((-math.pi, math.pi), abs=1e-6)
-        assert first.angle_increment == pytest.approx(2.0 * math.pi / 359, abs=1e-7)
+        # A full circle as the core's ray-caster spreads it: 1 degree apart from -pi (IR-SIM
+        # casts 361 beams, its last at +pi, the first again, is left out).
+        step = 2.0 * math.pi / 360
+        assert (first.angle_min, first.angle_max) == pytest.approx((-math.pi, math.pi - step),
+                                                                   abs=1e-6)
+        assert first.angle_increment == pytest.approx(step, abs=1e-7)
         # Ahead (+x): the rectangle's face x = 3, 2 units off; up (+y): robot 1's disc;
         # behind: nothing within 3 units (REP 117: +inf).
         ahead, angle = beam(first, 0.0)
         assert ahead == pytest.approx(2.0 / math.cos(angle), abs=1e-5)
         assert beam(first, 0.5 * math.pi)[0] == pytest.approx(2.5 - RADIUS, abs=2e-3)
-        assert beam(first, math.pi)[0] == math.inf
+        assert beam(first, -math.pi)[0] == math.inf
         drive(user, executor, heard, 0, [(0.3, 0.0)] * 5)
         spin_until(executor, lambda: len(heard['scan'][0]) > 1, what='the scan at rest')
         odom = heard['odom'][0][-1]

@@ -36,9 +36,11 @@ judges which shapes touch. Its quirks, handled here:
   default ``stop`` would freeze a robot that touched anything for good, and the lock-step
   would wait on it until its step timed out.
 - IR-SIM spaces a LiDAR's ``number`` beams over the closed range ``[-fov/2, fov/2]``: the
-  angle increment is ``angle_range / (number - 1)``, so a 360-degree scan of 360 beams has
-  its first beam and its last both at pi. Published as measured (REP 117's LaserScan holds
-  ``(angle_max - angle_min) / angle_increment + 1`` ranges either way).
+  angle increment is ``angle_range / (number - 1)``, so a 360-degree scan of 360 beams would
+  have its first beam and its last both at pi. A full circle is cast with one beam more and
+  the repeated last one left out (:class:`LidarSettings`): the beams are the core
+  ray-caster's, ``360 / beams`` degrees apart from -pi, and the LaserScan holds
+  ``(angle_max - angle_min) / angle_increment + 1`` ranges (REP 117).
 - scanning is the bulk of a step (some 13 ms per LiDAR of 360 beams on the loaded 2-core
   machine, against some 3 ms for everything else of a 2-robot step): the robots' sensors are
   kept out of IR-SIM's step, and a robot's LiDAR is cast only when its scan is asked for.
@@ -79,14 +81,19 @@ class LidarSettings:
     """
     A 2-D LiDAR: ``beams`` rays over ``fov_deg`` [deg] about the heading, ranges [units].
 
-    The defaults are a full turn of 360 beams seeing as far as the scenario's sensor range
-    (:func:`lidar_settings`).
+    Spread as the core's ray-caster spreads them (``world.raycast.Sensor``): a full circle
+    ``360 / beams`` degrees apart from ``-pi`` (no beam twice), a narrower view from
+    ``-fov/2`` to ``+fov/2`` inclusive. IR-SIM spaces ``number`` beams over the closed range
+    (``angle_range / (number - 1)`` apart), so a full circle is cast with one beam more
+    (:attr:`cast_beams`), whose last, at ``+pi``, repeats the first and is dropped.
+    ``noise_sigma`` [units] is IR-SIM's range noise. The defaults: :func:`lidar_settings`.
     """
 
     beams: int = 360
     fov_deg: float = 360.0
     range_min: float = 0.0
     range_max: float = 2.0
+    noise_sigma: float = 0.0
 
     def __post_init__(self):
         """Refuse a LiDAR IR-SIM cannot cast (a ValueError naming the value)."""
@@ -97,6 +104,18 @@ class LidarSettings:
         if not 0.0 <= self.range_min < self.range_max < math.inf:
             raise ValueError(f'lidar ranges must satisfy 0 <= range_min < range_max '
                              f'(got {self.range_min!r}, {self.range_max!r})')
+        if not (math.isfinite(self.noise_sigma) and self.noise_sigma >= 0.0):
+            raise ValueError(f'lidar noise_sigma must be >= 0 (got {self.noise_sigma!r})')
+
+    @property
+    def full_circle(self) -> bool:
+        """Return True for a 360-degree view."""
+        return self.fov_deg == 360.0
+
+    @property
+    def cast_beams(self) -> int:
+        """Return the beams IR-SIM casts: one more for a full circle (see above)."""
+        return self.beams + 1 if self.full_circle else self.beams
 
     @property
     def angle_range(self) -> float:
@@ -105,13 +124,23 @@ class LidarSettings:
 
     @property
     def angle_increment(self) -> float:
-        """Return the angle between two beams [rad], as IR-SIM spaces them."""
-        return self.angle_range / (self.beams - 1)
+        """Return the angle between two beams [rad]."""
+        return self.angle_range / (self.cast_beams - 1)
 
 
 def lidar_settings(resolved: ResolvedScenario) -> LidarSettings:
-    """Return the LiDAR of ``resolved``'s robots: the defaults, seeing its sensor range."""
-    return LidarSettings(range_max=resolved.scenario.sensor_range)
+    """
+    Return the LiDAR of ``resolved``'s robots: its scenario's ``sensor`` section.
+
+    Raises IrsimError for a sensor IR-SIM has no counterpart of (beams that drop out).
+    """
+    s = resolved.scenario
+    sensor = s.sensor
+    if sensor.dropout > 0:
+        raise IrsimError(f"{s.source}: sensor.dropout: IR-SIM's lidar2d drops no beam "
+                         f'(got {sensor.dropout!r}); use 0 with --sim irsim')
+    return LidarSettings(beams=sensor.beams, fov_deg=sensor.fov_deg,
+                         range_max=sensor.range_max, noise_sigma=sensor.noise_sigma)
 
 
 def body_radius(resolved: ResolvedScenario, radius: Optional[float] = None) -> float:
@@ -141,7 +170,8 @@ def world_description(resolved: ResolvedScenario, limits: FollowerLimits,
     s = resolved.scenario
     radius = body_radius(resolved, radius)
     sensor = {'name': 'lidar2d', 'range_min': lidar.range_min, 'range_max': lidar.range_max,
-              'angle_range': lidar.angle_range, 'number': lidar.beams, 'noise': False}
+              'angle_range': lidar.angle_range, 'number': lidar.cast_beams,
+              'noise': lidar.noise_sigma > 0, 'std': lidar.noise_sigma}
     top = [limits.max_linear_speed, limits.max_angular_speed]
     robots = [{'name': f'robot_{robot}', 'kinematics': {'name': 'diff'},
                'shape': {'name': 'circle', 'radius': radius},
@@ -373,10 +403,20 @@ class IrsimWorld:
         return on_obstacles, sorted(pairs)
 
     def scan(self, robot: int) -> Dict[str, Any]:
-        """Cast robot ``robot``'s LiDAR where it stands; return IR-SIM's scan dict."""
+        """
+        Cast robot ``robot``'s LiDAR where it stands; return IR-SIM's scan dict.
+
+        A full circle's last beam (``+pi``, the first again) is left out, and ``angle_max``
+        is the last beam kept (see :class:`LidarSettings`).
+        """
         body = self.robots[robot]
         body.lidar.step(body.state[0:3])
-        return body.get_lidar_scan()
+        scan = dict(body.get_lidar_scan())
+        if self.lidar.full_circle:
+            beams = self.lidar.beams
+            scan['ranges'], scan['valid'] = scan['ranges'][:beams], scan['valid'][:beams]
+            scan['angle_max'] = scan['angle_min'] + (beams - 1) * scan['angle_increment']
+        return scan
 
 
 def _pose(state) -> Pose:
