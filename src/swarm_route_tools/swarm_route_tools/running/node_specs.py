@@ -200,9 +200,9 @@ def _bases_spec(resolved: ResolvedScenario, scenario_file: str, starts: List[flo
         'seed': s.seed, 'robots': s.robots, 'robot_radius': s.planning_radius,
         **({'render_file': os.path.abspath(driving.render_file)} if driving.render_file
            else {}),
-        # The robots sense corners from the world node: no scan is read (a 360-beam cast
-        # costs more than a tick of 9 robots).
-        'publish_scans': False, **common}, ends_with_run=False,
+        # Robots that sense corners from the world node read no scan (a 360-beam cast costs
+        # more than a tick of 9 robots).
+        'publish_scans': s.sensing == SCAN, **common}, ends_with_run=False,
         # Writing the drawing: some 0.2 s a frame on the loaded 2-core machine.
         stop_grace_s=RENDER_STOP_GRACE_S if driving.render_file else 0.0)
 
