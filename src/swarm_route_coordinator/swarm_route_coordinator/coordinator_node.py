@@ -39,6 +39,7 @@ from typing import Dict, List, Optional
 from rclpy.action import ActionServer
 from rclpy.node import Node
 from std_msgs.msg import Header
+from swarm_route_core.drive.follower import driven_step_deadline
 from swarm_route_core.method.particle import ParticleState, retarget
 from swarm_route_core.method.swarm import global_best, has_reached, is_complete
 from swarm_route_core.scenario import UNICYCLE_BASE
@@ -56,8 +57,8 @@ from swarm_route_util.interfaces import (BASES_NODE, BASES_PRESENCE_TOPIC, BROAD
                                          NAVIGATE_ACTION, PRESENCE_TOPIC, robot_topic,
                                          STATUS_TOPIC, WORLD_NODE, WORLD_PRESENCE_TOPIC)
 from swarm_route_util.node_main import run_node
-from swarm_route_util.node_parameters import (declare_method, declare_scenario_digest,
-                                              declare_swarm_check)
+from swarm_route_util.node_parameters import (declare_base, declare_method,
+                                              declare_scenario_digest, declare_swarm_check)
 from swarm_route_util.parameters import declare
 from swarm_route_util.presence import PresenceWatch
 
@@ -93,8 +94,11 @@ class CoordinatorNode(GoalServing, EpisodeServing, Node):
                                       'FAILED after this many steps [iterations]', 1)
         self.startup_timeout = declare(self, 'startup_timeout_s', 60.0,
                                        'FAILED if a robot sent no initial state by then [s]', 0.1)
-        self.step_deadline = declare(self, 'step_deadline_s', 5.0,
-                                     'drop a robot whose step takes longer [s]', 0.01)
+        # A driven base's step drives up to its step timeout before it is computed and sensed.
+        self.step_deadline = driven_step_deadline(declare(
+            self, 'step_deadline_s', 5.0, 'drop a robot whose step takes longer; a driven '
+            "base's step timeout (drive.step_timeout_s) comes on top [s]", 0.01),
+            declare_base(self, self.params.v_max)[1])
         self.observers = declare(
             self, 'observers', 0,
             'subscribers of /swarm/status besides the robots (monitors, recorders) to wait '

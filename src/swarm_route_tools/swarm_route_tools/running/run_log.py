@@ -21,7 +21,7 @@ decoded from a bag by rosbags, without our generated classes) share this one boo
 therefore produce the same :class:`RunRecord`.
 """
 
-from typing import Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 # The launcher, replay and tests import broadcast_check_for from here (it moved to the core).
 from swarm_route_core.drive.follower import NANOSECONDS, Pose
@@ -58,7 +58,7 @@ class RunLog:
     """Gathers routes from broadcasts and the lock-step's progress from statuses."""
 
     def __init__(self, robot_count: int, check: Optional[BroadcastCheck] = None,
-                 period_ns: int = 0):
+                 period_ns: int = 0, expect_simulator: bool = False):
         """
         Expect robots ``0 .. robot_count - 1``; broadcasts of other ids are ignored.
 
@@ -88,10 +88,16 @@ class RunLog:
         # iteration's positions were taken at (the newest of its broadcasts' stamps).
         self.samples: Dict[int, Dict[int, Pose]] = {r: {} for r in range(robot_count)}
         self._stamps: Dict[Tuple[int, int], int] = {}     # (robot, iteration) -> stamp [ns]
+        # A simulator bridge's own contacts: its latest count (RunRecord.simulator_contacts)
+        # and the tick it counted to; with expect_simulator, a run is finished only once the
+        # count has reached the last position's tick.
+        self.expect_simulator = expect_simulator
+        self.simulator_contacts: Optional[Dict[str, Any]] = None
+        self.simulator_tick = -1
 
     def restart(self, check: Optional[BroadcastCheck] = None) -> None:
         """Forget everything gathered: a new episode of the same swarm, judged by ``check``."""
-        RunLog.__init__(self, self.robot_count, check, self.period_ns)
+        RunLog.__init__(self, self.robot_count, check, self.period_ns, self.expect_simulator)
 
     def add_broadcast(self, msg, recovered: bool = False) -> None:
         """
@@ -200,8 +206,12 @@ class RunLog:
             return False
         # Driven: the odometry a robot's last position came from is in too (it comes from
         # the stand-in, the broadcast from the robot: either may arrive first).
-        return not self.period_ns or all(
-            self._stamps[(r, last)] // self.period_ns in self.samples[r] for r in robots)
+        if not self.period_ns:
+            return True
+        ticks = [self._stamps[(r, last)] // self.period_ns for r in robots]
+        if not all(tick in self.samples[r] for r, tick in zip(robots, ticks)):
+            return False
+        return not self.expect_simulator or self.simulator_tick >= max(ticks, default=0)
 
     def _owed(self, robot: int) -> int:
         """Return the last iteration robot ``robot``'s route must reach (-1: none yet)."""
@@ -258,7 +268,8 @@ class RunLog:
                       f"recovered from the coordinator's history); the swarm said: {reason}")
         record = RunRecord(
             resolved, complete, int(final.iteration) if final else self._iteration,
-            reason, routes, avoidance, dict(self.lost), wall_time_s)
+            reason, routes, avoidance, dict(self.lost), wall_time_s,
+            simulator_contacts=self.simulator_contacts)
         if resolved.scenario.base == UNICYCLE_BASE and self.period_ns:
             # The stand-in's ticks, when its odometry was sampled (not from a bag, which has
             # none yet); an external base's odometry runs on its own clock.
