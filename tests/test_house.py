@@ -372,3 +372,36 @@ def test_a_safe_robot_loads_its_solvers_before_its_first_step():
                   "      and 'scipy.sparse.csgraph' in sys.modules)")
     assert done.returncode == 0, done.stderr
     assert done.stdout.split() == ['False', 'True']
+
+
+# Small modules with one job (issue 27): no module of src/ over 500 lines, no function over
+# 80 lines (docstring included).
+MODULE_LINES, FUNCTION_LINES = 500, 80
+
+
+def oversized(folder: Path) -> Set[str]:
+    """Return one line per module over MODULE_LINES, or function over FUNCTION_LINES, lines."""
+    found = set()
+    for path in sorted(folder.rglob('*.py')):
+        text = path.read_text(encoding='utf-8')
+        name = path.relative_to(folder).as_posix()
+        if text.count('\n') > MODULE_LINES:
+            found.add(f'{name}: {text.count(chr(10))} lines')
+        for node in ast.walk(ast.parse(text)):
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                length = node.end_lineno - node.lineno + 1
+                if length > FUNCTION_LINES:
+                    found.add(f'{name}:{node.lineno} {node.name}: {length} lines')
+    return found
+
+
+def test_no_module_or_function_in_src_is_too_long():
+    assert oversized(SRC) == set()
+
+
+def test_the_size_check_catches_what_it_is_for(tmp_path):
+    (tmp_path / 'big.py').write_text('"""Doc."""\n' * 501, encoding='utf-8')
+    (tmp_path / 'long.py').write_text('def f():\n' + '    x = 1\n' * 80, encoding='utf-8')
+    (tmp_path / 'fine.py').write_text('"""Doc."""\n' * 420 + 'def f():\n' + '    x = 1\n' * 79,
+                                      encoding='utf-8')
+    assert oversized(tmp_path) == {'big.py: 501 lines', 'long.py:1 f: 81 lines'}
