@@ -199,12 +199,13 @@ def test_a_motion_moves_the_bases_and_hears_each_step_end_at_the_same_tick_in_an
         runs.append((sorted(motion.heard[1:], key=lambda h: (h[2], h[1])), samples))
         assert motion.heard[0] == ('place', 0, tuple(Pose(x, y, 0.0) for x, y in starts))
         rests = [h for h in motion.heard if h[0] == 'rest']
-        # One rest per robot and step, where the robot's base reached its step's end.
+        # One rest per robot and step, where the robot's base reached its step's end (as
+        # the robot hears it: through odometry, the heading by way of its quaternion).
         assert len(rests) == steps * len(starts)
         for robot in range(len(starts)):
             ticks = [tick for _, r, tick in rests if r == robot]
             assert ticks == sorted(ticks)
-            assert [samples[robot][tick] for tick in ticks] == robots[robot].reached
+            assert [observed(samples[robot][tick]) for tick in ticks] == robots[robot].reached
     assert runs[0] == runs[1]
 
 

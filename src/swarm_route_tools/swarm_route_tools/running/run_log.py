@@ -105,13 +105,19 @@ class RunLog:
 
         A broadcast that comes after a gap in its robot's sequence is held until the gap is
         filled (by broadcasts heard late, or ``recovered`` ones from the coordinator's
-        history, :meth:`missing` says which), then taken in order.
+        history, :meth:`missing` says which), then taken in order; one beyond the newest
+        status's iteration plus one is refused as out of sequence.
         """
         while msg is not None:
             robot, iteration = int(msg.robot_id), int(msg.iteration)
             if self.check is not None:
                 reason, _ = self.check.check(claim_of(msg))
-                if reason == OUT_OF_SEQUENCE and 0 <= robot < self.robot_count:
+                # Held only within the swarm's reach: a robot broadcasts iteration k once it
+                # has seen status k, so a claim beyond the newest status heard plus one is
+                # no late broadcast but a forged one (held, it would make the record owe
+                # iterations no robot ever ran; what it hides is in the history anyway).
+                if (reason == OUT_OF_SEQUENCE and 0 <= robot < self.robot_count
+                        and iteration <= self._iteration + 1):
                     self.held[robot][iteration] = msg
                     return
                 if reason is not None:
