@@ -297,9 +297,7 @@ class _View:
 
     def clear_of_robots(self, box: Tuple[float, float, float, float]) -> bool:
         """Return True if every robot keeps the clearance (the robot radius) off ``box``."""
-        low_x, low_y, high_x, high_y = box
-        return all(math.hypot(max(low_x - x, 0.0, x - high_x), max(low_y - y, 0.0, y - high_y))
-                   >= self.clearance for x, y in self.robots)
+        return all(math.hypot(*_gaps(box, x, y)) >= self.clearance for x, y in self.robots)
 
     def backed_off(self, box: Tuple[float, float, float, float],
                    bare: Tuple[float, float, float, float]) -> Tuple[float, float, float, float]:
@@ -314,22 +312,11 @@ class _View:
         low_x, low_y, high_x, high_y = box
         reach = self.clearance
         for x, y in self.robots:
-            gap_x = max(low_x - x, 0.0, x - high_x)
-            gap_y = max(low_y - y, 0.0, y - high_y)
+            gap_x, gap_y = _gaps((low_x, low_y, high_x, high_y), x, y)
             if math.hypot(gap_x, gap_y) >= reach:
                 continue
-            if gap_x < reach and not low_y < y < high_y:
-                need = math.sqrt(reach * reach - gap_x * gap_x)
-                if y <= low_y:
-                    low_y = min(bare[1], max(low_y, y + need))
-                else:
-                    high_y = max(bare[3], min(high_y, y - need))
-            if gap_y < reach and not low_x < x < high_x:
-                need = math.sqrt(reach * reach - gap_y * gap_y)
-                if x <= low_x:
-                    low_x = min(bare[0], max(low_x, x + need))
-                else:
-                    high_x = max(bare[2], min(high_x, x - need))
+            low_y, high_y = _backed_along(low_y, high_y, y, gap_x, reach, bare[1], bare[3])
+            low_x, high_x = _backed_along(low_x, high_x, x, gap_y, reach, bare[0], bare[2])
         if not (high_x > low_x and high_y > low_y):
             return box
         return low_x, low_y, high_x, high_y
@@ -373,3 +360,26 @@ def uncovered(estimates: Iterable[Rectangle]) -> List[Rectangle]:
     np.fill_diagonal(drops, False)
     covered = drops.any(axis=0)
     return [rect for rect, gone in zip(rects, covered) if not gone]
+
+
+def _gaps(box: Tuple[float, float, float, float], x: float, y: float) -> Tuple[float, float]:
+    """Return the point ``(x, y)``'s gaps to ``box`` along x and y (0 within its span)."""
+    low_x, low_y, high_x, high_y = box
+    return max(low_x - x, 0.0, x - high_x), max(low_y - y, 0.0, y - high_y)
+
+
+def _backed_along(low: float, high: float, at: float, across: float, reach: float,
+                  bare_low: float, bare_high: float) -> Tuple[float, float]:
+    """
+    Return one axis's sides ``(low, high)`` of a box moved off a robot at ``at`` on it.
+
+    ``across`` is the robot's gap to the box along the other axis; the side facing the robot
+    goes back until the robot is ``reach`` off it, never past the hits' sides ``bare_*``.
+    A robot within the span, or ``reach`` or more away across, moves neither.
+    """
+    if across >= reach or low < at < high:
+        return low, high
+    need = math.sqrt(reach * reach - across * across)
+    if at <= low:
+        return min(bare_low, max(low, at + need)), high
+    return low, max(bare_high, min(high, at - need))
