@@ -239,9 +239,11 @@ def test_node_packages_hold_only_their_node_and_its_drawings():
         # The world simulator: the world node and the stand-in bases it drives the robots'
         # bodies with (DESIGN: the world package holds the stand-in and the sim clock), and
         # the IR-SIM bridge (the stand-in's protocol on IR-SIM's world) with its IR-SIM glue.
+        # With scans, the world and the stand-in play the robots' LiDARs (scan_source).
         'swarm_route_world': ['__init__.py', 'bases_node.py', 'irsim_node.py',
-                              'irsim_world.py', 'markers.py', 'world_node.py'],
-        'swarm_route_robot': ['__init__.py', 'robot_node.py'],
+                              'irsim_world.py', 'markers.py', 'scan_source.py', 'world_node.py'],
+        # The robot node, and its LiDAR's scans as it reads them (scan_reader).
+        'swarm_route_robot': ['__init__.py', 'robot_node.py', 'scan_reader.py'],
         # The coordinator node and the parts mixed into it or kept by it: its goals (the
         # NavigateSwarm action), its episodes, the history of accepted broadcasts it serves.
         'swarm_route_coordinator': ['__init__.py', 'coordinator_node.py', 'episodes.py',

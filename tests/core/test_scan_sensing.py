@@ -71,15 +71,15 @@ def test_scans_of_moving_obstacles_are_refused():
         moving.with_overrides(sensing='scan')
 
 
-def test_simulate_takes_the_option_and_the_nodes_refuse_it(tmp_path):
+def test_every_command_that_runs_a_scenario_takes_the_option(tmp_path):
     parser = build_parser()
     args = parser.parse_args(['simulate', '--sensing', 'scan'])
     assert scenario_from_arguments(args).sensing == 'scan'
     assert scenario_from_arguments(parser.parse_args(['run'])).sensing == 'corners'
     path = tmp_path / 'scan.yaml'
     path.write_text('sensing: scan\n')
-    with pytest.raises(ScenarioError, match='sensing: run senses by corners only'):
-        scenario_from_arguments(parser.parse_args(['run', '--scenario', str(path)]))
+    assert scenario_from_arguments(parser.parse_args(['run', '--scenario', str(path)])
+                                   ).sensing == 'scan'
 
 
 def test_a_run_with_scans_repeats_and_reports_its_belief_beside_the_truth():
@@ -112,5 +112,5 @@ def test_noise_comes_from_the_sensor_streams_and_leaves_the_routes_repeatable():
 
 def test_a_reset_to_an_episode_with_scans_is_refused_rather_than_run_by_corners():
     from swarm_route_core.episode import episode_refusal
-    assert 'sense by corners only' in episode_refusal(9, 'ideal', Scenario(sensing='scan'))
+    assert 'runs one episode so far' in episode_refusal(9, 'ideal', Scenario(sensing='scan'))
     assert episode_refusal(9, 'ideal', Scenario()) is None

@@ -32,7 +32,7 @@ import sys
 from typing import Any, Callable, Dict, List, Optional
 
 from .result import result_dict, RunRecord, summary_text
-from .scenario import (BASES, load_scenario, PROFILES, resolve, SCAN, Scenario, ScenarioError,
+from .scenario import (BASES, load_scenario, PROFILES, resolve, Scenario, ScenarioError,
                        SENSING_MODES)
 from .simulator import simulate
 
@@ -45,8 +45,6 @@ EXIT_INTERRUPTED = 130
 # driven through ROS, never headless.
 COMMAND_BASES = {'simulate': ('ideal', 'unicycle'), **{command: BASES for command in (
     'run', 'demo', 'serve', 'robot', 'world', 'coordinator', 'bases', 'irsim')}}
-# The commands whose robots see by scans; the nodes do not yet (docs/sensing.md).
-SCAN_COMMANDS = ('simulate',)
 
 
 class UsageError(Exception):
@@ -122,10 +120,6 @@ def scenario_from_arguments(args: argparse.Namespace) -> Scenario:
     if scenario.base not in bases:
         raise ScenarioError(f'{scenario.source}: base: {command} moves only {" and ".join(bases)} '
                             f'bases so far (got {scenario.base!r})')
-    if scenario.sensing == SCAN and command not in SCAN_COMMANDS:
-        raise ScenarioError(f'{scenario.source}: sensing: {command} senses by corners only so '
-                            f"far; scans run headless, in {', '.join(SCAN_COMMANDS)} "
-                            f'(docs/sensing.md) (got {scenario.sensing!r})')
     return scenario
 
 

@@ -111,8 +111,8 @@ def episode_refusal(robots: int, base: str, episode: Scenario,
         return (f'base {EXTERNAL_BASE}: only the stand-in world can put the robots back at '
                 'their starts; restart the swarm instead')
     if episode.sensing == SCAN:
-        return ('sensing scan: the nodes sense by corners only so far; scans run headless, '
-                'in simulate (docs/sensing.md)')
+        return ('sensing scan: a swarm that sees by scans runs one episode so far (its '
+                'sensors and beliefs are not reset); restart the swarm for another')
     if episode.base != base:
         return (f'the episode runs base {episode.base}, the swarm {base}: one swarm serves '
                 'one base')

@@ -17,23 +17,27 @@ What the swarm of a headless run knows, and how it learns: by corners or by scan
 
 Pure module: numpy. :class:`Corners` is the paper's model (the world tells every robot the
 corners of each obstacle within its sensor range; moving ones by their sightings);
-:class:`Scans` is ``sensing: scan`` (every robot's range scan and perception,
-:class:`swarm_scans.SwarmScans`). Both answer the same two questions of the lock-step loop:
-what the robots plan step ``k`` with, and what they learn at the positions step ``k``
-reached, so :func:`simulator.simulate_goals` runs either.
+:class:`Scans` is ``sensing: scan`` (every robot's range scan, :class:`sensors.SwarmSensors`,
+and its own belief, :class:`scan_belief.ScanBelief`, as the nodes have them). Both answer the
+same two questions of the lock-step loop: what each robot plans step ``k`` with, and what
+they learn at the positions step ``k`` reached, so :func:`simulator.simulate_goals` runs
+either.
 """
 
-from typing import List, Optional, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 from .drive.follower import Pose
-from .drive.lockstep import START_HEADING
 from .method.particle import ParticleState
 from .scenario import ResolvedScenario, SCAN
 from .sense.obstacle_map import ObstacleMap
-from .sense.swarm_scans import heading_after, SwarmScans
+from .sense.perception import uncovered
+from .sense.scan_belief import ScanBelief
 from .world.geometry import Point, Rectangle
+from .world.raycast import Pose as ScanPose
+from .world.sensors import IdealHeadings, SwarmSensors
 
-Planning = Tuple[Sequence[Rectangle], Sequence[Sequence[Rectangle]]]
+# What each robot plans a step with (by robot id), and where moving obstacles will be.
+Planning = Tuple[Sequence[Sequence[Rectangle]], Sequence[Sequence[Rectangle]]]
 
 
 class Corners:
@@ -53,50 +57,70 @@ class Corners:
             self.known.learn(*self.resolved.sense(state.position, iteration))
 
     def planning(self, iteration: int) -> Planning:
-        """Return the obstacles step ``iteration`` avoids, and where moving ones will be."""
+        """Return the obstacles step ``iteration`` avoids (all robots know the same)."""
         scenario = self.resolved.scenario
-        return (self.known.believed(iteration, scenario.world, scenario.predict_motion),
+        known = self.known.believed(iteration, scenario.world, scenario.predict_motion)
+        return ([known] * scenario.robots,
                 self.known.ahead(iteration, scenario.world, scenario.predict_motion))
 
 
 class Scans:
-    """Range scans: every robot scans where it got to and perceives; estimates are shared."""
+    """
+    Range scans: the scans of step ``k`` are perceived as step ``k + 1`` begins.
+
+    As in the nodes (:mod:`scan_belief`): the swarm's sensors cast every robot's scan at
+    the pose it came to rest at, once the swarm goes on; each robot hears its peers'
+    estimates of the step before, perceives, and plans with its own belief.
+    """
 
     def __init__(self, resolved: ResolvedScenario):
-        """Give every robot its sensor, at its start heading; the belief is empty."""
+        """Give every robot its sensor and its belief, at its start heading; nothing known."""
         scenario = resolved.scenario
         self.resolved = resolved
-        self.scans = SwarmScans(scenario.sensor, scenario.robots, scenario.seed,
-                                scenario.robot_radius)
-        self.headings = [START_HEADING] * scenario.robots
+        self.sensors = SwarmSensors(scenario.sensor, scenario.robots, scenario.seed,
+                                    scenario.robot_radius)
+        self.headings = IdealHeadings()
+        self.beliefs = [ScanBelief(i, scenario.sensor.noise_sigma, scenario.robot_radius)
+                        for i in range(scenario.robots)]
+        self.made: List[List[Rectangle]] = [[] for _ in self.beliefs]   # of the last scans
+        self.swarm = ObstacleMap()    # every estimate any robot made
+        self._rest: Optional[Tuple[int, Dict[int, ScanPose]]] = None
 
     def look(self, states: Sequence[ParticleState], before: Optional[Sequence[Point]],
              iteration: int, poses: Optional[Sequence[Pose]] = None) -> None:
         """
-        Scan and perceive at the positions ``states`` reached at ``iteration``.
+        Note where ``states`` came to rest at ``iteration``: the scans are taken there.
 
-        ``before`` are the positions at ``iteration - 1`` (None at the start), which give
-        an ideal base's heading (it faces the way it moved); ``poses`` a driven base's,
-        whose heading is its own. Every robot sees its peers where they are now.
+        An ideal base faces the way it moved (:class:`sensors.IdealHeadings`); a driven
+        base's heading is its own, in ``poses``.
         """
-        here = [state.position for state in states]
-        before = here if before is None else before
         if poses is None:
-            self.headings = [heading_after(old, new, heading) for old, new, heading
-                             in zip(before, here, self.headings)]
-            at = [(x, y, heading) for (x, y), heading in zip(here, self.headings)]
+            at = self.headings.poses({state.robot_id: state.position for state in states})
         else:
-            at = [(pose.x, pose.y, pose.heading) for pose in poses]
-        self.scans.sense(at, here, self.resolved.obstacles_at(iteration))
+            at = {robot: (pose.x, pose.y, pose.heading) for robot, pose in enumerate(poses)}
+        self._rest = (iteration, at)
 
     def planning(self, iteration: int) -> Planning:
-        """Return the belief (static estimates; nothing is predicted to move)."""
-        return self.scans.belief, []
+        """Return each robot's belief for step ``iteration`` (nothing is predicted to move)."""
+        if self._rest is not None and self._rest[0] == iteration - 1:
+            self._perceive(*self._rest)
+            self._rest = None
+        return [belief.belief for belief in self.beliefs], []
+
+    def _perceive(self, iteration: int, at: Dict[int, ScanPose]) -> None:
+        scans = self.sensors.scans(iteration, at, self.resolved.obstacles_at(iteration))
+        heard, self.made = self.made, []
+        for robot, belief in enumerate(self.beliefs):
+            belief.hear([rect for other, made in enumerate(heard) if other != robot
+                         for rect in made])
+            peers = [(x, y) for other, (x, y, _) in sorted(at.items()) if other != robot]
+            self.made.append(belief.perceive(scans[robot], at[robot], peers))
+        self.swarm.add(rect for made in self.made for rect in made)
 
     @property
     def believed(self) -> List[Rectangle]:
-        """Return the swarm's belief."""
-        return self.scans.belief
+        """Return what the swarm believed: every estimate made but those another covers."""
+        return uncovered(self.swarm.known)
 
 
 def knowledge(resolved: ResolvedScenario):

@@ -38,7 +38,7 @@ import time
 from typing import List, NamedTuple, Optional, Sequence, Tuple
 
 from .drive.follower import Pose
-from .drive.lockstep import drive_swarm, settle, START_HEADING
+from .drive.lockstep import drive_swarm, settle
 from .drive.unicycle import observed
 from .headless_sensing import knowledge
 from .method.drift import circular_drift
@@ -51,6 +51,7 @@ from .result import DriveTrace, RunRecord
 from .scenario import ResolvedScenario, SCAN, Scenario
 from .sense.obstacle_map import ObstacleMap
 from .world.geometry import Point, Rectangle, World
+from .world.sensors import START_HEADING
 
 # Iterations of random draws taken from a robot's generator at a time.
 DRAW_BLOCK = 256
@@ -135,7 +136,7 @@ def simulate_goals(resolved: ResolvedScenario, goals: Sequence[Tuple[Point, int]
             # Every robot steps from the iteration k-1 positions of its peers (lock-step).
             positions = [state.position for state in states]
             stepped = [hold(state) if holding and state.fitness <= radius
-                       else step(state, best, obstacles, params, generators[i],
+                       else step(state, best, obstacles[i], params, generators[i],
                                  peers=positions[:i] + positions[i + 1:], ahead=ahead)[0]
                        for i, state in enumerate(states)]
             if driven is not None:
@@ -162,7 +163,7 @@ class Driven:
     """The driven bases of a headless run: their poses and every tick's sample."""
 
     def __init__(self, resolved: ResolvedScenario):
-        """Place every base at its start, heading :data:`driving.START_HEADING`."""
+        """Place every base at its start, heading :data:`sensors.START_HEADING`."""
         self.limits = resolved.scenario.drive_limits
         self.poses = [Pose(x, y, START_HEADING) for x, y in resolved.starts]
         self.samples: List[List[Pose]] = [[pose] for pose in self.poses]

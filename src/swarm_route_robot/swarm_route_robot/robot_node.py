@@ -50,9 +50,11 @@ from swarm_route_core.drive.follower import Pose
 from swarm_route_core.drive.lockstep import settle
 from swarm_route_core.method.particle import (initial_state, load_solvers, ParticleState, retarget,
                                               robot_generator, step)
-from swarm_route_core.scenario import ResolvedScenario, UNICYCLE_BASE
+from swarm_route_core.scenario import ResolvedScenario, SCAN, UNICYCLE_BASE
 from swarm_route_core.sense.obstacle_map import ObstacleMap
+from swarm_route_core.sense.scan_belief import ScanBelief
 from swarm_route_core.simulator import method_parameters
+from swarm_route_core.world.sensors import IdealHeadings, START_HEADING
 from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_msgs.srv import Sense
 from swarm_route_util.conversions import msg_to_point, point_to_msg, split_obstacles, state_to_msg
@@ -63,12 +65,14 @@ from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_Q
                                          FRAME_ID, LATCHED_QOS, PRESENCE_TOPIC,
                                          robot_namespace, ROBOT_NODE,
                                          robot_reset_service, robot_sense_service, robot_topic,
-                                         SENSE_QOS, STATUS_TOPIC)
+                                         SCAN_TOPIC, SENSE_QOS, STATUS_TOPIC)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import (declare_base, declare_method, declare_robot_count,
                                               declare_scenario_digest)
 from swarm_route_util.parameters import declare, require
 from swarm_route_util.presence import announce_presence
+
+from .scan_reader import declare_scan_settings, ScanReader
 
 EXIT_FAILED = 1
 SENSE_RETRIES = 2           # a lost answer is asked for again this many times
@@ -114,6 +118,7 @@ class RobotNode(Node):
         self._base: Optional[DrivenBase] = None
         self._drive = None
         self._position_stamp = 0
+        self._scans = self._scan_sensing() if self.sensing == SCAN else None
 
         self._broadcast_pub = self.create_publisher(RobotState, BROADCAST_TOPIC, BROADCAST_QOS)
         self._fault_pub = self.create_publisher(Fault, FAULT_TOPIC, FAULT_QOS)
@@ -174,6 +179,8 @@ class RobotNode(Node):
             self, 'settle_at_rest', self.base != UNICYCLE_BASE,
             'a velocity-driven step ends where odometry says the base stands still after the '
             'stop (default: on but for the lock-step stand-in, whose bases stop at once) [-]')
+        self.scan = declare_scan_settings(self, self.robot_id)
+        self.sensing = self.scan.sensing
         require(self.drive_mode in DRIVE_MODES, 'drive_mode',
                 f'must be one of {", ".join(DRIVE_MODES)}', self.drive_mode)
         require(len(start) == 2 and self.params.world.contains(tuple(start)), 'start',
@@ -185,6 +192,21 @@ class RobotNode(Node):
                 f'does not match the namespace {namespace}; start robot {self.robot_id} '
                 f'with -r __ns:=/{robot_namespace(self.robot_id)}', self.robot_id)
         return start, seed, loss
+
+    def _scan_sensing(self) -> ScanReader:
+        """Read the scan topic; perceive against a belief of the robot's own (scan_belief)."""
+        self.belief = ScanBelief(self.robot_id, self.scan.noise_sigma,
+                                 self.get_parameter('robot_radius').value)
+        self._headings = IdealHeadings()
+        self._pose = (*self.state.position, START_HEADING)
+        self._made = []              # estimates of the last scan, for the next broadcast
+        self._perceived = -1         # the iteration whose scan was perceived last
+        self._scan_wait = None       # since when a step waits for its scan
+        return ScanReader(self, SCAN_TOPIC, self.scan, self._scan_fault, self._try_step)
+
+    def _scan_fault(self, reason: str):
+        if not self.finished:
+            self._fail(reason)
 
     def _own(self, name: str) -> str:
         # Relative to the node's namespace (remappable); robot_<id>'s when started bare.
@@ -226,6 +248,11 @@ class RobotNode(Node):
                     f'iteration {self.state.iteration}; asking again')
                 self._sense(retry=True)
             return
+        if (self._scans is not None and self._scan_wait is not None
+                and self._seconds_since(self._scan_wait) > self.scan.timeout):
+            self._fail(self._scans.stale(self._position_stamp, self.scan.timeout,
+                                         self.state.iteration))
+            return
         stale = self._base and self._base.stale(self.state.iteration)
         if stale:
             self._fail(stale)
@@ -237,7 +264,10 @@ class RobotNode(Node):
                 if stamp is None:
                     return
                 self._position_stamp = stamp
-            if self._sense_client.service_is_ready():
+                if self._scans is not None:
+                    pose = self._base.odom[0]
+                    self._pose = (pose.x, pose.y, pose.heading)
+            if self._scans is not None or self._sense_client.service_is_ready():
                 self._sense()
             elif self._seconds_since(self._began) > self.startup_timeout:
                 self._fail(f'{self._sense_service} not available after '
@@ -254,9 +284,14 @@ class RobotNode(Node):
                             self.params.world)
         self._drive = None
         self._position_stamp = stamp
+        if self._scans is not None:
+            self._pose = (pose.x, pose.y, pose.heading)
         self._sense()
 
     def _sense(self, retry: bool = False):
+        if self._scans is not None:
+            self._rest()
+            return
         # The world's answer depends only on the position, so asking again is harmless.
         self._sense_attempts = self._sense_attempts + 1 if retry else 1
         position = self.state.position
@@ -276,10 +311,22 @@ class RobotNode(Node):
             reason = 'no response' if response is None else response.error_msg
             self._fail(f'sensing failed at iteration {self.state.iteration}: {reason}')
             return
-        discovered, seen = self.known.learn(
-            *split_obstacles(response.obstacles, self.state.iteration))
+        self._broadcast(*self.known.learn(
+            *split_obstacles(response.obstacles, self.state.iteration)))
+
+    def _rest(self):
+        """Come to rest where the step took the robot and broadcast; its scan comes later."""
+        if self.limits is None:
+            robot = self.robot_id
+            self._pose = self._headings.poses({robot: self.state.position})[robot]
+            self._position_stamp = self.get_clock().now().nanoseconds
+        made, self._made = self._made, []
+        self._broadcast(made, [])
+
+    def _broadcast(self, discovered, seen):
+        """Broadcast this iteration's state with what it ``discovered``, then step if it may."""
         # A driven base's state is stamped with the odometry its position came from.
-        stamp = (self.get_clock().now().to_msg() if self.limits is None
+        stamp = (self.get_clock().now().to_msg() if self.limits is None and self._scans is None
                  else time_msg(self._position_stamp))
         header = Header(stamp=stamp, frame_id=FRAME_ID)
         msg = state_to_msg(self.state, header, discovered,
@@ -304,6 +351,8 @@ class RobotNode(Node):
         load_solvers(self.params)
         self.known = ObstacleMap()
         self._goal, self._aimed, self._goals_run = 0, False, 0
+        if self._scans is not None:
+            self._scans = self._scan_sensing()
         self._sent, self._status = {}, None
         if self._sense_future is not None:
             self._sense_client.remove_pending_request(self._sense_future)
@@ -363,7 +412,11 @@ class RobotNode(Node):
             return
         # What the swarm discovered at iteration - 1; known ids (our own finds) are skipped.
         if msg.discovered_obstacles:
-            self.known.learn(*split_obstacles(msg.discovered_obstacles, msg.iteration - 1))
+            found = split_obstacles(msg.discovered_obstacles, msg.iteration - 1)
+            if self._scans is None:
+                self.known.learn(*found)
+            else:
+                self.belief.hear(found[0])   # the peers' estimates
         self._try_step()
 
     def _try_step(self):
@@ -373,12 +426,12 @@ class RobotNode(Node):
                 or self.state.iteration not in self._sent or self._sense_future is not None
                 or self._drive is not None):
             return
-        peers = ()
-        if self.params.robot_radius > 0:
-            # The others' positions at iteration - 1, in id order, as the simulator has them.
-            peers = [(x, y) for robot, x, y in zip(status.active_robots, status.positions_x,
-                                                   status.positions_y)
-                     if robot != self.robot_id]
+        # The others' positions at iteration - 1, in id order, as the simulator has them.
+        others = [(x, y) for robot, x, y in zip(status.active_robots, status.positions_x,
+                                                status.positions_y) if robot != self.robot_id]
+        if self._scans is not None and not self._perceive(others):
+            return   # its scan comes
+        peers = others if self.params.robot_radius > 0 else ()
         if not self._aimed:
             # A new goal: aim at its target; from the second on, with a fresh velocity.
             self.params = replace(self.params, target=msg_to_point(status.target))
@@ -387,8 +440,11 @@ class RobotNode(Node):
             self._goal, self._aimed = status.goal, True
             self._goals_run += 1
         world = self.params.world
-        obstacles = self.known.believed(status.iteration, world, self.predict_motion)
-        ahead = self.known.ahead(status.iteration, world, self.predict_motion)
+        if self._scans is None:
+            obstacles = self.known.believed(status.iteration, world, self.predict_motion)
+            ahead = self.known.ahead(status.iteration, world, self.predict_motion)
+        else:
+            obstacles, ahead = self.belief.belief, []
         before = self.state
         self.state, _ = step(self.state, msg_to_point(status.global_best), obstacles,
                              self.params, self._rng, peers=peers, ahead=ahead)
@@ -397,6 +453,20 @@ class RobotNode(Node):
         else:
             self._drive = (before, self.state)
             self._base.drive(self.state.position)
+
+    def _perceive(self, peers) -> bool:
+        """Perceive the scan taken where the robot rests, once; False while it has not come."""
+        if self._perceived == self.state.iteration:
+            return True
+        scan = self._scans.take(self._position_stamp)
+        if scan is None:
+            if self._scan_wait is None:
+                self._scan_wait = self.steady.now()
+            return False
+        self._scan_wait = None
+        self._made = self.belief.perceive(scan, self._scans.laser_pose(self._pose), peers)
+        self._perceived = self.state.iteration
+        return True
 
     def _fail(self, reason: str):
         self.get_logger().error(f'robot {self.robot_id}: {reason}')

@@ -31,7 +31,8 @@ simulator's. It follows ``/swarm/status`` to know when a step begins. A positive
 at that multiple of real time, applying the latest commands, for watching. Every half second the
 bases' current odometry is published again (for a robot that came late; a base standing
 still says so with a zero twist). Commands on the topics of a robot id the stand-in does not
-have are counted, logged and ignored.
+have are counted, logged and ignored. With ``cast_scans`` (a scenario on ``sensing: scan``, in
+lock-step) it also plays every robot's LiDAR where its base rests (:mod:`.scan_source`).
 
 Episodes: ``/bases/reset`` (``swarm_route_msgs/srv/Reset``, from the coordinator's
 ``/swarm/reset``) puts every base back at the new episode's start, heading +x and still, with
@@ -72,6 +73,7 @@ from swarm_route_util.presence import announce_presence
 from visualization_msgs.msg import MarkerArray
 
 from .markers import base_markers
+from .scan_source import ScanSource
 
 REPUBLISH_PERIOD_S = 0.5     # the current odometry again, for late or waiting robots [s]
 SCAN_PERIOD_S = 1.0          # how often the graph is searched for unknown robots' topics [s]
@@ -96,6 +98,7 @@ class BasesNode(Node):
         stamped = declare(self, 'cmd_vel_stamped', True,
                           'cmd_vel is geometry_msgs/TwistStamped (false: plain Twist) [-]')
         self.limits = limits
+        self.scans = self._scan_source()
         motion = self.build_motion(starts, limits)
         self.bases = (FreeBases(starts, limits, motion) if self.real_time_factor > 0
                       else LockStepBases(starts, limits, motion))
@@ -162,6 +165,16 @@ class BasesNode(Node):
         require(limits is not None, 'base', 'must be a driven base for the stand-in', base)
         return [(flat[2 * i], flat[2 * i + 1]) for i in range(count)], base, limits
 
+    def _scan_source(self) -> Optional[ScanSource]:
+        """With ``cast_scans``, play every robot's LiDAR (scan_source) in the scenario's world."""
+        if not declare(self, 'cast_scans', False,
+                       "sensing: scan: publish each robot's scan on /robot_<i>/scan where its "
+                       'base rests, once the swarm goes on (needs scenario_file, seed, robots) '
+                       '[-]'):
+            return None
+        from .world_node import declare_scenario
+        return ScanSource(self, declare_scenario(self), ideal=False)
+
     def build_motion(self, starts: List[Point], limits: FollowerLimits) -> Optional[Motion]:
         """
         Return what moves the bases: None, the stand-in's own unicycle.
@@ -173,6 +186,8 @@ class BasesNode(Node):
     def begin_episode(self, resolved: ResolvedScenario) -> None:
         """Put every base back at ``resolved``'s starts, a tick on; say where they stand."""
         tick = self.bases.restart(resolved.starts)
+        if self.scans is not None:
+            self.scans.begin_episode(resolved)
         for samples, drawn in zip(self._samples, self._drawn_poses):
             samples.clear()
             drawn.clear()
@@ -188,6 +203,11 @@ class BasesNode(Node):
     def status_callback(self, msg: SwarmStatus) -> None:
         """Begin the step a RUNNING status names, once the one before is driven."""
         if msg.phase == SwarmStatus.PHASE_RUNNING:
+            if self.scans is not None:
+                # Every base rests where step k took it: the scans of k are taken now.
+                tick = self.bases.snapshot()
+                self.scans.status(msg, {r: (p.x, p.y, p.heading) for r, p in enumerate(
+                    tick.poses)}, time_msg(tick.number * self.limits.period_ns))
             self.bases.begin(int(msg.iteration), [int(r) for r in msg.active_robots])
             self._advance()
 

@@ -37,8 +37,8 @@ from typing import Dict, List, Optional, Set
 from nav_msgs.msg import Path
 from rclpy.node import Node
 from std_msgs.msg import Header
-from swarm_route_core.scenario import (load_scenario, resolve, ResolvedScenario, Scenario,
-                                       ScenarioError)
+from swarm_route_core.scenario import (IDEAL_BASE, load_scenario, resolve, ResolvedScenario,
+                                       SCAN, Scenario, ScenarioError)
 from swarm_route_core.world.geometry import Point, Rectangle
 from swarm_route_core.world.moving import sightings_at
 from swarm_route_msgs.msg import ObstacleArray, SwarmStatus
@@ -55,6 +55,7 @@ from swarm_route_util.presence import announce_presence
 from visualization_msgs.msg import MarkerArray
 
 from .markers import route_path, route_pose, scene_markers
+from .scan_source import ScanSource
 
 # Markers and paths are redrawn at most this often while requests arrive [s]: a redraw per
 # request would cost O(robots x iterations) per message for the paths alone.
@@ -66,15 +67,27 @@ PATH_PERIOD_S = 1.0
 
 
 def declare_scenario(node: Node) -> ResolvedScenario:
-    """Declare ``scenario_file``, ``seed`` and ``robots`` and return the resolved scenario."""
+    """
+    Declare the scenario's parameters and return the resolved scenario.
+
+    ``scenario_file``, ``seed`` and ``robots``; and what the robots' sensors need beyond the
+    file: ``sensing`` and ``peer_radius`` (the command line's ``--sensing`` and profile).
+    """
     path = declare(node, 'scenario_file', '',
                    "scenario YAML file; empty for the paper's setup [path]")
     seed = declare(node, 'seed', -1, "scenario seed; -1 keeps the scenario's [-]", -1)
     robots = declare(node, 'robots', 0, "robot count; 0 keeps the scenario's [robots]", 0)
+    sensing = declare(node, 'sensing', '',
+                      "corners or scan (the world plays the LiDARs); '' keeps the scenario's "
+                      '[-]')
+    radius = declare(node, 'peer_radius', -1.0,
+                     "the robots' radius, as a LiDAR sees a peer; -1 keeps the scenario's "
+                     '[units]', -1.0)
     try:
         scenario = load_scenario(path) if path else Scenario()
         scenario = scenario.with_overrides(seed=seed if seed >= 0 else None,
-                                           robots=robots or None)
+                                           robots=robots or None, sensing=sensing or None,
+                                           robot_radius=radius if radius >= 0 else None)
         return resolve(scenario)
     except ScenarioError as error:
         raise ParameterError(str(error)) from None
@@ -118,6 +131,11 @@ class WorldNode(Node):
                 qos_profile=SENSE_QOS)
         serve_episode_reset(self, WORLD_RESET_SERVICE, self.scenario.robots, self.begin_episode,
                             base=None)
+        # Scans: the robots ask for no corners; the world plays their LiDARs (ideal bases;
+        # the stand-in bases do for driven ones) and learns where they are from the statuses.
+        self.scans = (ScanSource(self, self.resolved, ideal=True)
+                      if self.scenario.sensing == SCAN and self.scenario.base == IDEAL_BASE
+                      else None)
         self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback, LATCHED_QOS)
         self._publish_truth()
         self.draw_callback()
@@ -125,7 +143,8 @@ class WorldNode(Node):
         self.get_logger().info(
             f'world ready: {self.scenario.source}, seed {self.scenario.seed}, '
             f'{len(self.resolved.obstacles)} obstacles, {self.scenario.robots} robots, '
-            f'sensor range {self.scenario.sensor_range:g}, digest {self.resolved.digest()}')
+            f'sensor range {self.scenario.sensor_range:g}, sensing {self.scenario.sensing}, '
+            f'digest {self.resolved.digest()}')
 
     def begin_episode(self, resolved: ResolvedScenario) -> None:
         """Hold ``resolved`` from now on: no robot has sensed, nothing is drawn yet."""
@@ -140,6 +159,8 @@ class WorldNode(Node):
             self._routes[robot].clear()
         self._changed_routes.update(self._routes)
         self._scene_changed = self._truth_changed = True
+        if self.scans is not None:
+            self.scans.begin_episode(resolved)
         self.get_logger().info(f'world: new episode, seed {self.scenario.seed}, '
                                f'{len(resolved.obstacles)} obstacles, digest {resolved.digest()}')
 
@@ -162,6 +183,17 @@ class WorldNode(Node):
                 self._changed_routes.add(robot)
         if target != self._target:
             self._target, self._scene_changed = target, True
+        if self.scenario.sensing == SCAN and msg.phase == SwarmStatus.PHASE_RUNNING:
+            self._rested(msg)
+
+    def _rested(self, msg: SwarmStatus) -> None:
+        """Note where the status says each robot came to rest (scans); cast the scans there."""
+        iteration = int(msg.iteration) - 1
+        for robot, x, y in zip(msg.active_robots, msg.positions_x, msg.positions_y):
+            if 0 <= robot < self.scenario.robots and iteration not in self._positions[robot]:
+                self._note_position(int(robot), iteration, (float(x), float(y)), [])
+        if self.scans is not None:
+            self.scans.status(msg)
 
     def _extend_route(self, robot: int) -> None:
         poses, route = self._poses[robot], self._routes[robot]
@@ -183,6 +215,10 @@ class WorldNode(Node):
                        robot_service: Optional[int] = None):
         """Report the obstacles within sensor range of the request's position."""
         error = self._request_error(request, robot_service)
+        if error is None and self.scenario.sensing == SCAN:
+            error = (Sense.Response.ERROR_MALFORMED,
+                     f'{self.scenario.source} senses by scans (sensing: scan): the world tells '
+                     "no corners; read the robot's scan topic")
         if error is not None:
             response.error_code, response.error_msg = error
             return response

@@ -29,9 +29,6 @@ from .unicycle import integrate, observed
 from ..method.particle import ParticleState
 from ..method.pso import fitness
 from ..world.geometry import Point, World
-
-# The heading [rad] every driven base starts with (ROS's convention: facing +x).
-START_HEADING = 0.0
 # The command that stops a base and ends its step; the follower sends no other (0, 0).
 STOP = (0.0, 0.0)
 

@@ -48,9 +48,10 @@ from typing import (Deque, Dict, FrozenSet, Iterable, List, Optional, Protocol, 
                     Tuple, Union)
 
 from .follower import FollowerLimits, Pose
-from .lockstep import LegDriver, START_HEADING, STOP
+from .lockstep import LegDriver, STOP
 from .unicycle import integrate, observed
 from ..world.geometry import Point
+from ..world.sensors import START_HEADING
 
 # A free-running base stops this many ticks after its last velocity command.
 COMMAND_HOLD_TICKS = 5
@@ -110,7 +111,7 @@ class Tick:
 
 
 class _Bases:
-    """Unicycles at their starts, heading :data:`driving.START_HEADING`, and their clock."""
+    """Unicycles at their starts, heading :data:`sensors.START_HEADING`, and their clock."""
 
     def __init__(self, starts: Sequence[Point], limits: FollowerLimits,
                  motion: Optional[Motion] = None):

@@ -17,7 +17,7 @@ The cost of seeing: a robot's scan and its perception, per robot-step (issue 28)
 
 The paper scenario's routes of a run with scans (safe profile, 9 robots) are replayed:
 at every iteration every robot scans at its position (its peers where they are then) and
-perceives against the swarm's belief, exactly as the headless run did, timed on their own.
+perceives against its belief, exactly as the headless run does, timed on their own.
 A calibration figure (the time of one numpy addition of 360 floats) says how loaded the
 machine was. A benchmark: it prints, it asserts nothing.
 """
@@ -33,33 +33,32 @@ SEEDS = range(1, 6)
 
 def _replay(resolved, routes, beams: int) -> Dict[str, float]:
     # Time scan + perception along ``routes``: (seconds of casting, of perceiving, steps).
-    from swarm_route_core.sense.swarm_scans import heading_after, SwarmScans
+    from swarm_route_core.sense.scan_belief import ScanBelief
     from swarm_route_core.world.raycast import Sensor
+    from swarm_route_core.world.sensors import IdealHeadings, SwarmSensors
     scenario = resolved.scenario
-    scans = SwarmScans(Sensor(beams=beams, range_max=scenario.sensor_range),
-                       scenario.robots, scenario.seed, scenario.robot_radius)
+    sensors = SwarmSensors(Sensor(beams=beams, range_max=scenario.sensor_range),
+                           scenario.robots, scenario.seed, scenario.robot_radius)
+    beliefs = [ScanBelief(i, 0.0, scenario.robot_radius) for i in range(len(routes))]
+    headings = IdealHeadings()
     cast_s = perceive_s = 0.0
     steps = 0
     cpu_began = time.process_time()
-    headings = [0.0] * len(routes)
+    made: List[list] = [[] for _ in routes]
     for k in range(max(len(route) for route in routes)):
-        here = [route[min(k, len(route) - 1)] for route in routes]
-        before = [route[max(min(k, len(route) - 1) - 1, 0)] for route in routes]
-        headings = [heading_after(b, h, old) for b, h, old in zip(before, here, headings)]
-        obstacles = resolved.obstacles_at(k)
-        belief = scans.belief
-        made = []
-        for i, (x, y) in enumerate(here):
-            peers = here[:i] + here[i + 1:]
+        here = {i: route[min(k, len(route) - 1)] for i, route in enumerate(routes)}
+        poses = headings.poses(here)
+        began = time.perf_counter()
+        scans = sensors.scans(k, poses, resolved.obstacles_at(k))
+        cast_s += time.perf_counter() - began
+        heard, made = made, []
+        for i, belief in enumerate(beliefs):
+            belief.hear([rect for j, theirs in enumerate(heard) if j != i for rect in theirs])
+            peers = [p for j, p in here.items() if j != i]
             began = time.perf_counter()
-            scan = scans.scan(i, (x, y, headings[i]), peers, obstacles)
-            middle = time.perf_counter()
-            made += scans.perceptions[i].perceive(scan, (x, y, headings[i]), peers,
-                                                  scans.robot_radius, belief)
-            cast_s += middle - began
-            perceive_s += time.perf_counter() - middle
+            made.append(belief.perceive(scans[i], poses[i], peers))
+            perceive_s += time.perf_counter() - began
             steps += 1
-        scans.share(made)
     # The CPU time of the whole replay (bookkeeping included): on a loaded machine the wall
     # time also counts the waits for a core, which the process time does not.
     return {'cast_s': cast_s, 'perceive_s': perceive_s, 'steps': steps,

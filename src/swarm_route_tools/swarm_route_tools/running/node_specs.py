@@ -125,11 +125,11 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
         raise ParameterError(f'{s.source}: reading: the open choices other than the defaults '
                              f'run headless only (got {s.reading!r}); use simulate or '
                              'experiments without --ros')
-    if s.sensing == SCAN:
-        # The nodes sense by corners only: refuse rather than run the paper's oracle.
-        raise ParameterError(f'{s.source}: sensing: scans run headless only so far (got '
-                             f'{s.sensing!r}); use simulate (docs/sensing.md)')
     deadlines = deadlines or Deadlines()
+    driving = driving or Driving()
+    if s.sensing == SCAN and s.base == UNICYCLE_BASE and driving.real_time_factor > 0:
+        raise ParameterError(f'{s.source}: sensing: scan on the stand-in bases runs in '
+                             f'lock-step only (got --real-time {driving.real_time_factor:g})')
     # The method the robots run and the coordinator judges their broadcasts by.
     rules = {
         'target': list(s.target), 'world_size': [s.width, s.height],
@@ -140,46 +140,57 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
         'robot_radius': s.robot_radius, 'convergence': s.convergence,
         'stagnation_escape': s.stagnation_escape, 'target_attraction': s.target_attraction,
         'robot_count': s.robots, 'scenario_digest': resolved.digest(), 'base': s.base}
-    driving = driving or Driving()
     if s.is_driven:
         rules.update({f'drive.{key}': float(value) for key, value in s.drive_options.items()})
     starts = [float(v) for start in resolved.starts for v in start]
     nodes = [
         NodeSpec('swarm_route_world', 'world', 'world', {
             'scenario_file': os.path.abspath(scenario_file) if scenario_file else '',
-            'seed': s.seed, 'robots': s.robots}, ends_with_run=False),
+            'seed': s.seed, 'robots': s.robots, 'sensing': s.sensing,
+            'peer_radius': s.robot_radius}, ends_with_run=False),
         NodeSpec('swarm_route_coordinator', 'coordinator', 'coordinator', {
             **rules, 'max_iterations': s.max_iterations,
             'robot_starts': starts,
             'startup_timeout_s': deadlines.startup_s, 'step_deadline_s': deadlines.step_s,
             'observers': observers, 'serve': serve, 'goals': goals}),
     ]
-    for robot, start in enumerate(resolved.starts):
-        nodes.append(NodeSpec('swarm_route_robot', 'robot', f'robot_{robot}', {
-            **rules, 'robot_id': robot, 'start': list(start), 'seed': s.seed,
-            'predict_motion': s.predict_motion,
-            'startup_timeout_s': deadlines.startup_s,
-            # A robot that cannot sense gives up (and says why) before its step is late.
-            'sense_timeout_s': deadlines.step_s / (SENSE_RETRIES + 2),
-            # The coordinator may wait a whole step deadline before its next status (on a
-            # driven base it adds the drive's step timeout).
-            'coordinator_timeout_s': 2.0 * driven_step_deadline(
-                deadlines.step_s, s.drive_limits if s.is_driven else None) + 1.0,
-            **({} if not s.is_driven else {
-                'drive_mode': driving.mode, 'cmd_vel_stamped': driving.cmd_vel_stamped,
-                # A base that stops reporting is named before its step is late.
-                'odom_timeout_s': 0.6 * deadlines.step_s,
-                # A base on its own clock may move on after the stop: the step ends where
-                # it stands (only the lock-step stand-in or bridge stops at once).
-                'settle_at_rest': s.base != UNICYCLE_BASE or driving.real_time_factor > 0,
-                'use_sim_time': s.base == UNICYCLE_BASE})},
-            robot_namespace(robot), essential=False))
+    nodes += [_robot_spec(resolved, robot, rules, deadlines, driving)
+              for robot in range(s.robots)]
     if s.base == UNICYCLE_BASE:
         nodes.append(_bases_spec(resolved, scenario_file, starts, rules, driving))
     elif driving.sim != STAND_IN:
         raise ParameterError(f'{s.source}: base: --sim {driving.sim} plays unicycle bases '
                              f'(got {s.base!r})')
     return nodes
+
+
+def _robot_spec(resolved: ResolvedScenario, robot: int, rules: Dict[str, Any],
+                deadlines: Deadlines, driving: Driving) -> NodeSpec:
+    """Return robot ``robot``'s node: the method's ``rules``, its start, its deadlines."""
+    s = resolved.scenario
+    start = resolved.starts[robot]
+    return NodeSpec('swarm_route_robot', 'robot', f'robot_{robot}', {
+        **rules, 'robot_id': robot, 'start': list(start), 'seed': s.seed,
+        'predict_motion': s.predict_motion,
+        'startup_timeout_s': deadlines.startup_s,
+        # With scans: our simulated LiDARs publish reliably, once an iteration.
+        'sensing': s.sensing, 'scan_noise_sigma': s.sensor.noise_sigma,
+        'scan_qos': 'reliable', 'scan_timeout_s': 0.5 * deadlines.step_s,
+        # A robot that cannot sense gives up (and says why) before its step is late.
+        'sense_timeout_s': deadlines.step_s / (SENSE_RETRIES + 2),
+        # The coordinator may wait a whole step deadline before its next status (on a
+        # driven base it adds the drive's step timeout).
+        'coordinator_timeout_s': 2.0 * driven_step_deadline(
+            deadlines.step_s, s.drive_limits if s.is_driven else None) + 1.0,
+        **({} if not s.is_driven else {
+            'drive_mode': driving.mode, 'cmd_vel_stamped': driving.cmd_vel_stamped,
+            # A base that stops reporting is named before its step is late.
+            'odom_timeout_s': 0.6 * deadlines.step_s,
+            # A base on its own clock may move on after the stop: the step ends where
+            # it stands (only the lock-step stand-in or bridge stops at once).
+            'settle_at_rest': s.base != UNICYCLE_BASE or driving.real_time_factor > 0,
+            'use_sim_time': s.base == UNICYCLE_BASE})},
+        robot_namespace(robot), essential=False)
 
 
 def _bases_spec(resolved: ResolvedScenario, scenario_file: str, starts: List[float],
@@ -192,7 +203,12 @@ def _bases_spec(resolved: ResolvedScenario, scenario_file: str, starts: List[flo
               'cmd_vel_stamped': driving.cmd_vel_stamped}
     if driving.sim == STAND_IN:
         return NodeSpec('swarm_route_world', 'bases', 'bases', {
-            'robot_count': s.robots, 'sensor_range': s.sensor_range, **common},
+            'robot_count': s.robots, 'sensor_range': s.sensor_range, **common,
+            **({} if s.sensing != SCAN else {
+                # The stand-in plays the LiDARs: the world's obstacles and sensors.
+                'cast_scans': True, 'seed': s.seed, 'robots': s.robots, 'sensing': s.sensing,
+                'peer_radius': s.robot_radius,
+                'scenario_file': os.path.abspath(scenario_file) if scenario_file else ''})},
             ends_with_run=False)
     # The world node's scenario (obstacles), the robots' starts and planning radius.
     return NodeSpec('swarm_route_world', 'irsim', 'irsim', {

@@ -25,13 +25,15 @@ from typing import Any, Dict, List, Optional, Tuple
 
 # The launcher, replay and tests import broadcast_check_for from here (it moved to the core).
 from swarm_route_core.drive.follower import NANOSECONDS, Pose
-from swarm_route_core.drive.lockstep import START_HEADING
 from swarm_route_core.episode import broadcast_check_for  # noqa: F401
 from swarm_route_core.judge.broadcast_check import (BroadcastCheck, claim_of, OUT_OF_SEQUENCE,
                                                     RefusalTally, REPEAT)
 from swarm_route_core.result import DriveTrace, RunRecord
-from swarm_route_core.scenario import ResolvedScenario, UNICYCLE_BASE
-from swarm_route_core.world.geometry import Point
+from swarm_route_core.scenario import ResolvedScenario, SCAN, UNICYCLE_BASE
+from swarm_route_core.sense.perception import uncovered
+from swarm_route_core.world.geometry import Point, Rectangle
+from swarm_route_core.world.sensors import START_HEADING
+from swarm_route_util.conversions import split_obstacles
 
 
 # SwarmStatus.PHASE_* (swarm_route_msgs/msg/SwarmStatus.msg); a test checks they agree.
@@ -94,6 +96,8 @@ class RunLog:
         self.expect_simulator = expect_simulator
         self.simulator_contacts: Optional[Dict[str, Any]] = None
         self.simulator_tick = -1
+        # Every static obstacle a broadcast reported (with scans: the robots' estimates).
+        self.discovered: Dict[int, Rectangle] = {}
 
     def restart(self, check: Optional[BroadcastCheck] = None) -> None:
         """Forget everything gathered: a new episode of the same swarm, judged by ``check``."""
@@ -138,6 +142,9 @@ class RunLog:
         self._stamps[(robot, iteration)] = int(stamp.sec) * NANOSECONDS + int(stamp.nanosec)
         if iteration > 0:
             self.avoidance[robot][iteration] = int(msg.avoidance)
+        if msg.discovered_obstacles:
+            for rect in split_obstacles(msg.discovered_obstacles, iteration)[0]:
+                self.discovered.setdefault(rect.id, rect)
 
     def add_sample(self, robot: int, tick: int, pose: Pose) -> None:
         """Record robot ``robot``'s base at ``tick`` of the stand-in's clock (its odometry)."""
@@ -276,6 +283,9 @@ class RunLog:
             resolved, complete, int(final.iteration) if final else self._iteration,
             reason, routes, avoidance, dict(self.lost), wall_time_s,
             simulator_contacts=self.simulator_contacts)
+        if resolved.scenario.sensing == SCAN:
+            # What the swarm believed: every estimate broadcast, as the headless run's.
+            record.believed = uncovered(self.discovered.values())
         if resolved.scenario.base == UNICYCLE_BASE and self.period_ns:
             # The stand-in's ticks, when its odometry was sampled (not from a bag, which has
             # none yet); an external base's odometry runs on its own clock.
