@@ -64,7 +64,8 @@ def test_own_estimates_count_at_once_a_peers_a_step_later():
     scans = Scans(replace(resolve(scenario), obstacles=(SQUARE,), starts=starts))
     states = [_at(i, p) for i, p in enumerate(starts)]
     scans.look(states, None, 0)
-    beliefs, _ = scans.planning(1)
+    beliefs, _, common = scans.planning(1)
+    assert common == []                        # nobody knew anything before the scans of 0
     assert [[rect.id // ESTIMATE_ID_BLOCK for rect in belief] for belief in beliefs] == [[0], [1]]
     # Robot 1 perceived without robot 0's estimate: nobody had heard of it yet.
     pose = (4.0, 5.8, START_HEADING)
@@ -74,13 +75,14 @@ def test_own_estimates_count_at_once_a_peers_a_step_later():
     first = scans.made
     moved = [_at(0, (4.2, 6.0)), _at(1, (4.0, 5.6))]
     scans.look(moved, starts, 1)
-    beliefs, _ = scans.planning(2)
+    beliefs, _, common = scans.planning(2)
+    assert common == uncovered(first[0] + first[1])   # what all perceived the scans of 1 with
     # Step 2: every estimate of the scans of 0 (the peer's heard through the status of 2)
     # and its own of the scan of 1; the peer's of the scan of 1 comes with the status of 3.
     for robot, belief in enumerate(beliefs):
         assert belief == uncovered(first[0] + first[1] + scans.made[robot])
     assert scans.believed == uncovered(scans.swarm.known)
-    assert scans.planning(2) == (beliefs, [])     # perceived once
+    assert scans.planning(2) == (beliefs, [], common)     # perceived once
 
 
 def test_a_belief_depends_on_the_estimates_not_their_order():

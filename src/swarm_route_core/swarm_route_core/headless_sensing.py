@@ -36,8 +36,10 @@ from .world.geometry import Point, Rectangle
 from .world.raycast import Pose as ScanPose
 from .world.sensors import IdealHeadings, SwarmSensors
 
-# What each robot plans a step with (by robot id), and where moving obstacles will be.
-Planning = Tuple[Sequence[Sequence[Rectangle]], Sequence[Sequence[Rectangle]]]
+# What each robot plans a step with (by robot id), where moving obstacles will be, and what
+# the swarm knows alike (None: what each robot plans with; method.particle.step's shared).
+Planning = Tuple[Sequence[Sequence[Rectangle]], Sequence[Sequence[Rectangle]],
+                 Optional[Sequence[Rectangle]]]
 
 
 class Corners:
@@ -61,7 +63,7 @@ class Corners:
         scenario = self.resolved.scenario
         known = self.known.believed(iteration, scenario.world, scenario.predict_motion)
         return ([known] * scenario.robots,
-                self.known.ahead(iteration, scenario.world, scenario.predict_motion))
+                self.known.ahead(iteration, scenario.world, scenario.predict_motion), None)
 
 
 class Scans:
@@ -84,6 +86,7 @@ class Scans:
                         for i in range(scenario.robots)]
         self.made: List[List[Rectangle]] = [[] for _ in self.beliefs]   # of the last scans
         self.swarm = ObstacleMap()    # every estimate any robot made
+        self.common: List[Rectangle] = []   # what every robot knows alike: the scans up to k - 1
         self._rest: Optional[Tuple[int, Dict[int, ScanPose]]] = None
 
     def look(self, states: Sequence[ParticleState], before: Optional[Sequence[Point]],
@@ -101,14 +104,19 @@ class Scans:
         self._rest = (iteration, at)
 
     def planning(self, iteration: int) -> Planning:
-        """Return each robot's belief for step ``iteration`` (nothing is predicted to move)."""
+        """
+        Return each robot's belief for step ``iteration``, and what they all know alike.
+
+        Nothing is predicted to move.
+        """
         if self._rest is not None and self._rest[0] == iteration - 1:
             self._perceive(*self._rest)
             self._rest = None
-        return [belief.belief for belief in self.beliefs], []
+        return [belief.belief for belief in self.beliefs], [], self.common
 
     def _perceive(self, iteration: int, at: Dict[int, ScanPose]) -> None:
         scans = self.sensors.scans(iteration, at, self.resolved.obstacles_at(iteration))
+        self.common = uncovered(self.swarm.known)   # what every robot perceives against
         heard, self.made = self.made, []
         for robot, belief in enumerate(self.beliefs):
             belief.hear([rect for other, made in enumerate(heard) if other != robot

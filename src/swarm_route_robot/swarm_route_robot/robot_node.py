@@ -200,6 +200,7 @@ class RobotNode(Node):
         self._headings = IdealHeadings()
         self._pose = (*self.state.position, START_HEADING)
         self._made = []              # estimates of the last scan, for the next broadcast
+        self._common = []            # the belief the last scan was perceived against
         self._perceived = -1         # the iteration whose scan was perceived last
         self._scan_wait = None       # since when a step waits for its scan
         return ScanReader(self, SCAN_TOPIC, self.scan, self._scan_fault, self._try_step)
@@ -447,7 +448,8 @@ class RobotNode(Node):
             obstacles, ahead = self.belief.belief, []
         before = self.state
         self.state, _ = step(self.state, msg_to_point(status.global_best), obstacles,
-                             self.params, self._rng, peers=peers, ahead=ahead)
+                             self.params, self._rng, peers=peers, ahead=ahead,
+                             shared=None if self._scans is None else self._common)
         if self._base is None:
             self._sense()
         else:
@@ -464,6 +466,7 @@ class RobotNode(Node):
                 self._scan_wait = self.steady.now()
             return False
         self._scan_wait = None
+        self._common = self.belief.belief   # every robot perceives against the same
         self._made = self.belief.perceive(scan, self._scans.laser_pose(self._pose), peers)
         self._perceived = self.state.iteration
         return True

@@ -28,25 +28,22 @@ from dataclasses import dataclass, replace
 import enum
 import functools
 import math
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Optional, Sequence, Tuple
 
 import numpy as np
 
 from .drift import bounded_drift, circular_drift
+from .peer_cell import among_peers
 from .pso import (CLAMP_NORM, clamp_velocity, CONSTRICTION, CONSTRICTION_CHI, CONSTRICTION_PULL,
                   CONVERGENCE_NONE, fitness, initial_velocity, update_velocity)
 from .readings import (CHOICES_BY_FIELD, FIRST_STEP, KEEP_VELOCITY, NEARER_TARGET, PER_DIMENSION,
                        RANDOM, SCALAR, SPREAD, START, STOP, ZERO)
 from ..safe.arrival import arrival_radius
-from ..safe.cells import (HalfPlane, keep_off, obstacle_constraints, separation_constraints,
-                          violated)
-from ..safe.commitments import kd_tree, shifted_cell_core
-from ..safe.detour import (detour_waypoint, JIGGLE_FRACTION, JIGGLE_STEPS, PROGRESS_FRACTION,
-                           STALL_STEPS, towards)
+from ..safe.commitments import kd_tree
+from ..safe.detour import detour_waypoint, PROGRESS_FRACTION, STALL_STEPS, towards
 from ..safe.flight_plan import flight_plan
 from ..safe.move_checks import arrival_slot, blocking_obstacle, evasion, inflate, last_free_point
-from ..safe.projection import (cap_step, cap_towards, keep_to_cell, last_within,
-                               project_into_cell)
+from ..safe.projection import cap_step, last_within, project_into_cell
 from ..safe.shared_answers import latest
 from ..world.geometry import first_containing, Point, Rectangle, World
 from ..world.visibility import line_of_sight, sparse_graphs
@@ -248,19 +245,20 @@ def step(state: ParticleState, global_best: Optional[Point],
          known_obstacles: Sequence[Rectangle],
          params: MethodParameters, rng: np.random.Generator,
          peers: Sequence[Point] = (),
-         ahead: Sequence[Sequence[Rectangle]] = ()) -> Tuple[ParticleState, StepOutcome]:
+         ahead: Sequence[Sequence[Rectangle]] = (),
+         shared: Optional[Sequence[Rectangle]] = None) -> Tuple[ParticleState, StepOutcome]:
     """
     Move one robot by one PSO step, drifting if the candidate is in a known obstacle.
 
     The velocity after the step is the move actually made: the clamped PSO velocity for a
     free move, the chord for a drift (it may exceed ``v_max``, as in the paper), the clipped
     move at the world's edge, zero when blocked. ``peers`` are the other robots' positions
-    at the previous iteration; only the robot radius uses them. ``ahead[j]`` are where the
-    moving obstacles will be ``j + 1`` iterations after the step (``ObstacleMap.ahead``):
-    the safe step keeps clear of them like of the known obstacles. A sized robot standing
-    where one of them is or will be flees it by the swarm's flight plan
-    (:func:`flight.flight_plan`), which every robot computes alike; the others keep off the
-    fleeing robots' ends.
+    at the previous iteration; only the robot radius uses them; ``shared`` (None: the known
+    ones) the obstacles all robots know alike, which a pair's judgements take. ``ahead[j]``
+    are where the moving obstacles will be ``j + 1`` iterations after the step
+    (``ObstacleMap.ahead``): the safe step keeps clear of them like of the known obstacles. A
+    sized robot standing where one of them is or will be flees it by the swarm's flight plan
+    (:func:`flight.flight_plan`); the others keep off the fleeing robots' ends.
 
     The safe profile's options, each on its own:
 
@@ -292,7 +290,7 @@ def step(state: ParticleState, global_best: Optional[Point],
     if global_best is None:
         global_best = state.position
     if not params.is_paper:
-        return _safe_step(state, global_best, known_obstacles, params, rng, peers, ahead)
+        return _safe_step(state, global_best, known_obstacles, params, rng, peers, ahead, shared)
     position = state.position
     velocity = update_velocity(state.velocity, position, state.personal_best, global_best,
                                params.inertia, params.correction_factor, rng,
@@ -327,10 +325,13 @@ def step(state: ParticleState, global_best: Optional[Point],
 
 def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rectangle],
                params: MethodParameters, rng: np.random.Generator, peers: Sequence[Point],
-               ahead: Sequence[Sequence[Rectangle]]) -> Tuple[ParticleState, StepOutcome]:
+               ahead: Sequence[Sequence[Rectangle]],
+               shared: Optional[Sequence[Rectangle]]) -> Tuple[ParticleState, StepOutcome]:
     position, world, v_max = state.position, params.world, params.v_max
     layers = _layers(known_obstacles, ahead, params.robot_radius)
     obstacles = [rect for layer in layers for rect in layer]
+    judged = obstacles if shared is None else [
+        rect for layer in _layers(shared, ahead, params.robot_radius) for rect in layer]
     attractor = global_best
     if params.target_attraction:
         attractor = arrival_slot(params.target, params.completion_radius, params.robot_radius,
@@ -357,8 +358,9 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
         # In a moving obstacle's way: the swarm's flight plan says where to go.
         avoidance, new_position = Avoidance.DRIFT, flight[position]
     else:
-        planes, anchor, new_position = _among_peers(state, new_position, peers, flight,
-                                                    obstacles, bool(ahead), params, rng)
+        planes, anchor, new_position = among_peers(state, new_position, peers, flight,
+                                                   (obstacles, judged), bool(ahead), params,
+                                                   rng)
         arrived = params.arrival_radius
         if (params.target_attraction and anchor == position and state.fitness <= arrived
                 and fitness(new_position, params.target) > arrived):
@@ -431,54 +433,6 @@ def _grown(layers: Tuple[Tuple[Rectangle, ...], ...],
     # Cached: every robot of a step grows the same known obstacles (found by equality,
     # :mod:`memo`, before the hash).
     return tuple(tuple(inflate(layer, radius)) for layer in layers)
-
-
-def _among_peers(state: ParticleState, new_position: Point, peers: Sequence[Point],
-                 flight: Dict[Point, Point], obstacles: Sequence[Rectangle], moving: bool,
-                 params: MethodParameters,
-                 rng: np.random.Generator) -> Tuple[List[HalfPlane], Point, Point]:
-    """
-    Return the robot's cell among its peers, its anchor, and the move kept to the cell.
-
-    The cell is the buffered Voronoi cell among the peers that do not flee, whose lines move
-    along with robots heading the same way while no moving obstacle is in view
-    (``moving``), cut by half-planes off the fleeing peers' ends (``flight``). A robot of
-    radius zero, or without peers, has no cell: the move is kept as it is.
-    """
-    position, world, v_max = state.position, params.world, params.v_max
-    radius = params.robot_radius
-    if radius <= 0 or not peers:
-        return [], position, new_position
-    if moving:
-        anchor = position
-        staying = [peer for peer in peers if peer not in flight]
-        planes = (separation_constraints(position, staying, radius, v_max, params.target)
-                  + keep_off(position, [flight[p] for p in peers if p in flight], radius,
-                             v_max))
-        core = planes
-    elif params.static_cells:
-        anchor = position
-        core = planes = separation_constraints(position, peers, radius, v_max, params.target)
-    else:
-        planes, anchor, core = shifted_cell_core(position, peers, radius, v_max, params.target,
-                                                 obstacles, world)
-    if not violated(new_position, core):
-        return planes, anchor, new_position
-    # The move leaves the robot's cell among its peers: go to the cell's point nearest the
-    # intended one, with the cell cut down to a convex piece free of the known obstacles
-    # too, so the robot slides along peers and walls alike. (The cell's core cuts out the
-    # same cell from fewer half-planes.)
-    cell = core + obstacle_constraints(position, obstacles, v_max)
-    kept = keep_to_cell(position, new_position, cell, world, anchor)
-    if (params.stagnation_escape and state.stalled_steps >= JIGGLE_STEPS
-            and math.dist(position, kept) < JIGGLE_FRACTION * v_max):
-        # Wedged among peers for a while (say at a corridor's mouth, each waiting for
-        # another): a random sidestep inside the cell breaks the lock.
-        heading = rng.uniform(0.0, 2.0 * math.pi)
-        sidestep = (position[0] + 0.5 * v_max * math.cos(heading),
-                    position[1] + 0.5 * v_max * math.sin(heading))
-        kept = project_into_cell(anchor, sidestep, cell, world)
-    return planes, anchor, cap_towards(position, kept, anchor, v_max)
 
 
 def _stagnation_memory(state: ParticleState, position: Point, value: float,

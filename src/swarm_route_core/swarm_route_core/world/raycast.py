@@ -152,8 +152,16 @@ def rectangle_entries(origin: Point, cos: np.ndarray, sin: np.ndarray,
     # fmin / fmax skip the NaN of 0 * inf: a ray along an edge's line then misses.
     enter = np.fmax(np.fmin(x1, x2), np.fmin(y1, y2))
     leave = np.fmin(np.fmax(x1, x2), np.fmax(y1, y2))
+    start = np.maximum(enter, 0.0)
     hit = (enter < leave) & (leave > 0.0)
-    return np.where(hit, np.maximum(enter, 0.0), np.inf), np.where(hit, leave, -np.inf)
+    # A piece counts only if its middle lies in the interior (as Rectangle.entry_fraction has
+    # it): a ray that grazes a corner by 1e-22 meets nothing.
+    middle = 0.5 * (start + leave)
+    with np.errstate(invalid='ignore'):
+        mx, my = ox + middle * cos[:, None], oy + middle * sin[:, None]
+        hit &= ((bounds[:, 0] < mx) & (mx < bounds[:, 2]) & (bounds[:, 1] < my)
+                & (my < bounds[:, 3]))
+    return np.where(hit, start, np.inf), np.where(hit, leave, -np.inf)
 
 
 def disc_entries(origin: Point, cos: np.ndarray, sin: np.ndarray, centres: np.ndarray,
