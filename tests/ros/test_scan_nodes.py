@@ -182,3 +182,21 @@ def test_a_scan_taken_where_the_robot_rests_is_perceived_and_the_robot_steps(one
     spin_until(executor, lambda: any(s.iteration == 1 for s in swarm.states),
                what='the broadcast of step 1')
     assert not swarm.faults and robot._perceived == 0
+
+
+def test_the_launcher_gives_every_node_what_it_needs_to_see():
+    from swarm_route_core.scenario import resolve, Scenario
+    from swarm_route_tools.running.node_specs import Driving, swarm_nodes
+    from swarm_route_util.parameters import ParameterError
+    s = Scenario(sensing='scan', base='unicycle', robots=3).with_profile('safe')
+    nodes = {n.label: n.parameters for n in swarm_nodes(resolve(s), '')}
+    assert nodes['world']['sensing'] == 'scan' and nodes['world']['peer_radius'] == 0.15
+    assert nodes['bases']['cast_scans'] and nodes['bases']['peer_radius'] == 0.15
+    assert nodes['robot_0']['sensing'] == 'scan' and nodes['robot_0']['scan_qos'] == 'reliable'
+    assert nodes['robot_0']['scan_peer_radius'] == -1.0          # the stand-in's discs: 0.15
+    irsim = {n.label: n.parameters for n in swarm_nodes(resolve(s), '',
+                                                        driving=Driving(sim='irsim'))}
+    assert irsim['irsim']['publish_scans'] and irsim['irsim']['scan_when'] == 'swarm'
+    assert irsim['robot_0']['scan_peer_radius'] == s.planning_radius   # IR-SIM's discs
+    with pytest.raises(ParameterError, match='sensing: scan on driven bases runs in lock-step'):
+        swarm_nodes(resolve(s), '', driving=Driving(real_time_factor=2.0))

@@ -195,8 +195,9 @@ class RobotNode(Node):
 
     def _scan_sensing(self) -> ScanReader:
         """Read the scan topic; perceive against a belief of the robot's own (scan_belief)."""
-        self.belief = ScanBelief(self.robot_id, self.scan.noise_sigma,
-                                 self.get_parameter('robot_radius').value)
+        radius = self.scan.peer_radius
+        self.belief = ScanBelief(self.robot_id, self.scan.noise_sigma, radius if radius >= 0
+                                 else self.get_parameter('robot_radius').value)
         self._headings = IdealHeadings()
         self._pose = (*self.state.position, START_HEADING)
         self._made = []              # estimates of the last scan, for the next broadcast

@@ -16,10 +16,11 @@
 A robot's range sensor as the robot reads it: ``sensor_msgs/LaserScan`` on its ``scan``.
 
 The reader keeps the latest scans as they come and hands the robot, once it has come to rest,
-the first one taken there: stamped at or after the pose's stamp (an ideal base: when it
-moved; a driven base: the odometry it settled on) and newer than the scan it perceived
-last. Our simulation's sensors publish one scan an iteration (:mod:`swarm_route_world.
-scan_source`), a real LiDAR many: either way the scan paired with a pose was taken there.
+the first one taken there: the first to come after the scan it perceived last that is
+stamped at or after the pose's stamp (an ideal base: when it moved; a driven base: the
+odometry it settled on). Our simulation's sensors publish one scan a robot an iteration
+(:mod:`swarm_route_world.scan_source`), in order, a real LiDAR many: either way the scan
+paired with a pose was taken there, and none is perceived twice.
 A scan in another frame, or a malformed one (:func:`laser_scan.msg_to_scan`), is a fault
 naming the topic; so is a wait longer than ``timeout`` [s] (the topic is silent, or its
 scans are older than the pose: stale).
@@ -55,6 +56,7 @@ class ScanSettings:
     offset: Tuple[float, float]   # the laser in the base frame [units]
     qos: str                    # one of SCAN_QOS_NAMES
     timeout: float              # [s]
+    peer_radius: float          # a peer's body as the laser sees it [units]; < 0: robot_radius
 
 
 def declare_scan_settings(node: Node, robot_id: int) -> ScanSettings:
@@ -76,12 +78,15 @@ def declare_scan_settings(node: Node, robot_id: int) -> ScanSettings:
     timeout = declare(node, 'scan_timeout_s', 5.0,
                       'scan: give up when no scan taken at the pose comes within this long '
                       '[s]', 0.01)
+    peer_radius = declare(node, 'scan_peer_radius', -1.0,
+                          "scan: a peer's body radius as the laser sees it (a simulator's discs "
+                          'may be wider); -1: robot_radius [units]', -1.0)
     require(len(offset) == 2 and all(math.isfinite(v) for v in offset), 'laser_offset',
             'must be [x, y], finite', list(offset))
     require(qos in SCAN_QOS_NAMES, 'scan_qos', f'must be one of {", ".join(SCAN_QOS_NAMES)}',
             qos)
     return ScanSettings(sensing, noise, frame, (float(offset[0]), float(offset[1])), qos,
-                        timeout)
+                        timeout, peer_radius)
 
 
 class ScanReader:
@@ -99,8 +104,8 @@ class ScanReader:
         self.frame = settings.frame
         self.offset = settings.offset
         self._fault, self._ready = fault, ready
-        self._scans: Deque[Tuple[int, LaserScan]] = deque(maxlen=KEPT)
-        self._used = -1        # the stamp [ns] of the scan perceived last
+        self._scans: Deque[Tuple[int, LaserScan]] = deque(maxlen=KEPT)   # not perceived yet
+        self._newest: Optional[int] = None     # the stamp [ns] of the newest scan come
         node.create_subscription(
             LaserScan, topic, self.scan_callback,
             SCAN_QOS if settings.qos == 'reliable' else qos_profile_sensor_data)
@@ -111,18 +116,19 @@ class ScanReader:
             self._fault(f'{self.topic}: a scan in frame {msg.header.frame_id!r}, not '
                         f'{self.frame!r} (the laser must be on this robot: scan_frame)')
             return
-        self._scans.append((stamp_ns(msg.header.stamp), msg))
+        self._newest = stamp_ns(msg.header.stamp)
+        self._scans.append((self._newest, msg))
         self._ready()
 
     def take(self, at: int) -> Optional[Scan]:
         """
-        Return the first scan stamped at or after ``at`` [ns] and newer than the last taken.
+        Return the first scan stamped at or after ``at`` [ns]; forget it and those before.
 
         None while there is none yet; a malformed scan is a fault (ValueError's reason).
         """
-        for stamp, msg in self._scans:
-            if stamp >= at and stamp > self._used:
-                self._used = stamp
+        while self._scans:
+            stamp, msg = self._scans.popleft()
+            if stamp >= at:
                 try:
                     return msg_to_scan(msg, self.topic)
                 except ValueError as error:
@@ -139,13 +145,10 @@ class ScanReader:
 
     def stale(self, at: int, waited: float, iteration: int) -> str:
         """Return why no scan came for the pose stamped ``at`` [ns] within ``waited`` [s]."""
-        if not self._scans:
+        newest = self._newest
+        if newest is None or newest >= at:
             return (f'no scan on {self.topic} within {waited:g} s at iteration {iteration} '
                     f'(is the laser driver running, and scan remapped to it?)')
-        newest = self._scans[-1][0]
-        if newest >= at:
-            return (f'stale scans on {self.topic}: none newer than the scan perceived last '
-                    f'within {waited:g} s at iteration {iteration}')
         return (f'stale scans on {self.topic}: the newest is stamped '
                 f'{(at - newest) * 1e-9:.3f} s before the pose of iteration {iteration} '
                 f'(none newer within {waited:g} s)')

@@ -113,6 +113,15 @@ class IrsimNode(BasesNode):
                        'to rest [Hz]', 0.0, limits.rate)
         if rate > 0 and scanning:
             self.scan_every = max(1, round(limits.rate / rate))
+        when = declare(self, 'scan_when', 'rest',
+                       'rest: scan each base where it comes to rest; swarm: every robot once '
+                       'the swarm has come to rest (the RUNNING status of the next step, '
+                       'lock-step only), as the stand-in does for robots that see [-]')
+        require(when in ('rest', 'swarm'), 'scan_when', 'must be rest or swarm', when)
+        require(when == 'rest' or self.real_time_factor == 0, 'scan_when',
+                'swarm scans in lock-step only (real_time_factor 0)', when)
+        self.swarm_scans = scanning and when == 'swarm'
+        self._swarm_scanned = -1     # the iteration whose scans were cast last
         render = declare(self, 'render_file', '',
                          "IR-SIM's drawing of the run as a GIF; empty: none [path]")
         render_period = declare(self, 'render_period_s', 1.0,
@@ -121,7 +130,7 @@ class IrsimNode(BasesNode):
         try:
             self.world = IrsimWorld(self.resolved, limits, lidar_settings(self.resolved),
                                     self._irsim_log, radius=self.radius, render_file=render,
-                                    scanning=scanning)
+                                    scanning=scanning and not self.swarm_scans)
         except IrsimError as error:
             raise ParameterError(f'irsim: {error}') from None
         if render:
@@ -154,7 +163,19 @@ class IrsimNode(BasesNode):
             self.get_logger().error(f'irsim: {error}')
             raise
         self._contacts_said = (-1, -1, -1, -1)
+        self._swarm_scanned = -1
         super().begin_episode(resolved)
+
+    def status_callback(self, msg: SwarmStatus) -> None:
+        """With ``scan_when`` swarm, scan every active robot once the swarm rests; then drive."""
+        iteration = int(msg.iteration) - 1
+        if (self.swarm_scans and msg.phase == SwarmStatus.PHASE_RUNNING
+                and iteration > self._swarm_scanned):
+            self._swarm_scanned = iteration
+            number = self.bases.snapshot().number
+            for robot in msg.active_robots:
+                self._publish_scan(int(robot), number, self.world.scan(int(robot)))
+        super().status_callback(msg)
 
     def _publish(self, tick: Tick, again: bool = False, every: bool = False) -> None:
         """Publish a tick as the stand-in does, then the scans of bases at rest, the contacts."""

@@ -128,8 +128,8 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
     deadlines = deadlines or Deadlines()
     driving = driving or Driving()
     if s.sensing == SCAN and s.base == UNICYCLE_BASE and driving.real_time_factor > 0:
-        raise ParameterError(f'{s.source}: sensing: scan on the stand-in bases runs in '
-                             f'lock-step only (got --real-time {driving.real_time_factor:g})')
+        raise ParameterError(f'{s.source}: sensing: scan on driven bases runs in lock-step '
+                             f'only (got --real-time {driving.real_time_factor:g})')
     # The method the robots run and the coordinator judges their broadcasts by.
     rules = {
         'target': list(s.target), 'world_size': [s.width, s.height],
@@ -176,6 +176,8 @@ def _robot_spec(resolved: ResolvedScenario, robot: int, rules: Dict[str, Any],
         # With scans: our simulated LiDARs publish reliably, once an iteration.
         'sensing': s.sensing, 'scan_noise_sigma': s.sensor.noise_sigma,
         'scan_qos': 'reliable', 'scan_timeout_s': 0.5 * deadlines.step_s,
+        # IR-SIM's robots are discs of the planning radius, as its LiDAR sees them.
+        'scan_peer_radius': s.planning_radius if driving.sim != STAND_IN else -1.0,
         # A robot that cannot sense gives up (and says why) before its step is late.
         'sense_timeout_s': deadlines.step_s / (SENSE_RETRIES + 2),
         # The coordinator may wait a whole step deadline before its next status (on a
@@ -218,7 +220,9 @@ def _bases_spec(resolved: ResolvedScenario, scenario_file: str, starts: List[flo
            else {}),
         # Robots that sense corners from the world node read no scan (a 360-beam cast costs
         # more than a tick of 9 robots).
-        'publish_scans': s.sensing == SCAN, **common}, ends_with_run=False,
+        'publish_scans': s.sensing == SCAN,
+        'scan_when': 'swarm' if s.sensing == SCAN else 'rest', **common},
+        ends_with_run=False,
         # Writing the drawing: some 0.2 s a frame on the loaded 2-core machine.
         stop_grace_s=RENDER_STOP_GRACE_S if driving.render_file else 0.0)
 
