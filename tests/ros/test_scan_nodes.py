@@ -191,6 +191,7 @@ def test_the_launcher_gives_every_node_what_it_needs_to_see():
     s = Scenario(sensing='scan', base='unicycle', robots=3).with_profile('safe')
     nodes = {n.label: n.parameters for n in swarm_nodes(resolve(s), '')}
     assert nodes['world']['sensing'] == 'scan' and nodes['world']['peer_radius'] == 0.15
+    assert not nodes['world']['cast_scans']                     # the stand-in casts them
     assert nodes['bases']['cast_scans'] and nodes['bases']['peer_radius'] == 0.15
     assert nodes['robot_0']['sensing'] == 'scan' and nodes['robot_0']['scan_qos'] == 'reliable'
     assert nodes['robot_0']['scan_peer_radius'] == -1.0          # the stand-in's discs: 0.15

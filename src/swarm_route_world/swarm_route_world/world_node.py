@@ -133,9 +133,12 @@ class WorldNode(Node):
                             base=None)
         # Scans: the robots ask for no corners; the world plays their LiDARs (ideal bases;
         # the stand-in bases do for driven ones) and learns where they are from the statuses.
+        cast = declare(self, 'cast_scans', True,
+                       "sensing: scan on ideal bases: play every robot's LiDAR (false: another "
+                       'node does, as the stand-in or IR-SIM for driven bases) [-]')
         self.scans = (ScanSource(self, self.resolved, ideal=True)
-                      if self.scenario.sensing == SCAN and self.scenario.base == IDEAL_BASE
-                      else None)
+                      if cast and self.scenario.sensing == SCAN
+                      and self.scenario.base == IDEAL_BASE else None)
         self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback, LATCHED_QOS)
         self._publish_truth()
         self.draw_callback()

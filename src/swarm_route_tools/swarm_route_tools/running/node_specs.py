@@ -28,7 +28,7 @@ from typing import Any, Dict, List, Optional
 from ament_index_python.packages import get_package_prefix
 from rclpy.parameter import Parameter
 from swarm_route_core.drive.follower import driven_step_deadline
-from swarm_route_core.scenario import ResolvedScenario, SCAN, UNICYCLE_BASE
+from swarm_route_core.scenario import IDEAL_BASE, ResolvedScenario, SCAN, UNICYCLE_BASE
 from swarm_route_robot.robot_node import SENSE_RETRIES
 from swarm_route_util.interfaces import robot_namespace
 from swarm_route_util.parameters import ParameterError
@@ -147,7 +147,9 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
         NodeSpec('swarm_route_world', 'world', 'world', {
             'scenario_file': os.path.abspath(scenario_file) if scenario_file else '',
             'seed': s.seed, 'robots': s.robots, 'sensing': s.sensing,
-            'peer_radius': s.robot_radius}, ends_with_run=False),
+            'peer_radius': s.robot_radius,
+            # Scans of driven bases come from the stand-in or IR-SIM, never from the world.
+            'cast_scans': s.base == IDEAL_BASE}, ends_with_run=False),
         NodeSpec('swarm_route_coordinator', 'coordinator', 'coordinator', {
             **rules, 'max_iterations': s.max_iterations,
             'robot_starts': starts,
