@@ -201,3 +201,22 @@ def test_the_launcher_gives_every_node_what_it_needs_to_see():
     assert irsim['robot_0']['scan_peer_radius'] == s.planning_radius   # IR-SIM's discs
     with pytest.raises(ParameterError, match='sensing: scan on driven bases runs in lock-step'):
         swarm_nodes(resolve(s), '', driving=Driving(real_time_factor=2.0))
+
+
+@pytest.mark.parametrize('text, cast, casts', [
+    ('sensing: scan\n', True, True), ('sensing: scan\n', False, False),
+    ('sensing: scan\nbase: unicycle\n', True, False), ('sensing: corners\n', True, False)])
+def test_the_world_plays_the_lidars_of_ideal_bases_only(ros_context, tmp_path, text, cast,
+                                                         casts):
+    # Two sensors on one scan topic would race: a driven base's come from its simulator.
+    from swarm_route_world.world_node import WorldNode
+    path = tmp_path / 'world.yaml'
+    path.write_text(text)
+    world = WorldNode(context=ros_context, parameter_overrides=[
+        Parameter('scenario_file', value=str(path)), Parameter('cast_scans', value=cast)])
+    try:
+        assert (world.scans is not None) == casts
+        publishers = world.get_publisher_names_and_types_by_node('world', '/')
+        assert any(name == '/robot_0/scan' for name, _ in publishers) == casts
+    finally:
+        world.destroy_node()
