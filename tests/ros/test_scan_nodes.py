@@ -195,8 +195,8 @@ def test_the_launcher_gives_every_node_what_it_needs_to_see():
     assert nodes['bases']['cast_scans'] and nodes['bases']['peer_radius'] == 0.15
     assert nodes['robot_0']['sensing'] == 'scan' and nodes['robot_0']['scan_qos'] == 'reliable'
     assert nodes['robot_0']['scan_peer_radius'] == -1.0          # the stand-in's discs: 0.15
-    irsim = {n.label: n.parameters for n in swarm_nodes(resolve(s), '',
-                                                        driving=Driving(sim='irsim'))}
+    specs = swarm_nodes(resolve(s), '', driving=Driving(sim='irsim'))
+    irsim = {n.label: n.parameters for n in specs}
     assert irsim['irsim']['publish_scans'] and irsim['irsim']['scan_when'] == 'swarm'
     assert irsim['robot_0']['scan_peer_radius'] == s.planning_radius   # IR-SIM's discs
     with pytest.raises(ParameterError, match='sensing: scan on driven bases runs in lock-step'):
