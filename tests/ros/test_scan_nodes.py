@@ -207,7 +207,7 @@ def test_the_launcher_gives_every_node_what_it_needs_to_see():
     ('sensing: scan\n', True, True), ('sensing: scan\n', False, False),
     ('sensing: scan\nbase: unicycle\n', True, False), ('sensing: corners\n', True, False)])
 def test_the_world_plays_the_lidars_of_ideal_bases_only(ros_context, tmp_path, text, cast,
-                                                         casts):
+                                                        casts):
     # Two sensors on one scan topic would race: a driven base's come from its simulator.
     from swarm_route_world.world_node import WorldNode
     path = tmp_path / 'world.yaml'
