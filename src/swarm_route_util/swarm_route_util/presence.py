@@ -33,8 +33,10 @@ from rclpy.publisher import Publisher
 from std_msgs.msg import Header
 
 from .interfaces import PRESENCE_QOS
+from .signals import stop_requested
 
-# A lapsed lease counts as a loss once it is still lapsed this long after [s].
+# A writer gone (lapsed or unmatched) counts as a loss once it is still gone this long
+# after [s].
 CONFIRM_S = 0.3
 # The bytes of a DDS GUID that name its participant (the GUID prefix) [-].
 PREFIX = 12
@@ -52,8 +54,9 @@ class PresenceWatch:
     """
     Watch the presence of named nodes; call ``lost(name)`` when one's process is gone.
 
-    A node counts once its presence writer has been alive; ``lost`` is called once per
-    lapsed lease (a node whose writer comes back, e.g. restarted, counts again).
+    A node counts once its presence writer has been alive; ``lost`` is called once each
+    time that writer is gone, lapsed or unmatched, and stays gone for ``CONFIRM_S`` (a node
+    whose writer comes back, e.g. restarted, counts again).
     """
 
     def __init__(self, node: Node, watched: Iterable[Tuple[str, str]],
@@ -74,12 +77,14 @@ class PresenceWatch:
 
     def liveliness_callback(self, name: str, info: QoSLivelinessChangedInfo) -> None:
         """
-        Note a node alive; report one whose presence writer's lease lapsed.
+        Note a node alive; report one whose presence writer is gone without a word.
 
-        Only a lapsed lease is a loss (the writer is still matched, but not alive: its
-        process died without a word). A node that exits cleanly deletes its writer, which
-        unmatches it without raising the not-alive count: on Ctrl-C to the whole swarm the
-        world may go a moment before the coordinator, and that is no failure.
+        A killed process's writer goes one of two ways, and both count: its lease lapses
+        (still matched, not alive), or Fast DDS drops the dead participant first, which
+        unmatches the writer without raising the not-alive count (seen 0.8 s after a
+        SIGKILL, before the lease ran out; then no lapse ever comes). A node that exits
+        cleanly unmatches the same way: only on a stop signal to the whole swarm, which
+        reaches this process too, and the confirmation then reports nothing.
         """
         if info.alive_count > 0:
             if not self.alive.get(name):
@@ -87,15 +92,14 @@ class PresenceWatch:
                 # every event: a stalled one-process swarm has many, all at once.
                 self._local[name] = self._in_this_process(name)
             self.alive[name] = True
-        elif (self.alive.get(name) and info.not_alive_count_change > 0
-                and not self._local.get(name)):
+        elif self.alive.get(name) and not self._local.get(name):
             self.alive[name] = False
             # A live process starved of CPU (a host loaded far beyond its cores) can miss
-            # an assertion and assert again a moment later: only a lease still lapsed after
-            # CONFIRM_S is a loss.
+            # an assertion and assert again a moment later: only a writer still not alive
+            # after CONFIRM_S is a loss.
             self._confirm(name)
-        elif info.alive_count == 0:
-            self.alive[name] = False   # gone cleanly
+        else:
+            self.alive[name] = False
 
     def _in_this_process(self, name: str) -> bool:
         """
@@ -116,7 +120,7 @@ class PresenceWatch:
     def _confirm(self, name: str) -> None:
         def confirm_callback():
             self._node.destroy_timer(timer)
-            if self.alive.get(name) is False:
+            if self.alive.get(name) is False and not stop_requested():
                 self._lost(name)
         timer = self._node.create_timer(CONFIRM_S, confirm_callback, clock=self._steady)
 

@@ -41,13 +41,16 @@ class DeferredInterrupt:
     clean-up after it cannot cut that short.
     """
 
+    # The last stop signal any armed instance caught in this process (see stop_requested).
+    caught: Optional[int] = None
+
     def __init__(self):
         """Not yet armed; nothing requested."""
         self.signal: Optional[int] = None
         self._previous = {}
 
     def _handler(self, signum, frame):
-        self.signal = signum
+        self.signal = DeferredInterrupt.caught = signum
 
     def arm(self) -> 'DeferredInterrupt':
         """Route SIGINT and SIGTERM to the flag; return self."""
@@ -73,3 +76,8 @@ class DeferredInterrupt:
         """Raise KeyboardInterrupt if a signal came."""
         if self.signal is not None:
             raise KeyboardInterrupt
+
+
+def stop_requested() -> bool:
+    """Tell whether this process caught Ctrl-C or SIGTERM (an armed DeferredInterrupt)."""
+    return DeferredInterrupt.caught is not None
