@@ -117,6 +117,7 @@ def test_a_gap_nothing_fills_ends_the_run_not_complete_naming_robot_and_iteratio
 def _state(robot, iteration, x):
     point = SimpleNamespace(x=x, y=1.0, z=0.0)
     return SimpleNamespace(robot_id=robot, iteration=iteration, position=point, avoidance=0,
+                           discovered_obstacles=[],
                            header=SimpleNamespace(stamp=SimpleNamespace(sec=0, nanosec=0)))
 
 
