@@ -172,11 +172,16 @@ def add_simulate_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the options of ``simulate``: the scenario's, the base and the JSON result file."""
     add_scenario_options(parser)
     add_base_option(parser)
+    add_sensing_option(parser)
+    parser.add_argument('--json', metavar='FILE', help='write the JSON result to FILE')
+
+
+def add_sensing_option(parser: argparse.ArgumentParser) -> None:
+    """Add ``--sensing``: how the robots learn obstacles (docs/sensing.md)."""
     parser.add_argument('--sensing', choices=SENSING_MODES,
                         help='how robots learn obstacles: corners (the world tells every corner '
                              "within range, the paper) or scan (each robot's range scans and "
                              "perception, docs/sensing.md); default: the scenario's own (corners)")
-    parser.add_argument('--json', metavar='FILE', help='write the JSON result to FILE')
 
 
 def simulate_command(args: argparse.Namespace) -> int:

@@ -25,8 +25,9 @@ import shutil
 import sys
 from typing import List, Optional
 
-from swarm_route_core.cli import (add_base_option, add_scenario_options, add_simulate_arguments,
-                                  dispatch, EXIT_INTERRUPTED, EXIT_NOT_COMPLETE, exit_status,
+from swarm_route_core.cli import (add_base_option, add_scenario_options, add_sensing_option,
+                                  add_simulate_arguments, dispatch, EXIT_INTERRUPTED,
+                                  EXIT_NOT_COMPLETE, exit_status,
                                   make_folder, Parser, ranged, report as core_report,
                                   scenario_from_arguments, UsageError)
 from swarm_route_core.scenario import resolve, UNICYCLE_BASE
@@ -229,6 +230,7 @@ def build_parser() -> argparse.ArgumentParser:
                       'until Ctrl-C')
     add_scenario_options(serve)
     add_base_option(serve)
+    add_sensing_option(serve)
     add_ros_arguments(serve)
     add_drive_options(serve)
     add_discovery_server_option(serve)
