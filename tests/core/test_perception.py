@@ -17,7 +17,7 @@
 import math
 import random
 
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 import numpy as np
 import pytest
@@ -196,6 +196,8 @@ def worlds(draw):
 
 
 @settings(max_examples=120, deadline=None)
+# Noise clipped a range at 0, at the laser itself (a fresh clone's CI found it).
+@example([Rectangle(0, 0.0, 0.0, 1.0, 1.1875)], 0.0, 1.25, 0.0, 0.05, 0.0, [], 0)
 @given(worlds(), st.floats(-1.0, 9.0), st.floats(-1.0, 9.0), st.floats(-math.pi, math.pi),
        st.sampled_from([0.0, 0.02, 0.05]), st.sampled_from([0.0, 0.05]),
        st.lists(st.tuples(st.floats(-1.0, 9.0), st.floats(-1.0, 9.0)), max_size=4),

@@ -118,7 +118,8 @@ class _Frame:
         self.scan, self.pose = scan, pose
         self.ranges = ranges = scan.ranges.astype(float)
         with np.errstate(invalid='ignore'):
-            valid = (ranges >= scan.range_min) & (ranges <= scan.range_max)
+            # A range of 0 (noise clipped at the laser itself) says nothing of where: no hit.
+            valid = (ranges >= scan.range_min) & (ranges > 0.0) & (ranges <= scan.range_max)
         beams = np.flatnonzero(valid)
         r = ranges[beams]
         cos, sin = self._directions(beams)
