@@ -195,6 +195,11 @@ class RobotNode(Node):
 
     def _scan_sensing(self) -> ScanReader:
         """Read the scan topic; perceive against a belief of the robot's own (scan_belief)."""
+        self._forget_scans()
+        return ScanReader(self, SCAN_TOPIC, self.scan, self._scan_fault, self._try_step)
+
+    def _forget_scans(self):
+        """Believe nothing yet; the ideal base faces its start heading."""
         radius = self.scan.peer_radius
         self.belief = ScanBelief(self.robot_id, self.scan.noise_sigma, radius if radius >= 0
                                  else self.get_parameter('robot_radius').value)
@@ -204,7 +209,6 @@ class RobotNode(Node):
         self._common = []            # the belief the last scan was perceived against
         self._perceived = -1         # the iteration whose scan was perceived last
         self._scan_wait = None       # since when a step waits for its scan
-        return ScanReader(self, SCAN_TOPIC, self.scan, self._scan_fault, self._try_step)
 
     def _scan_fault(self, reason: str):
         if not self.finished:
@@ -354,7 +358,7 @@ class RobotNode(Node):
         self.known = ObstacleMap()
         self._goal, self._aimed, self._goals_run = 0, False, 0
         if self._scans is not None:
-            self._scans = self._scan_sensing()
+            self._forget_scans()
         self._sent, self._status = {}, None
         if self._sense_future is not None:
             self._sense_client.remove_pending_request(self._sense_future)
