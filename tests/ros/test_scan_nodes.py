@@ -25,7 +25,6 @@ fault naming the topic.
 import json
 import math
 import re
-import signal
 import subprocess
 import sys
 
@@ -226,24 +225,15 @@ def test_the_world_plays_the_lidars_of_ideal_bases_only(ros_context, tmp_path, t
 def test_a_serving_swarm_that_sees_runs_goals_as_headless(ros_domain_id, tmp_path):
     from swarm_route_core.scenario import resolve, Scenario
     from swarm_route_core.simulator import simulate_goals
-    from test_serve_command import goto, Lines
+    from test_serve_command import goto, serving
     targets = [(18.0, 18.0), (3.0, 17.0)]
     scenario = Scenario(robots=3, seed=4, sensing='scan').with_profile('safe')
     _, outcomes = simulate_goals(resolve(scenario), [(t, 500) for t in targets])
-    serve = subprocess.Popen(CLI + ['serve', '--sensing', 'scan', '--profile', 'safe',
-                                    '--robots', '3', '--seed', '4', '--single-process'],
-                             cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                             text=True)
-    try:
-        Lines(serve).wait_for('IDLE at iteration 0', 90.0)
+    with serving('--sensing', 'scan', '--profile', 'safe', '--robots', '3', '--seed', '4',
+                 '--single-process', cwd=tmp_path) as (_, lines):
+        lines.wait_for('IDLE at iteration 0', 90.0)
         for (x, y), expected in zip(targets, outcomes):
             done = goto(str(x), str(y))
             assert done.returncode == 0, done.stdout + done.stderr
             assert done.stdout.startswith(f'COMPLETE after {expected.iterations} iterations'), (
                 done.stdout)
-        serve.send_signal(signal.SIGINT)
-        serve.communicate(timeout=30.0)
-    finally:
-        if serve.poll() is None:
-            serve.kill()
-    assert serve.returncode == 0

@@ -14,6 +14,7 @@
 
 """``./swarm-route serve`` and ``goto`` as a user runs them: separate processes, real DDS."""
 
+import contextlib
 import os
 import queue
 import signal
@@ -56,6 +57,21 @@ class Lines:
                 pass
 
 
+@contextlib.contextmanager
+def serving(*arguments, cwd):
+    """Run ``serve`` with ``arguments``; yield it and its lines; end it with Ctrl-C, status 0."""
+    serve = subprocess.Popen(CLI + ['serve', *arguments], cwd=cwd, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    try:
+        yield serve, Lines(serve)
+        serve.send_signal(signal.SIGINT)
+        serve.communicate(timeout=30.0)
+    finally:
+        if serve.poll() is None:
+            serve.kill()
+    assert serve.returncode == 0
+
+
 def goto(*arguments):
     return subprocess.run(CLI + ['goto', *arguments], capture_output=True, text=True,
                           timeout=GOTO_TIMEOUT)
@@ -66,11 +82,7 @@ def test_serve_takes_goals_from_goto_until_ctrl_c(ros_domain_id, tmp_path, mode)
     targets = [(18.0, 18.0), (10.0, 10.0)]
     _, outcomes = simulate_goals(resolve(Scenario(robots=6, seed=2)),
                                  [(t, 500) for t in targets])
-    serve = subprocess.Popen(CLI + ['serve', '--robots', '6', '--seed', '2', *mode],
-                             cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                             text=True)
-    try:
-        lines = Lines(serve)
+    with serving('--robots', '6', '--seed', '2', *mode, cwd=tmp_path) as (serve, lines):
         lines.wait_for('IDLE at iteration 0', 90.0)
         for (x, y), expected in zip(targets, outcomes):
             done = goto(str(x), str(y))
@@ -84,12 +96,6 @@ def test_serve_takes_goals_from_goto_until_ctrl_c(ros_domain_id, tmp_path, mode)
         assert limited.returncode == 1 and limited.stdout.startswith('MAX_ITERATIONS after 3')
         lines.wait_for('IDLE at iteration', 10.0)
         assert serve.poll() is None   # still serving
-        serve.send_signal(signal.SIGINT)
-        serve.communicate(timeout=30.0)
-    finally:
-        if serve.poll() is None:
-            serve.kill()
-    assert serve.returncode == 0
     assert not [pid for pid in os.listdir('/proc') if pid.isdigit() and _ours(pid, ros_domain_id)]
 
 
