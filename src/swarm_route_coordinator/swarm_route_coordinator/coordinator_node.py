@@ -55,7 +55,8 @@ from swarm_route_util.interfaces import (BASES_NODE, BASES_PRESENCE_TOPIC, BROAD
                                          BROADCAST_TOPIC, COORDINATOR_NODE, FAULT_QOS,
                                          FAULT_TOPIC, FRAME_ID, LATCHED_QOS, LIVELINESS_LEASE_S,
                                          NAVIGATE_ACTION, PRESENCE_TOPIC, robot_topic,
-                                         STATUS_TOPIC, WORLD_NODE, WORLD_PRESENCE_TOPIC)
+                                         STALL_S, STATUS_TOPIC, WORLD_NODE,
+                                         WORLD_PRESENCE_TOPIC)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import (declare_base, declare_method,
                                               declare_scenario_digest, declare_swarm_check)
@@ -71,10 +72,9 @@ Result = NavigateSwarm.Result
 # The swarm gathers once the robots' broadcasts (taking an idle swarm over: their kept
 # histories) have been quiet this long [s].
 GATHER_QUIET_S = 0.5
-# The startup timeout and the step deadline are checked this often [s]; a check that comes
-# more than STALL_S after the one before means this process was not running meanwhile.
+# The startup timeout and the step deadline are checked this often [s] (a check STALL_S
+# late: this process was not running meanwhile).
 DEADLINE_CHECK_S = 0.1
-STALL_S = 1.0
 
 
 class CoordinatorNode(GoalServing, EpisodeServing, Node):

@@ -21,21 +21,19 @@ the world (asynchronously, never blocking a callback), broadcasts its state on
 is all it hears of the swarm: the coordinator publishes it once it holds (and has checked)
 every active robot's iteration ``k - 1`` broadcast, and relays in it the obstacles they
 discovered then. The inputs of the step are exactly the headless simulator's, so the route
-is too, and a robot receives two messages an iteration instead of one from every peer. When
-it cannot go on it says why on
-``/swarm/faults`` and stops.
+is too. When it cannot go on it says why on ``/swarm/faults`` and stops. With scans
+(``sensing:=scan``, docs/sensing.md) it reads its ``scan`` topic instead of ``sense``.
 
 On a driven base (``base`` unicycle or external, docs/driving.md) a step's result is a
 waypoint: the robot drives its base there, by velocity commands on ``cmd_vel`` from the path
 follower (``drive_mode`` velocity) or by a ``goal_pose`` (``drive_mode`` goal), reads where the
 base got to from ``odom``, and senses and broadcasts from there. Under the stand-in
 (unicycle) it answers each tick's odometry in lock-step; an external base is commanded by a
-control timer at ``drive.rate_hz``.
-
-A serving swarm (the status says ``serving``) runs goal after goal: the robot holds still
-while the swarm is IDLE, keeps its map and its random stream, and when the status names a new
-goal it aims at that goal's target with :func:`retarget` (personal best where it stands; from
-its second goal on, a fresh initial velocity from its stream).
+control timer at ``drive.rate_hz``. A serving swarm (the status says ``serving``) runs goal
+after goal: the robot holds still while the swarm is IDLE, keeps its map and its random
+stream, and when the status names a new goal it aims at that goal's target with
+:func:`retarget` (personal best where it stands; from its second goal on, a fresh initial
+velocity from its stream).
 """
 
 from dataclasses import replace
@@ -65,7 +63,7 @@ from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_Q
                                          FRAME_ID, LATCHED_QOS, PRESENCE_TOPIC,
                                          robot_namespace, ROBOT_NODE,
                                          robot_reset_service, robot_sense_service, robot_topic,
-                                         SCAN_TOPIC, SENSE_QOS, STATUS_TOPIC)
+                                         SCAN_TOPIC, SENSE_QOS, STALL_S, STATUS_TOPIC)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import (declare_base, declare_method, declare_robot_count,
                                               declare_scenario_digest)
@@ -112,7 +110,7 @@ class RobotNode(Node):
         # Deadlines are kept on a steady clock: the stand-in's /clock (use_sim_time) stands
         # still between steps.
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self._began = self._status_since = self.steady.now()
+        self._began = self._status_since = self._watched = self.steady.now()
         # A driven base, the step it drives (the state before and the one stepped to), and
         # the stamp of the odometry the robot's position came from.
         self._base: Optional[DrivenBase] = None
@@ -131,7 +129,7 @@ class RobotNode(Node):
         if self.limits is not None:
             self._base = DrivenBase(self, self._own, self.base, self.limits, self.drive_mode,
                                     self.cmd_vel_stamped, self.odom_timeout,
-                                    self._finish_drive, self._base_failed,
+                                    self._finish_drive, self._sensor_failed,
                                     settle=self.settle_at_rest)
         serve_episode_reset(self, robot_reset_service(self.robot_id), self.robot_count,
                             self.begin_episode, self.base)
@@ -196,7 +194,7 @@ class RobotNode(Node):
     def _scan_sensing(self) -> ScanReader:
         """Read the scan topic; perceive against a belief of the robot's own (scan_belief)."""
         self._forget_scans()
-        return ScanReader(self, SCAN_TOPIC, self.scan, self._scan_fault, self._try_step)
+        return ScanReader(self, SCAN_TOPIC, self.scan, self._sensor_failed, self._try_step)
 
     def _forget_scans(self):
         """Believe nothing yet; the ideal base faces its start heading."""
@@ -210,10 +208,6 @@ class RobotNode(Node):
         self._perceived = -1         # the iteration whose scan was perceived last
         self._scan_wait = None       # since when a step waits for its scan
 
-    def _scan_fault(self, reason: str):
-        if not self.finished:
-            self._fail(reason)
-
     def _own(self, name: str) -> str:
         # Relative to the node's namespace (remappable); robot_<id>'s when started bare.
         return name if self.get_namespace() != '/' else robot_topic(self.robot_id, name)
@@ -226,6 +220,13 @@ class RobotNode(Node):
     def watchdog_callback(self):
         """Sense at the start once the world is there; enforce every deadline."""
         if self.finished:
+            return
+        now = self.steady.now()
+        stalled, self._watched = now - self._watched, now
+        if stalled.nanoseconds * 1e-9 > STALL_S:
+            # This process did not run (so neither did a coordinator in it): the time it
+            # could not watch is held against nobody, and what queued meanwhile comes first.
+            self._status_since += stalled
             return
         status = self._status
         if (status is not None and status.phase == SwarmStatus.PHASE_RUNNING
@@ -279,8 +280,8 @@ class RobotNode(Node):
                 self._fail(f'{self._sense_service} not available after '
                            f'{self.startup_timeout:g} s')
 
-    def _base_failed(self, reason: str):
-        if not self.finished:   # odometry keeps coming after the end
+    def _sensor_failed(self, reason: str):
+        if not self.finished:   # odometry and scans keep coming after the end
             self._fail(reason)
 
     def _finish_drive(self, pose: Pose, stamp: int):

@@ -192,3 +192,8 @@ def keep_all(profile: QoSProfile) -> QoSProfile:
     kept = copy.copy(profile)
     kept.history = HistoryPolicy.KEEP_ALL
     return kept
+
+
+# A watchdog timer that fires more than this long after the one before [s]: its process was
+# not running meanwhile (a loaded host, a busy executor); the time is held against nobody.
+STALL_S = 1.0
