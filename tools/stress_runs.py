@@ -53,6 +53,7 @@ from swarm_route_core.simulator import simulate
 from swarm_route_tools.running.goal_client import GoalClient
 from swarm_route_tools.running.monitor import RunMonitor
 from swarm_route_tools.running.node_logs import problems, problems_in_folder
+from swarm_route_tools.running.run_end import FINAL_GRACE_S
 from swarm_route_tools.running.run_log import broadcast_check_for
 
 KINDS = ('run', 'serve', 'hosts')
@@ -179,7 +180,8 @@ def serve_kind(index: int, folder: Path, watcher: Watcher, expected) -> Dict:
             watcher.goal.send(s.target, s.max_iterations)
             ended = watcher.spin_until(lambda: watcher.goal.done and (
                 monitor.final_since is not None and (
-                    monitor.finished or time.monotonic() - monitor.final_since > 2.0)), 120.0)
+                    monitor.finished or time.monotonic() - monitor.final_since > FINAL_GRACE_S)),
+                120.0)
             if not ended:
                 return {'hang': 'the goal did not end'}
             record = monitor.record(resolved, 0.0)
@@ -207,7 +209,8 @@ def hosts_kind(index: int, folder: Path, watcher: Watcher, expected) -> Dict:
                     CLI + command + options_of(s), cwd=folder,
                     stdout=output, stderr=subprocess.STDOUT)
         ended = watcher.spin_until(lambda: monitor.finished or (
-            monitor.final_since is not None and time.monotonic() - monitor.final_since > 2.0),
+            monitor.final_since is not None
+            and time.monotonic() - monitor.final_since > FINAL_GRACE_S),
             RUN_TIMEOUT_S)
         record = monitor.record(resolved, 0.0)
         own = [label for label in processes if label != 'world']

@@ -36,6 +36,7 @@ CLI = [sys.executable, '-m', 'swarm_route_tools.cli']
 WATCHER = [sys.executable, str(HERE / 'watch_run.py')]
 SUBNET = '10.231.0'   # /24, only ever inside the test's own namespaces
 STOP_GRACE_S = 3.0
+LOG_TAIL = 2000   # characters of each host's log printed after a test
 
 
 def _die_with_parent(command):
@@ -73,7 +74,17 @@ class Hosts:
                                  + self.log(label)[-3000:]) from None
 
     def close(self):
-        """Stop every process still running: SIGINT, SIGTERM, then SIGKILL, by group."""
+        """
+        Stop every process still running: SIGINT, SIGTERM, then SIGKILL, by group.
+
+        Each log's tail is printed afterwards; pytest shows it when the test failed.
+        """
+        self._stop()
+        for label in self.processes:
+            print(f'--- {label} (exit {self.processes[label].poll()}):\n'
+                  + self.log(label)[-LOG_TAIL:])
+
+    def _stop(self):
         for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
             alive = [p for p in self.processes.values() if p.poll() is None]
             if not alive:

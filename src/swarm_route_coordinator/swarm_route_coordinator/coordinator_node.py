@@ -33,8 +33,7 @@ and a cancel ends it, both once the step in progress is done, so every robot sta
 last broadcast says.
 """
 
-import sys
-from typing import Dict, List, Optional
+from typing import Dict, List, NoReturn, Optional
 
 from rclpy.action import ActionServer
 from rclpy.node import Node
@@ -62,6 +61,7 @@ from swarm_route_util.node_parameters import (declare_base, declare_method,
                                               declare_scenario_digest, declare_swarm_check)
 from swarm_route_util.parameters import declare
 from swarm_route_util.presence import PresenceWatch
+from swarm_route_util.process_end import end_process
 
 from .episodes import EpisodeServing
 from .goals import Goal, GoalServing
@@ -483,10 +483,10 @@ class CoordinatorNode(GoalServing, EpisodeServing, Node):
         return status
 
 
-def main(args=None):
+def main(args=None) -> NoReturn:
     """Run the coordinator until the swarm's run is over."""
-    return run_node(CoordinatorNode, COORDINATOR_NODE, args)
+    end_process(run_node(CoordinatorNode, COORDINATOR_NODE, args))
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    main()

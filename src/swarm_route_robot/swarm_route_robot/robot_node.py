@@ -37,8 +37,7 @@ velocity from its stream).
 """
 
 from dataclasses import replace
-import sys
-from typing import Dict, Optional
+from typing import Dict, NoReturn, Optional
 
 import numpy as np
 from rclpy.clock import Clock, ClockType
@@ -69,6 +68,7 @@ from swarm_route_util.node_parameters import (declare_base, declare_method, decl
                                               declare_scenario_digest)
 from swarm_route_util.parameters import declare, require
 from swarm_route_util.presence import announce_presence
+from swarm_route_util.process_end import end_process
 
 from .scan_reader import declare_scan_settings, ScanReader
 
@@ -490,10 +490,10 @@ class RobotNode(Node):
             self._base.stop()
 
 
-def main(args=None):
+def main(args=None) -> NoReturn:
     """Run one robot until the swarm's run is over."""
-    return run_node(RobotNode, ROBOT_NODE, args)
+    end_process(run_node(RobotNode, ROBOT_NODE, args))
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    main()

@@ -31,6 +31,7 @@ from swarm_route_core.cli import (add_base_option, add_scenario_options, add_sen
                                   make_folder, Parser, ranged, report as core_report,
                                   scenario_from_arguments, UsageError)
 from swarm_route_core.scenario import resolve, UNICYCLE_BASE
+from swarm_route_util.process_end import end_process
 from swarm_route_util.signals import interrupt_on_sigterm
 
 from .benchmarks.bench import add_bench_parser
@@ -281,4 +282,4 @@ def main(argv: Optional[List[str]] = None) -> int:
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    end_process(main())

@@ -43,8 +43,7 @@ tick of its own, one after the last, at which every base's odometry is published
 
 from collections import deque
 import re
-import sys
-from typing import Deque, Dict, List, Optional, Set, Tuple
+from typing import Deque, Dict, List, NoReturn, Optional, Set, Tuple
 
 from geometry_msgs.msg import PoseStamped, Twist, TwistStamped
 from nav_msgs.msg import Odometry, Path
@@ -70,6 +69,7 @@ from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import declare_base, declare_robot_count
 from swarm_route_util.parameters import declare, require
 from swarm_route_util.presence import announce_presence
+from swarm_route_util.process_end import end_process
 from visualization_msgs.msg import MarkerArray
 
 from .markers import base_markers
@@ -288,10 +288,10 @@ class BasesNode(Node):
                 f'command(s) to it ignored')
 
 
-def main(args=None):
+def main(args=None) -> NoReturn:
     """Run the stand-in bases until shutdown."""
-    return run_node(BasesNode, BASES_NODE, args)
+    end_process(run_node(BasesNode, BASES_NODE, args))
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    main()

@@ -41,8 +41,7 @@ status 2.
 
 import dataclasses
 import math
-import sys
-from typing import List, Optional, Tuple
+from typing import List, NoReturn, Optional, Tuple
 
 from rclpy.logging import LoggingSeverity
 from sensor_msgs.msg import LaserScan
@@ -60,6 +59,7 @@ from swarm_route_util.interfaces import (BASE_FRAME, every_message, IRSIM_NODE, 
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import declare_base, DRIVE_DESCRIPTIONS
 from swarm_route_util.parameters import declare, ParameterError, require
+from swarm_route_util.process_end import end_process
 
 from .bases_node import BasesNode
 from .irsim_world import IrsimError, IrsimWorld, lidar_settings, SIMULATOR
@@ -242,10 +242,10 @@ def scan_msg(robot: int, nanoseconds: int, scan: dict,
     return msg
 
 
-def main(args=None):
+def main(args=None) -> NoReturn:
     """Run the IR-SIM bridge until shutdown."""
-    return run_node(IrsimNode, IRSIM_NODE, args)
+    end_process(run_node(IrsimNode, IRSIM_NODE, args))
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    main()

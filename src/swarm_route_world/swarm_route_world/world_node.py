@@ -31,8 +31,7 @@ scenario and forgets every position, route and count.
 """
 
 import math
-import sys
-from typing import Dict, List, Optional, Set
+from typing import Dict, List, NoReturn, Optional, Set
 
 from nav_msgs.msg import Path
 from rclpy.node import Node
@@ -52,6 +51,7 @@ from swarm_route_util.interfaces import (FRAME_ID, LATCHED_QOS, MARKERS_TOPIC, O
 from swarm_route_util.node_main import run_node
 from swarm_route_util.parameters import declare, ParameterError
 from swarm_route_util.presence import announce_presence
+from swarm_route_util.process_end import end_process
 from visualization_msgs.msg import MarkerArray
 
 from .markers import route_path, route_pose, scene_markers
@@ -310,10 +310,10 @@ class WorldNode(Node):
             self._scene_changed = False
 
 
-def main(args=None):
+def main(args=None) -> NoReturn:
     """Run the world node until shutdown."""
-    return run_node(WorldNode, WORLD_NODE, args)
+    end_process(run_node(WorldNode, WORLD_NODE, args))
 
 
 if __name__ == '__main__':
-    sys.exit(main())
+    main()

@@ -33,8 +33,10 @@ from swarm_route_util.signals import DeferredInterrupt
 from .monitor import RunMonitor
 from .processes import Child, exit_text
 
-# After the outcome, how long the monitor may wait for the last broadcasts [s].
-FINAL_GRACE_S = 2.0
+# After the outcome, how long the monitor may wait for the last broadcasts, and for the
+# coordinator's history to fill what it lacks [s]. The wait ends once they are in; 2 s was
+# too short at load 8, where a history answer of 380 states came later (tools/stress_runs).
+FINAL_GRACE_S = 6.0
 # How long the outcome may take to reach the monitor after the coordinator ended itself
 # (exit 0: it has published the outcome, which is on its way) [s]. Each wait ends as soon as
 # the outcome is in; on a loaded host this process can be seconds behind the swarm, with a
