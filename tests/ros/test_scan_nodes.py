@@ -41,6 +41,7 @@ from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_robot.robot_node import RobotNode
 from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, FAULT_QOS, FAULT_TOPIC,
                                          LATCHED_QOS, STATUS_TOPIC)
+from swarm_route_world.scan_source import rested_iteration
 
 pytestmark = pytest.mark.ros
 
@@ -52,6 +53,18 @@ NOISY = """\
 sensing: scan
 sensor: {beams: 180, noise_sigma: 0.02, dropout: 0.05}
 """
+
+
+def test_the_scans_of_a_rest_are_taken_once_on_its_running_status():
+    def status(phase, iteration):
+        return SwarmStatus(phase=phase, iteration=iteration)
+    running = SwarmStatus.PHASE_RUNNING
+    assert rested_iteration(status(running, 1), -1) == 0          # the start, before step 1
+    assert rested_iteration(status(running, 8), 6) == 7
+    assert rested_iteration(status(running, 8), 7) is None        # the same status again
+    assert rested_iteration(status(running, 7), 7) is None        # a late, older one
+    for phase in (SwarmStatus.PHASE_IDLE, SwarmStatus.PHASE_COMPLETE, SwarmStatus.PHASE_FAILED):
+        assert rested_iteration(status(phase, 9), 7) is None
 
 
 def cli(*args, cwd):

@@ -141,10 +141,10 @@ def test_a_finished_node_waits_for_the_reader_of_a_message_that_must_be_heard(ro
     assert heard[0].robot_id == 3 and heard[0].reason == 'refused: scenario digest'
 
 
-@pytest.mark.parametrize('status, code, stderr', [(3, 3, ''), (None, 0, ''),
-                                                  ('bad input', 1, 'bad input')])
-def test_end_process_keeps_the_output_and_skips_the_interpreters_teardown(status, code,
-                                                                           stderr):
+@pytest.mark.parametrize('status, code, stderr', [
+    (3, 3, ''), (None, 0, ''), ('bad input', 1, 'bad input')])
+def test_end_process_keeps_the_output_and_skips_the_interpreters_teardown(
+        status, code, stderr):
     # Every node's main and the swarm-route command end this way once their work is done.
     script = ('import atexit, sys\n'
               'from swarm_route_util.process_end import end_process\n'

@@ -115,7 +115,11 @@ class Scans:
         return [belief.belief for belief in self.beliefs], [], self.common
 
     def _perceive(self, iteration: int, at: Dict[int, ScanPose]) -> None:
-        scans = self.sensors.scans(iteration, at, self.resolved.obstacles_at(iteration))
+        self.perceive(self.sensors.scans(iteration, at, self.resolved.obstacles_at(iteration)),
+                      at)
+
+    def perceive(self, scans: Sequence, at: Dict[int, ScanPose]) -> None:
+        """Perceive every robot's scan taken at ``at``, each hearing its peers' last first."""
         self.common = uncovered(self.swarm.known)   # what every robot perceives against
         heard, self.made = self.made, []
         for robot, belief in enumerate(self.beliefs):

@@ -63,6 +63,7 @@ from swarm_route_util.process_end import end_process
 
 from .bases_node import BasesNode
 from .irsim_world import IrsimError, IrsimWorld, lidar_settings, SIMULATOR
+from .scan_source import rested_iteration
 from .world_node import declare_scenario
 
 LEVELS = {'debug': LoggingSeverity.DEBUG, 'info': LoggingSeverity.INFO,
@@ -168,9 +169,8 @@ class IrsimNode(BasesNode):
 
     def status_callback(self, msg: SwarmStatus) -> None:
         """With ``scan_when`` swarm, scan every active robot once the swarm rests; then drive."""
-        iteration = int(msg.iteration) - 1
-        if (self.swarm_scans and msg.phase == SwarmStatus.PHASE_RUNNING
-                and iteration > self._swarm_scanned):
+        iteration = rested_iteration(msg, self._swarm_scanned) if self.swarm_scans else None
+        if iteration is not None:
             self._swarm_scanned = iteration
             number = self.bases.snapshot().number
             for robot in msg.active_robots:

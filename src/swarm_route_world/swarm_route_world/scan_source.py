@@ -40,6 +40,19 @@ from swarm_route_util.interfaces import (BASE_FRAME, robot_namespace, robot_topi
 from swarm_route_util.laser_scan import scan_to_msg
 
 
+def rested_iteration(msg: SwarmStatus, last: int) -> Optional[int]:
+    """
+    Return ``k`` if ``msg`` is the RUNNING status of ``k + 1`` and ``k`` is past ``last``.
+
+    The swarm has come to rest after step ``k`` then: the moment its scans are taken, once
+    (a status may come twice, and a late one after a newer).
+    """
+    iteration = int(msg.iteration) - 1
+    if msg.phase != SwarmStatus.PHASE_RUNNING or iteration <= last:
+        return None
+    return iteration
+
+
 class ScanSource:
     """Every robot's simulated LiDAR, cast in lock-step as the swarm goes on."""
 
@@ -67,8 +80,8 @@ class ScanSource:
         ``poses`` are the driven bases' (by robot id; None for ideal bases, whose poses come
         from the status), ``stamp`` their clock's (None: the status's stamp).
         """
-        iteration = int(msg.iteration) - 1
-        if msg.phase != SwarmStatus.PHASE_RUNNING or iteration <= self.cast:
+        iteration = rested_iteration(msg, self.cast)
+        if iteration is None:
             return
         self.cast = iteration
         active = [int(r) for r in msg.active_robots]

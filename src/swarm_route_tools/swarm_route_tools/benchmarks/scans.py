@@ -31,34 +31,23 @@ import numpy as np
 SEEDS = range(1, 6)
 
 
-def _replay(resolved, routes, beams: int) -> Dict[str, float]:
+def _replay(resolved, routes) -> Dict[str, float]:
     # Time scan + perception along ``routes``: (seconds of casting, of perceiving, steps).
-    from swarm_route_core.sense.scan_belief import ScanBelief
-    from swarm_route_core.world.raycast import Sensor
-    from swarm_route_core.world.sensors import IdealHeadings, SwarmSensors
-    scenario = resolved.scenario
-    sensors = SwarmSensors(Sensor(beams=beams, range_max=scenario.sensor_range),
-                           scenario.robots, scenario.seed, scenario.robot_radius)
-    beliefs = [ScanBelief(i, 0.0, scenario.robot_radius) for i in range(len(routes))]
-    headings = IdealHeadings()
+    from swarm_route_core.headless_sensing import Scans
+    knowledge = Scans(resolved)   # the headless run's own sensors and beliefs
     cast_s = perceive_s = 0.0
     steps = 0
     cpu_began = time.process_time()
-    made: List[list] = [[] for _ in routes]
     for k in range(max(len(route) for route in routes)):
-        here = {i: route[min(k, len(route) - 1)] for i, route in enumerate(routes)}
-        poses = headings.poses(here)
+        at = knowledge.headings.poses(
+            {i: route[min(k, len(route) - 1)] for i, route in enumerate(routes)})
         began = time.perf_counter()
-        scans = sensors.scans(k, poses, resolved.obstacles_at(k))
+        scans = knowledge.sensors.scans(k, at, resolved.obstacles_at(k))
         cast_s += time.perf_counter() - began
-        heard, made = made, []
-        for i, belief in enumerate(beliefs):
-            belief.hear([rect for j, theirs in enumerate(heard) if j != i for rect in theirs])
-            peers = [p for j, p in here.items() if j != i]
-            began = time.perf_counter()
-            made.append(belief.perceive(scans[i], poses[i], peers))
-            perceive_s += time.perf_counter() - began
-            steps += 1
+        began = time.perf_counter()
+        knowledge.perceive(scans, at)
+        perceive_s += time.perf_counter() - began
+        steps += len(routes)
     # The CPU time of the whole replay (bookkeeping included): on a loaded machine the wall
     # time also counts the waits for a core, which the process time does not.
     return {'cast_s': cast_s, 'perceive_s': perceive_s, 'steps': steps,
@@ -87,7 +76,7 @@ def run_scans(repeats: int, beams: int = 360, seeds: range = SEEDS) -> Dict[str,
     for seed in seeds:
         resolved = resolve(base, seed)
         routes = simulate(resolved).routes
-        runs += [_replay(resolved, routes, beams) for _ in range(repeats)]
+        runs += [_replay(resolved, routes) for _ in range(repeats)]
     per_step = [(r['cast_s'] + r['perceive_s']) / r['steps'] * 1e3 for r in runs]
     return {'beams': beams, 'robots': base.robots, 'seeds': f'{seeds[0]}..{seeds[-1]}',
             'robot_steps': sum(r['steps'] for r in runs) // repeats, 'repeats': repeats,
