@@ -26,11 +26,14 @@ HEADER = (ROOT / 'tools' / 'licence_header.txt').read_text(encoding='utf-8')
 SCRIPTS = ['swarm-route', '.ci/run', 'tools/bootstrap.sh']
 SKIPPED_PARTS = {'__pycache__', 'build', 'install', 'log', '.venv'}
 
+# The folders outside src/ that the linters check (src/ has each package's own tests).
+LINTED = ('tests', 'tools', 'examples')
+
 
 def python_files():
-    """Return every Python file of tests/, tools/ and src/, generated folders skipped."""
+    """Return every Python file of tests/, tools/, examples/ and src/, generated ones skipped."""
     files = []
-    for folder in ('tests', 'tools', 'src'):
+    for folder in ('tests', 'tools', 'examples', 'src'):
         for path in sorted((ROOT / folder).rglob('*.py')):
             parts = path.relative_to(ROOT).parts
             if SKIPPED_PARTS.isdisjoint(parts) and not any(p.endswith('.egg-info') for p in parts):
@@ -69,7 +72,7 @@ def test_copyright_check_rejects_a_missing_header(tmp_path):
 @pytest.mark.flake8
 @pytest.mark.linter
 def test_flake8():
-    rc, errors = main_with_errors(argv=[str(ROOT / 'tests'), str(ROOT / 'tools')])
+    rc, errors = main_with_errors(argv=[str(ROOT / folder) for folder in LINTED])
     assert rc == 0, \
         'Found %d code style errors / warnings:\n' % len(errors) + '\n'.join(errors)
 
@@ -77,5 +80,5 @@ def test_flake8():
 @pytest.mark.linter
 @pytest.mark.pep257
 def test_pep257():
-    rc = pep257_main(argv=[str(ROOT / 'tests'), str(ROOT / 'tools')])
+    rc = pep257_main(argv=[str(ROOT / folder) for folder in LINTED])
     assert rc == 0, 'Found code style errors / warnings'

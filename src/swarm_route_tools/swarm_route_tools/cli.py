@@ -171,7 +171,7 @@ def serve_command(args: argparse.Namespace) -> int:
 
 def goto_command(args: argparse.Namespace) -> int:
     """Send the serving swarm to (X, Y); show the progress; print the result."""
-    from .running.goal_client import goto
+    from .running.goto import goto
     return goto((args.x, args.y), args.max_iterations, args.timeout)
 
 

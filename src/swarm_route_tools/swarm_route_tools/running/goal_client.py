@@ -15,29 +15,20 @@
 """
 A NavigateSwarm client that never blocks: send a goal, follow its feedback, read its result.
 
-``./swarm-route goto`` and ``run`` (serve plus the scenario's one goal) use it; the tests use
-rclpy's ActionClient the same way. Everything happens in callbacks of the executor the
-caller spins. :func:`goto` is ``./swarm-route goto``: its progress bar is tqdm's (pinned in
-requirements.txt; a bar on stderr that also degrades to plain lines when not a terminal).
+``run`` (serve plus the scenario's one goal) and episodes use it; the tests use rclpy's
+ActionClient the same way. Everything happens in callbacks of the executor the caller
+spins. :class:`navigator.SwarmNavigator` wraps it with a node and executor of its own for
+scripts, and ``./swarm-route goto`` (:mod:`goto`) is built on that.
 """
 
-import sys
-import time
-from typing import Callable, Optional, Sequence
+from typing import Callable, Optional
 
 from action_msgs.msg import GoalStatus
 from geometry_msgs.msg import Point
-import rclpy
 from rclpy.action import ActionClient
 from rclpy.node import Node
-from rclpy.signals import SignalHandlerOptions
 from swarm_route_msgs.action import NavigateSwarm
 from swarm_route_util.interfaces import NAVIGATE_ACTION
-from swarm_route_util.node_main import create_executor
-from swarm_route_util.signals import DeferredInterrupt
-from tqdm import tqdm
-
-EXIT_COMPLETE, EXIT_NOT_COMPLETE, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 Result = NavigateSwarm.Result
 OUTCOME_NAMES = {Result.OUTCOME_COMPLETE: 'COMPLETE',
@@ -109,83 +100,3 @@ class GoalClient:
     def destroy(self) -> None:
         """Destroy the action client."""
         self._client.destroy()
-
-
-def result_line(result) -> str:
-    """Return the one line ``goto`` prints for a goal's result."""
-    return (f'{outcome_name(result)} after {result.iterations} iterations, '
-            f'{result.robots_arrived} robots arrived: {result.reason}')
-
-
-def goto(target: Sequence[float], max_iterations: int = 0, server_timeout_s: float = 30.0,
-         cancel_timeout_s: float = 30.0, domain_id: Optional[int] = None) -> int:
-    """
-    Send the serving swarm to ``target``; show the progress; print the result.
-
-    Return 0 if the goal is COMPLETE, 1 if it ended otherwise or no swarm serves
-    ``/swarm/navigate`` within ``server_timeout_s``, 2 if the swarm refused the goal, 130
-    if interrupted (the goal is canceled first, waiting at most ``cancel_timeout_s``).
-    """
-    context = rclpy.Context()
-    rclpy.init(context=context, domain_id=domain_id,
-               signal_handler_options=SignalHandlerOptions.NO)
-    interrupt = DeferredInterrupt().arm()
-    executor = create_executor(context)
-    node = Node('swarm_goto', context=context)
-    executor.add_node(node)
-    # Robots arrived of those active; the goal's iteration and best fitness beside.
-    bar = tqdm(total=0, desc='robots arrived', file=sys.stderr, leave=True,
-               bar_format='{desc}: {n}/{total} |{bar}| {elapsed} {postfix}')
-
-    def feedback(message):
-        bar.total = message.robots_active
-        bar.n = message.robots_arrived
-        bar.set_postfix_str(f'iteration {message.iteration}, best fitness '
-                            f'{message.global_best_fitness:.2f}')
-
-    def close():
-        if client.done:
-            bar.n = client.result.robots_arrived
-        bar.close()
-
-    client = GoalClient(node, feedback)
-    try:
-        deadline = time.monotonic() + server_timeout_s
-        while not client.ready():
-            if time.monotonic() > deadline:
-                close()
-                print(f'FAILED: no swarm serves {NAVIGATE_ACTION} (waited '
-                      f'{server_timeout_s:g} s; start one with ./swarm-route serve)')
-                return EXIT_NOT_COMPLETE
-            executor.spin_once(timeout_sec=0.05)
-            interrupt.check()
-        client.send(target, max_iterations)
-        try:
-            while not client.done:
-                executor.spin_once(timeout_sec=0.05)
-                interrupt.check()
-        except KeyboardInterrupt:
-            client.cancel()
-            deadline = time.monotonic() + cancel_timeout_s
-            while not client.done and time.monotonic() < deadline:
-                executor.spin_once(timeout_sec=0.05)
-            close()
-            print(result_line(client.result) if client.done
-                  else 'interrupted; the cancel was not answered')
-            return EXIT_INTERRUPTED
-        close()
-        print(result_line(client.result))
-        if client.result.outcome == Result.OUTCOME_REJECTED:
-            return EXIT_BAD_INPUT
-        return EXIT_COMPLETE if client.result.outcome == Result.OUTCOME_COMPLETE \
-            else EXIT_NOT_COMPLETE
-    except KeyboardInterrupt:
-        close()
-        return EXIT_INTERRUPTED
-    finally:
-        client.destroy()
-        executor.remove_node(node)
-        node.destroy_node()
-        executor.shutdown()
-        rclpy.try_shutdown(context=context)
-        interrupt.disarm()
