@@ -63,7 +63,7 @@ ROSDEP_KEYS = {'numpy': 'python3-numpy', 'yaml': 'python3-yaml',
                'scipy': 'python3-scipy', 'networkx': 'python3-networkx',
                'tqdm': 'python3-tqdm', 'distributed': 'python3-distributed',
                'irsim': 'python3-ir-sim-pip', 'loguru': 'python3-loguru',
-               'imageio': 'python3-imageio'}
+               'imageio': 'python3-imageio', 'foxglove': 'python3-foxglove-sdk-pip'}
 
 
 def is_ros_import(name: str) -> bool:

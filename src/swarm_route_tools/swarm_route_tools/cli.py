@@ -37,8 +37,8 @@ from swarm_route_util.signals import interrupt_on_sigterm
 from .benchmarks.bench import add_bench_parser
 from .running.hosts import add_host_parsers
 from .running.log_folder import new_log_folder
-from .running.options import (add_discovery_server_option, add_drive_options, add_ros_arguments,
-                              driving_from, sim_problem)
+from .running.options import (add_discovery_server_option, add_drive_options,
+                              add_foxglove_option, add_ros_arguments, driving_from, sim_problem)
 from .running.soak import add_soak_parser
 from .studies.experiments_cli import add_experiments_parser
 
@@ -108,6 +108,7 @@ def run_command(args: argparse.Namespace) -> int:
     """Run the swarm through the real ROS 2 nodes and report."""
     from swarm_route_util.parameters import ParameterError
     from .running.launcher import run_swarm
+    from .running.live_view import FoxgloveAddressError
     from .running.node_specs import Deadlines
     from .running.run_end import LaunchError, RunInterrupted
     resolved = _driven_scenario(args)
@@ -121,8 +122,8 @@ def run_command(args: argparse.Namespace) -> int:
                            Deadlines(args.startup_timeout, args.step_deadline),
                            record_dir=args.record,
                            discovery_server=getattr(args, 'discovery_server', False),
-                           driving=driving_from(args))
-    except ParameterError as error:
+                           driving=driving_from(args), foxglove=args.foxglove)
+    except (ParameterError, FoxgloveAddressError) as error:
         raise UsageError(str(error)) from None
     except LaunchError as error:
         sys.stderr.write(f'swarm-route {args.command}: FAILED: {error}\n')
@@ -144,6 +145,7 @@ def serve_command(args: argparse.Namespace) -> int:
     """Start the swarm and keep it up, serving /swarm/navigate, until Ctrl-C."""
     from swarm_route_util.parameters import ParameterError
     from .running.launcher import serve_swarm
+    from .running.live_view import FoxgloveAddressError
     from .running.node_specs import Deadlines
     from .running.run_end import LaunchError
     resolved = _driven_scenario(args)
@@ -159,8 +161,8 @@ def serve_command(args: argparse.Namespace) -> int:
         status = serve_swarm(resolved, args.scenario, args.single_process, log_dir,
                              Deadlines(args.startup_timeout, args.step_deadline),
                              discovery_server=args.discovery_server, say=say,
-                             driving=driving_from(args))
-    except ParameterError as error:
+                             driving=driving_from(args), foxglove=args.foxglove)
+    except (ParameterError, FoxgloveAddressError) as error:
         raise UsageError(str(error)) from None
     except LaunchError as error:
         sys.stderr.write(f'swarm-route serve: FAILED: {error}\n')
@@ -225,6 +227,7 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument('--record', metavar='DIR',
                      help='record every swarm topic into a new rosbag2 bag (MCAP) in DIR')
     add_discovery_server_option(run)
+    add_foxglove_option(run)
     run.set_defaults(handler=run_command)
     serve = commands.add_parser(
         'serve', help='start the swarm and keep it up, serving goals on /swarm/navigate, '
@@ -235,6 +238,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_ros_arguments(serve)
     add_drive_options(serve)
     add_discovery_server_option(serve)
+    add_foxglove_option(serve)
     serve.set_defaults(handler=serve_command)
     goto = commands.add_parser(
         'goto', help='send the serving swarm to X Y; show the progress, print the result',
@@ -255,6 +259,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_scenario_arguments(demo)
     add_ros_arguments(demo)
     add_drive_options(demo)
+    add_foxglove_option(demo)
     demo.add_argument('--out', metavar='DIR', default='demo',
                       help='folder for routes.png, result.json and the bag (default: demo)')
     demo.add_argument('--no-record', action='store_true',

@@ -23,7 +23,7 @@ crashed child), every process started here is stopped before they return.
 
 import os
 import time
-from typing import Callable, List, Optional
+from typing import Callable, List, Optional, Tuple
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -37,6 +37,7 @@ from swarm_route_util.parameters import ParameterError
 from swarm_route_util.signals import DeferredInterrupt
 
 from .goal_client import GoalClient
+from .live_view import open_live_view
 from .monitor import RunMonitor, StatusWatcher
 from .node_specs import create_nodes, Deadlines, Driving, IRSIM, NodeSpec, swarm_nodes
 from .processes import (Child, exit_text, start_discovery_server, start_processes,
@@ -49,7 +50,8 @@ from .run_log import broadcast_check_for
 def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bool,
               log_dir: str, deadlines: Optional[Deadlines] = None,
               domain_id: Optional[int] = None, record_dir: Optional[str] = None,
-              discovery_server: bool = False, driving: Optional[Driving] = None) -> RunRecord:
+              discovery_server: bool = False, driving: Optional[Driving] = None,
+              foxglove: Optional[Tuple[str, int]] = None) -> RunRecord:
     """
     Run the swarm until COMPLETE or FAILED and return what the monitor recorded.
 
@@ -61,15 +63,16 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
 
     With ``record_dir``, a :class:`BagRecorder` in this process writes every swarm topic
     into a new bag there; it is closed on every way out, so the bag is readable after an
-    interruption too. Raises LaunchError if an essential node (world, coordinator) exits
-    before the end, ParameterError if a node refuses its parameters.
+    interruption too. With ``foxglove`` ``(host, port)``, a :class:`LiveView` serves the run
+    to the Foxglove app. Raises LaunchError if an essential node (world, coordinator) exits
+    before the end, ParameterError if a node refuses its parameters, FoxgloveAddressError if
+    the live view cannot listen on ``foxglove``.
     """
     deadlines = deadlines or Deadlines()
     # The coordinator waits for these /swarm/status subscribers: the monitor (and recorder).
     observers = 1 + (record_dir is not None)
     nodes = swarm_nodes(resolved, scenario_file, deadlines, observers=observers, serve=True,
                         goals=1, driving=driving)
-    s = resolved.scenario
     use_discovery_profile()
     server = start_discovery_server(log_dir) if discovery_server else None
     began = time.monotonic()
@@ -88,11 +91,10 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     monitor = None
     recorder = None
     goal = None
+    views: list = []
     try:
-        monitor = RunMonitor(s.robots, gate=True, check=broadcast_check_for(resolved),
-                             period_ns=(s.drive_limits.period_ns if s.base == UNICYCLE_BASE
-                                        else 0),
-                             simulator=(driving or Driving()).sim == IRSIM, context=context)
+        views = open_live_view(foxglove, resolved, context, executor)
+        monitor = _run_monitor(resolved, driving, context)
         executor.add_node(monitor)
         if record_dir is not None:
             from .recorder import BagRecorder
@@ -121,7 +123,15 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
         raise
     finally:
         _close_run(executor, context, interrupt, children, server, goal,
-                   created + ([monitor] if monitor else []), recorder)
+                   created + views + ([monitor] if monitor else []), recorder)
+
+
+def _run_monitor(resolved: ResolvedScenario, driving: Optional[Driving], context) -> RunMonitor:
+    """Return the run's monitor: gated, checking broadcasts, sampling driven bases."""
+    s = resolved.scenario
+    return RunMonitor(s.robots, gate=True, check=broadcast_check_for(resolved),
+                      period_ns=s.drive_limits.period_ns if s.base == UNICYCLE_BASE else 0,
+                      simulator=(driving or Driving()).sim == IRSIM, context=context)
 
 
 def _run_goal(executor, interrupt: DeferredInterrupt, monitor: RunMonitor, goal: GoalClient,
@@ -192,7 +202,8 @@ def serve_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: 
                 log_dir: str, deadlines: Optional[Deadlines] = None,
                 domain_id: Optional[int] = None, discovery_server: bool = False,
                 say: Callable[[str], None] = print, driver=None,
-                driving: Optional[Driving] = None) -> int:
+                driving: Optional[Driving] = None,
+                foxglove: Optional[Tuple[str, int]] = None) -> int:
     """
     Keep the swarm up, serving ``/swarm/navigate``, until Ctrl-C or SIGTERM; return 0.
 
@@ -201,7 +212,9 @@ def serve_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: 
     given ``start(watcher, children)`` once the nodes are started, ``tick()`` on every turn
     of the loop (serving ends when it returns True) and ``stop()`` on the way out. Raises
     LaunchError if an essential node exits or the swarm cannot gather (the coordinator gives
-    up after the startup timeout), ParameterError if a node refuses its parameters.
+    up after the startup timeout), ParameterError if a node refuses its parameters. With
+    ``foxglove`` ``(host, port)``, a :class:`LiveView` serves the swarm to the Foxglove app
+    (FoxgloveAddressError if it cannot listen there).
     """
     nodes = swarm_nodes(resolved, scenario_file, deadlines or Deadlines(), serve=True,
                         driving=driving)
@@ -215,8 +228,10 @@ def serve_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: 
     watcher = StatusWatcher(say, context=context)
     executor.add_node(watcher)
     created: list = []
+    views: list = []
     children: List[Child] = [server] if server is not None else []
     try:
+        views = open_live_view(foxglove, resolved, context, executor)
         created, started = launch_nodes(nodes, single_process, context, executor, log_dir,
                                         domain_id)
         children += started
@@ -251,7 +266,7 @@ def serve_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: 
                 os.environ.pop('ROS_DISCOVERY_SERVER', None)
             if driver is not None:
                 driver.stop()
-            for node in created + [watcher]:
+            for node in created + views + [watcher]:
                 executor.remove_node(node)
                 node.destroy_node()
         finally:

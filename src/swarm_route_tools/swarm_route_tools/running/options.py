@@ -15,6 +15,7 @@
 """The command-line options of the commands that start ROS 2 nodes (run, demo, per host)."""
 
 import argparse
+from typing import Tuple
 
 from swarm_route_core.cli import ranged
 
@@ -41,6 +42,27 @@ def add_discovery_server_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--discovery-server', action='store_true',
                         help='start a Fast DDS discovery server and point every node at it '
                              '(ROS_DISCOVERY_SERVER) instead of multicast discovery')
+
+
+def foxglove_address(text: str) -> Tuple[str, int]:
+    """Return ``(host, port)`` of ``[HOST:]PORT`` (host default 127.0.0.1); port 0 to 65535."""
+    host, _, port = text.rpartition(':')
+    try:
+        number = int(port)
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f'{text!r}: PORT must be a number 0 to 65535, not {port!r}') from None
+    if not 0 <= number <= 65535:
+        raise argparse.ArgumentTypeError(f'{text!r}: PORT must be 0 to 65535, not {number}')
+    return host.strip('[]') or '127.0.0.1', number
+
+
+def add_foxglove_option(parser: argparse.ArgumentParser) -> None:
+    """Add ``--foxglove`` of the commands that start the whole swarm (run, demo, serve)."""
+    parser.add_argument('--foxglove', metavar='[HOST:]PORT', type=foxglove_address,
+                        help='serve the live scene to the Foxglove app over WebSocket on '
+                             'HOST (default 127.0.0.1) and PORT (0: any free one); see '
+                             'docs/watching.md')
 
 
 def add_drive_options(parser: argparse.ArgumentParser) -> None:

@@ -1,0 +1,164 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""``--foxglove``: a Foxglove WebSocket client watches a served swarm and a run, real DDS."""
+
+import json
+import socket
+import subprocess
+
+from foxglove_client import FoxgloveClient, SUBPROTOCOL
+import pytest
+from swarm_route_core.scenario import resolve, Scenario
+from swarm_route_core.simulator import simulate_goals
+from test_serve_command import CLI, goto, serving
+
+pytestmark = pytest.mark.ros
+
+SCENE, STATIC, STATUS = '/swarm/scene', '/swarm/scene/static', '/swarm/status_json'
+SERVE_TIMEOUT = 90.0   # [s] from serve's start to an IDLE swarm on a loaded machine
+
+
+def free_port():
+    with socket.socket() as probe:
+        probe.bind(('127.0.0.1', 0))
+        return probe.getsockname()[1]
+
+
+def rectangle(cube):
+    """Return a drawn cube's footprint ``(min_x, min_y, max_x, max_y)``."""
+    p, size = cube['pose']['position'], cube['size']
+    return (round(p.get('x', 0.0) - size['x'] / 2, 9), round(p.get('y', 0.0) - size['y'] / 2, 9),
+            round(p.get('x', 0.0) + size['x'] / 2, 9), round(p.get('y', 0.0) + size['y'] / 2, 9))
+
+
+def entities(client, topic):
+    """Return every entity the client got on ``topic``, in order."""
+    return [e for update in client.messages.get(topic, []) for e in update.get('entities', [])]
+
+
+def positions_seen(client):
+    """Return ``{(robot, iteration): (x, y)}`` of every robot disc the client got."""
+    seen = {}
+    for entity in entities(client, SCENE):
+        if entity['id'].startswith('robot_'):
+            iteration = int({kv['key']: kv['value'] for kv in entity['metadata']}['iteration'])
+            p = entity['cylinders'][0]['pose']['position']
+            seen[int(entity['id'][6:]), iteration] = (p.get('x', 0.0), p.get('y', 0.0))
+    return seen
+
+
+def last_routes(client):
+    """Return each robot's last route line: ``{robot: [(x, y), ...]}``."""
+    routes = {}
+    for entity in entities(client, SCENE):
+        if entity['id'].startswith('route_'):
+            routes[int(entity['id'][6:])] = [(p.get('x', 0.0), p.get('y', 0.0))
+                                             for p in entity['lines'][0]['points']]
+    return routes
+
+
+def close(a, b):
+    return all(abs(u - v) < 1e-9 for p, q in zip(a, b) for u, v in zip(p, q)) and \
+        len(a) == len(b)
+
+
+def test_a_client_sees_the_static_layer_late_and_the_goal_as_it_runs(ros_domain_id, tmp_path):
+    resolved = resolve(Scenario(robots=4, seed=2))
+    record, (outcome,) = simulate_goals(resolved, [((18.0, 18.0), 500)])
+    port = free_port()
+    with serving('--robots', '4', '--seed', '2', '--foxglove', str(port),
+                 cwd=tmp_path) as (_, lines):
+        lines.wait_for('IDLE at iteration 0', SERVE_TIMEOUT)
+        # Late: the static layer was logged long before this client came.
+        late = FoxgloveClient(port)
+        assert late.subprotocol == SUBPROTOCOL
+        assert late.read(lambda c: {SCENE, STATIC, STATUS} <= c.channels.keys(), 10.0)
+        assert late.channels[SCENE]['schemaName'] == 'foxglove.SceneUpdate'
+        assert late.channels[STATUS]['encoding'] == 'json'
+        late.subscribe(SCENE, STATIC, STATUS)
+        assert late.read(lambda c: any(e['id'] == 'obstacles_unseen' and e.get('cubes')
+                                       for e in entities(c, STATIC)), 10.0), late.messages
+        static = {e['id']: e for e in entities(late, STATIC)}
+        drawn = sorted(rectangle(c) for c in static['obstacles_unseen']['cubes'])
+        assert drawn == sorted((round(r.min_x, 9), round(r.min_y, 9), round(r.max_x, 9),
+                                round(r.max_y, 9)) for r in resolved.obstacles)
+        assert 'target' in static
+        done = goto('18', '18')
+        assert done.returncode == 0, done.stdout + done.stderr
+        assert done.stdout.startswith(f'COMPLETE after {outcome.iterations} iterations')
+        last = outcome.iterations
+        assert late.read(lambda c: all((r, last) in positions_seen(c) for r in range(4))
+                         and any(s['phase'] == 'IDLE' and s['goal'] == 1
+                                 for s in c.messages.get(STATUS, [])), 30.0)
+        late.close()
+    seen = positions_seen(late)
+    for (robot, iteration), position in seen.items():
+        assert close([position], [record.routes[robot][iteration]]), (robot, iteration)
+    # Every step of the goal was seen live, and each route line is the whole route.
+    assert {i for r, i in seen if i > 0} == set(range(1, last + 1))
+    routes = last_routes(late)
+    for robot in range(4):
+        assert close(routes[robot], record.routes[robot]), robot
+    # The discovered obstacles are drawn apart from those not yet found.
+    static = {e['id']: e for e in entities(late, STATIC)}
+    found = {rectangle(c) for c in static['obstacles_discovered'].get('cubes', [])}
+    unseen = {rectangle(c) for c in static['obstacles_unseen'].get('cubes', [])}
+    assert found and not found & unseen and len(found | unseen) == len(resolved.obstacles)
+
+
+def test_a_client_during_a_run_sees_every_route(ros_domain_id, tmp_path):
+    port = free_port()
+    result = tmp_path / 'result.json'
+    # Seed 5: three robots COMPLETE after 40 iterations.
+    run = subprocess.Popen(CLI + ['run', '--robots', '3', '--seed', '5', '--foxglove',
+                                  f'127.0.0.1:{port}', '--json', str(result)],
+                           cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           text=True)
+    try:
+        client = FoxgloveClient(port, timeout=60.0)
+        assert client.read(lambda c: SCENE in c.channels, 10.0)
+        client.subscribe(SCENE)
+        client.read(lambda c: False, 240.0)   # until the run ends and its server with it
+        out, err = run.communicate(timeout=60.0)
+    finally:
+        if run.poll() is None:
+            run.kill()
+    assert run.returncode == 0, out + err
+    routes = [robot['route'] for robot in json.loads(result.read_text())['robots']]
+    lines = last_routes(client)
+    assert sorted(lines) == [0, 1, 2]
+    for robot, route in lines.items():
+        assert close(route, routes[robot]), robot
+
+
+@pytest.mark.parametrize('address, message', [
+    ('99999', 'PORT must be 0 to 65535, not 99999'),
+    ('localhost:http', "PORT must be a number 0 to 65535, not 'http'")])
+def test_a_bad_port_is_refused_in_one_line(address, message):
+    done = subprocess.run(CLI + ['run', '--foxglove', address], capture_output=True,
+                          text=True, timeout=60.0)
+    assert done.returncode == 2 and message in done.stderr.splitlines()[-1], done.stderr
+
+
+def test_a_port_in_use_is_refused_in_one_line(ros_domain_id, tmp_path):
+    with socket.socket() as taken:
+        taken.bind(('127.0.0.1', 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        done = subprocess.run(CLI + ['run', '--robots', '2', '--foxglove', str(port)],
+                              cwd=tmp_path, capture_output=True, text=True, timeout=60.0)
+    assert done.returncode == 2, done.stdout + done.stderr
+    last = done.stderr.strip().splitlines()[-1]
+    assert f'127.0.0.1:{port}: cannot listen there' in last and 'in use' in last, last

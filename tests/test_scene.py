@@ -1,0 +1,108 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""The live scene's pure part (swarm_route_tools.running.scene): values in, SceneUpdates out."""
+
+import math
+
+from foxglove.messages import SceneUpdate
+from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+import pytest
+from swarm_route_tools.running.scene import LiveScene, robot_rgb
+
+
+def _message_class():
+    """Return the protobuf class of foxglove.SceneUpdate, from the SDK's own schema."""
+    schema = SceneUpdate.get_schema()
+    pool = descriptor_pool.DescriptorPool()
+    for file in descriptor_pb2.FileDescriptorSet.FromString(bytes(schema.data)).file:
+        pool.Add(file)
+    return message_factory.GetMessageClass(pool.FindMessageTypeByName(schema.name))
+
+
+DECODED = _message_class()
+
+
+def entities(update):
+    """Return ``{id: entity}`` of a SceneUpdate, as the wire carries it."""
+    assert isinstance(update, SceneUpdate)
+    return {entity.id: entity for entity in DECODED.FromString(update.encode()).entities}
+
+
+def footprints(entity):
+    return sorted((c.pose.position.x - c.size.x / 2, c.pose.position.y - c.size.y / 2,
+                   c.pose.position.x + c.size.x / 2, c.pose.position.y + c.size.y / 2)
+                  for c in entity.cubes)
+
+
+def rgb(color):
+    return (color.r, color.g, color.b)
+
+
+def test_discovered_obstacles_leave_the_unseen_layer_and_repeats_send_nothing():
+    scene = LiveScene(robot_radius=0.25, completion_radius=1.5)
+    first = entities(scene.set_true_obstacles([(1, 1, 3, 2), (5, 5, 6, 8)]))
+    assert footprints(first['obstacles_unseen']) == [(1, 1, 3, 2), (5, 5, 6, 8)]
+    assert footprints(first['obstacles_discovered']) == []
+    assert 'target' not in first
+    assert scene.set_true_obstacles([(5, 5, 6, 8), (1, 1, 3, 2)]) is None
+    found = entities(scene.discover([(5, 5, 6, 8)]))
+    assert footprints(found['obstacles_unseen']) == [(1, 1, 3, 2)]
+    assert footprints(found['obstacles_discovered']) == [(5, 5, 6, 8)]
+    assert scene.discover([(5, 5, 6, 8)]) is None
+    target = entities(scene.set_target((18, 18)))['target']
+    disk, mark = target.cylinders
+    assert (disk.pose.position.x, disk.pose.position.y, disk.size.x) == (18, 18, 3.0)
+    assert mark.size.x == 0.25
+    assert scene.set_target((18.0, 18.0)) is None
+
+
+def test_a_robot_is_a_disc_heading_along_its_velocity_with_its_route_so_far():
+    scene = LiveScene(robot_radius=0.5, completion_radius=1.0)
+    scene.robot_moved(3, 0, (1.0, 2.0))
+    update = entities(scene.robot_moved(3, 1, (2.0, 3.0), (0.0, 2.0)))
+    body, route = update['robot_3'], update['route_3']
+    assert (body.cylinders[0].pose.position.x, body.cylinders[0].pose.position.y) == (2, 3)
+    assert body.cylinders[0].size.x == 1.0
+    assert [(kv.key, kv.value) for kv in body.metadata] == [('iteration', '1')]
+    q = body.arrows[0].pose.orientation
+    assert math.isclose(2 * math.atan2(q.z, q.w), math.pi / 2)
+    assert [(p.x, p.y) for p in route.lines[0].points] == [(1, 2), (2, 3)]
+    assert rgb(route.lines[0].color) == rgb(body.cylinders[0].color) == robot_rgb(3)
+    # A robot at rest has no arrow; an iteration going back begins a new route.
+    again = entities(scene.robot_moved(3, 0, (1.0, 2.0)))
+    assert len(again['robot_3'].arrows) == 0
+    assert [(p.x, p.y) for p in again['route_3'].lines[0].points] == [(1, 2)]
+
+
+def test_restart_forgets_routes_and_discoveries_but_not_the_world():
+    scene = LiveScene(0.25, 1.5)
+    scene.set_true_obstacles([(1, 1, 2, 2)])
+    scene.discover([(1, 1, 2, 2)])
+    scene.robot_moved(0, 4, (3.0, 3.0))
+    scene.restart()
+    layer = entities(scene.static_layer())
+    assert footprints(layer['obstacles_unseen']) == [(1, 1, 2, 2)]
+    assert scene.routes == {} and len(layer['obstacles_discovered'].cubes) == 0
+
+
+@pytest.mark.parametrize('radii', [(0.0, 1.0), (0.25, -1.0)])
+def test_radii_must_be_positive(radii):
+    with pytest.raises(ValueError, match='radii must be > 0'):
+        LiveScene(*radii)
+
+
+def test_robots_get_distinct_colours():
+    colours = set(map(robot_rgb, range(12)))
+    assert len(colours) == 12 and all(0 <= v <= 1 for c in colours for v in c)
