@@ -19,7 +19,7 @@ import math
 from foxglove.messages import SceneUpdate
 from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
 import pytest
-from swarm_route_tools.running.scene import LiveScene, robot_rgb
+from swarm_route_tools.running.scene import LiveScene, robot_rgb, ROUTE_CHUNK
 
 
 def _message_class():
@@ -72,7 +72,7 @@ def test_a_robot_is_a_disc_heading_along_its_velocity_with_its_route_so_far():
     scene = LiveScene(robot_radius=0.5, completion_radius=1.0)
     scene.robot_moved(3, 0, (1.0, 2.0))
     update = entities(scene.robot_moved(3, 1, (2.0, 3.0), (0.0, 2.0)))
-    body, route = update['robot_3'], update['route_3']
+    body, route = update['robot_3'], update['route_3_0']
     assert (body.cylinders[0].pose.position.x, body.cylinders[0].pose.position.y) == (2, 3)
     assert body.cylinders[0].size.x == 1.0
     assert [(kv.key, kv.value) for kv in body.metadata] == [('iteration', '1')]
@@ -83,7 +83,32 @@ def test_a_robot_is_a_disc_heading_along_its_velocity_with_its_route_so_far():
     # A robot at rest has no arrow; an iteration going back begins a new route.
     again = entities(scene.robot_moved(3, 0, (1.0, 2.0)))
     assert len(again['robot_3'].arrows) == 0
-    assert [(p.x, p.y) for p in again['route_3'].lines[0].points] == [(1, 2)]
+    assert [(p.x, p.y) for p in again['route_3_0'].lines[0].points] == [(1, 2)]
+
+
+def test_a_long_route_is_sent_in_pieces_and_whole_to_a_late_client():
+    scene = LiveScene(0.25, 1.5)
+    route = [(float(i), 0.5 * i) for i in range(2 * ROUTE_CHUNK + 7)]
+    sent = []
+    for i, p in enumerate(route):
+        update = scene.robot_moved(1, i, p, draw=i % 3 != 0)
+        if i % 3 == 0:
+            assert update is None   # not drawn, yet kept
+        else:
+            sent.append(sorted(k for k in entities(update) if k.startswith('route_')))
+    # The piece that grew, and both pieces at a boundary; never the whole route again.
+    assert sent[ROUTE_CHUNK * 2 // 3 - 1:ROUTE_CHUNK * 2 // 3 + 1] == [
+        ['route_1_0'], ['route_1_0', 'route_1_1']]
+    assert max(len(ids) for ids in sent) == 2
+    pieces = entities(scene.routes_layer())
+    assert sorted(pieces) == ['route_1_0', 'route_1_1', 'route_1_2']
+    drawn = [(p.x, p.y) for p in pieces['route_1_0'].lines[0].points]
+    for k in (1, 2):
+        drawn += [(p.x, p.y) for p in pieces[f'route_1_{k}'].lines[0].points][1:]
+    assert drawn == route
+    # A new episode's first state deletes the old pieces but the first.
+    again = DECODED.FromString(scene.robot_moved(1, 0, (0.0, 0.0)).encode())
+    assert sorted(d.id for d in again.deletions) == ['route_1_1', 'route_1_2']
 
 
 def test_restart_forgets_routes_and_discoveries_but_not_the_world():

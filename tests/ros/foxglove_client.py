@@ -67,14 +67,17 @@ def decoder(channel):
 class FoxgloveClient:
     """One connection: the channels advertised, subscriptions, decoded messages by topic."""
 
-    def __init__(self, port, timeout=60.0):
-        """Connect; read the server's info and advertisements."""
+    def __init__(self, port, timeout=60.0, decode=True):
+        """Connect; read the server's info and advertisements; ``decode`` False only counts."""
         self.socket = connect_when_up(port, timeout)
         self.subprotocol = self.socket.subprotocol
         self.server_info = None
         self.channels = {}      # topic -> advertised channel
         self._decoders = {}     # subscription id -> (topic, decode)
         self.messages = {}      # topic -> [decoded message, ...]
+        self.decode = decode
+        self.frames = 0         # message frames received
+        self.bytes = 0          # [bytes] of their payloads
 
     def read(self, until, timeout):
         """Take frames until ``until(self)`` is true; False if ``timeout`` [s] or closed first."""
@@ -102,6 +105,10 @@ class FoxgloveClient:
             return
         opcode, = struct.unpack_from('<B', frame)
         if opcode == MESSAGE_DATA:
+            self.frames += 1
+            self.bytes += len(frame) - 13
+            if not self.decode:
+                return
             subscription, _log_time = struct.unpack_from('<IQ', frame, 1)
             topic, decode = self._decoders[subscription]
             self.messages.setdefault(topic, []).append(decode(frame[13:]))

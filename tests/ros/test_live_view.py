@@ -60,12 +60,17 @@ def positions_seen(client):
 
 
 def last_routes(client):
-    """Return each robot's last route line: ``{robot: [(x, y), ...]}``."""
-    routes = {}
+    """Return each robot's route as its last pieces draw it: ``{robot: [(x, y), ...]}``."""
+    pieces = {}
     for entity in entities(client, SCENE):
         if entity['id'].startswith('route_'):
-            routes[int(entity['id'][6:])] = [(p.get('x', 0.0), p.get('y', 0.0))
-                                             for p in entity['lines'][0]['points']]
+            robot, k = map(int, entity['id'][6:].split('_'))
+            pieces[robot, k] = [(p.get('x', 0.0), p.get('y', 0.0))
+                                for p in entity['lines'][0]['points']]
+    routes = {}
+    for (robot, k), points in sorted(pieces.items()):
+        # A piece begins where the one before it ended.
+        routes.setdefault(robot, []).extend(points if k == 0 else points[1:])
     return routes
 
 

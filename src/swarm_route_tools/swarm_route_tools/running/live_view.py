@@ -21,7 +21,8 @@ and logs them to a Foxglove SDK WebSocket server (subprotocol ``foxglove.sdk.v1`
 channels: :data:`SCENE_TOPIC` (robots and routes), :data:`STATIC_TOPIC` (obstacles, target,
 completion disk) as ``foxglove.SceneUpdate`` in protobuf, and :data:`STATUS_JSON_TOPIC`, the
 swarm's status as JSON. The SDK keeps no latest message for a late subscriber, so the static
-layer is re-sent whenever a client subscribes to its channel.
+layer is re-sent whenever a client subscribes to its channel, and every route so far when
+one subscribes to the scene; while no client listens, nothing is drawn.
 """
 
 import json
@@ -139,9 +140,12 @@ class LiveView(Node):
             rectangles = [msg_to_rectangle(o) for o in msg.discovered_obstacles]
             self._show_static(self.scene.discover(
                 [(r.min_x, r.min_y, r.max_x, r.max_y) for r in rectangles]))
-        self._scene_channel.log(self.scene.robot_moved(
+        # Nothing is drawn while no client listens; one that comes gets every route.
+        update = self.scene.robot_moved(
             int(msg.robot_id), int(msg.iteration), (msg.position.x, msg.position.y),
-            (msg.velocity.x, msg.velocity.y)))
+            (msg.velocity.x, msg.velocity.y), draw=self._scene_channel.has_sinks())
+        if update is not None:
+            self._scene_channel.log(update)
 
     def status_callback(self, msg: SwarmStatus) -> None:
         """Log the status as JSON; show a new target; forget the last episode's drawing."""
@@ -160,9 +164,12 @@ class LiveView(Node):
             'scenario_digest': msg.scenario_digest})
 
     def resend_callback(self) -> None:
-        """Re-send the static layer to a client that subscribed to it since."""
-        if STATIC_TOPIC in self._listener.take():
+        """Re-send the static layer, or every route, to a client that subscribed since."""
+        topics = self._listener.take()
+        if STATIC_TOPIC in topics:
             self._static_channel.log(self.scene.static_layer())
+        if SCENE_TOPIC in topics:
+            self._scene_channel.log(self.scene.routes_layer())
 
     def destroy_node(self) -> None:
         """Stop the WebSocket server, then destroy the node."""

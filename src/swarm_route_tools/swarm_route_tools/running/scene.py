@@ -25,7 +25,10 @@ swarm's messages and serves what it returns. Two layers:
   re-sent whole whenever it changes or a client subscribes (the SDK has no latching).
 - the moving layer, one update per robot broadcast: robot ``i`` as a disc with an arrow
   along its velocity (entity ``robot_<i>``, its iteration in the metadata) and its route so
-  far (entity ``route_<i>``).
+  far, in pieces of :data:`ROUTE_CHUNK` steps (entities ``route_<i>_<k>``, piece ``k`` from
+  iteration ``k * ROUTE_CHUNK`` to ``(k + 1) * ROUTE_CHUNK``): only the piece that grew is
+  sent, so a broadcast costs the same late in a run as early. :meth:`LiveScene.routes_layer`
+  is every piece, for a client that subscribes late.
 """
 
 import math
@@ -33,7 +36,8 @@ from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 
 from foxglove.messages import (ArrowPrimitive, Color, CubePrimitive, CylinderPrimitive,
                                KeyValuePair, LinePrimitive, LinePrimitiveLineType, Point3,
-                               Pose, Quaternion, SceneEntity, SceneUpdate, Vector3)
+                               Pose, Quaternion, SceneEntity, SceneEntityDeletion,
+                               SceneEntityDeletionType, SceneUpdate, Vector3)
 
 Rectangle = Tuple[float, float, float, float]   # (min_x, min_y, max_x, max_y) [units]
 Point = Tuple[float, float]
@@ -47,6 +51,7 @@ DISK = Color(r=0.1, g=0.7, b=0.2, a=0.2)
 OBSTACLE_HEIGHT = 0.5    # [units] how tall the obstacles are drawn
 ROBOT_HEIGHT = 0.1       # [units]
 ARROW_LENGTH = 1.0       # [units]
+ROUTE_CHUNK = 50         # [iterations] steps of a route per entity
 
 
 def robot_rgb(robot: int) -> Tuple[float, float, float]:
@@ -151,14 +156,26 @@ class LiveScene:
         return SceneUpdate(entities=entities)
 
     def robot_moved(self, robot: int, iteration: int, position: Point,
-                    velocity: Sequence[float] = (0.0, 0.0)) -> SceneUpdate:
-        """Take robot ``robot``'s position at ``iteration``; return its disc and route."""
+                    velocity: Sequence[float] = (0.0, 0.0),
+                    draw: bool = True) -> Optional[SceneUpdate]:
+        """
+        Take robot ``robot``'s position at ``iteration``; return its disc and route's end.
+
+        With ``draw`` False, only keep the position (no client listens) and return None.
+        """
         x, y = float(position[0]), float(position[1])
         route = self.routes.setdefault(robot, [])
+        deletions = []
         if iteration < self.iterations.get(robot, -1):
-            route.clear()   # a new goal's or episode's first state
+            # A new episode's first state: the old route's pieces go.
+            deletions = [SceneEntityDeletion(type=SceneEntityDeletionType.MatchingId,
+                                             id=f'route_{robot}_{k}')
+                         for k in range(1, self._pieces(len(route)))]
+            route.clear()
         route.append((x, y))
         self.iterations[robot] = iteration
+        if not draw:
+            return None
         color = robot_color(robot)
         vx, vy = float(velocity[0]), float(velocity[1])
         arrows = [] if vx == 0.0 and vy == 0.0 else [ArrowPrimitive(
@@ -167,10 +184,29 @@ class LiveScene:
         body = self._entity(f'robot_{robot}', cylinders=[disc(x, y, self.robot_radius, color)],
                             arrows=arrows,
                             metadata=[KeyValuePair(key='iteration', value=str(iteration))])
-        line = self._entity(f'route_{robot}', lines=[LinePrimitive(
-            type=LinePrimitiveLineType.LineStrip, thickness=0.06, color=color,
-            points=[Point3(x=px, y=py, z=0.02) for px, py in route])])
-        return SceneUpdate(entities=[body, line])
+        # The newest point ends one piece and, on a piece's boundary, begins the next.
+        last = len(route) - 1
+        pieces = {last // ROUTE_CHUNK, max(0, (last - 1) // ROUTE_CHUNK)}
+        lines = [self._route_piece(robot, k) for k in sorted(pieces)]
+        return SceneUpdate(deletions=deletions, entities=[body, *lines])
+
+    @staticmethod
+    def _pieces(points: int) -> int:
+        """Return how many pieces a route of ``points`` points is drawn in."""
+        return max(1, (points - 1) // ROUTE_CHUNK + 1)
+
+    def _route_piece(self, robot: int, k: int) -> SceneEntity:
+        """Return piece ``k`` of robot ``robot``'s route: points ``k * ROUTE_CHUNK`` on."""
+        points = self.routes[robot][k * ROUTE_CHUNK:(k + 1) * ROUTE_CHUNK + 1]
+        return self._entity(f'route_{robot}_{k}', lines=[LinePrimitive(
+            type=LinePrimitiveLineType.LineStrip, thickness=0.06, color=robot_color(robot),
+            points=[Point3(x=px, y=py, z=0.02) for px, py in points])])
+
+    def routes_layer(self) -> SceneUpdate:
+        """Return every piece of every route so far (for a client that subscribes late)."""
+        return SceneUpdate(entities=[
+            self._route_piece(robot, k) for robot, route in sorted(self.routes.items())
+            for k in range(self._pieces(len(route)))])
 
     @staticmethod
     def _entity(name: str, **primitives) -> SceneEntity:
