@@ -19,10 +19,11 @@ import math
 
 import pytest
 from swarm_route_core.method.particle import MethodParameters
-from swarm_route_core.result import result_dict
+from swarm_route_core.result import result_dict, RunRecord
 from swarm_route_core.safe.arrival import (arrival_radius, ARRIVAL_RULE, crowded, lattice_slot,
                                            packing_radius)
-from swarm_route_core.scenario import load_scenario, resolve
+from swarm_route_core.safe.move_checks import arrival_slot
+from swarm_route_core.scenario import load_scenario, resolve, ResolvedScenario, Scenario
 from swarm_route_core.simulator import simulate
 from swarm_route_core.world.geometry import World
 
@@ -56,6 +57,17 @@ def test_arrival_radius_rule():
     # and norm^2 28 the next 12: the 100th slot is at 0.375 sqrt(28). The disk is that plus
     # a radius.
     assert arrival_radius(1.0, 100, 0.15) == pytest.approx(0.375 * math.sqrt(28.0) + 0.15)
+
+
+@pytest.mark.parametrize('robots, norm', [(98, 28), (200, 57)])
+def test_the_crowded_arrival_radius_reaches_the_farthest_slot_of_any_count(robots, norm):
+    # Counting the lattice's points by squared norm as above: norms up to 27 hold 97 points,
+    # 28 the next 12 (109), then 31 (121), 36 (127), 37 (139), 39 (151), 43 (163), 48 (169),
+    # 49 (18 points: 7 a and 5 a + 3 b, 187), 52 (199), 57 (211). So the 98th slot is the
+    # first of norm 28 (the 97th of norm 27), the 200th the first of norm 57 (the 199th of
+    # 52): the farthest slot, not the one before it, sets the disk.
+    assert crowded(1.0, robots, 0.15)
+    assert arrival_radius(1.0, robots, 0.15) == pytest.approx(0.375 * math.sqrt(norm) + 0.15)
 
 
 @pytest.mark.parametrize('robots, radius', [(0, 0.15), (5, 0.0), (5, -1.0), (5, math.nan)])
@@ -95,3 +107,36 @@ def test_a_crowded_swarm_has_a_slot_a_robot_apart_from_each_other():
     radius = arrival_radius(1.0, 100, 0.15)
     assert max(math.hypot(*slot) for slot in slots) == pytest.approx(radius - 0.15)
     assert lattice_slot(100, 0.15, 100) == slots[0]
+
+
+def test_a_crowded_swarm_aims_each_robot_at_a_slot_of_its_own():
+    # The completion disk (radius 1) cannot hold 100 robots of radius 0.15: each robot's
+    # point is its own, 1.25 diameters from any other's, all within the arrival disk.
+    target = (10.0, 12.0)
+    points = [arrival_slot(target, 1.0, 0.15, robot, 100) for robot in range(100)]
+    assert points[0] == target
+    assert min(math.dist(a, b) for a, b in itertools.combinations(points, 2)) == (
+        pytest.approx(0.375))
+    assert max(math.dist(p, target) for p in points) == pytest.approx(
+        0.375 * math.sqrt(28.0))
+    # 12 such robots fit the disk: they share the sunflower's slots inside it.
+    few = {arrival_slot(target, 1.0, 0.15, robot, 12) for robot in range(12)}
+    assert all(math.dist(p, target) < 1.0 for p in few)
+
+
+def test_reached_is_judged_against_the_arrival_radius_not_the_completion_distance():
+    # 100 robots of radius 0.15: the arrival radius is 0.375 sqrt(28) + 0.15 = 2.134 (see
+    # test_arrival_radius_rule), the completion distance 1. Robots end 0.5, 1.5, 2.1 and 2.2
+    # units from the target; the rest stay at their starts, far away.
+    scenario = Scenario(robots=100, robot_radius=0.15, max_iterations=1)
+    target = scenario.target
+    ends = {0: 0.5, 1: 1.5, 2: 2.1, 3: 2.2}
+    starts = tuple((1.0 + 0.4 * (i % 10), 1.0 + 0.4 * (i // 10)) for i in range(100))
+    routes = [[start, (target[0] - ends[i], target[1]) if i in ends else start]
+              for i, start in enumerate(starts)]
+    record = RunRecord(ResolvedScenario(scenario, (), starts), False, 1, 'fixture', routes,
+                       [[0] for _ in routes])
+    result = result_dict(record)
+    assert result['arrival']['radius'] == pytest.approx(0.375 * math.sqrt(28.0) + 0.15)
+    assert [r['reached'] for r in result['robots'][:5]] == [True, True, True, False, False]
+    assert sum(r['reached'] for r in result['robots']) == 3

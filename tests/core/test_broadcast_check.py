@@ -18,6 +18,7 @@ import dataclasses
 import math
 
 import pytest
+from swarm_route_core.episode import broadcast_check_for
 from swarm_route_core.judge import broadcast_check as bc
 from swarm_route_core.method.particle import Avoidance, initial_state, robot_generator, step
 from swarm_route_core.scenario import load_scenario, resolve, Scenario
@@ -152,6 +153,51 @@ def test_a_driven_base_may_drift_the_papers_long_chords_and_end_near_them():
                 claim.state.personal_best == claim.state.position):
             moved = forge(moved, personal_best=position, personal_best_fitness=fitness)
         assert check.check(moved)[0] == reason, position
+
+
+def _moved_from_first(scenario, check, offset):
+    # The first robot's start, then a plain move by ``offset``: the check's verdict on it.
+    first = next(iter(genuine_broadcasts(scenario)))
+    assert check.check(first)[0] is None
+    x, y = first.state.position
+    away = (x + offset[0], y + offset[1])
+    fitness = math.dist(away, scenario.target)
+    assert fitness < first.state.personal_best_fitness   # towards the target: a new best
+    return check.check(forge(first, iteration=1, position=away, fitness=fitness,
+                             personal_best=away, personal_best_fitness=fitness))[0]
+
+
+def test_the_component_clamp_allows_genuine_moves_up_to_root_two_v_max():
+    # Clamping each component to v_max lets a move be sqrt(2) v_max long: a genuine run
+    # makes such moves, and the check must take them (and still refuse longer ones).
+    scenario = Scenario(seed=1, velocity_clamp='component')
+    check = checker(scenario, resolve(scenario).starts)
+    last, longer = {}, 0
+    for claim in genuine_broadcasts(scenario):
+        s = claim.state
+        assert check.check(claim)[0] is None, s
+        if s.robot_id in last and s.avoidance == Avoidance.NONE:
+            longer += math.dist(last[s.robot_id], s.position) > 1.3 * scenario.v_max
+        last[s.robot_id] = s.position
+    assert longer > 0
+    fresh = checker(scenario, resolve(scenario).starts)
+    assert _moved_from_first(scenario, fresh, (1.0, 1.0)) is None
+    fresh = checker(scenario, resolve(scenario).starts)
+    assert _moved_from_first(scenario, fresh, (1.0, 1.01)) == bc.TOO_FAST
+
+
+def test_a_runs_check_gives_a_driven_base_its_goal_tolerance_as_slack():
+    # A driven base ends its step within the goal tolerance (0.05) of its waypoint: a move
+    # of v_max + 0.04 is credible from it, not from an ideal base.
+    driven = Scenario(seed=1, base='unicycle')
+    assert driven.drive_limits.goal_tolerance == 0.05
+    check = broadcast_check_for(resolve(driven))
+    assert _moved_from_first(driven, check, (1.04, 0.0)) is None
+    check = broadcast_check_for(resolve(driven))
+    assert _moved_from_first(driven, check, (1.06, 0.0)) == bc.TOO_FAST
+    ideal = Scenario(seed=1)
+    check = broadcast_check_for(resolve(ideal))
+    assert _moved_from_first(ideal, check, (1.04, 0.0)) == bc.TOO_FAST
 
 
 def forge(claim, **changes):

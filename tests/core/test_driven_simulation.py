@@ -14,17 +14,18 @@
 
 """simulate --base unicycle: the scenario's base and limits, the driven run and its JSON."""
 
+import itertools
 import json
 import math
 import subprocess
 import sys
 
 import pytest
-from swarm_route_core.drive.follower import planning_margin
+from swarm_route_core.drive.follower import planning_margin, Pose
 from swarm_route_core.judge.metrics import min_robot_distance
-from swarm_route_core.result import result_dict
-from swarm_route_core.scenario import (load_scenario, parse_scenario, resolve, Scenario,
-                                       ScenarioError)
+from swarm_route_core.result import DriveTrace, result_dict, RunRecord
+from swarm_route_core.scenario import (load_scenario, parse_scenario, resolve,
+                                       ResolvedScenario, Scenario, ScenarioError)
 from swarm_route_core.simulator import simulate, simulate_per_robot
 
 SAFE_UNICYCLE = Scenario().with_profile('safe').with_overrides(base='unicycle')
@@ -63,6 +64,10 @@ def test_a_driven_base_is_part_of_the_resolved_scenario_and_its_digest():
 def test_the_safe_profile_plans_a_driven_base_with_the_followers_margin():
     margin = planning_margin(SAFE_UNICYCLE.drive_limits)
     assert 0 < margin < 0.05
+    # By hand (follower's docstring): a tick turns up to 1 rad/s x 0.1 s = 0.1 rad, more
+    # than the 5 degree tolerance, so a driving tick's chord is within 2.5 degrees of the
+    # bearing and a step of v_max = 1 within 2 sin(1.25 degrees) = 0.04363 of its chord.
+    assert margin == pytest.approx(0.04363, abs=1e-5)
     assert SAFE_UNICYCLE.planning_radius == SAFE_UNICYCLE.robot_radius + margin
     # The paper's point robots plan as they are.
     assert Scenario(base='unicycle').planning_radius == 0.0
@@ -113,6 +118,10 @@ def test_the_safe_profile_drives_the_paper_scenario_without_violations(seed):
     # Checked on every sample, which holds the positions of every iteration and far more.
     samples = record.drive.positions()
     assert min_robot_distance(samples) == result['violations']['min_robot_distance']
+    # And against every pair of robots at every tick, without the k-d tree.
+    closest = min(math.hypot(a[0] - b[0], a[1] - b[1])
+                  for tick in zip(*samples) for a, b in itertools.combinations(tick, 2))
+    assert closest == result['violations']['min_robot_distance']
     assert len(samples[0]) > 10 * record.iterations
 
 
@@ -146,6 +155,20 @@ def test_a_driven_run_uses_the_positions_reached_and_records_every_tick():
     same = SAFE_UNICYCLE.with_overrides(robots=4, seed=5)
     again = result_dict(simulate_per_robot(resolve(same)))
     assert _comparable(again) == _comparable(result)
+
+
+def test_a_driven_path_length_is_the_length_of_the_samples_not_of_the_chords():
+    # One step from (1, 1) to (2, 1), but the base swung out through (1.5, 1.5) on the way:
+    # it drove 2 x sqrt(0.5) = 1.414 units, the route's chord is 1.
+    scenario = Scenario(robots=1, base='unicycle', max_iterations=1)
+    route = [(1.0, 1.0), (2.0, 1.0)]
+    poses = [Pose(1.0, 1.0, 0.0), Pose(1.5, 1.5, 0.0), Pose(2.0, 1.0, 0.0)]
+    drive = DriveTrace(100_000_000, [0, 1, 1], [poses])
+    record = RunRecord(ResolvedScenario(scenario, (), (route[0],)), False, 1, 'fixture',
+                       [route], [[0]], drive=drive)
+    robot = result_dict(record)['robots'][0]
+    assert robot['path_length'] == pytest.approx(2.0 * math.sqrt(0.5))
+    assert robot['route_length'] == 1.0 and robot['max_step'] == 1.0
 
 
 def test_the_paper_profile_drives_too():

@@ -97,3 +97,15 @@ def test_refusals_one_swarm_per_count_and_base():
     assert 'only the stand-in world' in episode_refusal(9, 'external', Scenario(robots=9))
     assert 'one swarm serves one base' in episode_refusal(9, 'ideal',
                                                           Scenario(robots=9, base='unicycle'))
+
+
+def test_a_driven_episode_must_drive_with_the_limits_the_bases_were_started_with():
+    started = parse_scenario('robots: 9\nbase: unicycle').drive_limits
+    same = parse_scenario('robots: 9\nbase: unicycle')
+    assert episode_refusal(9, 'unicycle', same, started) is None
+    faster = parse_scenario('robots: 9\nbase: unicycle\ndrive: {max_linear_speed: 0.5}')
+    assert episode_refusal(9, 'unicycle', faster, started) == (
+        'the episode drives with drive.max_linear_speed 0.5 (ours 0.3): the bases keep the '
+        'limits they were started with; start another swarm for these')
+    # Without the bases' limits (a swarm not on the stand-in) nothing is compared.
+    assert episode_refusal(9, 'unicycle', faster) is None

@@ -15,10 +15,13 @@
 """The ``experiments`` command headless: files, columns, best-of values, resume, refusal."""
 
 import csv
+import math
 import re
 
 from experiments_support import _Exit, csv_rows, parse, run
 import pytest
+from swarm_route_core.scenario import resolve, Scenario
+from swarm_route_core.simulator import simulate
 from swarm_route_tools.studies import headless_runs
 from swarm_route_tools.studies.report_sentences import trend
 from swarm_route_tools.studies.report_stats import cell_stats
@@ -57,7 +60,19 @@ def test_small_grid_writes_every_file_with_the_right_rows(tmp_path, capsys):
         digests[(r['robots'], r['seed'])].add(r['scenario_digest'])
     assert all(len(d) == 2 for d in digests.values())   # drift angle is in the digest
     known = next(r for r in rows if (r['robots'], r['angle_deg'], r['seed']) == ('9', '60', '1'))
-    assert known['complete'] == '1' and known['iterations'] == '39'  # as `simulate --seed 1`
+    # 39: a regression pin (as `simulate --seed 1`, copied from its output). Independently:
+    # the grid's run is the headless simulation of the same scenario, and no run beats the
+    # straight-line lower bound.
+    assert known['complete'] == '1' and known['iterations'] == '39'
+    record = simulate(resolve(Scenario(robots=9, seed=1, drift_angle_deg=60.0,
+                                       max_iterations=150)))
+    assert (record.complete, record.iterations) == (True, 39)
+    for r in rows:
+        # The farthest start's distance to the completion disk (radius 1 about (18, 18)),
+        # covered at v_max = 1 a step at best.
+        starts = resolve(Scenario(robots=int(r['robots']), seed=int(r['seed']))).starts
+        bound = math.ceil(max(math.dist(s, (18.0, 18.0)) for s in starts) - 1.0)
+        assert r['complete'] == '0' or int(r['iterations']) >= bound
     report = (out / 'report.md').read_text(encoding='utf-8')
     checked = 0
     for title, angle in (('Table I: 90° angular drift', '90'),

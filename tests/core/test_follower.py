@@ -25,6 +25,7 @@ from swarm_route_core.drive.lockstep import drive_leg, drive_swarm, LegDriver, s
 from swarm_route_core.drive.unicycle import (heading_quaternion, integrate, observed,
                                              quaternion_heading)
 from swarm_route_core.method.particle import ParticleState
+from swarm_route_core.world.geometry import World
 
 LIMITS = FollowerLimits()
 
@@ -131,12 +132,61 @@ def test_every_driven_sample_keeps_within_the_stated_bound_of_the_chord(
     poses = drive_leg(start, waypoint, limits)
     bound = chord_deviation_bound(length, limits)
     assert bound <= planning_margin(limits) + 1e-12
+    # These legs turn onto the bearing first, so their samples keep to the chord up to
+    # rounding and any bound holds: the bound itself is held by the two tests of legs driven
+    # from a heading off the bearing below.
     for pose in poses:
         assert _distance_to_segment(pose[:2], start[:2], waypoint) <= bound + 1e-12
     assert len(poses) <= limits.timeout_ticks
     if len(poses) < limits.timeout_ticks:
         assert arrived(observed(poses[-1] if poses else start), waypoint, limits)
     assert drive_leg(start, waypoint, limits) == poses   # deterministic
+
+
+def _drive_from_mid_leg(start, waypoint, limits):
+    # Drive a leg as drive_leg does, but from the middle of one: driving, not turning, with
+    # the heading off the bearing by whatever ``start`` says (drive_leg turns onto the
+    # bearing first, so its legs never test the bound: their deviation is rounding).
+    pose, turning, poses = start, False, []
+    for _ in range(limits.timeout_ticks):
+        if arrived(observed(pose), waypoint, limits):
+            break
+        linear, angular, turning = command(observed(pose), waypoint, limits, turning)
+        pose = integrate(pose, linear, angular, limits.period)
+        poses.append(pose)
+    return poses
+
+
+def test_a_leg_driven_just_under_the_heading_tolerance_comes_near_the_bound():
+    # Tolerance 0.5 rad, but one tick turns at most 1 rad/s x 0.1 s = 0.1 rad (clamped): the
+    # chord of a driving tick points within a = 0.5 - 0.1 / 2 = 0.45 rad of the bearing, and
+    # the bound on a chord of 0.3 is 2 x 0.3 x sin(0.225) = 0.1339. Driving 3 units/s, the
+    # first tick covers the whole 0.3 along an arc leaving at 0.5 rad less a hair: 0.1304
+    # off the chord, above the unclamped bound 2 x 0.3 x sin(0.125) = 0.0748.
+    limits = FollowerLimits(heading_tolerance=0.5, max_angular_speed=1.0,
+                            max_linear_speed=3.0, goal_tolerance=0.01)
+    assert chord_deviation_bound(0.3, limits) == pytest.approx(0.6 * math.sin(0.225))
+    start = Pose(0.0, 0.0, 0.5 - 1e-6)
+    poses = _drive_from_mid_leg(start, (0.3, 0.0), limits)
+    worst = max(_distance_to_segment(p[:2], start[:2], (0.3, 0.0)) for p in poses)
+    assert 0.6 * math.sin(0.125) < worst == pytest.approx(0.1304, abs=1e-4)
+    assert worst <= chord_deviation_bound(0.3, limits)
+    assert arrived(observed(poses[-1]), (0.3, 0.0), limits)
+    # Unclamped (6 rad/s x 0.1 s > 0.5 rad): a = 0.25, the bound 2 x 0.3 x sin(0.125).
+    unclamped = FollowerLimits(heading_tolerance=0.5, max_angular_speed=6.0,
+                               max_linear_speed=3.0, goal_tolerance=0.01)
+    assert chord_deviation_bound(0.3, unclamped) == pytest.approx(0.6 * math.sin(0.125))
+
+
+@settings(max_examples=300, deadline=None)
+@given(limits, st.floats(-1.0, 1.0), st.floats(0.0, 1.0), st.floats(-math.pi, math.pi))
+def test_a_leg_driven_from_any_heading_within_the_tolerance_keeps_within_the_bound(
+        limits, share, length, bearing):
+    start = Pose(3.0, 4.0, bearing + share * limits.heading_tolerance)
+    waypoint = (3.0 + length * math.cos(bearing), 4.0 + length * math.sin(bearing))
+    bound = chord_deviation_bound(length, limits)
+    for pose in _drive_from_mid_leg(start, waypoint, limits):
+        assert _distance_to_segment(pose[:2], start[:2], waypoint) <= bound + 1e-12
 
 
 def test_a_step_that_times_out_ends_where_the_base_is():
@@ -183,3 +233,16 @@ def test_settle_takes_the_position_reached_for_fitness_velocity_and_personal_bes
     assert settled.personal_best == (0.97, 0.0) and settled.iteration == 4
     back = settle(before, stepped, (-0.5, 0.0), (10.0, 0.0))
     assert back.personal_best == (0.0, 0.0) and back.personal_best_fitness == 10.0
+
+
+def test_settle_takes_a_base_that_ended_a_hair_outside_the_world_at_its_edge():
+    before = ParticleState(0, 3, (19.5, 10.0), (0.5, 0.0), (19.5, 10.0), 9.0, 9.0)
+    stepped = ParticleState(0, 4, (20.0, 10.0), (0.5, 0.0), (20.0, 10.0), 8.5, 8.5)
+    world = World(20.0, 20.0)
+    settled = settle(before, stepped, (20.0 + 1e-12, -1e-12), (10.0, 10.0), world)
+    assert settled.position == (20.0, 0.0) and world.contains(settled.position)
+    assert settled.velocity == (0.5, -10.0)
+    # Inside the world, or without one, the position reached is taken as it is.
+    assert settle(before, stepped, (19.9, 9.0), (10.0, 10.0), world).position == (19.9, 9.0)
+    assert settle(before, stepped, (20.0 + 1e-12, 10.0), (10.0, 10.0)).position == (
+        20.0 + 1e-12, 10.0)

@@ -323,9 +323,10 @@ def test_a_results_robot_fields_follow_from_its_route(seed, robots):
     record = simulate(resolved)
     result = result_dict(record)
     scenario = resolved.scenario
+    # The paper's completion distance for point robots: half the sensor range of 2 units.
+    radius = 1.0
     for robot, route, steps in zip(result['robots'], record.routes, record.avoidance):
-        assert robot['reached'] == (
-            math.dist(route[-1], scenario.target) <= scenario.completion_radius)
+        assert robot['reached'] == (math.dist(route[-1], (18.0, 18.0)) <= radius)
         assert robot['drift_steps'] == [k for k in range(1, len(route))
                                         if steps[k - 1] == Avoidance.DRIFT]
         assert robot['drifts'] == len(robot['drift_steps'])

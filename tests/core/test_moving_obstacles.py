@@ -131,6 +131,8 @@ def test_sensing_reports_moving_obstacles_where_they_are_then():
      r'moving_obstacles\[0\]: needs a velocity \[vx, vy\]'),
     ('moving_obstacles: [{min: [1, 1], max: [2, 2], velocity: [3.0, 0]}]',
      r'moving_obstacles\[0\].velocity: must not exceed the sensor range per iteration'),
+    ('moving_obstacles: [{min: [1, 1], max: [2, 2], velocity: [0, 3.0]}]',
+     r'moving_obstacles\[0\].velocity: must not exceed the sensor range per iteration'),
     ('moving_obstacles: [{min: [19, 1], max: [21, 2], velocity: [1, 0]}]',
      r'moving_obstacles\[0\]: lies \(partly\) outside the world'),
     ('moving_obstacles: [{min: [17, 17], max: [19, 19], velocity: [1, 0]}]',

@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 from swarm_route_core.method.drift import circular_drift
 from swarm_route_core.method.particle import (Avoidance, initial_state, MethodParameters,
-                                              robot_generator, step)
+                                              retarget, robot_generator, step)
 from swarm_route_core.method.readings import DEFAULT_READING, OPEN_CHOICES, READING_KEYS
 from swarm_route_core.scenario import parse_scenario, resolve, Scenario, ScenarioError
 from swarm_route_core.simulator import DRAW_BLOCK, simulate, simulate_per_robot
@@ -133,14 +133,31 @@ def test_the_drift_nearer_the_target_takes_the_other_point_where_the_rule_differ
     assert differing > 0
 
 
+def test_a_new_goal_under_zero_initial_velocity_starts_still_and_draws_nothing():
+    params = _params(initial_velocity='zero')
+    state = initial_state(0, (1.0, 1.0), params, robot_generator(3, 0))
+    rng = robot_generator(3, 0)
+    aimed = retarget(state, (4.0, 5.0), params, rng)
+    assert aimed.velocity == (0.0, 0.0) and aimed.personal_best == (1.0, 1.0)
+    assert aimed.fitness == aimed.personal_best_fitness == 5.0
+    assert rng.random() == robot_generator(3, 0).random()
+    # The paper's reading draws a new velocity for the new goal, as a start does.
+    drawn = retarget(state, (4.0, 5.0), _params(), robot_generator(3, 0))
+    assert drawn.velocity == initial_state(0, (1.0, 1.0), _params(),
+                                           robot_generator(3, 0)).velocity != (0.0, 0.0)
+
+
 def test_an_arrived_robot_stays_where_its_move_ended():
     record = simulate(resolve(Scenario(seed=2, arrival='after_move', max_iterations=300)))
-    radius = Scenario().completion_radius
+    radius = 1.0   # the completion distance: half the default sensor range of 2
+    held = 0
     for route in record.routes:
         arrived = next((k for k, p in enumerate(route) if math.dist(p, (18.0, 18.0)) <= radius),
                        None)
         if arrived is not None:
+            held += arrived < len(route) - 1   # it arrived before the run ended: it waited
             assert all(p == route[arrived] for p in route[arrived:])
+    assert record.complete and held >= len(record.routes) - 1 >= 8   # not passed vacuously
 
 
 def test_a_blocked_robot_keeps_its_velocity_or_stops():

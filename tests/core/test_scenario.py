@@ -137,6 +137,7 @@ def test_starts_avoid_an_explicit_obstacle_in_the_start_region():
     ('seed: -1', 'seed: must be 0 or more'),
     ('random_obstacles: {count: -1}', 'random_obstacles.count: must be 0 or more'),
     ('random_obstacles: {size: [0, 2]}', 'random_obstacles.size: must be two positive'),
+    ('random_obstacles: {size: [2, 0]}', 'random_obstacles.size: must be two positive'),
     ('random_obstacles: {size: [30, 2]}', 'random_obstacles.size: does not fit'),
     ('target: [1, 2, 3]', 'target: must be a list of two numbers'),
     ('- 1\n- 2', 'a scenario must be a mapping'),

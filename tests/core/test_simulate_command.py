@@ -15,6 +15,7 @@
 """The ``simulate`` command as a user runs it: summary, JSON file, exit status."""
 
 import json
+import math
 import subprocess
 import sys
 
@@ -32,7 +33,12 @@ def test_simulate_writes_the_json_result(tmp_path):
     assert done.returncode == 0, done.stderr
     assert done.stdout.startswith('COMPLETE after 39 iterations')
     result = json.loads(path.read_text())
+    # 39: a regression pin, copied from the output (no independent reason for the number).
     assert result['complete'] and result['iterations'] == 39 and result['seed'] == 1
+    # Independently, from the routes: 39 is the first iteration at which every robot is
+    # within the completion distance (1, half the sensor range) of the target (18, 18).
+    within = [[math.dist(p, (18.0, 18.0)) <= 1.0 for p in r['route']] for r in result['robots']]
+    assert [all(column) for column in zip(*within)].index(True) == 39
     assert len(result['robots']) == 9 and len(result['obstacles']) == 4
     robot = result['robots'][0]
     assert set(robot) >= {'id', 'route', 'path_length', 'reached', 'drifts', 'blocked',

@@ -45,6 +45,20 @@ def test_crossings_equal_crossed_by(segments, obstacles):
     assert table.tolist() == [[r.crossed_by(a, b) for r in obstacles] for a, b in segments]
 
 
+def test_crossings_beyond_one_chunk_equal_crossed_by():
+    # 6000 segments: more than one chunk of 4096 (visibility._CHUNK), so the second chunk's
+    # answers must land on its own rows (716 of its 1904 segments cross an obstacle).
+    rng = np.random.default_rng(35)
+    obstacles = [Rectangle(i, 2.0 * i, 0.0, 2.0 * i + 1.0, 1.0) for i in range(5)]
+    starts = np.column_stack([rng.uniform(-0.5, 10.0, 6000), rng.uniform(-1.0, 2.0, 6000)])
+    ends = starts + rng.uniform(-1.5, 1.5, (6000, 2))
+    table = crossings(starts, ends, rectangle_bounds(obstacles))
+    expected = [[r.crossed_by(tuple(a), tuple(b)) for r in obstacles]
+                for a, b in zip(starts.tolist(), ends.tolist())]
+    assert table.tolist() == expected
+    assert sum(map(any, expected[4096:])) == 716
+
+
 def _pairwise(routes):
     best = math.inf
     for k in range(max((len(r) for r in routes), default=0)):
