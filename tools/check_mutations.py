@@ -16,13 +16,16 @@
 Make each listed mutation of the core alone and name the tests that catch it.
 
 Run in the project's environment: ``eval "$(./swarm-route env)"; python3
-tools/check_mutations.py [--tests tests/core] [NAME ...]``. For each mutation it copies
+tools/check_mutations.py [--tests PATHS] [--timeout S] [NAME ...]``. For each mutation it copies
 ``src/swarm_route_core/swarm_route_core`` into a temporary folder, changes one line there,
 runs pytest with that copy first on the path (the workspace is never touched), and prints
 one Markdown row: the mutation, what it breaks, and the tests that failed (``NOT CAUGHT``
-if none did). A mutation whose text is no longer in the source is reported as such, so the
-list cannot silently go stale. Exit status 1 if any mutation was not caught or no longer
-applies.
+if none did; a mutant whose tests run past the timeout counts as caught). Each mutation
+runs the test files named with it, the ones meant to catch it; ``--tests tests/core`` runs
+the whole core suite against every one instead (about 100 s a mutant). A mutation whose text
+is no longer in the source is reported as such, so the list cannot silently go stale
+(tests/test_check_mutations.py checks that on every test run, and makes a few of them).
+Exit status 1 if any mutation was not caught or no longer applies.
 """
 
 import argparse
@@ -33,47 +36,148 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import time
+from typing import NamedTuple
 
 ROOT = Path(__file__).resolve().parents[1]
 CORE = ROOT / 'src' / 'swarm_route_core' / 'swarm_route_core'
 
-# (name, module, text, replacement, what the mutation breaks)
+
+class Mutation(NamedTuple):
+    """One small bug: ``text`` in ``module`` (a path under the core) becomes ``replacement``."""
+
+    name: str
+    module: str
+    text: str
+    replacement: str
+    breaks: str
+    tests: str   # the test files meant to catch it, space-separated, from the repository root
+
+
+def _core(*names):
+    return ' '.join(f'tests/core/test_{name}.py' for name in names)
+
+
 MUTATIONS = (
-    ('neighbour_pairs', 'metrics.py', 'for b in here[i + 1:]:', 'for b in here[i + 1:i + 2]:',
-     'min_robot_distance compares only neighbouring ids'),
-    ('crossing_at_k_minus_1', 'metrics.py', 'enumerate(zip(route, route[1:]), 1)',
-     'enumerate(zip(route, route[1:]))',
-     "step k's crossing judged against the obstacles at k - 1"),
-    ('inside_at_k_minus_1', 'metrics.py', 'if any(r.contains(p) for r in at(k)))',
-     'if any(r.contains(p) for r in at(max(k - 1, 0))))',
-     'position k judged against the obstacles at k - 1'),
-    ('min_distance_skips_start', 'metrics.py', 'for k in range(max((len(r) for r in routes)',
-     'for k in range(1, max((len(r) for r in routes)',
-     'min_robot_distance ignores iteration 0'),
-    ('touch_is_crossing', 'geometry.py',
-     'return t_enter if self.contains((x0 + t_mid * dx, y0 + t_mid * dy)) else None',
-     'return t_enter', 'a segment touching a corner or edge counts as crossing'),
-    ('bound_ignores_disk', 'metrics.py', 'max(0.0, distance(s, target) - completion_radius)',
-     'distance(s, target)', 'the lower bound counts to the target, not to the disk'),
-    ('starts_in_moving_obstacles', 'scenario.py',
-     'blocking = obstacles + [m.rect for m in moving]', 'blocking = obstacles',
-     'start positions allowed inside a moving obstacle at iteration 0'),
-    ('drift_tie_clockwise', 'drift.py', 'preferred = 0 if spread[0] >= spread[1] else 1',
-     'preferred = 0 if spread[0] > spread[1] else 1',
-     "the drift's tie goes clockwise"),
-    ('toward_tie_clockwise', 'drift.py', 'return corner, candidates, 0 if gaps[0] <= gaps[1]',
-     'return corner, candidates, 0 if gaps[0] < gaps[1]',
-     "target attraction's drift tie goes clockwise"),
-    ('attraction_to_target', 'particle.py',
-     'attractor = arrival_slot(params.target, params.completion_radius, params.robot_radius,',
-     'attractor = params.target or arrival_slot(params.target, params.completion_radius, '
-     'params.robot_radius,', 'target attraction aims at the target, not the arrival slot'),
-    ('streams_seed_plus_id', 'particle.py', 'return np.random.default_rng([seed, robot_id])',
-     'return np.random.default_rng(seed + robot_id)', 'robot streams seed + id'),
-    ('sensing_a_step_late', 'simulator.py',
-     'known.learn(*resolved.sense(state.position, iteration))',
-     'known.learn(*resolved.sense(state.position, iteration - 1))',
-     'what a robot senses after step k is where moving obstacles were at k - 1'),
+    # The metrics (judge/metrics.py, numpy and a k-d tree since the audit of issue 35).
+    Mutation('neighbour_pairs', 'judge/metrics.py', 'apart = 4.0 * span + 1.0',
+             'apart = 0.5 * span',
+             "min_robot_distance's iterations too close in the k-d tree: a robot's nearest "
+             'may be itself at another iteration, and its nearest peer goes unmeasured',
+             _core('vectorised_metrics', 'metrics_reference')),
+    Mutation('crossing_at_k_minus_1', 'judge/metrics.py',
+             'crossings(before, here, rectangle_bounds(obstacles(k)))',
+             'crossings(before, here, rectangle_bounds(obstacles(k - 1)))',
+             "step k's crossing judged against the obstacles at k - 1",
+             _core('metrics_reference')),
+    Mutation('inside_at_k_minus_1', 'judge/metrics.py',
+             '_strictly_inside(here, rectangle_bounds(obstacles(k)))',
+             '_strictly_inside(here, rectangle_bounds(obstacles(max(k - 1, 0))))',
+             'position k judged against the obstacles at k - 1',
+             _core('metrics_reference')),
+    Mutation('min_distance_skips_start', 'judge/metrics.py',
+             'robot, iteration = np.nonzero(present)',
+             'robot, iteration = np.nonzero(present & (np.arange(present.shape[1]) > 0))',
+             'min_robot_distance ignores iteration 0',
+             _core('vectorised_metrics', 'metrics_reference')),
+    Mutation('touch_is_crossing', 'world/geometry.py',
+             'return t_enter if self.contains((x0 + t_mid * dx, y0 + t_mid * dy)) else None',
+             'return t_enter', 'a segment touching a corner or edge counts as crossing',
+             _core('geometry_metrics', 'metrics_reference')),
+    Mutation('bound_ignores_disk', 'judge/metrics.py',
+             'max(0.0, distance(s, target) - completion_radius)', 'distance(s, target)',
+             'the lower bound counts to the target, not to the disk',
+             _core('geometry_metrics', 'metrics_reference')),
+    Mutation('starts_in_moving_obstacles', 'scenario.py',
+             'blocking = obstacles + [m.rect for m in moving]', 'blocking = obstacles',
+             'start positions allowed inside a moving obstacle at iteration 0',
+             _core('documented_rules')),
+    Mutation('drift_tie_clockwise', 'method/drift.py',
+             'preferred = 0 if spread[0] >= spread[1] else 1',
+             'preferred = 0 if spread[0] > spread[1] else 1',
+             "the drift's tie goes clockwise", _core('documented_rules')),
+    Mutation('toward_tie_clockwise', 'method/drift.py',
+             'return corner, candidates, 0 if gaps[0] <= gaps[1]',
+             'return corner, candidates, 0 if gaps[0] < gaps[1]',
+             "target attraction's drift tie goes clockwise", _core('documented_rules')),
+    Mutation('attraction_to_target', 'method/particle.py',
+             'attractor = arrival_slot(params.target, params.completion_radius, '
+             'params.robot_radius,',
+             'attractor = params.target or arrival_slot(params.target, '
+             'params.completion_radius, params.robot_radius,',
+             'target attraction aims at the target, not the arrival slot',
+             _core('documented_rules')),
+    Mutation('streams_seed_plus_id', 'method/particle.py',
+             'return np.random.default_rng([seed, robot_id])',
+             'return np.random.default_rng(seed + robot_id)', 'robot streams seed + id',
+             _core('documented_rules')),
+    Mutation('sensing_a_step_late', 'headless_sensing.py',
+             'self.known.learn(*self.resolved.sense(state.position, iteration))',
+             'self.known.learn(*self.resolved.sense(state.position, iteration - 1))',
+             'what a robot senses after step k is where moving obstacles were at k - 1',
+             _core('documented_rules', 'moving_obstacles')),
+    # The twelve behaviours issue 35's audit found no test held.
+    Mutation('follower_bound_unclamped', 'drive/follower.py',
+             'off = tolerance - 0.5 * min(tolerance, limits.max_angular_speed * limits.period)',
+             'off = 0.5 * tolerance',
+             "the chord bound ignores a clamped heading correction (a tick's turn below the "
+             'tolerance)', _core('follower')),
+    Mutation('settle_not_clipped', 'drive/lockstep.py', 'position = world.clip(position)',
+             'position = position', "a driven step's end a hair outside the world is kept",
+             _core('follower')),
+    Mutation('arrival_radius_slot_before_last', 'safe/arrival.py',
+             'lattice_slot(robots, robot_radius, robots - 1)',
+             'lattice_slot(robots, robot_radius, robots - 2)',
+             "the crowded arrival disk through the last slot but one",
+             _core('arrival')),
+    Mutation('crossings_chunk_offset', 'world/visibility.py',
+             'result[first + segment, obstacle]', 'result[segment, obstacle]',
+             "crossings beyond the first chunk of 4096 segments land on the first chunk's rows",
+             _core('vectorised_metrics')),
+    Mutation('component_clamp_unchecked', 'judge/broadcast_check.py',
+             'self.max_move = v_max * (math.sqrt(2.0) if velocity_clamp == CLAMP_COMPONENT '
+             'else 1.0)', 'self.max_move = v_max',
+             "the broadcast check refuses the component clamp's moves up to sqrt(2) v_max",
+             _core('broadcast_check')),
+    Mutation('run_check_no_drive_slack', 'episode.py',
+             's.drive_limits.goal_tolerance if s.is_driven else 0.0)', '0.0)',
+             "a run's broadcast check gives driven bases no goal tolerance as slack",
+             _core('broadcast_check')),
+    Mutation('episode_limits_unchecked', 'episode.py',
+             'if limits is not None and episode.is_driven else None)', 'if False else None)',
+             'an episode may drive with limits other than the bases were started with',
+             _core('episode')),
+    Mutation('retarget_draws_under_zero', 'method/particle.py',
+             'velocity = state.velocity if rng is None else _first_velocity(params, rng)',
+             'velocity = state.velocity if rng is None else initial_velocity(params.v_max, '
+             'params.velocity_clamp, rng)',
+             'a new goal draws a velocity under the reading initial_velocity: zero',
+             _core('open_choices')),
+    Mutation('crowded_slots_ignored', 'safe/move_checks.py',
+             'if crowded(completion_radius, swarm_size, radius):', 'if False:',
+             "a crowded swarm's robots share the completion disk's slots",
+             _core('arrival')),
+    Mutation('random_size_y_unchecked', 'scenario_checks.py',
+             'if not (size_x > 0 and size_y > 0 and math.isfinite(size_x) and '
+             'math.isfinite(size_y)):',
+             'if not (size_x > 0 and math.isfinite(size_x) and math.isfinite(size_y)):',
+             'random obstacles of height 0 are accepted', _core('scenario')),
+    Mutation('moving_vy_unchecked', 'scenario_checks.py',
+             'if not all(abs(v) <= s.sensor_range for v in moving.velocity):',
+             'if not abs(moving.velocity[0]) <= s.sensor_range:',
+             "a moving obstacle's y speed beyond the sensor range is accepted",
+             _core('moving_obstacles')),
+    Mutation('reached_completion_radius', 'result.py',
+             "'reached': bool(route) and math.dist(route[-1], scenario.target) <= radius,",
+             "'reached': bool(route) and math.dist(route[-1], scenario.target) <= "
+             'scenario.completion_radius,',
+             "the JSON's reached judged against the completion distance, not the arrival "
+             'radius', _core('arrival')),
+    Mutation('driven_path_length_of_route', 'result.py',
+             "'path_length': path_length(occupied[robot_id]),",
+             "'path_length': path_length(route),",
+             "a driven robot's path_length along its chords, not its samples",
+             _core('driven_simulation')),
 )
 
 
@@ -81,50 +185,77 @@ def parse_arguments(argv):
     """Return the command line's options."""
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('names', nargs='*', help='mutations to make (default: all)')
-    parser.add_argument('--tests', default='tests/core',
-                        help='pytest paths, space-separated (default: %(default)s)')
+    parser.add_argument('--timeout', type=float, default=900.0,
+                        help='seconds a mutant may make its tests run (default: %(default)s)')
+    parser.add_argument('--tests', default=None,
+                        help='pytest paths, space-separated, for every mutation (default: '
+                        "each mutation's own test files)")
     return parser.parse_args(argv)
 
 
 def failing_tests(output: str):
-    """Return the test ids pytest's ``-rf`` summary lists as failed."""
-    return sorted({match.group(1) for match in re.finditer(r'^FAILED (\S+)', output, re.M)})
+    """Return the test ids pytest's ``-rf`` summary lists as failed (or with errors)."""
+    # ``FAILED <node id> - <message>``; a parametrized id may hold spaces.
+    return sorted({match.group(1) for match in re.finditer(
+        r'^(?:FAILED|ERROR) (.+?)(?: - .*)?$', output, re.M)})
 
 
-def run_mutation(module: str, text: str, replacement: str, tests: str):
+def applies(mutation: Mutation, core: Path = CORE) -> bool:
+    """Tell whether the mutation's text occurs exactly once in its module."""
+    path = core / mutation.module
+    return path.is_file() and path.read_text(encoding='utf-8').count(mutation.text) == 1
+
+
+def run_mutation(mutation: Mutation, tests: str, timeout: float = 900.0):
     """Return the failing tests with the mutation made, or None if it no longer applies."""
+    if not applies(mutation):
+        return None
     with tempfile.TemporaryDirectory() as folder:
         copy = Path(folder) / 'swarm_route_core'
-        shutil.copytree(CORE, copy)
-        path = copy / module
+        shutil.copytree(CORE, copy, ignore=shutil.ignore_patterns('__pycache__'))
+        path = copy / mutation.module
         source = path.read_text(encoding='utf-8')
-        if source.count(text) != 1:
-            return None
-        path.write_text(source.replace(text, replacement), encoding='utf-8')
+        path.write_text(source.replace(mutation.text, mutation.replacement), encoding='utf-8')
         environment = dict(os.environ, PYTHONPATH=os.pathsep.join(
             [folder] + [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p]))
-        done = subprocess.run(
-            [sys.executable, '-m', 'pytest', '-q', '-rf', '-p', 'no:cacheprovider',
-             *tests.split()], cwd=ROOT, env=environment, stdout=subprocess.PIPE,
-            stderr=subprocess.STDOUT, text=True)
-        return failing_tests(done.stdout)
+        try:
+            done = subprocess.run(
+                [sys.executable, '-m', 'pytest', '-q', '-rfE', '-p', 'no:cacheprovider',
+                 *tests.split()], cwd=ROOT, env=environment, stdout=subprocess.PIPE,
+                stderr=subprocess.STDOUT, text=True, timeout=timeout)
+        except subprocess.TimeoutExpired:
+            # A mutant that makes the tests hang (a run that never completes) is caught.
+            return [f'{tests}::(timed out after {timeout:g} s)']
+        failed = failing_tests(done.stdout)
+        if not failed and done.returncode not in (0, 1):
+            # Collection failed or pytest stopped: the mutant broke the import, not a test.
+            failed = [f'{tests}::(pytest exit {done.returncode})']
+        return failed
 
 
 def main(argv=None) -> int:
     """Make every chosen mutation and print the table."""
     args = parse_arguments(argv)
-    chosen = [m for m in MUTATIONS if not args.names or m[0] in args.names]
+    chosen = [m for m in MUTATIONS if not args.names or m.name in args.names]
+    unknown = set(args.names) - {m.name for m in MUTATIONS}
+    if unknown:
+        print(f'unknown mutations: {", ".join(sorted(unknown))}', file=sys.stderr)
+        return 2
     print('| mutation | breaks | caught by |\n| --- | --- | --- |')
-    status = 0
-    for name, module, text, replacement, breaks in chosen:
-        failed = run_mutation(module, text, replacement, args.tests)
+    status, began, caught_count = 0, time.monotonic(), 0
+    for mutation in chosen:
+        failed = run_mutation(mutation, args.tests or mutation.tests, args.timeout)
         if failed is None:
-            caught, status = f'NO LONGER APPLIES (text not found once in {module})', 1
+            caught, status = f'NO LONGER APPLIES (text not found once in {mutation.module})', 1
         elif not failed:
             caught, status = 'NOT CAUGHT', 1
         else:
-            caught = ', '.join(f'`{test.split("::", 1)[1]}`' for test in failed)
-        print(f'| {name} ({module}) | {breaks} | {caught} |', flush=True)
+            caught_count += 1
+            caught = ', '.join(f'`{test.split("::", 1)[-1]}`' for test in failed)
+        print(f'| {mutation.name} ({mutation.module}) | {mutation.breaks} | {caught} |',
+              flush=True)
+    print(f'\n{caught_count} of {len(chosen)} mutants caught in '
+          f'{time.monotonic() - began:.0f} s', flush=True)
     return status
 
 
