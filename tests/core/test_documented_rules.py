@@ -19,7 +19,8 @@ The drift's tie goes counter-clockwise (docs/method.md, ``drift.circular_drift``
 are clear of the moving obstacles where they are at iteration 0 (``scenario.resolve``); the
 safe profile's target attraction pulls each robot to its own arrival slot, not the target
 (``particle.step``); robot ``i`` of seed ``s`` draws from ``default_rng([s, i])`` (DESIGN.md),
-so streams differ across seeds and ids alike.
+so streams differ across seeds and ids alike, and its sensor's noise from ``default_rng([s, i,
+1_000_002])`` (docs/sensing.md).
 """
 
 import itertools
@@ -34,6 +35,7 @@ from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate
 from swarm_route_core.world.geometry import Rectangle, World
 from swarm_route_core.world.moving import MovingObstacle
+from swarm_route_core.world.raycast import sensor_generator
 
 WORLD = World(20.0, 20.0)
 SQUARE = Rectangle(0, 0.0, 0.0, 2.0, 2.0)
@@ -144,6 +146,15 @@ def test_robot_streams_are_default_rng_of_seed_and_id():
     for seed, robot in itertools.product((0, 1, 7, 123456), (0, 1, 2, 11)):
         assert np.array_equal(robot_generator(seed, robot).random(4),
                               np.random.default_rng([seed, robot]).random(4))
+
+
+def test_sensor_streams_are_default_rng_of_seed_id_and_1000002():
+    # docs/sensing.md: robot i's noise and dropouts come from default_rng([seed, i,
+    # 1_000_002]), apart from its PSO stream [seed, i].
+    for seed, robot in itertools.product((0, 4, 123456), (0, 1, 11)):
+        assert np.array_equal(sensor_generator(seed, robot).random(4),
+                              np.random.default_rng([seed, robot, 1_000_002]).random(4))
+        assert sensor_generator(seed, robot).random() != robot_generator(seed, robot).random()
 
 
 def test_robot_streams_differ_across_seeds_and_ids():

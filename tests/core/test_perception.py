@@ -239,3 +239,76 @@ def test_a_box_grown_towards_a_robot_backs_off_to_its_clearance_but_keeps_its_hi
     [grown] = Perception(1).perceive(scan, pose)
     assert grown.distance_to(near) < 0.15
     assert (grown.min_x, grown.max_x) == (estimate.min_x, estimate.max_x)
+
+
+def test_few_beams_grow_a_hit_by_half_its_range_at_most():
+    # Four beams a quarter turn apart would grow a hit at range 1 by 1.57, over the robot;
+    # the growth stops at half the range (MAX_GROWTH): a unit square about the hit.
+    [estimate] = Perception(0).perceive(_scan([np.inf, np.inf, 1.0, np.inf]), (2.0, 3.0, 0.0))
+    assert (estimate.min_x, estimate.min_y, estimate.max_x, estimate.max_y) == pytest.approx(
+        (2.5, 2.5, 3.5, 3.5))
+
+
+@pytest.mark.parametrize('x, y', [(12.5, 12.8), (12.4, 12.8), (12.5, 12.5)])
+def test_abutting_walls_split_at_their_corner_into_one_estimate_each(x, y):
+    # From inside the corner of two walls the ranges peak at the corner: the one segment
+    # splits there, one estimate a wall (split at its middle it makes three here).
+    walls = [Rectangle(0, 8.0, 13.0, 14.0, 13.6), Rectangle(2, 13.4, 7.0, 14.0, 13.0)]
+    estimates = Perception(1).perceive(cast(SENSOR, (x, y, 0.0), walls), (x, y, 0.0))
+    margin = SENSOR.range_max * SENSOR.angle_increment + 1e-9
+    assert len(estimates) == 2
+    assert [any(_within(e, wall, margin) for e in estimates) for wall in walls] == [True, True]
+
+
+def test_a_merge_that_would_come_near_a_robot_is_not_made():
+    # The face of a wall at x = 1 seen from the origin overlaps a peer's estimate behind it;
+    # their bounding box would come 0.13 from a robot of radius 0.15 standing below it, so
+    # the new estimate stays the face alone.
+    wall = Rectangle(0, 1.0, -0.3, 1.2, 0.3)
+    pose, peer = (0.0, 0.0, 0.0), (1.3, -0.45)
+    scan = cast(SENSOR, pose, [wall])
+    belief = [Rectangle(7 * ESTIMATE_ID_BLOCK, 1.01, -0.2, 1.5, 0.2)]
+    [alone] = Perception(0).perceive(scan, pose, [peer], 0.15, belief)
+    assert alone.distance_to(peer) >= 0.15 and alone.max_x < 1.05
+    # With no robot there they merge.
+    [merged] = Perception(0).perceive(scan, pose, belief=belief)
+    assert merged.max_x == 1.5 and merged.distance_to(peer) < 0.15
+
+
+def test_a_box_backs_off_a_robot_no_farther_than_its_hits():
+    # Robot 0 stands 0.1 below the wall's face, nearer than its radius: the box backs off
+    # to the hits themselves and no farther (it keeps every hit).
+    wall = Rectangle(0, 0.0, 5.0, 10.0, 6.0)
+    near, pose = (4.0, 4.9), (4.5, 3.3, 0.0)
+    scan = cast(SENSOR, pose, [wall])
+    hits = hit_points(scan, pose)
+    [estimate] = Perception(1).perceive(scan, pose, [near], 0.15)
+    assert all(_contains(estimate, p) for p in hits.points)
+    assert estimate.min_y == hits.points[:, 1].min()
+
+
+def test_the_parts_a_scan_merged_into_one_estimate_are_not_reported():
+    # A wall's face with a dropout gap of 0.5 in the middle: two segments, each overlapping
+    # a peer's estimate of the middle. The first merges with it, the second with that
+    # merge: one estimate, the one merge nobody heard of is not reported.
+    wall = Rectangle(0, 0.0, 5.0, 10.0, 6.0)
+    pose = (4.0, 3.5, 0.0)
+    scan = cast(SENSOR, pose, [wall])
+    hits = hit_points(scan, pose)
+    ranges = scan.ranges.copy()
+    ranges[hits.beams[np.abs(hits.points[:, 0] - 4.0) < 0.25]] = np.nan
+    gapped = Scan(scan.angle_min, scan.angle_increment, scan.range_max, ranges)
+    belief = [Rectangle(7 * ESTIMATE_ID_BLOCK, 3.6, 5.0, 4.4, 5.3)]
+    [estimate] = Perception(0).perceive(gapped, pose, belief=belief)
+    assert estimate.min_x < 2.7 and estimate.max_x > 5.3 and estimate.max_y == 5.3
+
+
+def test_one_noisy_face_makes_one_estimate():
+    # Noise of 0.05 moves hits 0.15 either way: a beam may run past the nearest hit into the
+    # box, and the box's core that beams must not enter is shrunk by that much.
+    sensor = Sensor(beams=360, range_max=2.0, noise_sigma=0.05)
+    pose = (4.0, 6.0, 0.0)
+    for seed in range(5):
+        scan = cast(sensor, pose, [SQUARE], rng=sensor_generator(seed, 0))
+        [estimate] = Perception(0, 0.05).perceive(scan, pose)
+        assert all(_contains(estimate, p) for p in hit_points(scan, pose).points)

@@ -109,6 +109,34 @@ def test_noise_stays_within_three_sigma_and_repeats_from_the_same_stream():
     assert error.max() <= NOISE_BOUND_SIGMAS * 0.05 + 1e-6 and error.max() > 0.05
 
 
+# A room about the origin: walls 1 unit off on every side, so every beam hits one.
+ROOM = [Rectangle(0, 1.0, -2.0, 2.0, 2.0), Rectangle(1, -2.0, -2.0, -1.0, 2.0),
+        Rectangle(2, -1.0, 1.0, 1.0, 2.0), Rectangle(3, -1.0, -2.0, 1.0, -1.0)]
+
+
+def test_the_noise_is_cut_at_three_sigma_not_merely_mostly_within_it():
+    # 3600 beams draw 3600 Gaussians: some beyond three sigma (a share of 0.27 %), each cut
+    # to the bound itself, so the largest error is the bound (to float32's rounding).
+    sensor = Sensor(beams=3600, range_max=5.0, noise_sigma=0.05)
+    clean = cast(Sensor(beams=3600, range_max=5.0), (0.0, 0.0, 0.0), ROOM).ranges
+    noisy = cast(sensor, (0.0, 0.0, 0.0), ROOM, rng=sensor_generator(1, 0)).ranges
+    assert np.isfinite(clean).all() and np.isfinite(noisy).all()
+    error = np.abs(noisy.astype(float) - clean.astype(float))
+    assert error.max() == pytest.approx(NOISE_BOUND_SIGMAS * 0.05, abs=1e-6)
+    assert (error > NOISE_BOUND_SIGMAS * 0.05 - 1e-6).sum() > 2   # more than one beam cut
+
+
+def test_noise_never_makes_a_range_negative():
+    # A wall 0.01 off, noise of 0.05: about 40 % of the beams facing it would read below 0;
+    # they read 0 (the laser itself) instead.
+    near = Rectangle(0, 0.01, -1.0, 1.0, 1.0)
+    sensor = Sensor(beams=360, range_max=5.0, noise_sigma=0.05)
+    ranges = cast(sensor, (0.0, 0.0, 0.0), [near], rng=sensor_generator(3, 0)).ranges
+    facing = ranges[_beam(sensor, -0.1):_beam(sensor, 0.1) + 1]
+    assert (ranges[np.isfinite(ranges)] >= 0.0).all()
+    assert (facing == 0.0).sum() > 2 and (facing > 0.0).sum() > 2
+
+
 def test_dropouts_are_nan_in_their_share_and_take_the_same_draws_hit_or_miss():
     sensor = Sensor(beams=3600, range_max=5.0, dropout=0.05)
     ranges = cast(sensor, (0.0, 0.0, 0.0), [WALL], rng=sensor_generator(2, 0)).ranges
@@ -185,3 +213,31 @@ def test_the_discs_windowed_ranges_are_every_beams_own_to_the_bit(
     every = disc_entries((x, y), cos, sin, centres, radius).min(axis=1)
     np.testing.assert_array_equal(disc_ranges(sensor, (x, y, heading), cos, sin, centres,
                                               radius), every)
+
+
+def test_discs_tangent_to_a_beam_are_windowed_to_the_bit():
+    # A peer's disc just touching a beam (centre off the beam by asin(r / d), a hair either
+    # way) is where the window's beam-wide margin matters, at the seam of a full circle
+    # above all: random peers almost never land there.
+    rng = np.random.default_rng(35)
+    for _ in range(3000):
+        beams = int(rng.choice([7, 36, 90, 360]))
+        sensor = Sensor(beams=beams, fov_deg=float(rng.choice([360.0, 359.0, 270.0, 90.0])),
+                        range_max=20.0)
+        heading, radius = float(rng.uniform(-math.pi, math.pi)), float(rng.uniform(0.01, 0.5))
+        gap = float(rng.uniform(1.01 * radius, 5.0))
+        side = float(rng.choice([-1.0, 1.0])) * (1.0 + float(rng.uniform(-1e-9, 1e-9)))
+        angle = (sensor.angle_min + int(rng.integers(beams)) * sensor.angle_increment + heading
+                 + side * math.asin(radius / gap))
+        centres = np.array([[gap * math.cos(angle), gap * math.sin(angle)]])
+        cos, sin = directions(sensor, heading)
+        np.testing.assert_array_equal(
+            disc_ranges(sensor, (0.0, 0.0, heading), cos, sin, centres, radius),
+            disc_entries((0.0, 0.0), cos, sin, centres, radius).min(axis=1))
+
+
+def test_a_peer_whose_centre_lies_beyond_range_but_its_disc_within_is_seen():
+    sensor = Sensor(beams=360, range_max=2.0)
+    scan = cast(sensor, (0.0, 0.0, 0.0), [], peers=[(2.1, 0.0)], robot_radius=0.2)
+    assert scan.ranges[_beam(sensor, 0.0)] == pytest.approx(1.9, abs=1e-6)
+    assert np.isinf(scan.ranges[_beam(sensor, math.pi / 2)])

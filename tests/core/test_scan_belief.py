@@ -94,3 +94,12 @@ def test_a_belief_depends_on_the_estimates_not_their_order():
     two.hear(later + made)
     assert one.belief == two.belief and one.belief
     assert one.hear(made) == []                # known ids are nothing new
+
+
+def test_a_scan_believed_already_is_nothing_new():
+    belief = ScanBelief(0, 0.0, 0.0)
+    pose = (4.0, 6.0, 0.0)
+    # The belief it perceives against holds its own estimates: a second look adds none.
+    scan = cast(Sensor(beams=360, range_max=2.0), pose, [SQUARE])
+    assert len(belief.perceive(scan, pose, [])) == 1
+    assert belief.perceive(scan, pose, []) == []
