@@ -315,8 +315,12 @@ def run_mutation(mutation: Mutation, tests: str, timeout: float = 900.0):
         path = copy / mutation.module
         source = path.read_text(encoding='utf-8')
         path.write_text(source.replace(mutation.text, mutation.replacement), encoding='utf-8')
-        environment = dict(os.environ, PYTHONPATH=os.pathsep.join(
-            [folder] + [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p]))
+        # Hypothesis starts afresh for each mutant (its own example database): a failing
+        # example saved by one run must not catch the next mutant, nor linger in .hypothesis.
+        environment = dict(os.environ, HYPOTHESIS_STORAGE_DIRECTORY=str(Path(folder) / 'hyp'),
+                           PYTHONPATH=os.pathsep.join(
+                               [folder] + [p for p in os.environ.get('PYTHONPATH', '')
+                                           .split(os.pathsep) if p]))
         try:
             done = subprocess.run(
                 [sys.executable, '-m', 'pytest', '-q', '-rfE', '-p', 'no:cacheprovider',

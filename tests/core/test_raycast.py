@@ -22,8 +22,9 @@ import numpy as np
 import pytest
 from swarm_route_core.world.geometry import Rectangle
 from swarm_route_core.world.raycast import (beam_angles, cast, directions, disc_entries,
-                                            disc_ranges, NOISE_BOUND_SIGMAS, Sensor,
-                                            sensor_generator)
+                                            disc_ranges, NOISE_BOUND_SIGMAS,
+                                            rectangle_entries, Sensor, sensor_generator)
+from swarm_route_core.world.visibility import rectangle_bounds
 
 WALL = Rectangle(0, 1.0, -1.0, 2.0, 1.0)   # right of the origin, facing it at x = 1
 
@@ -196,6 +197,33 @@ def test_every_range_is_the_first_entry_along_its_beam(obstacles, x, y, heading)
             assert math.isinf(measured)
         else:
             assert measured == pytest.approx(expected, rel=1e-6, abs=1e-6)
+
+
+def test_a_beam_through_a_corner_meets_only_the_interior():
+    # Rectangles with a corner exactly on a beam, on each of its four sides: the beam
+    # touches the corner, or runs through, and rounding decides by a hair (the corner
+    # grazed by 1e-22 that hypothesis once found; random rectangles almost never do this).
+    # The boundary is free space: a piece of a beam counts only if its middle is inside.
+    rng = np.random.default_rng(5)
+    sensor = Sensor(beams=36, range_max=6.0)
+    angles = beam_angles(sensor.angle_min, sensor.angle_increment, sensor.beams)
+    pieces = 0
+    for _ in range(150):
+        x, y = (round(float(v), 2) for v in rng.uniform(-3.0, 3.0, 2))
+        heading = float(rng.uniform(-math.pi, math.pi))
+        angle = float(angles[int(rng.integers(sensor.beams))]) + heading
+        gap = float(rng.uniform(0.5, 4.0))
+        cx, cy = x + gap * math.cos(angle), y + gap * math.sin(angle)
+        w, h = float(rng.uniform(0.1, 2.0)), float(rng.uniform(0.1, 2.0))
+        rects = [Rectangle(0, cx, cy, cx + w, cy + h), Rectangle(1, cx - w, cy - h, cx, cy),
+                 Rectangle(2, cx - w, cy, cx, cy + h), Rectangle(3, cx, cy - h, cx + w, cy)]
+        cos, sin = directions(sensor, heading)
+        enter, leave = rectangle_entries((x, y), cos, sin, rectangle_bounds(rects))
+        for beam, rect in zip(*np.nonzero(np.isfinite(enter))):
+            middle = 0.5 * (enter[beam, rect] + leave[beam, rect])
+            assert rects[rect].contains((x + middle * cos[beam], y + middle * sin[beam]))
+            pieces += 1
+    assert pieces > 300   # the beams that run through are met
 
 
 @settings(max_examples=400, deadline=None)
