@@ -30,15 +30,18 @@ from hypothesis import event, given, settings
 from hypothesis import strategies as st
 import networkx as nx
 import numpy as np
-from swarm_route_core.judge.metrics import (count_crossings, count_inside, longest_step,
-                                            lower_bound_iterations, min_robot_distance,
-                                            path_length, shortest_route_length)
+import pytest
+from swarm_route_core.judge.metrics import (count_crossings, count_inside, count_moving_contacts,
+                                            longest_step, lower_bound_iterations,
+                                            min_robot_distance, path_length,
+                                            shortest_route_length, step_times)
 from swarm_route_core.method.particle import Avoidance
 from swarm_route_core.result import result_dict
 from swarm_route_core.scenario import resolve, Scenario, ScenarioError
 from swarm_route_core.simulator import simulate
 from swarm_route_core.world.geometry import Rectangle, World
 from swarm_route_core.world.moving import MovingObstacle
+from swarm_route_core.world.swept import meets
 
 # Lattice points per unit: every coordinate, size and velocity of the lattice worlds is a
 # multiple of 1 / QUARTER, so all the sampling arithmetic below is exact in floating point.
@@ -114,6 +117,32 @@ def crossings_by_sampling(routes, frames, parts=None):
     """Count the steps (segment ``k - 1`` to ``k``) that enter an obstacle as it is at ``k``."""
     return sum(1 for route in routes for k in range(1, len(route))
                if segment_enters(route[k - 1], route[k], frames[k], parts))
+
+
+def contacts_by_sampling(routes, moving, world, radius, parts=64, depth=1e-6):
+    """
+    Return the steps ``(robot, k)`` in which a sample of the robot lies in a moving obstacle.
+
+    Robot and obstacles are taken together at ``parts`` times per step: the robot on its
+    segment, the obstacles stepped ``1 / parts`` of their velocity at a time (exact for a
+    power of two), each grown by ``radius``; a sample counts if it is ``depth`` inside.
+    """
+    slow = [MovingObstacle(m.rect, (m.velocity[0] / parts, m.velocity[1] / parts))
+            for m in moving]
+    frames = frames_by_stepping([], slow, world, (max(map(len, routes)) - 1) * parts)
+    t = np.arange(parts + 1) / parts
+    found = set()
+    for robot, route in enumerate(routes):
+        for k in range(1, len(route)):
+            (ax, ay), (bx, by) = route[k - 1], route[k]
+            xs, ys = ax + t * (bx - ax), ay + t * (by - ay)
+            for j in range(parts + 1):
+                if any(r.min_x - radius + depth < xs[j] < r.max_x + radius - depth
+                       and r.min_y - radius + depth < ys[j] < r.max_y + radius - depth
+                       for r in frames[(k - 1) * parts + j]):
+                    found.add((robot, k))
+                    break
+    return found
 
 
 def inside_by_brute_force(routes, frames):
@@ -312,8 +341,17 @@ def test_a_simulated_runs_violations_equal_the_brute_force(seed, swarm, count, m
             elif crossed:
                 assert segment_enters(*step, frames[k], parts=4096 * 1024), (step, k)
     assert violations['segment_crossings'] == counted
+    # In continuous time: each step by the exact test, one robot, step and obstacle at a
+    # time; every step a sample finds inside is one of them.
+    radius, world = resolved.scenario.robot_radius, resolved.scenario.world
+    met = {(robot, k) for robot, route in enumerate(routes) for k in range(1, len(route))
+           if any(meets(route[k - 1], route[k], m.knots(k - 1, k, world), radius)
+                  for m in resolved.moving)}
+    assert violations['moving_contacts'] == len(met)
+    assert contacts_by_sampling(routes, resolved.moving, world, radius) <= met
     inside = min(violations['inside_obstacle'], 3)
-    event(f'{profile}, crossings: {min(counted, 3)}, inside: {inside}')
+    event(f'{profile}, crossings: {min(counted, 3)}, inside: {inside}, '
+          f'moving contacts: {min(len(met), 3)}')
 
 
 @settings(max_examples=25, deadline=None)
@@ -367,6 +405,39 @@ def test_a_step_crossing_a_moving_obstacle_counts_where_the_obstacle_is_when_it_
     # iteration 0 only, (3, 5) at iteration 1 only.
     assert count_inside([[(1.0, 5.0), (3.0, 5.0)]], at) == 2
     assert count_inside([[(3.0, 5.0), (1.0, 5.0)]], at) == 0
+
+
+def test_a_step_meets_a_moving_obstacle_on_the_way_in_continuous_time():
+    # The box of the test above: during step 1 it covers x in [2 s, 2 + 2 s] at fraction s.
+    box = MovingObstacle(Rectangle(0, 0.0, 4.0, 2.0, 6.0), (2.0, 0.0))
+    world = World(20.0, 20.0)
+    # Up x = 1 the robot is in y in (4, 6) for s in (0.25, 0.75), the box holds x = 1 for
+    # s < 0.5: they meet, though the box has left when the step ends.
+    assert count_moving_contacts([[(1.0, 3.0), (1.0, 7.0)]], [box], world) == 1
+    assert count_crossings([[(1.0, 3.0), (1.0, 7.0)]], lambda k: [box.at(k, world)]) == 0
+    # Up x = 3 they meet for s in (0.5, 0.75); up x = 5 the box comes too late.
+    assert count_moving_contacts([[(3.0, 3.0), (3.0, 7.0)]], [box], world) == 1
+    assert count_moving_contacts([[(5.0, 3.0), (5.0, 7.0)]], [box], world) == 0
+    # Up x = 4.7 the box's right edge (2 + 2 s, grown by the radius) must pass 4.7: never
+    # for a point (s > 1.35) or a disc of 0.5 (s > 1.1); for a disc of 1 from s = 0.85.
+    assert count_moving_contacts([[(4.7, 3.0), (4.7, 7.0)]], [box], world, 0.5) == 0
+    assert count_moving_contacts([[(4.7, 3.0), (4.7, 7.0)]], [box], world, 1.0) == 1
+    # A step counts once, however many obstacles or pieces it meets; steps count apart.
+    twin = MovingObstacle(Rectangle(1, 0.0, 4.0, 2.0, 6.0), (2.0, 0.0))
+    assert count_moving_contacts([[(1.0, 3.0), (1.0, 7.0), (1.0, 7.0)]], [box, twin],
+                                 world) == 1
+    assert count_moving_contacts([[(1.0, 3.0), (1.0, 7.0)], [(3.0, 3.0), (3.0, 7.0)]],
+                                 [box, twin], world) == 2
+
+
+def test_driven_samples_are_spread_evenly_over_their_step():
+    assert step_times([0, 1, 1, 1, 1, 2, 2, 3]) == [0.0, 0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0]
+    box = MovingObstacle(Rectangle(0, 0.0, 4.0, 2.0, 6.0), (2.0, 0.0))
+    # The step up x = 1 driven in two samples meets the box in its first half.
+    route = [[(1.0, 3.0), (1.0, 5.0), (1.0, 7.0)]]
+    assert count_moving_contacts(route, [box], World(20.0, 20.0), 0.0, [0.0, 0.5, 1.0]) == 1
+    with pytest.raises(ValueError, match='times must increase'):
+        count_moving_contacts(route, [box], World(20.0, 20.0), 0.0, [0.0, 1.0, 1.0])
 
 
 def test_grazing_a_corner_or_running_along_an_edge_is_no_crossing():

@@ -39,7 +39,8 @@ def test_simulate_writes_the_json_result(tmp_path):
                           'max_step'}
     assert len(robot['route']) == 40
     assert set(result['violations']) == {'inside_obstacle', 'segment_crossings',
-                                         'min_robot_distance'}
+                                         'moving_contacts', 'min_robot_distance'}
+    assert result['violations']['moving_contacts'] == 0   # no moving obstacle to meet
     assert result['lower_bound_iterations'] <= result['iterations']
     assert all(length >= 20 for length in result['optimal_path_length'])
     assert result['scenario']['starts'] == [r['route'][0] for r in result['robots']]

@@ -72,11 +72,11 @@ def test_violations_are_counted_from_the_sensed_positions(world_and_ask):
     for iteration, (x, y) in enumerate([(4.0, 6.0), (8.0, 6.0), (6.0, 6.0)]):
         assert ask(0, iteration, x, y).error_code == Sense.Response.ERROR_NONE
     # Step 1 jumped across the obstacle; step 2 ended inside it (its segment is inside too).
-    assert world.violations == {'inside_obstacle': 1, 'segment_crossings': 2}
+    assert world.violations == {'inside_obstacle': 1, 'segment_crossings': 2, 'moving_contacts': 0}
     # A repeated request (a lost answer asked for again) is answered but not counted twice.
     again = ask(0, 2, 6.0, 6.0)
     assert again.error_code == Sense.Response.ERROR_NONE and len(again.obstacles) == 1
-    assert world.violations == {'inside_obstacle': 1, 'segment_crossings': 2}
+    assert world.violations == {'inside_obstacle': 1, 'segment_crossings': 2, 'moving_contacts': 0}
 
 
 def test_a_second_robot_under_one_id_is_refused(world_and_ask):

@@ -24,8 +24,9 @@ import math
 from typing import Any, Dict, List, Optional, Sequence
 
 from .drive.follower import NANOSECONDS, Pose
-from .judge.metrics import (count_crossings, count_inside, longest_step, lower_bound_iterations,
-                            min_robot_distance, path_length, shortest_route_lengths)
+from .judge.metrics import (count_crossings, count_inside, count_moving_contacts, longest_step,
+                            lower_bound_iterations, min_robot_distance, path_length,
+                            shortest_route_lengths, step_times, Truth)
 from .method.particle import Avoidance
 from .safe.arrival import ARRIVAL_RULE
 from .scenario import ResolvedScenario
@@ -97,10 +98,12 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
     # What the robots occupied: their positions at each iteration, or a driven base's samples.
     occupied = record.routes
     drive = record.drive
+    times = None     # of the positions occupied: the iterations, or a driven base's samples
     if drive is not None:
         occupied = drive.positions()
         if resolved.moving:
             truth = _sampled_truth(resolved, drive.iterations)
+            times = step_times(drive.iterations)
     robots = []
     for robot_id, route in enumerate(record.routes):
         steps = record.avoidance[robot_id]
@@ -145,13 +148,7 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
                               'velocity': list(m.velocity)} for m in resolved.moving],
         'robots': robots,
         **({} if believed is None else {'believed': believed}),
-        'violations': {
-            'inside_obstacle': count_inside(occupied, truth),
-            'segment_crossings': count_crossings(occupied, truth),
-            'min_robot_distance': None if math.isinf(min_distance) else min_distance,
-            **({} if record.simulator_contacts is None
-               else {'simulator': dict(record.simulator_contacts)}),
-        },
+        'violations': _violations(record, occupied, truth, times, min_distance),
         # Where every robot must be for the run to complete (arrival.ARRIVAL_RULE).
         'arrival': {'radius': radius, 'rule': ARRIVAL_RULE},
         'lower_bound_iterations': lower_bound_iterations(
@@ -162,6 +159,24 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
         'wall_time_s': record.wall_time_s,
         'timing': record.timing,
         **driven,
+    }
+
+
+def _violations(record: RunRecord, occupied: Sequence[Sequence[Point]], truth: Truth,
+                times: Optional[Sequence[float]], min_distance: float) -> Dict[str, Any]:
+    # The ground truth of what the robots occupied (at ``times``, None: the iterations).
+    resolved = record.resolved
+    scenario = resolved.scenario
+    return {
+        # Where each step ends (the paper's comparison), against the obstacles then.
+        'inside_obstacle': count_inside(occupied, truth),
+        'segment_crossings': count_crossings(occupied, truth),
+        # Steps in which the robot's body meets a moving obstacle on the way.
+        'moving_contacts': count_moving_contacts(occupied, resolved.moving, scenario.world,
+                                                 scenario.robot_radius, times),
+        'min_robot_distance': None if math.isinf(min_distance) else min_distance,
+        **({} if record.simulator_contacts is None
+           else {'simulator': dict(record.simulator_contacts)}),
     }
 
 
@@ -209,8 +224,10 @@ def summary_text(result: Dict[str, Any]) -> str:
     v = result['violations']
     distance_text = 'n/a' if v['min_robot_distance'] is None else (
         f"{v['min_robot_distance']:.3f}")
+    moving_text = (f", {v['moving_contacts']} steps meeting a moving obstacle on the way"
+                   if count and 'moving_contacts' in v else '')
     lines.append(f"  ground truth: {v['inside_obstacle']} positions inside obstacles, "
-                 f"{v['segment_crossings']} segments crossing obstacles, "
+                 f"{v['segment_crossings']} segments crossing obstacles{moving_text}, "
                  f'min robot distance {distance_text}')
     sim = v.get('simulator')
     if sim is not None:

@@ -41,6 +41,7 @@ from swarm_route_core.scenario import (IDEAL_BASE, load_scenario, resolve, Resol
                                        SCAN, Scenario, ScenarioError)
 from swarm_route_core.world.geometry import Point, Rectangle
 from swarm_route_core.world.moving import sightings_at
+from swarm_route_core.world.swept import obstacles_met
 from swarm_route_msgs.msg import ObstacleArray, SwarmStatus
 from swarm_route_msgs.srv import Sense
 from swarm_route_util.conversions import msg_to_point, obstacles_to_msgs
@@ -101,7 +102,7 @@ class WorldNode(Node):
         super().__init__(WORLD_NODE, **kwargs)
         self.resolved = declare_scenario(self)
         self.scenario = self.resolved.scenario
-        self.violations = {'inside_obstacle': 0, 'segment_crossings': 0}
+        self.violations = {'inside_obstacle': 0, 'segment_crossings': 0, 'moving_contacts': 0}
         self._last_position: Dict[int, Point] = {}
         self._iteration = 0             # the latest iteration sensed (moving obstacles)
         self._truth_changed = False
@@ -284,6 +285,13 @@ class WorldNode(Node):
                 self.violations['segment_crossings'] += 1
                 self.get_logger().warning(
                     f'robot {robot} crossed obstacle {crossed[0]} in step {iteration}')
+            met = obstacles_met(previous, position, iteration, self.resolved.moving,
+                                self.scenario.world, self.scenario.robot_radius)
+            if met:
+                self.violations['moving_contacts'] += 1
+                self.get_logger().warning(
+                    f'robot {robot} met moving obstacle {met[0]} on the way in step '
+                    f'{iteration}')
         self._last_position[robot] = position
         self._discovered.update(rect.id for rect in sensed)
         self._scene_changed = True

@@ -25,11 +25,12 @@ and the optimal routes of all robots share one visibility graph of the obstacles
 import functools
 import itertools
 import math
-from typing import Callable, Iterator, List, Sequence, Tuple, Union
+from typing import Callable, Iterator, List, Optional, Sequence, Tuple, Union
 
 import numpy as np
 
-from ..world.geometry import distance, Point, Rectangle
+from ..world.geometry import distance, Point, Rectangle, World
+from ..world.moving import MovingObstacle
 from ..world.visibility import crossings, rectangle_bounds, VisibilityGraph
 
 
@@ -104,6 +105,90 @@ def count_crossings(routes: Sequence[Sequence[Point]], obstacles: Truth) -> int:
                              rectangle_bounds(obstacles)).any(axis=1).sum())
     return sum(int(crossings(before, here, rectangle_bounds(obstacles(k))).any(axis=1).sum())
                for k, before, here in _by_iteration(routes, 1))
+
+
+def count_moving_contacts(routes: Sequence[Sequence[Point]], moving: Sequence[MovingObstacle],
+                          world: World, radius: float = 0.0,
+                          times: Optional[Sequence[float]] = None) -> int:
+    """
+    Count route steps in which a robot meets a moving obstacle, in continuous time.
+
+    Position ``j`` of every route is taken at time ``times[j]`` [iterations] (default ``j``:
+    the positions of the iterations); between two positions the robot moves in a straight
+    line at constant speed, and each obstacle as its motion has it (bounces included). A
+    step counts once if the robot's centre is, at any time during it, strictly inside some
+    moving obstacle grown by ``radius`` [units] (0: a point robot):
+    :func:`swept.contact_intervals` over every step, robot and obstacle at once. Raises
+    ValueError if ``times`` do not increase.
+    """
+    table = _positions(routes)
+    steps = table.shape[1] - 1
+    if not moving or steps < 1:
+        return 0
+    times = np.arange(steps + 1, dtype=float) if times is None else np.asarray(times, float)
+    if len(times) != steps + 1 or not (np.diff(times) > 0.0).all():
+        raise ValueError(f'times must increase, one per position ({steps + 1}); got '
+                         f'{len(times)} of them, increasing: {bool((np.diff(times) > 0).all())}')
+    pieces = _motion_pieces(moving, times.tolist(), world)
+    index = pieces[:, 0].astype(int)
+    starts, ends = table[:, index], table[:, index + 1]          # (robots, pieces, 2)
+    a = starts + pieces[:, 1:2] * (ends - starts)
+    b = np.where(pieces[:, 2:3] == 1.0, ends, starts + pieces[:, 2:3] * (ends - starts))
+    ra, rb = pieces[:, 3:7], pieces[:, 7:11]
+    low = np.full(a.shape[:2], -np.inf)
+    high = np.full(a.shape[:2], np.inf)
+    possible = np.ones(a.shape[:2], dtype=bool)
+    for axis in (0, 1):
+        d = b[..., axis] - a[..., axis]
+        for c0, c1 in ((a[..., axis] - ra[:, axis] + radius,
+                        d - (rb[:, axis] - ra[:, axis])),
+                       (ra[:, axis + 2] + radius - a[..., axis],
+                        (rb[:, axis + 2] - ra[:, axis + 2]) - d)):
+            with np.errstate(divide='ignore', invalid='ignore'):
+                root = -c0 / c1
+            low = np.where(c1 > 0.0, np.maximum(low, root), low)
+            high = np.where(c1 < 0.0, np.minimum(high, root), high)
+            possible &= (c1 != 0.0) | (c0 > 0.0)
+    meet = possible & (low < high) & (low < 1.0) & (high > 0.0)
+    hit = np.zeros((steps, table.shape[0]), dtype=bool)
+    np.logical_or.at(hit, index, meet.T)
+    return int(hit.sum())
+
+
+def _motion_pieces(moving: Sequence[MovingObstacle], times: Sequence[float],
+                   world: World) -> np.ndarray:
+    # One row per piece of an obstacle's path during a step: the step's index (from 0),
+    # the piece's start and end as fractions of the step, the rectangle's bounds at both.
+    rows = []
+    for mover in moving:
+        for j in range(len(times) - 1):
+            t0, t1 = times[j], times[j + 1]
+            path = mover.knots(t0, t1, world)
+            for (ta, ra), (tb, rb) in zip(path[:-1], path[1:]):
+                rows.append((j, (ta - t0) / (t1 - t0), (tb - t0) / (t1 - t0),
+                             ra.min_x, ra.min_y, ra.max_x, ra.max_y,
+                             rb.min_x, rb.min_y, rb.max_x, rb.max_y))
+    return np.array(rows, dtype=float)
+
+
+def step_times(iterations: Sequence[int]) -> List[float]:
+    """
+    Return the time [iterations] of each sample of a driven run, by the iteration it is of.
+
+    ``iterations[j]`` is the PSO iteration whose step sample ``j`` belongs to (0: the
+    start, ``result.DriveTrace``); the ``n`` samples of step ``k`` are spread evenly over
+    its time, at ``k - 1 + i / n`` for ``i = 1 .. n``, so the last is at ``k``, where the
+    moving obstacles are when the step ends.
+    """
+    counts = {}
+    for k in iterations:
+        counts[k] = counts.get(k, 0) + 1
+    seen = {}
+    times = []
+    for k in iterations:
+        seen[k] = seen.get(k, 0) + 1
+        times.append(0.0 if k == 0 else k - 1 + seen[k] / counts[k])
+    return times
 
 
 # Nearest pairs whose distance from the k-d tree is this close (relative) to the least are

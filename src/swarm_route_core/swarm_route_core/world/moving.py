@@ -20,17 +20,24 @@ and its velocity [units/iteration]; :meth:`MovingObstacle.at` says where it is a
 iteration, in closed form, so the world node, the headless simulator and the metrics agree
 on every position without stepping anything. Along each axis the rectangle's lower edge
 travels in ``[0, world size - rectangle size]`` and is reflected at both ends (a triangle
-wave), which keeps the whole rectangle inside the world.
+wave), which keeps the whole rectangle inside the world. Time may be any real number
+[iterations]: between two iterations an obstacle moves in a straight line but for its
+bounces, and :meth:`MovingObstacle.knots` says where those are (for :mod:`swept`, the
+continuous-time contact of a robot and a moving obstacle during a step).
 """
 
 from dataclasses import dataclass
 import math
-from typing import Sequence, Tuple
+from typing import List, Sequence, Tuple
 
 from .geometry import Point, Rectangle, World
 
 
-def _reflect(start: float, speed: float, span: float, iteration: int) -> Tuple[float, float]:
+# Where a moving obstacle is at a time: (time [iterations], rectangle then).
+Knot = Tuple[float, Rectangle]
+
+
+def _reflect(start: float, speed: float, span: float, iteration: float) -> Tuple[float, float]:
     """Return the position and velocity at ``iteration`` of a point bouncing in [0, span]."""
     if span <= 0.0 or speed == 0.0:
         return start, (speed if span > 0.0 else 0.0)
@@ -38,6 +45,21 @@ def _reflect(start: float, speed: float, span: float, iteration: int) -> Tuple[f
     if travelled <= span:
         return travelled, speed
     return 2.0 * span - travelled, -speed
+
+
+def _bounces(start: float, speed: float, span: float, t0: float, t1: float) -> List[float]:
+    # The times in (t0, t1) at which a point bouncing as _reflect has it reaches an end of
+    # its span: where start + speed * t is a whole multiple of the span.
+    if span <= 0.0 or speed == 0.0:
+        return []
+    a, b = start + speed * t0, start + speed * t1
+    low, high = min(a, b), max(a, b)
+    times = []
+    for m in range(math.floor(low / span) + 1, math.ceil(high / span)):
+        t = (m * span - start) / speed
+        if t0 < t < t1:
+            times.append(t)
+    return times
 
 
 @dataclass(frozen=True)
@@ -58,7 +80,7 @@ class MovingObstacle:
         """Return the obstacle's identifier, its rectangle's."""
         return self.rect.id
 
-    def state_at(self, iteration: int, world: World) -> Tuple[Rectangle, Point]:
+    def state_at(self, iteration: float, world: World) -> Tuple[Rectangle, Point]:
         """Return the rectangle and its velocity at ``iteration`` (after every bounce)."""
         r = self.rect
         width, height = r.max_x - r.min_x, r.max_y - r.min_y
@@ -66,9 +88,26 @@ class MovingObstacle:
         y, vy = _reflect(r.min_y, self.velocity[1], world.height - height, iteration)
         return Rectangle(r.id, x, y, x + width, y + height), (vx, vy)
 
-    def at(self, iteration: int, world: World) -> Rectangle:
+    def at(self, iteration: float, world: World) -> Rectangle:
         """Return where the rectangle is at ``iteration``."""
         return self.state_at(iteration, world)[0]
+
+    def knots(self, t0: float, t1: float, world: World) -> Tuple[Knot, ...]:
+        """
+        Return where the rectangle is from time ``t0`` to ``t1`` [iterations], in time order.
+
+        Between two consecutive knots it moves in a straight line: the first knot is at
+        ``t0``, the last at ``t1`` (one knot if they are equal), the others at the bounces
+        between. Raises ValueError if ``t1 < t0``.
+        """
+        if not t1 >= t0:
+            raise ValueError(f'a time span must not end before it begins (got {t0} to {t1})')
+        r, (vx, vy) = self.rect, self.velocity
+        inner = sorted(set(
+            _bounces(r.min_x, vx, world.width - (r.max_x - r.min_x), t0, t1)
+            + _bounces(r.min_y, vy, world.height - (r.max_y - r.min_y), t0, t1)))
+        times = [t0, *inner] + ([t1] if t1 > t0 else [])
+        return tuple((t, self.at(t, world)) for t in times)
 
 
 def obstacles_at(static: Sequence[Rectangle], moving: Sequence[MovingObstacle],
@@ -102,6 +141,12 @@ class Sighting:
         if iteration == self.iteration:
             return self.rect
         return MovingObstacle(self.rect, self.velocity).at(iteration - self.iteration, world)
+
+    def knots(self, t0: float, t1: float, world: World) -> Tuple[Knot, ...]:
+        """Return where its motion model has it from ``t0`` to ``t1``: see ``MovingObstacle``."""
+        path = MovingObstacle(self.rect, self.velocity).knots(t0 - self.iteration,
+                                                              t1 - self.iteration, world)
+        return tuple((t + self.iteration, rect) for t, rect in path)
 
 
 def sightings_at(moving: Sequence[MovingObstacle], iteration: int,
