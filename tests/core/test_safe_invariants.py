@@ -25,7 +25,7 @@ from swarm_route_core.safe.move_checks import inflate
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import method_parameters, simulate
 from swarm_route_core.world.geometry import Rectangle, World
-from swarm_route_core.world.moving import MovingObstacle
+from swarm_route_core.world.moving import MovingObstacle, Sighting
 
 RADIUS = 0.15
 
@@ -93,9 +93,13 @@ def test_one_lock_step_of_a_crowd_under_a_moving_obstacle_keeps_every_pair_apart
     world = World(20.0, 20.0)
     ahead = [[moving.at(k, world)] for k in range(2, 6)]
     _check_one_lock_step(boxes, robots, seed, [moving.at(1, world)], ahead)
+    # Knowing its motion (the sighting at iteration 0, for step 1), the robots keep clear of
+    # it in continuous time as well, and every pair still ends apart.
+    sighting = Sighting(moving.rect, moving.velocity, 0)
+    _check_one_lock_step(boxes, robots, seed, [moving.at(1, world)], ahead, (sighting,))
 
 
-def _check_one_lock_step(boxes, robots, seed, moving=(), ahead=()):
+def _check_one_lock_step(boxes, robots, seed, moving=(), ahead=(), sightings=()):
     obstacles = [Rectangle(i, x, y, x + w, y + h) for i, (x, y, w, h) in enumerate(boxes)]
     grown = inflate(obstacles, RADIUS)
     placed = []
@@ -110,10 +114,11 @@ def _check_one_lock_step(boxes, robots, seed, moving=(), ahead=()):
     positions = [p for p, _ in placed]
     moved = []
     for i, (position, velocity) in enumerate(placed):
-        state = ParticleState(i, 5, position, velocity, position, 30.0, 30.0)
+        # Step 1 (from iteration 0) if the motion is known, as the layers have it.
+        state = ParticleState(i, 0 if sightings else 5, position, velocity, position, 30.0, 30.0)
         new, _ = step(state, position, obstacles + list(moving), params,
                       np.random.default_rng([seed, i]), peers=positions[:i] + positions[i + 1:],
-                      ahead=ahead)
+                      ahead=ahead, sightings=sightings)
         assert math.dist(position, new.position) <= params.v_max
         assert not any(r.crossed_by(position, new.position) for r in grown)
         moved.append(new.position)

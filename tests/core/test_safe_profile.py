@@ -124,8 +124,10 @@ def _replay_lock_step(resolved, record):
         best = global_best(states)[0]
         obstacles = known.believed(k, scenario.world, scenario.predict_motion)
         ahead = known.ahead(k, scenario.world, scenario.predict_motion)
+        sightings = known.motions(scenario.predict_motion)
         states = [step(state, best, obstacles, params, streams[i],
-                       peers=before[:i] + before[i + 1:], ahead=ahead)[0]
+                       peers=before[:i] + before[i + 1:], ahead=ahead,
+                       sightings=sightings)[0]
                   for i, state in enumerate(states)]
         assert [s.position for s in states] == [route[k] for route in record.routes], k
         assert [int(s.avoidance) for s in states] == [a[k - 1] for a in record.avoidance], k

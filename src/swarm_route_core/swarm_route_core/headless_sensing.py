@@ -33,6 +33,7 @@ from .sense.obstacle_map import ObstacleMap
 from .sense.perception import uncovered
 from .sense.scan_belief import ScanBelief
 from .world.geometry import Point, Rectangle
+from .world.moving import Sighting
 from .world.raycast import Pose as ScanPose
 from .world.sensors import IdealHeadings, SwarmSensors
 
@@ -64,6 +65,10 @@ class Corners:
         known = self.known.believed(iteration, scenario.world, scenario.predict_motion)
         return ([known] * scenario.robots,
                 self.known.ahead(iteration, scenario.world, scenario.predict_motion), None)
+
+    def motions(self) -> Tuple[Sighting, ...]:
+        """Return the moving obstacles' sightings the steps keep clear of (all know them)."""
+        return self.known.motions(self.resolved.scenario.predict_motion)
 
 
 class Scans:
@@ -113,6 +118,10 @@ class Scans:
             self._perceive(*self._rest)
             self._rest = None
         return [belief.belief for belief in self.beliefs], [], self.common
+
+    def motions(self) -> Tuple[Sighting, ...]:
+        """Return no sightings: scans see no motion."""
+        return ()
 
     def _perceive(self, iteration: int, at: Dict[int, ScanPose]) -> None:
         scans = self.sensors.scans(iteration, at, self.resolved.obstacles_at(iteration))

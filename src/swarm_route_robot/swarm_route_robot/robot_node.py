@@ -447,15 +447,16 @@ class RobotNode(Node):
             self._goal, self._aimed = status.goal, True
             self._goals_run += 1
         world = self.params.world
+        shared, sightings = None, self.known.motions(self.predict_motion)   # none with scans
         if self._scans is None:
             obstacles = self.known.believed(status.iteration, world, self.predict_motion)
             ahead = self.known.ahead(status.iteration, world, self.predict_motion)
         else:
-            obstacles, ahead = self.belief.belief, []
+            obstacles, ahead, shared = self.belief.belief, [], self._common
         before = self.state
         self.state, _ = step(self.state, msg_to_point(status.global_best), obstacles,
-                             self.params, self._rng, peers=peers, ahead=ahead,
-                             shared=None if self._scans is None else self._common)
+                             self.params, self._rng, peers=peers, ahead=ahead, shared=shared,
+                             sightings=sightings)
         if self._base is None:
             self._sense()
         else:

@@ -39,13 +39,16 @@ from .pso import (CLAMP_NORM, clamp_velocity, CONSTRICTION, CONSTRICTION_CHI, CO
 from .readings import (CHOICES_BY_FIELD, FIRST_STEP, KEEP_VELOCITY, NEARER_TARGET, PER_DIMENSION,
                        RANDOM, SCALAR, SPREAD, START, STOP, ZERO)
 from ..safe.arrival import arrival_radius
+from ..safe.cells import HalfPlane, violated
 from ..safe.commitments import kd_tree
 from ..safe.detour import detour_waypoint, PROGRESS_FRACTION, STALL_STEPS, towards
 from ..safe.flight_plan import flight_plan
 from ..safe.move_checks import arrival_slot, blocking_obstacle, evasion, inflate, last_free_point
 from ..safe.projection import cap_step, last_within, project_into_cell
 from ..safe.shared_answers import latest
+from ..safe.sweeps import dodge, Sweeps, sweeps
 from ..world.geometry import first_containing, Point, Rectangle, World
+from ..world.moving import Sighting
 from ..world.visibility import line_of_sight, sparse_graphs
 
 
@@ -242,23 +245,21 @@ def hold(state: ParticleState) -> ParticleState:
 
 
 def step(state: ParticleState, global_best: Optional[Point],
-         known_obstacles: Sequence[Rectangle],
-         params: MethodParameters, rng: np.random.Generator,
-         peers: Sequence[Point] = (),
-         ahead: Sequence[Sequence[Rectangle]] = (),
-         shared: Optional[Sequence[Rectangle]] = None) -> Tuple[ParticleState, StepOutcome]:
+         known_obstacles: Sequence[Rectangle], params: MethodParameters,
+         rng: np.random.Generator, peers: Sequence[Point] = (),
+         ahead: Sequence[Sequence[Rectangle]] = (), shared: Optional[Sequence[Rectangle]] = None,
+         sightings: Sequence[Sighting] = ()) -> Tuple[ParticleState, StepOutcome]:
     """
     Move one robot by one PSO step, drifting if the candidate is in a known obstacle.
 
     The velocity after the step is the move actually made: the clamped PSO velocity for a
     free move, the chord for a drift (it may exceed ``v_max``, as in the paper), the clipped
     move at the world's edge, zero when blocked. ``peers`` are the other robots' positions
-    at the previous iteration; only the robot radius uses them; ``shared`` (None: the known
-    ones) the obstacles all robots know alike, which a pair's judgements take. ``ahead[j]``
-    are where the moving obstacles will be ``j + 1`` iterations after the step
-    (``ObstacleMap.ahead``): the safe step keeps clear of them like of the known obstacles. A
-    sized robot standing where one of them is or will be flees it by the swarm's flight plan
-    (:func:`flight.flight_plan`); the others keep off the fleeing robots' ends.
+    at the previous iteration (only the robot radius uses them); ``shared`` (None: the known
+    ones) the obstacles all robots know alike, which a pair's judgements take; ``ahead[j]``
+    where the moving obstacles will be ``j + 1`` iterations after the step
+    (``ObstacleMap.ahead``), kept clear of like the known obstacles (a sized robot in their
+    way flees by the swarm's :func:`flight.flight_plan`, the others keep off its end).
 
     The safe profile's options, each on its own:
 
@@ -269,12 +270,13 @@ def step(state: ParticleState, global_best: Optional[Point],
       then the free part of the PSO move, before staying put; and it never stays put (or
       ends) inside a known obstacle: one that moves onto the robot is stepped out of
       (:func:`safety.evasion`), within the robot's cell among its peers as far as that goes;
+      and by the moving obstacles' ``sightings`` (``ObstacleMap.motions``) the step and the
+      flight plan keep clear of them in continuous time (:mod:`sweeps`);
     - ``robot_radius`` > 0: known obstacles count as grown by the radius, and the new
       position keeps to the robot's buffered Voronoi cell among ``peers``, whose lines move
       along with robots heading the same way (:func:`commitments.shifted_cell`; not while moving
       obstacles are in view: then robots in their way flee by the flight plan);
-    - ``convergence='constriction'``: Clerc and Kennedy's constriction replaces the inertia
-      and correction factor, so the swarm settles instead of orbiting;
+    - ``convergence='constriction'``: Clerc and Kennedy's constriction (settling, not orbiting);
     - ``stagnation_escape``: after :data:`detour.STALL_STEPS` steps without progress the robot
       follows the known obstacles' outline towards the target (see :mod:`detour`); a sized
       robot wedged among peers for :data:`detour.JIGGLE_STEPS` steps sidesteps at random;
@@ -282,15 +284,16 @@ def step(state: ParticleState, global_best: Optional[Point],
       optimum) instead of the swarm's global best, a drift prefers the point on its circle
       nearer the target, and a robot in the completion disk does not step out of it.
 
-    With all of them off, ``rng`` is drawn from exactly as in the paper's step. The paper's
-    step follows the open choices of ``params`` (:mod:`choices`): ``random_coefficients``,
-    ``drift_choice`` and ``blocked``. ``global_best`` None (no robot has a personal best yet,
+    With all of them off, ``rng`` is drawn from exactly as in the paper's step, which
+    follows the open choices of ``params`` (:mod:`choices`): ``random_coefficients``,
+    ``drift_choice``, ``blocked``. ``global_best`` None (no robot has a personal best yet,
     reading ``first_personal_best: first_step``) means no social pull.
     """
     if global_best is None:
         global_best = state.position
     if not params.is_paper:
-        return _safe_step(state, global_best, known_obstacles, params, rng, peers, ahead, shared)
+        return _safe_step(state, global_best, known_obstacles, params, rng, peers, ahead, shared,
+                          sightings)
     position = state.position
     velocity = update_velocity(state.velocity, position, state.personal_best, global_best,
                                params.inertia, params.correction_factor, rng,
@@ -325,8 +328,8 @@ def step(state: ParticleState, global_best: Optional[Point],
 
 def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequence[Rectangle],
                params: MethodParameters, rng: np.random.Generator, peers: Sequence[Point],
-               ahead: Sequence[Sequence[Rectangle]],
-               shared: Optional[Sequence[Rectangle]]) -> Tuple[ParticleState, StepOutcome]:
+               ahead: Sequence[Sequence[Rectangle]], shared: Optional[Sequence[Rectangle]],
+               sightings: Sequence[Sighting]) -> Tuple[ParticleState, StepOutcome]:
     position, world, v_max = state.position, params.world, params.v_max
     layers = _layers(known_obstacles, ahead, params.robot_radius)
     obstacles = [rect for layer in layers for rect in layer]
@@ -351,9 +354,13 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
     candidate = world.clip((position[0] + velocity[0], position[1] + velocity[1]))
     avoidance, corner, new_position = _safe_drift(position, candidate, obstacles, params)
     flight = {}
+    sweep = None
+    if params.drift_fallback and sightings:
+        sweep = sweeps(tuple(sightings), state.iteration + 1, world, params.robot_radius,
+                       len(ahead))
     if params.drift_fallback and params.robot_radius > 0 and ahead:
         flight = flight_plan([position] + list(peers), layers, world, v_max,
-                             params.robot_radius)
+                             params.robot_radius, sweep)
     if position in flight:
         # In a moving obstacle's way: the swarm's flight plan says where to go.
         avoidance, new_position = Avoidance.DRIFT, flight[position]
@@ -376,6 +383,10 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
                 else:
                     avoidance = Avoidance.DRIFT
                     new_position = project_into_cell(anchor, escape, planes, world)
+        if sweep and not sweep.step_clear(position, new_position):
+            # It would meet a moving obstacle on the way: dodge, within its cell.
+            avoidance = Avoidance.DRIFT
+            new_position = _dodge(position, new_position, sweep, layers[0], planes, params)
     value = fitness(new_position, params.target)
     if value < state.personal_best_fitness:
         personal_best, personal_best_fitness = new_position, value
@@ -418,6 +429,14 @@ def _safe_drift(position: Point, candidate: Point, obstacles: Sequence[Rectangle
             else:
                 avoidance, new_position = Avoidance.BLOCKED, position
     return avoidance, corner, new_position
+
+
+def _dodge(position: Point, intended: Point, sweep: Sweeps, known: Sequence[Rectangle],
+           planes: Sequence[HalfPlane], params: MethodParameters) -> Point:
+    # sweeps.dodge among the static obstacles known (grown), within the cell's planes.
+    static = [rect for rect in known if rect.id not in sweep.ids]
+    return dodge(position, intended, sweep, static, lambda p: not violated(p, planes),
+                 params.world, params.v_max)
 
 
 def _layers(known_obstacles: Sequence[Rectangle], ahead: Sequence[Sequence[Rectangle]],

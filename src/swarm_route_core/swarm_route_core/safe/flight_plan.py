@@ -29,14 +29,21 @@ room the one before left), each takes the best end within ``v_max`` that keeps
 stands now. The plan depends on the positions as a set, not on their order, so every robot
 derives the very same ends; a fleeing robot goes exactly to its end, and the others keep off
 the ends with half-planes (:func:`cells.keep_off`), so every pair ends ``2 radius`` apart.
+
+With the obstacles' motion (:class:`sweeps.Sweeps`) the plan is in continuous time: a robot
+also flees if an obstacle comes over where it stands during the step, an end is good only if
+the move to it meets no moving obstacle on the way (before anything else; the move may then
+pass where one will be when the step ends, as a robot fleeing ahead of it must, but better
+not), and of two ends clear equally many layers the one clear for longer after is better.
 """
 
 import functools
 import math
-from typing import Dict, List, Sequence, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
 from .cells import buffer_width
 from .projection import cap_step
+from .sweeps import Sweeps
 from ..world.geometry import Point, Rectangle, World
 
 # Directions tried for a way out, and the fractions of v_max along each.
@@ -51,27 +58,30 @@ Layers = Tuple[Tuple[Rectangle, ...], ...]
 
 
 def flight_plan(positions: Sequence[Point], layers: Layers, world: World, v_max: float,
-                radius: float) -> Dict[Point, Point]:
+                radius: float, sweep: Optional[Sweeps] = None) -> Dict[Point, Point]:
     """
     Return the fleeing robots' ends, by their iteration-``k - 1`` positions.
 
     ``positions`` are all robots' positions (in any order: the plan is the same); ``layers``
     where the obstacles are, grown by ``radius``, at the step's end (item 0) and the
-    iterations after. A robot flees if one of the layers holds its position.
+    iterations after; ``sweep`` (if given) the moving obstacles' motion over the step and
+    after. A robot flees if one of the layers holds its position, or the motion comes over
+    it during the step.
     """
-    return dict(_plan(tuple(sorted(positions)), layers, world, v_max, radius))
+    return dict(_plan(tuple(sorted(positions)), layers, world, v_max, radius, sweep or None))
 
 
 @functools.lru_cache(maxsize=64)
 def _plan(positions: Tuple[Point, ...], layers: Layers, world: World, v_max: float,
-          radius: float) -> Tuple[Tuple[Point, Point], ...]:
-    fleeing = sorted((p for p in positions if safe_until(p, layers) < len(layers)),
+          radius: float, sweep: Optional[Sweeps]) -> Tuple[Tuple[Point, Point], ...]:
+    fleeing = sorted((p for p in positions if safe_until(p, layers) < len(layers)
+                      or (sweep is not None and not sweep.step_clear(p, p))),
                      key=lambda p: (way_out_length(p, layers), p))
     claims = {p: p for p in positions}   # where each robot will be, as far as known yet
     ends = []
     for position in fleeing:
         del claims[position]
-        end = _best_end(position, list(claims.values()), layers, world, v_max, radius)
+        end = _best_end(position, list(claims.values()), layers, world, v_max, radius, sweep)
         claims[position] = end
         ends.append((position, end))
     return tuple(ends)
@@ -121,20 +131,33 @@ def _crossable(position: Point, obstacles: Sequence[Rectangle],
 
 
 def _best_end(position: Point, claims: Sequence[Point], layers: Layers, world: World,
-              v_max: float, radius: float) -> Point:
+              v_max: float, radius: float, sweep: Optional[Sweeps]) -> Point:
     # The end that stays clear longest, then the one least deep in the obstacles, then
     # the shortest move; standing still if none is better (standing still always is
-    # clear of the claims).
+    # clear of the claims). With the motion, first of all a move that meets none on the way.
     buffer = buffer_width(radius)
     now = _crossable(position, layers[0], radius)
+    # With the motion, a move may pass where a moving obstacle will be when the step ends
+    # (fleeing ahead of it, it must), though better not; never through a static one.
+    moving = [] if sweep is None else [rect for rect in now if rect.id in sweep.ids]
+    now = [rect for rect in now if rect not in moving]
     best = position
-    best_key = (safe_until(position, layers), -way_out_length(position, layers), 0.0)
+    best_key = _end_key(position, position, layers, sweep, moving)
     for end in _candidates(position, layers, world, v_max):
         if any(math.dist(end, claim) < buffer for claim in claims):
             continue
         if any(rect.crossed_by(position, end) for rect in now):
             continue
-        key = (safe_until(end, layers), -way_out_length(end, layers), -math.dist(position, end))
+        key = _end_key(position, end, layers, sweep, moving)
         if key > best_key:
             best, best_key = end, key
     return best
+
+
+def _end_key(position: Point, end: Point, layers: Layers, sweep: Optional[Sweeps],
+             moving: Sequence[Rectangle]) -> tuple:
+    key = (safe_until(end, layers), -way_out_length(end, layers), -math.dist(position, end))
+    if sweep is None:
+        return key
+    behind = not any(rect.crossed_by(position, end) for rect in moving)
+    return (sweep.step_clear(position, end), behind, key[0], sweep.clear_for(end)) + key[1:]

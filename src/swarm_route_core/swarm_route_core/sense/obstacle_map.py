@@ -109,6 +109,15 @@ class ObstacleMap:
         return [[s.predicted(iteration + ahead, world) for s in sightings]
                 for ahead in range(1, LOOKAHEAD + 1)]
 
+    def motions(self, predict: bool) -> Tuple[Sighting, ...]:
+        """
+        Return the moving obstacles' sightings a robot predicting motion plans with.
+
+        Their motion is exact, so the step keeps clear of them in continuous time as well
+        (``particle.step``'s ``sightings``); without ``predict``, none.
+        """
+        return tuple(self.sightings) if predict else ()
+
     def __len__(self) -> int:
         """Return how many obstacles are known."""
         return len(self._known) + len(self._sightings)
