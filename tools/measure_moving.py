@@ -16,15 +16,18 @@
 Measure both profiles among moving obstacles, headless: the shipped world and unseen ones.
 
 Run in the project's environment: ``eval "$(./swarm-route env)"; python3
-tools/measure_moving.py [--unseen N] [--world-seed S] [--profile P]``. The shipped world is
-``scenarios/hard/moving.yaml`` with 6, 9 and 12 robots and seeds 1-20; each unseen world
+tools/measure_moving.py [--unseen N] [--world-seed S] [--profile P]``. The shipped worlds are
+``scenarios/hard/moving*.yaml``, each with 6, 9 and 12 robots and seeds 1-20; each unseen world
 (random, from the generator seed ``S``, 2026 unless told) has 3 static 2 x 2 obstacles and
 3-5 moving rectangles of 1-2.5 units at up to 0.6 units per iteration per axis, run with 6
 robots (seed 1), 9 (seed 2) and 12 (seed 3). Prints one Markdown table row per world kind
-and profile (``--profile`` measures only the profiles named).
+and profile (``--profile`` measures only the profiles named): where each step ends (a
+position inside, a segment crossing, against the obstacles then), and in continuous time
+(a step meeting a moving obstacle on the way, ``violations.moving_contacts``).
 """
 
 import argparse
+import glob
 from multiprocessing import Pool
 import statistics
 
@@ -72,6 +75,8 @@ def row(name: str, profile: str, results) -> str:
             f'({sum(x["inside_obstacle"] for x in v)}) '
             f'| {sum(x["segment_crossings"] > 0 for x in v)} '
             f'({sum(x["segment_crossings"] for x in v)}) '
+            f'| {sum(x["moving_contacts"] > 0 for x in v)} '
+            f'({sum(x["moving_contacts"] for x in v)}) '
             f'| {min(x["min_robot_distance"] for x in v):.3f} '
             f'| {sum(x["min_robot_distance"] < 0.3 - 1e-9 for x in v)} | {steps:.3f} '
             f'| {statistics.median(r["iterations"] for r in results):g} |')
@@ -87,12 +92,12 @@ def main() -> None:
                         help='measure only this profile (repeatable; default both)')
     parser.add_argument('--jobs', type=int, default=1, help='processes (default 1)')
     args = parser.parse_args()
-    shipped = load_scenario('scenarios/hard/moving.yaml')
-    kinds = {'moving.yaml': [shipped.with_overrides(robots=robots, seed=seed)
-                             for robots in (6, 9, 12) for seed in range(1, 21)],
-             'unseen': [world.with_overrides(robots=robots, seed=seed)
-                        for world in unseen_worlds(args.unseen, args.world_seed)
-                        for robots, seed in ((6, 1), (9, 2), (12, 3))]}
+    kinds = {path.split('/')[-1]: [load_scenario(path).with_overrides(robots=robots, seed=seed)
+                                   for robots in (6, 9, 12) for seed in range(1, 21)]
+             for path in sorted(glob.glob('scenarios/hard/moving*.yaml'))}
+    kinds['unseen'] = [world.with_overrides(robots=robots, seed=seed)
+                       for world in unseen_worlds(args.unseen, args.world_seed)
+                       for robots, seed in ((6, 1), (9, 2), (12, 3))]
     with Pool(args.jobs) as pool:
         for name, scenarios in kinds.items():
             for profile in args.profile or PROFILES:

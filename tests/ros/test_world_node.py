@@ -29,6 +29,8 @@ SCENARIO = """
 robots: 2
 obstacles:
   - {min: [5.0, 5.0], max: [7.0, 7.0]}
+moving_obstacles:
+  - {min: [10.0, 12.0], max: [12.0, 13.0], velocity: [2.0, 0.0]}
 """
 
 
@@ -72,11 +74,28 @@ def test_violations_are_counted_from_the_sensed_positions(world_and_ask):
     for iteration, (x, y) in enumerate([(4.0, 6.0), (8.0, 6.0), (6.0, 6.0)]):
         assert ask(0, iteration, x, y).error_code == Sense.Response.ERROR_NONE
     # Step 1 jumped across the obstacle; step 2 ended inside it (its segment is inside too).
-    assert world.violations == {'inside_obstacle': 1, 'segment_crossings': 2, 'moving_contacts': 0}
+    assert world.violations == {'inside_obstacle': 1, 'segment_crossings': 2,
+                                'moving_contacts': 0}
     # A repeated request (a lost answer asked for again) is answered but not counted twice.
     again = ask(0, 2, 6.0, 6.0)
     assert again.error_code == Sense.Response.ERROR_NONE and len(again.obstacles) == 1
-    assert world.violations == {'inside_obstacle': 1, 'segment_crossings': 2, 'moving_contacts': 0}
+    assert world.violations == {'inside_obstacle': 1, 'segment_crossings': 2,
+                                'moving_contacts': 0}
+
+
+def test_a_step_meeting_a_moving_obstacle_on_the_way_is_counted(world_and_ask):
+    world, ask = world_and_ask
+    # The moving box covers x in [10 + 2 t, 12 + 2 t] at time t. Going up x = 11 in step 1
+    # the robot is in its rows (y in (12, 13)) for t in (1/3, 2/3) and the box holds x = 11
+    # until t = 1/2: they meet, though at the step's end the box has gone past.
+    assert ask(1, 0, 11.0, 11.0).error_code == Sense.Response.ERROR_NONE
+    assert ask(1, 1, 11.0, 14.0).error_code == Sense.Response.ERROR_NONE
+    assert world.violations == {'inside_obstacle': 0, 'segment_crossings': 0,
+                                'moving_contacts': 1}
+    # Up x = 9 it stays behind the box all the way: nothing more is counted.
+    assert ask(0, 0, 9.0, 11.0).error_code == Sense.Response.ERROR_NONE
+    assert ask(0, 1, 9.0, 14.0).error_code == Sense.Response.ERROR_NONE
+    assert world.violations['moving_contacts'] == 1
 
 
 def test_a_second_robot_under_one_id_is_refused(world_and_ask):
