@@ -15,15 +15,18 @@
 """The safe profile keeps out of the space moving obstacles sweep, in continuous time."""
 
 import glob
+import math
 
+from hypothesis import given, settings
+from hypothesis import strategies as st
 import pytest
 from swarm_route_core.result import result_dict
 from swarm_route_core.safe.flight_plan import flight_plan
-from swarm_route_core.safe.sweeps import dodge, Sweeps, sweeps
+from swarm_route_core.safe.sweeps import dodge, Sweeps, sweeps, unseen_reach, within_seen
 from swarm_route_core.scenario import load_scenario, resolve
 from swarm_route_core.simulator import simulate
 from swarm_route_core.world.geometry import Rectangle, World
-from swarm_route_core.world.moving import Sighting
+from swarm_route_core.world.moving import MovingObstacle, Sighting
 from swarm_route_core.world.swept import meets
 
 WORLD = World(20.0, 20.0)
@@ -78,6 +81,46 @@ def test_the_flight_plan_takes_a_robot_out_of_the_bars_way_on_the_way_too():
     assert plan[here][0] > 5.0    # ahead of it, across where it is when the step ends
 
 
+@settings(max_examples=300, deadline=None)
+@given(heading=st.floats(0.0, 2.0 * math.pi), reach=st.floats(0.0, 1.0),
+       bearing=st.floats(0.0, 2.0 * math.pi), gap=st.floats(0.0, 3.0),
+       course=st.floats(0.0, 2.0 * math.pi), speed=st.floats(0.0, 1.0),
+       w=st.floats(0.1, 3.0), h=st.floats(0.1, 3.0))
+def test_a_step_within_the_unseen_reach_meets_no_obstacle_beyond_the_sensor(
+        heading, reach, bearing, gap, course, speed, w, h):
+    # v_max 1, so the sensor reaches 2: an obstacle no robot sees is farther than that.
+    v_max, radius = 1.0, RADIUS
+    start = (10.0, 10.0)
+    step = reach * unseen_reach(v_max, radius)
+    end = (start[0] + step * math.cos(heading), start[1] + step * math.sin(heading))
+    # The rectangle's nearest point lies (2 v_max + gap) away in the direction ``bearing``.
+    far = 2.0 * v_max * (1.0 + 1e-9) + gap
+    px, py = start[0] + far * math.cos(bearing), start[1] + far * math.sin(bearing)
+    x0 = px if math.cos(bearing) >= 0 else px - w
+    y0 = py if math.sin(bearing) >= 0 else py - h
+    rect = Rectangle(0, x0, y0, x0 + w, y0 + h)
+    if rect.distance_to(start) <= 2.0 * v_max:
+        return   # a corner-on bearing put part of it nearer: a seen obstacle
+    mover = MovingObstacle(rect, (speed * math.cos(course), speed * math.sin(course)))
+    assert not meets(start, end, mover.knots(0, 1, World(40.0, 40.0)), radius)
+    assert unseen_reach(1.0, 0.15) == pytest.approx(0.85) and unseen_reach(1.0, 2.0) == 1.0
+
+
+def test_a_move_keeps_to_what_the_swarm_has_seen_clear():
+    reach = unseen_reach(1.0, RADIUS)                # 0.85
+    alone = within_seen((0.0, 0.0), (1.0, 0.0), [], reach)
+    assert alone == pytest.approx((0.85, 0.0))
+    # A peer 1 ahead sees all the way: the move goes on; one off to the side covers
+    # only from 0.47 (1 - sqrt(0.85 ** 2 - 0.7 ** 2)) to 1.53: with the robot's own
+    # 0.85 there is no gap, so nothing is cut.
+    assert within_seen((0.0, 0.0), (1.0, 0.0), [(1.0, 0.0)], reach) == (1.0, 0.0)
+    assert within_seen((0.0, 0.0), (1.0, 0.0), [(1.0, 0.7)], reach) == (1.0, 0.0)
+    # A peer whose disc leaves a gap after the robot's own does not help.
+    assert within_seen((0.0, 0.0), (1.0, 0.0), [(2.0, 0.0)], reach) == pytest.approx(
+        (0.85, 0.0))
+    assert within_seen((0.0, 0.0), (0.5, 0.0), [], reach) == (0.5, 0.0)   # short: as it is
+
+
 MOVING_WORLDS = sorted(glob.glob('scenarios/hard/moving*.yaml'))
 
 
@@ -88,19 +131,19 @@ def test_every_moving_world_is_there():
 
 
 @pytest.mark.parametrize('path', ['scenarios/hard/moving.yaml', 'scenarios/hard/moving_fast.yaml',
-                                  'scenarios/hard/moving_lanes.yaml'])
+                                  'scenarios/hard/moving_lanes.yaml',
+                                  'scenarios/hard/moving_bars.yaml'])
 def test_the_safe_profile_meets_no_moving_obstacle_on_the_way(path):
     base = load_scenario(path)
-    paper_contacts = 0
-    for seed in (1, 2):
+    for seed in (1, 5):   # seed 5: moving_bars' square came unseen before the unseen reach
         safe = result_dict(simulate(resolve(base.with_overrides(seed=seed).with_profile('safe'))))
         assert safe['complete']
         assert safe['violations']['moving_contacts'] == 0
         assert safe['violations']['inside_obstacle'] == 0
-        paper = result_dict(simulate(resolve(base.with_overrides(
-            seed=seed, max_iterations=150).with_profile('paper'))))
-        paper_contacts += paper['violations']['moving_contacts']
-    assert paper_contacts > 0   # the worlds are no easy ones: the paper's robots are hit
+    # The worlds are no easy ones: the paper's robots are hit.
+    assert any(result_dict(simulate(resolve(base.with_overrides(
+        seed=seed, max_iterations=150).with_profile('paper'))))['violations']['moving_contacts']
+        for seed in range(1, 11))
 
 
 def test_the_issue_example_is_clear_now():

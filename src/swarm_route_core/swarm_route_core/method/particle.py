@@ -46,7 +46,7 @@ from ..safe.flight_plan import flight_plan
 from ..safe.move_checks import arrival_slot, blocking_obstacle, evasion, inflate, last_free_point
 from ..safe.projection import cap_step, last_within, project_into_cell
 from ..safe.shared_answers import latest
-from ..safe.sweeps import dodge, Sweeps, sweeps
+from ..safe.sweeps import dodge, Sweeps, sweeps, unseen_reach, within_seen
 from ..world.geometry import first_containing, Point, Rectangle, World
 from ..world.moving import Sighting
 from ..world.visibility import line_of_sight, sparse_graphs
@@ -375,6 +375,9 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
             new_position = last_within(position, new_position, params.target, arrived)
         if params.drift_fallback:
             new_position = cap_step(position, new_position, v_max)
+            if sweep:
+                new_position = within_seen(position, new_position, peers,
+                                           unseen_reach(v_max, params.robot_radius))
             if first_containing(obstacles, new_position) is not None:
                 # A moving obstacle comes onto the robot: never stay put inside one.
                 escape = evasion(position, obstacles, world, v_max, planes)

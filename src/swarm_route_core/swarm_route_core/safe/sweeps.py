@@ -36,6 +36,8 @@ from ..world.swept import contact_intervals
 # The safe profile keeps this much [units] beyond its planning radius from a moving
 # obstacle, so that no rounding turns a move that just passes into a contact.
 SWEEP_MARGIN = 1e-7
+# How much [units] the quick box test of a path grows it by beyond the radius.
+_BOX_MARGIN = 1e-6
 # Directions and fractions of v_max a dodge tries.
 DODGE_HEADINGS = 24
 DODGE_REACHES = (1.0, 0.75, 0.5, 0.25)
@@ -60,6 +62,10 @@ class Sweeps:
             s.knots(iteration - 1, iteration, world) for s in sightings)
         self.ahead_paths: Tuple[Tuple[Knot, ...], ...] = tuple(
             s.knots(iteration, iteration + horizon, world) for s in sightings)
+        # What each path covers, grown by the radius (and a little more, for rounding): a
+        # move outside it meets nothing.
+        self._step_boxes = [_box(path, self.radius + _BOX_MARGIN) for path in self.step_paths]
+        self._ahead_boxes = [_box(path, self.radius + _BOX_MARGIN) for path in self.ahead_paths]
 
     def __eq__(self, other) -> bool:
         """Return True for the sweeps of the same sightings, step, world and radius."""
@@ -75,17 +81,78 @@ class Sweeps:
 
     def step_clear(self, start: Point, end: Point) -> bool:
         """Return True if the move from ``start`` to ``end`` meets no moving obstacle."""
-        return not any(contact_intervals(start, end, path, self.radius)
-                       for path in self.step_paths)
+        low_x, high_x = min(start[0], end[0]), max(start[0], end[0])
+        low_y, high_y = min(start[1], end[1]), max(start[1], end[1])
+        return not any(box[0] < high_x and low_x < box[2] and box[1] < high_y
+                       and low_y < box[3] and contact_intervals(start, end, path, self.radius)
+                       for path, box in zip(self.step_paths, self._step_boxes))
 
     def clear_for(self, point: Point) -> float:
         """Return how long [iterations] a robot standing at ``point`` after the step is clear."""
         first = self.horizon
-        for path in self.ahead_paths:
+        x, y = point
+        for path, box in zip(self.ahead_paths, self._ahead_boxes):
+            if not (box[0] < x < box[2] and box[1] < y < box[3]):
+                continue
             met = contact_intervals(point, point, path, self.radius)
             if met:
                 first = min(first, met[0][0] * self.horizon)
         return first
+
+
+def unseen_reach(v_max: float, radius: float) -> float:
+    """
+    Return how far [units] a step may go without meeting a moving obstacle nobody has seen.
+
+    The robots sense ``2 v_max`` far (the paper's sensor range, twice its completion
+    distance ``v_max``), so an obstacle no robot saw at iteration ``k - 1`` was farther than
+    that from every robot; if it is no faster than the robots, it closes in by at most
+    ``v_max`` during step ``k``, and a robot of radius ``radius`` that moves at most
+    ``v_max - radius`` cannot meet it. Once the swarm knows that obstacles move, its
+    ordinary steps keep to this (a flight or a dodge from a known one may take ``v_max``).
+    A robot as wide as its step is long gets no such guarantee: it keeps ``v_max``.
+    """
+    return v_max - radius if radius < v_max else v_max
+
+
+def _box(path: Sequence[Knot], radius: float) -> Tuple[float, float, float, float]:
+    # The bounds of every rectangle of a path (it moves straight between them), grown.
+    rects = [rect for _, rect in path]
+    return (min(r.min_x for r in rects) - radius, min(r.min_y for r in rects) - radius,
+            max(r.max_x for r in rects) + radius, max(r.max_y for r in rects) + radius)
+
+
+def within_seen(position: Point, end: Point, peers: Sequence[Point], reach: float) -> Point:
+    """
+    Return how far towards ``end`` a move stays where no unseen obstacle can come.
+
+    Every point within ``reach`` (:func:`unseen_reach`) of some robot's position before the
+    step is out of reach of an obstacle nobody saw; the move is kept to the part of its
+    segment from ``position`` that such discs about ``position`` and ``peers`` cover without
+    a gap (all of it for a robot moving among its peers; at least ``reach`` of it).
+    """
+    dx, dy = end[0] - position[0], end[1] - position[1]
+    length = math.hypot(dx, dy)
+    if length <= reach:
+        return end
+    # Each disc covers an interval of the segment's parameter u in [0, 1].
+    covered = reach / length
+    intervals = []
+    for px, py in peers:
+        fx, fy = position[0] - px, position[1] - py
+        b = (fx * dx + fy * dy) / (length * length)
+        c = (fx * fx + fy * fy - reach * reach) / (length * length)
+        disc = b * b - c
+        if disc > 0.0:
+            root = math.sqrt(disc)
+            intervals.append((-b - root, -b + root))
+    for low, high in sorted(intervals):
+        if low > covered:
+            break
+        covered = max(covered, high)
+    if covered >= 1.0:
+        return end
+    return (position[0] + covered * dx, position[1] + covered * dy)
 
 
 @functools.lru_cache(maxsize=8)
