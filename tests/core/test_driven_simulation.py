@@ -198,12 +198,18 @@ def test_experiments_sweep_unicycle_bases_headless(tmp_path, capsys):
     assert status == 0
     rows = (out / 'runs.csv').read_text().splitlines()
     assert len(rows) == 3   # a header, two runs
-    # The rows are the headless driven runs' (simulate --base unicycle, seeds 1 and 2).
-    for seed, row in zip((1, 2), rows[1:]):
-        record = simulate(resolve(Scenario(robots=3, seed=seed, base='unicycle')))
-        expected = [str(seed), str(int(record.complete)), str(record.iterations)]
-        assert row.split(',')[4:7] == expected
+    # The rows are the headless driven runs' (simulate --base unicycle, seeds 1 and 2), of
+    # the safe profile: the default planner on a driven base (issue 33). The runs finish
+    # in any order.
+    by_seed = {row.split(',')[4]: row.split(',') for row in rows[1:]}
+    for seed in (1, 2):
+        record = simulate(resolve(Scenario(robots=3, seed=seed,
+                                           base='unicycle').with_profile('safe')))
+        row = by_seed[str(seed)]
+        assert row[1] == 'safe'
+        assert row[5:7] == [str(int(record.complete)), str(record.iterations)]
     assert '--base unicycle' in (out / 'report.md').read_text()
+    assert '--planner safe' in (out / 'report.md').read_text()
 
 
 def test_experiments_refuse_external_bases_headless(tmp_path, capsys):

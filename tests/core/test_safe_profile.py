@@ -168,3 +168,51 @@ def test_paper_step_ignores_peers_and_draws_as_before():
 def test_particle_state_memory_fields_default_for_existing_callers():
     state = ParticleState(0, 0, (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), 1.0, 1.0)
     assert state.stalled_steps == 0 and state.escape_fitness is None
+
+
+@pytest.mark.parametrize('argv, profile', [
+    (['simulate'], 'paper'),
+    (['run'], 'paper'),
+    (['demo'], 'paper'),
+    (['simulate', '--base', 'unicycle'], 'safe'),
+    (['run', '--base', 'external'], 'safe'),
+    (['demo', '--base', 'unicycle'], 'safe'),
+    (['serve'], 'safe'),
+    (['serve', '--base', 'unicycle'], 'safe'),
+    (['robot', '--id', '0', '--base', 'unicycle'], 'safe'),
+    (['robot', '--id', '0'], 'paper'),
+    (['coordinator', '--serve'], 'safe'),
+    (['coordinator'], 'paper'),
+    (['serve', '--profile', 'paper'], 'paper'),
+    (['run', '--base', 'unicycle', '--profile', 'paper'], 'paper'),
+])
+def test_the_default_profile_is_safe_where_a_swarm_is_commanded_or_driven(argv, profile):
+    # Issue 33: the paper's method where the paper is reproduced (ideal bases), the safe one
+    # on serve and on every driven base; --profile always wins.
+    args = build_parser().parse_args(argv)
+    scenario = scenario_from_arguments(args)
+    assert scenario.is_paper == (profile == 'paper')
+    if profile == 'safe':
+        assert scenario.safety_options == SAFE
+
+
+def test_a_safety_section_in_the_file_beats_the_commands_default(tmp_path):
+    path = tmp_path / 'own.yaml'
+    path.write_text('safety: {swept_check: true}\n')
+    args = build_parser().parse_args(['serve', '--scenario', str(path)])
+    scenario = scenario_from_arguments(args)
+    assert scenario.swept_check and not scenario.drift_fallback
+    path.write_text('robots: 3\n')
+    assert scenario_from_arguments(build_parser().parse_args(
+        ['serve', '--scenario', str(path)])).safety_options == SAFE
+
+
+@pytest.mark.parametrize('command, says', [
+    ('serve', 'else safe (a swarm commanded to arrive)'),
+    ('run', 'else safe on a driven base (--base unicycle or external, --sim irsim) and '
+            'paper on the ideal one'),
+])
+def test_help_says_which_default_profile_applies(command, says, capsys):
+    with pytest.raises(SystemExit):
+        build_parser().parse_args([command, '--help'])
+    assert says in ' '.join(capsys.readouterr().out.split())

@@ -80,10 +80,12 @@ def test_a_bad_robot_command_is_refused_in_one_line(arguments, message):
     assert 'Traceback' not in done.stderr
 
 
-# Unicycle bases, seed 1: COMPLETE after 30 iterations headless (seed 2 does not complete).
+# Unicycle bases, seed 1: COMPLETE after 28 iterations headless, of the safe profile, the
+# default on a driven base (issue 33; the paper's took 30, its seed 2 does not complete).
 @pytest.mark.parametrize('base, seed', [('ideal', SEED), ('unicycle', 1)])
 def test_per_host_commands_run_the_swarm_equal_to_headless(base, seed, ros_context, hosts):
-    resolved = resolve(Scenario(robots=ROBOTS, seed=seed, max_iterations=150, base=base))
+    scenario = Scenario(robots=ROBOTS, seed=seed, max_iterations=150, base=base)
+    resolved = resolve(scenario.with_profile('safe') if scenario.is_driven else scenario)
     headless = simulate(resolved)
     use_discovery_profile()
     driven = base == 'unicycle'

@@ -80,7 +80,8 @@ def goto(*arguments):
 @pytest.mark.parametrize('mode', [[], ['--single-process']], ids=['processes', 'one-process'])
 def test_serve_takes_goals_from_goto_until_ctrl_c(ros_domain_id, tmp_path, mode):
     targets = [(18.0, 18.0), (10.0, 10.0)]
-    _, outcomes = simulate_goals(resolve(Scenario(robots=6, seed=2)),
+    # serve runs the safe profile unless told otherwise (issue 33).
+    _, outcomes = simulate_goals(resolve(Scenario(robots=6, seed=2).with_profile('safe')),
                                  [(t, 500) for t in targets])
     with serving('--robots', '6', '--seed', '2', *mode, cwd=tmp_path) as (serve, lines):
         lines.wait_for('IDLE at iteration 0', 90.0)

@@ -39,6 +39,7 @@ from rclpy.action import ActionServer
 from rclpy.node import Node
 from std_msgs.msg import Header
 from swarm_route_core.drive.follower import driven_step_deadline
+from swarm_route_core.judge.whereabouts import method_whereabouts
 from swarm_route_core.method.particle import ParticleState, retarget
 from swarm_route_core.method.swarm import global_best, has_reached, is_complete
 from swarm_route_core.scenario import UNICYCLE_BASE
@@ -389,8 +390,10 @@ class CoordinatorNode(GoalServing, EpisodeServing, Node):
             self._end(Result.OUTCOME_CANCELED,
                       prefix + f'{goal.stop} after {taken} iterations')
         elif taken >= goal.limit:
+            where = method_whereabouts([s.position for s in states], goal.target, self.params,
+                                       self.completion_radius)
             self._end(Result.OUTCOME_MAX_ITERATIONS,
-                      prefix + completion_reason(False, taken, goal.limit))
+                      prefix + completion_reason(False, taken, goal.limit) + f'; {where}')
         else:
             self.phase = SwarmStatus.PHASE_RUNNING
             self.iteration += 1

@@ -31,6 +31,8 @@ import os
 import sys
 from typing import Any, Callable, Dict, List, Optional
 
+import yaml
+
 from .result import result_dict, RunRecord, summary_text
 from .scenario import (BASES, load_scenario, PROFILES, resolve, Scenario, ScenarioError,
                        SENSING_MODES)
@@ -45,6 +47,33 @@ EXIT_INTERRUPTED = 130
 # driven through ROS, never headless.
 COMMAND_BASES = {'simulate': ('ideal', 'unicycle'), **{command: BASES for command in (
     'run', 'demo', 'serve', 'robot', 'world', 'coordinator', 'bases', 'irsim')}}
+
+
+# The profile of a run whose scenario file has no safety section and no --profile is given:
+# the paper's method where the paper is reproduced (ideal bases), the safe one where a user
+# commands a swarm to arrive (serve, and every driven base).
+SAFE_COMMANDS = ('serve',)
+PROFILE_DEFAULT_TEXT = ("the scenario file's safety section, else safe on a driven base "
+                        '(--base unicycle or external, --sim irsim) and paper on the ideal one')
+PROFILE_DEFAULTS = {
+    **{command: "the scenario file's safety section, else safe (a swarm commanded to arrive)"
+       for command in SAFE_COMMANDS},
+    'coordinator': (PROFILE_DEFAULT_TEXT + '; with --serve safe, as serve (give every host '
+                    'of a serving swarm the same --profile)')}
+
+
+def default_profile(command: Optional[str], scenario: Scenario) -> str:
+    """Return the profile ``command`` runs ``scenario`` with when none is asked for."""
+    return 'safe' if command in SAFE_COMMANDS or scenario.is_driven else 'paper'
+
+
+def _names_profile(path: Optional[str]) -> bool:
+    """Return True if the scenario file ``path`` (already loaded once) has a safety section."""
+    if not path:
+        return False
+    with open(path, encoding='utf-8') as stream:
+        data = yaml.safe_load(stream)
+    return isinstance(data, dict) and 'safety' in data
 
 
 class UsageError(Exception):
@@ -96,8 +125,8 @@ def add_scenario_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--profile', choices=PROFILES,
                         help="the method's options: paper (the paper's method exactly) or safe "
                              '(swept check, drift fallback, robot radius, constriction, '
-                             "stagnation escape, target attraction); default: the scenario's "
-                             'own (paper unless its file has a safety section)')
+                             'stagnation escape, target attraction); default: '
+                             + PROFILE_DEFAULTS.get(parser.prog.split()[-1], PROFILE_DEFAULT_TEXT))
 
 
 def scenario_from_arguments(args: argparse.Namespace) -> Scenario:
@@ -105,17 +134,22 @@ def scenario_from_arguments(args: argparse.Namespace) -> Scenario:
     Load the scenario file (or the paper's defaults) and apply the options.
 
     A base the command does not move (:data:`COMMAND_BASES`) is refused: never silently
-    run another.
+    run another. Without ``--profile`` and a safety section in the file the profile is
+    :func:`default_profile`'s.
     """
     scenario = load_scenario(args.scenario) if args.scenario else Scenario()
-    if getattr(args, 'profile', None):
-        scenario = scenario.with_profile(args.profile)
     scenario = scenario.with_overrides(
         robots=args.robots, seed=args.seed, max_iterations=args.max_iterations,
         base=getattr(args, 'base', None), sensing=getattr(args, 'sensing', None),
         drift_enabled=False if args.no_drift else (True if args.drift_angle else None),
         drift_angle_deg=args.drift_angle)
     command = getattr(args, 'command', None)
+    profile = getattr(args, 'profile', None)
+    if profile is None and hasattr(args, 'profile') and not _names_profile(args.scenario):
+        serving = command == 'coordinator' and getattr(args, 'serve', False)
+        profile = default_profile('serve' if serving else command, scenario)
+    if profile:
+        scenario = scenario.with_profile(profile)
     bases = COMMAND_BASES.get(command, BASES[:1])
     if scenario.base not in bases:
         raise ScenarioError(f'{scenario.source}: base: {command} moves only {" and ".join(bases)} '

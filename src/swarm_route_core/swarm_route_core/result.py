@@ -26,11 +26,12 @@ from typing import Any, Dict, List, Optional, Sequence
 from .drive.follower import NANOSECONDS, Pose
 from .judge.metrics import (count_crossings, count_inside, longest_step, lower_bound_iterations,
                             min_robot_distance, path_length, shortest_route_lengths)
+from .judge.whereabouts import whereabouts
 from .method.particle import Avoidance
 from .safe.arrival import ARRIVAL_RULE
 from .scenario import ResolvedScenario
 from .sense.perception import ESTIMATE_ID_BLOCK
-from .world.geometry import Point, Rectangle
+from .world.geometry import Point, Rectangle, World
 
 
 @dataclass
@@ -182,6 +183,19 @@ def _sampled_truth(resolved: ResolvedScenario, iterations: Sequence[int]):
     return lambda j: resolved.obstacles_at(iterations[j])
 
 
+def where_text(result: Dict[str, Any]) -> str:
+    """Return where the robots of a JSON result ended, and what to try (:mod:`whereabouts`)."""
+    scenario = result['scenario']
+    world = World(scenario['world']['width'], scenario['world']['height'])
+    radius = result.get('arrival', {}).get('radius', 0.5 * scenario['sensor_range'])
+    safety = scenario.get('safety', {})
+    safe = all(value for key, value in safety.items() if key != 'convergence') and bool(
+        safety) and safety.get('convergence') != 'none'
+    positions = [tuple(r['route'][-1]) for r in result['robots']
+                 if r['route'] and 'lost' not in r]
+    return whereabouts(positions, tuple(result['target']), world, radius, safe)
+
+
 def summary_text(result: Dict[str, Any]) -> str:
     """Return a short human summary of a JSON result."""
     scenario = result['scenario']
@@ -201,6 +215,8 @@ def summary_text(result: Dict[str, Any]) -> str:
         f"blocked {sum(r['blocked'] for r in robots)}, "
         f"mean path {sum(r['path_length'] for r in robots) / len(robots):.2f} units",
     ]
+    if not result['complete'] and not result.get('interrupted'):
+        lines.insert(1, f'  where: {where_text(result)}')
     if 'believed' in result:
         sensor = scenario['sensor']
         lines.append(f"  sensing by scans ({sensor['beams']} beams, {sensor['fov_deg']:g} deg, "

@@ -390,7 +390,7 @@ class RobotNode(Node):
                 and msg.scenario_digest != self.scenario_digest):
             self._fail(f'refused: scenario digest {self.scenario_digest} differs from the '
                        f"coordinator's {msg.scenario_digest} (another scenario file, seed, "
-                       'robot count or method option)')
+                       'robot count, method option or --profile)')
             return
         # In lock-step a member is never more than one step behind the status (a latched
         # status seen late may skip WAITING, but not a step): one that is came too late.

@@ -149,7 +149,9 @@ def serve_command(args: argparse.Namespace) -> int:
     resolved = _driven_scenario(args)
     log_dir = new_log_folder('serve')
     nodes = _swarm_text(resolved.scenario, args.single_process, args.sim)
-    print(f'serving /swarm/navigate: {nodes}'
+    profile = 'paper' if resolved.scenario.is_paper else (
+        'safe' if resolved.scenario.with_profile('safe') == resolved.scenario else 'own')
+    print(f'serving /swarm/navigate ({profile} profile): {nodes}'
           + ('' if args.single_process else f', node logs in {log_dir}')
           + '; send goals with ./swarm-route goto X Y, stop with Ctrl-C', flush=True)
 

@@ -143,9 +143,9 @@ def add_experiments_parser(commands) -> argparse.ArgumentParser:
                         help='scenario YAML files or folders of them, comma-separated '
                         "(default: the paper's setup)")
     parser.add_argument('--planner', metavar='NAME,...', type=_planner_list,
-                        default=('paper',),
                         help='planners to run side by side: paper, safe (PSO profiles), apf '
-                        '(potential field); default paper')
+                        '(potential field); default paper, or safe when every scenario runs '
+                        'on a driven base (--base unicycle)')
     parser.add_argument('--base', choices=('ideal', 'unicycle', 'external'),
                         help='what moves the robots: ideal (the paper) or unicycle (the '
                              "stand-in's bases, headless or with --ros; docs/driving.md); "
@@ -177,6 +177,16 @@ def add_experiments_parser(commands) -> argparse.ArgumentParser:
     return parser
 
 
+def _planners(args: argparse.Namespace, named: Sequence[NamedScenario]) -> Tuple[str, ...]:
+    """Return the planners asked for: the paper's where it is reproduced, else safe."""
+    # Safe when every run drives a base (issue 33); the readings are of the paper's method.
+    driven = all(n.scenario.is_driven for n in named) and args.readings is None
+    planners = planner_order(args.planner or (('safe',) if driven else ('paper',)))
+    if args.ros:
+        refuse_planners_without_nodes(planners)
+    return planners
+
+
 def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
     """Return the plan the parsed command line asks for."""
     if args.single_process and not args.ros:
@@ -190,16 +200,13 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
             readings = choice_fields(args.readings)
         except ValueError as error:
             raise ExperimentError(str(error)) from None
-        if args.ros or tuple(args.planner) != ('paper',):
+        if args.ros or args.planner not in (None, ('paper',)):
             raise ExperimentError("--readings runs the paper's method headless: it takes "
                                   'neither --ros nor --planner')
         if args.scenario and len(scenario_files(args.scenario)) > 1:
             raise ExperimentError('--readings takes one --scenario (the base of every '
                                   'reading)')
     out = args.out or ('readings' if readings else 'experiments')
-    planners = planner_order(args.planner)
-    if args.ros:
-        refuse_planners_without_nodes(planners)
     if args.scenario:
         files = scenario_files(args.scenario)
         named = [NamedScenario(name, load_scenario(path), path)
@@ -215,6 +222,7 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
                if args.ros else 'headless')
         raise ExperimentError(f'{refused.file or refused.name}: base: experiments moves only '
                               f'ideal and unicycle bases {how} (got {refused.scenario.base!r})')
+    planners = _planners(args, named)
     for n in named:
         # A layout that cannot be realised is bad input: say so before any run starts (the
         # largest swarm of the first seed; other seeds may still fail, and are reported
