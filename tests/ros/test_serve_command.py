@@ -90,11 +90,18 @@ def test_serve_takes_goals_from_goto_until_ctrl_c(ros_domain_id, tmp_path, mode)
             assert done.returncode == 0, done.stdout + done.stderr
             assert done.stdout.startswith(f'COMPLETE after {expected.iterations} iterations, '
                                           '6 robots arrived'), done.stdout
-            assert 'robots arrived: 6/6' in done.stderr   # the progress bar's last state
+            # The progress bar's last frame is the result's (issue 33).
+            last = done.stderr.replace('\r', '\n').strip().splitlines()[-1]
+            assert last.startswith('robots arrived: 6/6 |'), done.stderr
+            assert last.endswith(f', iteration {expected.iterations}'), done.stderr
+            assert '0/0' not in done.stderr
         refused = goto('25', '3')
         assert refused.returncode == 2 and 'lies outside the world' in refused.stdout
         limited = goto('3', '17', '--max-iterations', '3')
         assert limited.returncode == 1 and limited.stdout.startswith('MAX_ITERATIONS after 3')
+        # Where the swarm is, and what to try (issue 33).
+        assert '0/6 robots arrived; the closest robot is ' in limited.stdout
+        assert 'try a larger --max-iterations' in limited.stdout
         lines.wait_for('IDLE at iteration', 10.0)
         assert serve.poll() is None   # still serving
     assert not [pid for pid in os.listdir('/proc') if pid.isdigit() and _ours(pid, ros_domain_id)]
@@ -103,6 +110,9 @@ def test_serve_takes_goals_from_goto_until_ctrl_c(ros_domain_id, tmp_path, mode)
 def test_goto_without_a_swarm_says_so(ros_domain_id):
     done = goto('18', '18', '--timeout', '1')
     assert done.returncode == 1 and 'no swarm serves /swarm/navigate' in done.stdout
+    # It says what it waits for, and shows no bar of a goal it never sent (issue 33).
+    assert 'waiting for a serving swarm on /swarm/navigate' in done.stderr
+    assert 'robots arrived' not in done.stderr
 
 
 def _ours(pid, domain_id):

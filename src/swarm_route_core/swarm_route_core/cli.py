@@ -105,6 +105,17 @@ def ranged(kind: Callable, low: float, high: float = math.inf, open_ends: bool =
     return parse
 
 
+def finite(text: str) -> float:
+    """Return ``text`` as a float; refuse (argparse's one line) what is no finite number."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'must be a number (got {text!r})') from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f'must be a finite number (got {text!r})')
+    return value
+
+
 def add_scenario_options(parser: argparse.ArgumentParser) -> None:
     """Add the options that pick and change the scenario (the same on every host)."""
     parser.add_argument('--scenario', metavar='FILE',

@@ -27,7 +27,7 @@ from typing import List, Optional
 
 from swarm_route_core.cli import (add_base_option, add_scenario_options, add_sensing_option,
                                   add_simulate_arguments, dispatch, EXIT_INTERRUPTED,
-                                  EXIT_NOT_COMPLETE, exit_status,
+                                  EXIT_NOT_COMPLETE, exit_status, finite,
                                   make_folder, Parser, ranged, report as core_report,
                                   scenario_from_arguments, UsageError)
 from swarm_route_core.scenario import resolve, UNICYCLE_BASE
@@ -240,11 +240,13 @@ def build_parser() -> argparse.ArgumentParser:
     serve.set_defaults(handler=serve_command)
     goto = commands.add_parser(
         'goto', help='send the serving swarm to X Y; show the progress, print the result',
-        description='Send a NavigateSwarm goal to /swarm/navigate and follow it. Exit status: '
-                    '0 complete, 1 not complete (or no swarm serving), 2 refused (the reason '
-                    'is printed), 130 interrupted (the goal is canceled first).')
-    goto.add_argument('x', type=float, metavar='X', help='target x [units]')
-    goto.add_argument('y', type=float, metavar='Y', help='target y [units]')
+        description='Send a NavigateSwarm goal to /swarm/navigate and follow it: wait for a '
+                    'serving swarm (--timeout), show the robots arrived, print the result. '
+                    'Exit status: 0 complete, 1 not complete (or no swarm serving), 2 refused '
+                    "(bad input, or the swarm's reason, printed), 130 interrupted (the goal is "
+                    'canceled first).')
+    goto.add_argument('x', type=finite, metavar='X', help='target x [units]')
+    goto.add_argument('y', type=finite, metavar='Y', help='target y [units]')
     goto.add_argument('--max-iterations', metavar='K', default=0,
                       type=ranged(int, 0, what='an integer'),
                       help="the goal's iteration limit (default 0: the swarm's max_iterations)")

@@ -18,7 +18,7 @@ A NavigateSwarm client that never blocks: send a goal, follow its feedback, read
 ``./swarm-route goto`` and ``run`` (serve plus the scenario's one goal) use it; the tests use
 rclpy's ActionClient the same way. Everything happens in callbacks of the executor the
 caller spins. :func:`goto` is ``./swarm-route goto``: its progress bar is tqdm's (pinned in
-requirements.txt; a bar on stderr that also degrades to plain lines when not a terminal).
+requirements.txt; on stderr, drawn by :class:`Progress`).
 """
 
 import sys
@@ -117,6 +117,61 @@ def result_line(result) -> str:
             f'{result.robots_arrived} robots arrived: {result.reason}')
 
 
+class Progress:
+    """
+    What ``goto`` shows on stderr: the wait for a swarm, then the goal's progress bar.
+
+    "waiting for a serving swarm" with the time waited, until one is discovered; then
+    the bar of robots arrived, created at the goal's first feedback (so it never shows
+    ``0/0``) and brought to the result's numbers when it ends.
+    """
+
+    WAITING = f'waiting for a serving swarm on {NAVIGATE_ACTION}'
+
+    def __init__(self, stream=None):
+        """Show the wait on ``stream`` (default: stderr)."""
+        self._stream = stream if stream is not None else sys.stderr
+        self._wait = tqdm(desc=self.WAITING, bar_format='{desc} ({elapsed})',
+                          file=self._stream, leave=False)
+        self.bar = None
+
+    def waiting(self) -> None:
+        """Update the time waited (tqdm redraws at most every 0.1 s)."""
+        if self._wait is not None:
+            self._wait.update(0)
+
+    def found(self) -> None:
+        """End the wait: a swarm serves the action."""
+        if self._wait is not None:
+            self._wait.close()
+            self._wait = None
+
+    def feedback(self, message) -> None:
+        """Show one feedback message of the goal."""
+        self._show(message.robots_arrived, message.robots_active, message.iteration,
+                   f', best fitness {message.global_best_fitness:.2f}')
+
+    def _show(self, arrived: int, active: int, iteration: int, extra: str = '') -> None:
+        text = f'iteration {iteration}{extra}'
+        if self.bar is None:
+            # Its first frame is the first feedback's, whole.
+            self.bar = tqdm(total=active, initial=arrived, postfix=text, desc='robots arrived',
+                            file=self._stream, leave=True,
+                            bar_format='{desc}: {n}/{total} |{bar}| {elapsed}{postfix}')
+            return
+        self.bar.total = active
+        self.bar.n = arrived
+        self.bar.set_postfix_str(text)
+
+    def close(self, result=None) -> None:
+        """End the display; a result brings the bar to its numbers first."""
+        self.found()
+        if self.bar is not None:
+            if result is not None:
+                self._show(result.robots_arrived, self.bar.total, result.iterations)
+            self.bar.close()
+
+
 def goto(target: Sequence[float], max_iterations: int = 0, server_timeout_s: float = 30.0,
          cancel_timeout_s: float = 30.0, domain_id: Optional[int] = None) -> int:
     """
@@ -133,32 +188,20 @@ def goto(target: Sequence[float], max_iterations: int = 0, server_timeout_s: flo
     executor = create_executor(context)
     node = Node('swarm_goto', context=context)
     executor.add_node(node)
-    # Robots arrived of those active; the goal's iteration and best fitness beside.
-    bar = tqdm(total=0, desc='robots arrived', file=sys.stderr, leave=True,
-               bar_format='{desc}: {n}/{total} |{bar}| {elapsed} {postfix}')
-
-    def feedback(message):
-        bar.total = message.robots_active
-        bar.n = message.robots_arrived
-        bar.set_postfix_str(f'iteration {message.iteration}, best fitness '
-                            f'{message.global_best_fitness:.2f}')
-
-    def close():
-        if client.done:
-            bar.n = client.result.robots_arrived
-        bar.close()
-
-    client = GoalClient(node, feedback)
+    progress = Progress()
+    client = GoalClient(node, progress.feedback)
     try:
         deadline = time.monotonic() + server_timeout_s
         while not client.ready():
             if time.monotonic() > deadline:
-                close()
+                progress.close()
                 print(f'FAILED: no swarm serves {NAVIGATE_ACTION} (waited '
                       f'{server_timeout_s:g} s; start one with ./swarm-route serve)')
                 return EXIT_NOT_COMPLETE
             executor.spin_once(timeout_sec=0.05)
+            progress.waiting()
             interrupt.check()
+        progress.found()
         client.send(target, max_iterations)
         try:
             while not client.done:
@@ -169,18 +212,18 @@ def goto(target: Sequence[float], max_iterations: int = 0, server_timeout_s: flo
             deadline = time.monotonic() + cancel_timeout_s
             while not client.done and time.monotonic() < deadline:
                 executor.spin_once(timeout_sec=0.05)
-            close()
+            progress.close(client.result)
             print(result_line(client.result) if client.done
                   else 'interrupted; the cancel was not answered')
             return EXIT_INTERRUPTED
-        close()
+        progress.close(client.result)
         print(result_line(client.result))
         if client.result.outcome == Result.OUTCOME_REJECTED:
             return EXIT_BAD_INPUT
         return EXIT_COMPLETE if client.result.outcome == Result.OUTCOME_COMPLETE \
             else EXIT_NOT_COMPLETE
     except KeyboardInterrupt:
-        close()
+        progress.close()
         return EXIT_INTERRUPTED
     finally:
         client.destroy()
