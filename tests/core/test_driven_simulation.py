@@ -214,5 +214,24 @@ def test_experiments_sweep_unicycle_bases_headless(tmp_path, capsys):
 
 def test_experiments_refuse_external_bases_headless(tmp_path, capsys):
     from swarm_route_tools.cli import main
-    assert main(['experiments', '--base', 'external', '--seeds', '1']) == 2
+    # --base offers only the bases experiments moves (issue 33); a file's is refused.
+    with pytest.raises(SystemExit) as stop:
+        main(['experiments', '--base', 'external', '--seeds', '1'])
+    assert stop.value.code == 2
+    assert "argument --base: invalid choice: 'external' (choose from 'ideal', 'unicycle')" in \
+        capsys.readouterr().err
+    path = tmp_path / 'external.yaml'
+    path.write_text('base: external\n')
+    assert main(['experiments', '--scenario', str(path), '--seeds', '1']) == 2
     assert 'experiments moves only ideal and unicycle bases headless' in capsys.readouterr().err
+
+
+@pytest.mark.parametrize('command, bases', [
+    ('simulate', "'ideal', 'unicycle'"), ('inspect', "'ideal'"),
+    ('experiments', "'ideal', 'unicycle'")])
+def test_commands_offer_only_the_bases_they_move(command, bases, capsys):
+    from swarm_route_tools.cli import build_parser
+    argv = [command, *(['bag'] if command == 'inspect' else []), '--base', 'external']
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(argv)
+    assert f'(choose from {bases})' in capsys.readouterr().err

@@ -71,6 +71,10 @@ def test_small_grid_writes_every_file_with_the_right_rows(tmp_path, capsys):
     assert checked >= 3   # the comparison is against real numbers, not only dashes
     assert '| 9 | 37 | 0.551 |' in report   # the paper's numbers sit beside ours
     assert 'seed' in report.split('## Figures', 1)[1]
+    # runs.csv's failure column names the classes: the report defines each (issue 33).
+    classes = report.split('## Failure classes', 1)[1].split('##', 1)[0]
+    names = ('orbiting', 'trapped', 'unfinished', 'crossing')
+    assert all(f'**{name}**' in classes for name in names)
     assert '8 runs now, 0 reused' in capsys.readouterr().out
 
 

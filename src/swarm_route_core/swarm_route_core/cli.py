@@ -120,19 +120,25 @@ def add_scenario_options(parser: argparse.ArgumentParser) -> None:
     """Add the options that pick and change the scenario (the same on every host)."""
     parser.add_argument('--scenario', metavar='FILE',
                         help="scenario YAML file (default: the paper's setup)")
+    paper = Scenario()
     parser.add_argument('--robots', metavar='N', type=ranged(int, 1, what='an integer'),
-                        help='number of robots (overrides the scenario)')
+                        help="number of robots (default: the scenario's; the paper's setup: "
+                             f'{paper.robots})')
     parser.add_argument('--seed', metavar='S', type=ranged(int, 0, what='an integer'),
-                        help='scenario seed: obstacles, starts and every robot stream')
+                        help='scenario seed: obstacles, starts and every robot stream '
+                             f"(default: the scenario's; the paper's setup: {paper.seed})")
     drift = parser.add_mutually_exclusive_group()
     drift.add_argument('--drift-angle', metavar='DEG',
                        type=ranged(float, 0.0, 180.0, open_ends=True, what='an angle'),
-                       help='circular drift angle in degrees (the paper uses 60 and 90)')
+                       help='circular drift angle in degrees (the paper uses 60 and 90; '
+                            f"default: the scenario's, the paper's setup: "
+                            f'{paper.drift_angle_deg:g})')
     drift.add_argument('--no-drift', action='store_true',
                        help="turn the circular drift off (the paper's Fig. 3)")
     parser.add_argument('--max-iterations', metavar='K',
                         type=ranged(int, 1, what='an integer'),
-                        help='give up after K iterations')
+                        help="give up after K iterations (default: the scenario's; the "
+                             f"paper's setup: {paper.max_iterations})")
     parser.add_argument('--profile', choices=PROFILES,
                         help="the method's options: paper (the paper's method exactly) or safe "
                              '(swept check, drift fallback, robot radius, constriction, '
@@ -203,14 +209,18 @@ def exit_status(record: RunRecord) -> int:
     return EXIT_COMPLETE if record.complete else EXIT_NOT_COMPLETE
 
 
+# What each base is, for --help.
+BASE_HELP = {'ideal': 'ideal (at once to each PSO position, the paper)',
+             'unicycle': 'unicycle (the follower drives a kinematic stand-in, docs/driving.md)',
+             'external': 'external (bases outside swarm_route, on cmd_vel/goal_pose and odom)'}
+
+
 def add_base_option(parser: argparse.ArgumentParser) -> None:
-    """Add ``--base``: what moves the robots (a command refuses a base it does not move)."""
-    parser.add_argument('--base', choices=BASES,
-                        help='what moves the robots: ideal (at once to each PSO position, the '
-                             'paper), unicycle (the follower drives a kinematic stand-in, '
-                             'docs/driving.md), external (bases outside swarm_route, on '
-                             'cmd_vel/goal_pose and odom; ROS commands only); default: the '
-                             "scenario's own (ideal)")
+    """Add ``--base``: what moves the robots, offering only the bases the command moves."""
+    bases = COMMAND_BASES.get(parser.prog.split()[-1], BASES[:1])
+    parser.add_argument('--base', choices=bases,
+                        help='what moves the robots: ' + ', '.join(BASE_HELP[b] for b in bases)
+                             + "; default: the scenario's own (ideal)")
 
 
 def add_simulate_arguments(parser: argparse.ArgumentParser) -> None:

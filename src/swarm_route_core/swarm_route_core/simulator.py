@@ -74,7 +74,7 @@ def method_parameters(scenario: Scenario) -> MethodParameters:
 def completion_reason(complete: bool, iterations: int, max_iterations: int) -> str:
     """Return the one-line reason a run ended."""
     if complete:
-        return f'every robot within the completion distance after {iterations} iterations'
+        return 'every robot within the completion distance'   # the headline counts
     return f'max_iterations ({max_iterations}) reached before every robot arrived'
 
 

@@ -26,7 +26,8 @@ import sys
 from typing import List, Optional
 
 from swarm_route_core.cli import (add_base_option, add_scenario_options, add_sensing_option,
-                                  add_simulate_arguments, dispatch, EXIT_INTERRUPTED,
+                                  add_simulate_arguments, dispatch, EXIT_BAD_INPUT,
+                                  EXIT_INTERRUPTED,
                                   EXIT_NOT_COMPLETE, exit_status, finite,
                                   make_folder, Parser, ranged, report as core_report,
                                   scenario_from_arguments, UsageError)
@@ -190,6 +191,20 @@ def demo_command(args: argparse.Namespace) -> int:
     return status
 
 
+def _bag_folder(path: str) -> str:
+    """Return the bag folder ``path`` names: itself, or the ``bag`` a demo folder holds."""
+    if not os.path.isdir(path):
+        raise UsageError(f'{path}: no such bag folder')
+    if os.path.exists(os.path.join(path, 'metadata.yaml')):
+        return path
+    inner = os.path.join(path, 'bag')
+    if os.path.exists(os.path.join(inner, 'metadata.yaml')):
+        print(f'{path} is a demo folder: inspecting its bag {inner}', flush=True)
+        return inner
+    raise UsageError(f'{path} is not a bag folder (no metadata.yaml): pass the bag itself, '
+                     'e.g. demo/bag, or a folder ros2 bag record wrote')
+
+
 def inspect_command(args: argparse.Namespace) -> int:
     """Rebuild a recorded run from its bag and report it like ``run``."""
     from .running.replay import BagError, read_run
@@ -199,8 +214,7 @@ def inspect_command(args: argparse.Namespace) -> int:
             args.robots = robot_count
         return resolve(scenario_from_arguments(args))
 
-    if not os.path.isdir(args.bag):
-        raise UsageError(f'{args.bag}: no such bag folder')
+    args.bag = _bag_folder(args.bag)
     try:
         run = read_run(args.bag, scenario_for)
     except BagError as error:
@@ -210,34 +224,8 @@ def inspect_command(args: argparse.Namespace) -> int:
     return report(run.record, args.json, args.plot)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """Return the parser of every subcommand."""
-    parser = Parser(prog='swarm-route', description=__doc__.strip().splitlines()[0])
-    commands = parser.add_subparsers(dest='command', metavar='COMMAND', parser_class=Parser)
-    commands.required = True
-    simulate = commands.add_parser(
-        'simulate', help="run the paper's method headless (no ROS), print a summary")
-    add_scenario_arguments(simulate)
-    simulate.set_defaults(handler=simulate_command)
-    run = commands.add_parser(
-        'run', help='run the swarm through the real ROS 2 nodes (world, coordinator, robots)')
-    add_scenario_arguments(run)
-    add_ros_arguments(run)
-    add_drive_options(run)
-    run.add_argument('--record', metavar='DIR',
-                     help='record every swarm topic into a new rosbag2 bag (MCAP) in DIR')
-    add_discovery_server_option(run)
-    run.set_defaults(handler=run_command)
-    serve = commands.add_parser(
-        'serve', help='start the swarm and keep it up, serving goals on /swarm/navigate, '
-                      'until Ctrl-C')
-    add_scenario_options(serve)
-    add_base_option(serve)
-    add_sensing_option(serve)
-    add_ros_arguments(serve)
-    add_drive_options(serve)
-    add_discovery_server_option(serve)
-    serve.set_defaults(handler=serve_command)
+def _add_goto_parser(commands) -> None:
+    """Add ``goto X Y``: a goal to the serving swarm."""
     goto = commands.add_parser(
         'goto', help='send the serving swarm to X Y; show the progress, print the result',
         description='Send a NavigateSwarm goal to /swarm/navigate and follow it: wait for a '
@@ -254,8 +242,53 @@ def build_parser() -> argparse.ArgumentParser:
                       type=ranged(float, 0.1, what='a number of seconds'),
                       help='wait this long for a serving swarm (default 30)')
     goto.set_defaults(handler=goto_command)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the parser of every subcommand."""
+    parser = Parser(prog='swarm-route', description=__doc__.strip().splitlines()[0])
+    commands = parser.add_subparsers(dest='command', metavar='COMMAND', parser_class=Parser)
+    commands.required = True
+    simulate = commands.add_parser(
+        'simulate', help="run the paper's method headless (no ROS), print a summary",
+        description='Run a scenario headless, without ROS: the same method and the same JSON '
+                    'as run, in milliseconds. Exit status: 0 complete, 1 not complete, 2 bad '
+                    'input.')
+    add_scenario_arguments(simulate)
+    simulate.set_defaults(handler=simulate_command)
+    run = commands.add_parser(
+        'run', help='run the swarm through the real ROS 2 nodes (world, coordinator, robots)',
+        description='Start the world, the coordinator and every robot as ROS 2 nodes (separate '
+                    "processes, or --single-process), send the scenario's target as one goal, "
+                    'print the summary and stop every node. Exit status: 0 complete, 1 not '
+                    'complete or FAILED, 2 bad input, 130 interrupted.')
+    add_scenario_arguments(run)
+    add_ros_arguments(run)
+    add_drive_options(run)
+    run.add_argument('--record', metavar='DIR',
+                     help='record every swarm topic into a new rosbag2 bag (MCAP) in DIR')
+    add_discovery_server_option(run)
+    run.set_defaults(handler=run_command)
+    serve = commands.add_parser(
+        'serve', help='start the swarm and keep it up, serving goals on /swarm/navigate, '
+                      'until Ctrl-C',
+        description='Start the swarm and keep it up until Ctrl-C: IDLE between goals, goals '
+                    'on the action /swarm/navigate (./swarm-route goto X Y), episodes on '
+                    '/swarm/reset. Exit status: 0 after Ctrl-C, 1 if a node died or the swarm '
+                    'never gathered, 2 bad input.')
+    add_scenario_options(serve)
+    add_base_option(serve)
+    add_sensing_option(serve)
+    add_ros_arguments(serve)
+    add_drive_options(serve)
+    add_discovery_server_option(serve)
+    serve.set_defaults(handler=serve_command)
+    _add_goto_parser(commands)
     demo = commands.add_parser(
-        'demo', help="the paper's setup (9 robots, 60 deg drift) through the real nodes")
+        'demo', help="the paper's setup (9 robots, 60 deg drift) through the real nodes",
+        description="Run the paper's setup (9 robots, 60 deg drift, seed 1) as run does and "
+                    'write DIR/routes.png, DIR/result.json and the bag DIR/bag. Exit status '
+                    'as run.')
     add_scenario_arguments(demo)
     add_ros_arguments(demo)
     add_drive_options(demo)
@@ -279,10 +312,22 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+# The commands ./swarm-route runs itself, not through this module.
+SHELL_COMMANDS = ('test', 'bootstrap', 'env', 'help')
+
+
 def main(argv: Optional[List[str]] = None) -> int:
     """Parse ``argv`` and run the subcommand; return the exit status."""
     interrupt_on_sigterm()
-    return dispatch(build_parser().parse_args(argv), 'swarm-route')
+    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else argv
+    commands = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    if argv and not argv[0].startswith('-') and argv[0] not in commands.choices:
+        known = ', '.join(list(commands.choices) + list(SHELL_COMMANDS))
+        sys.stderr.write(f'swarm-route: error: unknown command {argv[0]!r}; the commands: '
+                         f'{known} (./swarm-route help says what each does)\n')
+        return EXIT_BAD_INPUT
+    return dispatch(parser.parse_args(argv), 'swarm-route')
 
 
 if __name__ == '__main__':

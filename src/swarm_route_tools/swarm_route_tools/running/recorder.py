@@ -143,7 +143,8 @@ class BagRecorder(Node):
         self._thread = threading.Thread(target=self._write_loop, name='bag_writer')
         self._thread.start()
         self._closed = False
-        self.get_logger().info(f'recording {len(self.counts)} topics into {path}')
+        # Debug only: it runs in the command's own process, which says where it recorded.
+        self.get_logger().debug(f'recording {len(self.counts)} topics into {path}')
 
     def _callback(self, topic: str, connection):
         def message_callback(raw: bytes, info: dict):

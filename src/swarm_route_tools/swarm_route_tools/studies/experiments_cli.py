@@ -130,7 +130,10 @@ def add_experiments_parser(commands) -> argparse.ArgumentParser:
     """Add the ``experiments`` subcommand to the subparsers object ``commands``."""
     parser = commands.add_parser(
         'experiments', help="the paper's grid of runs: runs.csv, report.md, figures",
-        description=__doc__.strip().splitlines()[0])
+        description="The paper's grid of runs (robot counts x drift angles x seeds, for each "
+                    'planner and scenario), its tables and its figures: runs.csv, report.md '
+                    'and PNGs in --out; a rerun resumes there. Exit status: 0 done, 1 some ROS '
+                    'runs failed to launch, 2 bad input, 130 interrupted.')
     parser.add_argument('--robots', metavar='N,N,...', type=_int_list, default=PAPER_ROBOTS,
                         help="robot counts (default 6,8,9,10,12, the paper's)")
     parser.add_argument('--angles', metavar='DEG,DEG,...', type=_angle_list,
@@ -146,7 +149,7 @@ def add_experiments_parser(commands) -> argparse.ArgumentParser:
                         help='planners to run side by side: paper, safe (PSO profiles), apf '
                         '(potential field); default paper, or safe when every scenario runs '
                         'on a driven base (--base unicycle)')
-    parser.add_argument('--base', choices=('ideal', 'unicycle', 'external'),
+    parser.add_argument('--base', choices=('ideal', 'unicycle'),
                         help='what moves the robots: ideal (the paper) or unicycle (the '
                              "stand-in's bases, headless or with --ros; docs/driving.md); "
                              "default: each scenario's own")

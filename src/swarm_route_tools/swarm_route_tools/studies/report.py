@@ -40,6 +40,19 @@ PLANNER_NOTES = {
 }
 
 
+def failure_classes_text() -> str:
+    """Return the definition of every failure class (:mod:`failure_modes`), one paragraph."""
+    return (f'A robot not within the completion radius *r* at the end is **{ORBITING}** if '
+            f'it ends within {ORBIT_RADII:g} *r* of the target (it got there and circles or '
+            f'hovers without settling); **{TRAPPED}** if it ends farther away and came no '
+            f'{PROGRESS_STEPS:g} v_max closer to the target in the last {TRAP_WINDOW} '
+            'iterations than it had been before (a local minimum in front of a wall or in '
+            f'a U, or oscillation in place); **{UNFINISHED}** otherwise (far, still '
+            f'approaching). A run is **{CROSSING}** if a route segment passes through a '
+            "real obstacle's interior. A run may have several classes; a complete run "
+            'without crossings has none.')
+
+
 def comparison_markdown(rows: Sequence[Mapping[str, Any]], scenarios: Sequence[str],
                         planners: Sequence[str], angles: Sequence[Any],
                         figures: Sequence[Tuple[str, str]] = ()) -> str:
@@ -68,15 +81,7 @@ def comparison_markdown(rows: Sequence[Mapping[str, Any]], scenarios: Sequence[s
             'distance is the least and the median over runs of the closest two robots came; '
             'the last three columns count runs with a robot of that class.', '']
     out += [comparison_table([c for key in stats for c in stats[key]]), '']
-    out += ['### Failure classes', '',
-            f'A robot not within the completion radius *r* at the end is **{ORBITING}** if '
-            f'it ends within {ORBIT_RADII:g} *r* of the target (it got there and circles or '
-            f'hovers without settling); **{TRAPPED}** if it ends farther away and came no '
-            f'{PROGRESS_STEPS:g} v_max closer to the target in the last {TRAP_WINDOW} '
-            'iterations than it had been before (a local minimum in front of a wall or in '
-            f'a U, or oscillation in place); **{UNFINISHED}** otherwise (far, still '
-            f'approaching). A run is **{CROSSING}** if a route segment passes through a '
-            "real obstacle's interior. A run may have several classes.", '']
+    out += ['### Failure classes', '', failure_classes_text(), '']
     out += ['### Where each planner fails', '']
     out += [' '.join(summary_sentence(planner, {s: stats[(s, planner)] for s in scenarios})
                      for planner in planners), '']
@@ -158,6 +163,9 @@ def report_markdown(rows: Sequence[Mapping[str, Any]], robots: Sequence[int],
                     "setup, so the paper's numbers are left out.", '']
     if planners != ('paper',) or several:
         out += [comparison_markdown(rows, names, planners, angles, failure_figures), '']
+    else:
+        # runs.csv's failure column names them: define them here too (issue 33).
+        out += ['## Failure classes', '', failure_classes_text(), '']
     if figures:
         out += ['## Figures', '']
         out += [f'- `{name}`: {note}' for name, note in figures]
