@@ -38,7 +38,8 @@ def test_simulate_writes_the_json_result(tmp_path):
     assert set(robot) >= {'id', 'route', 'path_length', 'reached', 'drifts', 'blocked',
                           'max_step'}
     assert len(robot['route']) == 40
-    assert set(result['violations']) == {'inside_obstacle', 'segment_crossings',
+    assert set(result['violations']) == {'inside_obstacle', 'segment_crossings', 'crossings',
+                                         'inside_positions',
                                          'min_robot_distance'}
     assert result['lower_bound_iterations'] <= result['iterations']
     assert all(length >= 20 for length in result['optimal_path_length'])

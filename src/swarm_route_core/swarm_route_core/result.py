@@ -24,8 +24,9 @@ import math
 from typing import Any, Dict, List, Optional, Sequence
 
 from .drive.follower import NANOSECONDS, Pose
-from .judge.metrics import (count_crossings, count_inside, longest_step, lower_bound_iterations,
-                            min_robot_distance, path_length, shortest_route_lengths)
+from .judge.metrics import (count_crossings, count_inside, crossing_places, inside_places,
+                            longest_step, lower_bound_iterations, min_robot_distance,
+                            path_length, shortest_route_lengths)
 from .judge.whereabouts import whereabouts
 from .method.particle import Avoidance
 from .safe.arrival import ARRIVAL_RULE
@@ -150,6 +151,8 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
             'inside_obstacle': count_inside(occupied, truth),
             'segment_crossings': count_crossings(occupied, truth),
             'min_robot_distance': None if math.isinf(min_distance) else min_distance,
+            # Where each is: robot, iteration, the obstacles, the positions.
+            **_places(occupied, truth, drive),
             **({} if record.simulator_contacts is None
                else {'simulator': dict(record.simulator_contacts)}),
         },
@@ -163,6 +166,20 @@ def result_dict(record: RunRecord) -> Dict[str, Any]:
         'wall_time_s': record.wall_time_s,
         'timing': record.timing,
         **driven,
+    }
+
+
+def _places(occupied: List[List[Point]], truth, drive: Optional[DriveTrace]) -> Dict[str, Any]:
+    # A driven base's positions are its samples: a sample's iteration is its step's.
+    def iteration(k: int) -> int:
+        return k if drive is None else drive.iterations[k]
+    return {
+        'crossings': [{'robot': robot, 'iteration': iteration(k), 'obstacles': list(ids),
+                       'from': list(occupied[robot][k - 1]), 'to': list(occupied[robot][k])}
+                      for robot, k, ids in crossing_places(occupied, truth)],
+        'inside_positions': [{'robot': robot, 'iteration': iteration(k), 'obstacles': list(ids),
+                              'position': list(occupied[robot][k])}
+                             for robot, k, ids in inside_places(occupied, truth)],
     }
 
 

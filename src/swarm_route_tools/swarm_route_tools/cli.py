@@ -75,9 +75,9 @@ def report(record, json_path: Optional[str], plot_path: Optional[str]) -> int:
     """Print the summary, write the JSON and the plot; return the exit status."""
     result = core_report(record, json_path)
     if plot_path:
-        from .studies.plots import plot_routes
+        from .studies.plots import plot_routes, scenario_label
         make_folder(plot_path)
-        plot_routes(result, plot_path)
+        plot_routes(result, plot_path, name=scenario_label(record.resolved.scenario.source))
     return exit_status(record)
 
 

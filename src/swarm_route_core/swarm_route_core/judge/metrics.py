@@ -106,6 +106,56 @@ def count_crossings(routes: Sequence[Sequence[Point]], obstacles: Truth) -> int:
                for k, before, here in _by_iteration(routes, 1))
 
 
+# Where a violation is: (robot, index of the position in its route, ids of the obstacles).
+Place = Tuple[int, int, Tuple[int, ...]]
+
+
+def crossing_places(routes: Sequence[Sequence[Point]], obstacles: Truth) -> List[Place]:
+    """
+    Return where :func:`count_crossings` counts: each segment ``k - 1 -> k`` through an obstacle.
+
+    One place per segment (its length is the count), with every obstacle it passes through,
+    by robot and then ``k``.
+    """
+    return _places(routes, obstacles, 1, lambda before, here, bounds: crossings(
+        before, here, bounds))
+
+
+def inside_places(routes: Sequence[Sequence[Point]], obstacles: Truth) -> List[Place]:
+    """Return where :func:`count_inside` counts: each position ``k`` inside an obstacle."""
+    return _places(routes, obstacles, 0, lambda _, here, bounds: _strictly_inside(here, bounds))
+
+
+def _places(routes, obstacles: Truth, first: int, hit: Callable) -> List[Place]:
+    # hit(before, here, bounds) -> (n, R) for n positions and their predecessors; static
+    # obstacles: all indices at once (vectorised as the counts), moving ones: index by index.
+    table = _positions(routes)
+    length = table.shape[1]
+    if not callable(obstacles):
+        rects = list(obstacles)
+        if not rects or length <= first:
+            return []
+        before = table[:, :length - first].reshape(-1, 2)
+        here = table[:, first:].reshape(-1, 2)
+        present = np.flatnonzero(~np.isnan(here[:, 0]))
+        hits = hit(before[present], here[present], rectangle_bounds(rects))
+        span = length - first
+        return sorted((int(present[row] // span), int(present[row] % span) + first,
+                       tuple(rects[j].id for j in np.flatnonzero(hits[row])))
+                      for row in np.flatnonzero(hits.any(axis=1)))
+    found: List[Place] = []
+    for k in range(first, length):
+        at = table[:, k]
+        present = np.flatnonzero(~np.isnan(at[:, 0]))
+        rects = list(obstacles(k))
+        if not len(present) or not rects:
+            continue
+        hits = hit(table[present, max(k - 1, 0)], at[present], rectangle_bounds(rects))
+        found += [(int(present[row]), k, tuple(rects[j].id for j in np.flatnonzero(hits[row])))
+                  for row in np.flatnonzero(hits.any(axis=1))]
+    return sorted(found)
+
+
 # Nearest pairs whose distance from the k-d tree is this close (relative) to the least are
 # measured again with math.hypot, so the result is exactly the pairwise loop's.
 _NEAREST_SLACK = 1e-9

@@ -27,6 +27,7 @@ planner that has one failure class, beside the ``safe`` planner's routes on the 
 from dataclasses import dataclass, replace
 import math
 import os
+import statistics
 from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import matplotlib
@@ -39,7 +40,7 @@ from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate
 from swarm_route_core.world.geometry import distance, Point, Rectangle
 
-from .plots import plot_routes, plot_side_by_side
+from .plots import plot_routes, plot_side_by_side, scenario_label
 from .report_stats import cell_stats, PAPER_TABLES
 from .run_rows import angle_key, angle_text, NO_DRIFT
 
@@ -61,14 +62,6 @@ def _result(base: Scenario, seed: int, angle: Any) -> Dict[str, Any]:
 def _rectangles(result: Mapping[str, Any]) -> List[Rectangle]:
     return [Rectangle(o['id'], o['min'][0], o['min'][1], o['max'][0], o['max'][1])
             for o in result['obstacles']]
-
-
-def crossing_segments(result: Mapping[str, Any]) -> List[Tuple[Point, Point]]:
-    """Return every route segment of ``result`` that passes through a real obstacle."""
-    obstacles = _rectangles(result)
-    return [(tuple(a), tuple(b)) for robot in result['robots']
-            for a, b in zip(robot['route'], robot['route'][1:])
-            if any(rect.crossed_by(tuple(a), tuple(b)) for rect in obstacles)]
 
 
 def _violations(result: Mapping[str, Any]) -> int:
@@ -155,9 +148,12 @@ def _draw_drift(axes, event: DriftEvent, angle_deg: float) -> None:
     axes.add_patch(Arc(event.corner, 0.6 * r, 0.6 * r, theta1=low, theta2=low + abs(sweep),
                        color='tab:purple', linewidth=1.5))
     middle = math.radians(start + sweep / 2)
+    # On its own background, above the routes: no route crosses the label out.
     axes.annotate(f'θ = {angle_deg:g}°', (cx + 0.45 * r * math.cos(middle),
                                           cy + 0.45 * r * math.sin(middle)),
-                  color='tab:purple', fontsize=11, ha='center', va='center')
+                  color='tab:purple', fontsize=11, ha='center', va='center', zorder=7,
+                  bbox={'boxstyle': 'round,pad=0.2', 'fc': 'white', 'ec': 'none',
+                        'alpha': 0.85})
     axes.plot([event.position[0], chosen[0]], [event.position[1], chosen[1]], '-',
               color='tab:green', linewidth=2.0, label='the move (chord)')
 
@@ -173,7 +169,8 @@ def _closeup(base: Scenario, seeds: int, angle: float, path: str) -> str:
     plot_routes(result, path, limits=limits,
                 title=(f"{angle:g}° circular drift, seed {result['seed']}: robot "
                        f'{event.robot}, step {event.step}, around obstacle {event.obstacle}'),
-                decorate=lambda axes: _draw_drift(axes, event, angle))
+                decorate=lambda axes: _draw_drift(axes, event, angle),
+                name=scenario_label(base.source))
     if not (cuts or odd_size or incomplete):
         why = (f'the first drift (seeds in order) of a complete run with a radius in '
                f'[{CLOSEUP_RADIUS[0]}, {CLOSEUP_RADIUS[1]}] whose move cuts no obstacle')
@@ -187,13 +184,6 @@ def _closeup(base: Scenario, seeds: int, angle: float, path: str) -> str:
             f'{event.step} around corner ({event.corner[0]:.2f}, {event.corner[1]:.2f}) of '
             f'obstacle {event.obstacle}, radius {event.radius:.2f}: {why}; circle, corner, '
             'candidates and θ are recomputed from the route with `drift_points`')
-
-
-def _draw_crossings(axes, segments: Sequence[Tuple[Point, Point]]) -> None:
-    label = 'segment through an obstacle'
-    for a, b in segments:
-        axes.plot([a[0], b[0]], [a[1], b[1]], '-', color='red', linewidth=2.5, label=label)
-        label = None
 
 
 def draw_figures(base: Scenario, seeds: int, out: str) -> List[Tuple[str, str]]:
@@ -211,8 +201,7 @@ def draw_figures(base: Scenario, seeds: int, out: str) -> List[Tuple[str, str]]:
         why = ('the first seed whose no-drift routes pass through obstacles'
                + (' and complete' if chosen['complete'] else ' (none of those complete)'))
     v = chosen['violations']
-    plot_routes(chosen, os.path.join(out, name),
-                decorate=lambda axes: _draw_crossings(axes, crossing_segments(chosen)))
+    plot_routes(chosen, os.path.join(out, name), name=scenario_label(base.source))
     notes.append((name, f"seed {chosen['seed']} ({base.robots} robots, no drift), {why}: "
                   f"{v['segment_crossings']} segments through obstacles (red), "
                   f"{v['inside_obstacle']} positions inside one"))
@@ -243,8 +232,7 @@ def draw_figures(base: Scenario, seeds: int, out: str) -> List[Tuple[str, str]]:
                'segments through obstacles (the method checks only where a step ends); this '
                'one has the fewest')
     v = chosen['violations']
-    plot_routes(chosen, os.path.join(out, name),
-                decorate=lambda axes: _draw_crossings(axes, crossing_segments(chosen)))
+    plot_routes(chosen, os.path.join(out, name), name=scenario_label(base.source))
     notes.append((name, f"seed {chosen['seed']} ({base.robots} robots, 60° drift), {why}: "
                   f"{v['segment_crossings']} segments through obstacles, "
                   f"{v['inside_obstacle']} positions inside one, "
@@ -254,41 +242,81 @@ def draw_figures(base: Scenario, seeds: int, out: str) -> List[Tuple[str, str]]:
     return notes
 
 
+def _quartiles(rows: Sequence[Mapping[str, Any]], robots: int, key: Any):
+    """Return the lower and upper quartile of a cell's complete runs' iterations, or None."""
+    done = sorted(int(r['iterations']) for r in rows if int(r['robots']) == robots
+                  and angle_text(r['angle_deg']) == angle_text(key) and int(r['complete']))
+    if len(done) < 2:
+        return None
+    low, _, high = statistics.quantiles(done, n=4, method='inclusive')
+    return low, high
+
+
 def iterations_vs_robots(rows: Sequence[Mapping[str, Any]], robots: Sequence[int],
                          angles: Sequence[Any], seeds: int, path: str, paper: bool) -> None:
-    """Plot best-of-S and median iterations against robot count, the paper's points on top."""
+    """
+    Plot iterations against robot count, and below it each cell's success rate.
+
+    Above: best of S, median with the interquartile range of the complete runs, the
+    paper's table and the median straight-line lower bound; each angle's points are set
+    a little apart so no series hides another. Below: complete runs of all runs [%].
+    """
     matplotlib.use('Agg')   # files only: no display needed
     import matplotlib.pyplot as plt
     rows = [r for r in rows if 1 <= int(r['seed']) <= seeds]
-    figure, axes = plt.subplots(figsize=(9.5, 5), dpi=110)
+    figure, (axes, rates) = plt.subplots(2, 1, figsize=(9.5, 7), dpi=110, sharex=True,
+                                         gridspec_kw={'height_ratios': (3, 1)})
     colours = plt.get_cmap('tab10')
     counts = sorted(robots)
     for index, angle in enumerate(angles):
         key = angle_key(angle)
-        colour = colours(index)
-        label = 'no drift' if key == NO_DRIFT else f'{key:g}°'
-        stats = [cell_stats(rows, n, key) for n in counts]
-        best = [(c.robots, c.best) for c in stats if c.best is not None]
-        median = [(c.robots, c.median) for c in stats if c.median is not None]
-        if best:
-            axes.plot(*zip(*best), 'o-', color=colour, label=f'{label}: best of {seeds}')
-        if median:
-            axes.plot(*zip(*median), 's--', color=colour, alpha=0.7,
-                      label=f'{label}: median of complete runs')
-        table: Optional[Dict[int, Tuple[int, float]]] = (
-            PAPER_TABLES.get(key) if paper and key != NO_DRIFT else None)
-        if table:
-            axes.plot(list(table), [v[0] for v in table.values()], 'x:', color=colour,
-                      markersize=9, markeredgewidth=2, label=f"{label}: paper's table")
-    axes.set_xlabel('robots')
+        shift = 0.12 * (index - (len(angles) - 1) / 2)   # [robots]: the series side by side
+        _angle_series(axes, rates, rows, counts, key, shift, colours(index), seeds, paper)
+    bounds = [(n, cell_stats(rows, n, angle_key(angles[0])).median_lower_bound)
+              for n in counts] if angles else []
+    bounds = [(n, b) for n, b in bounds if b is not None]
+    if bounds:
+        axes.plot(*zip(*bounds), ':', color='black', linewidth=1.5,
+                  label='lower bound (median, straight line)')
     axes.set_ylabel('iterations')
-    axes.set_xticks(counts)
     axes.grid(alpha=0.3)
     axes.legend(fontsize=8, loc='upper left', bbox_to_anchor=(1.01, 1.0))
-    axes.set_title('Iterations to complete against robot count')
+    axes.set_title('Iterations to complete against robot count (complete runs), and how '
+                   'many runs completed', fontsize=10)
+    rates.set_xlabel('robots')
+    rates.set_ylabel('success [%]')
+    rates.set_ylim(-5, 105)
+    rates.set_xticks(counts)
+    rates.grid(alpha=0.3)
+    rates.legend(fontsize=8, loc='upper left', bbox_to_anchor=(1.01, 1.0))
     figure.tight_layout()
     figure.savefig(path)
     plt.close(figure)
+
+
+def _angle_series(axes, rates, rows, counts: Sequence[int], key: Any, shift: float, colour,
+                  seeds: int, paper: bool) -> None:
+    """Draw one drift angle's series into both panels, ``shift`` robots to the side."""
+    label = 'no drift' if key == NO_DRIFT else f'{key:g}°'
+    stats = [cell_stats(rows, n, key) for n in counts]
+    best = [(c.robots + shift, c.best) for c in stats if c.best is not None]
+    if best:
+        axes.plot(*zip(*best), 'o-', color=colour, label=f'{label}: best of {seeds}')
+    median = [(c, _quartiles(rows, c.robots, key)) for c in stats if c.median is not None]
+    if median:
+        xs = [c.robots + shift for c, _ in median]
+        ys = [c.median for c, _ in median]
+        low = [c.median - q[0] if q else 0.0 for c, q in median]
+        high = [q[1] - c.median if q else 0.0 for c, q in median]
+        axes.errorbar(xs, ys, yerr=[low, high], fmt='s--', color=colour, alpha=0.7,
+                      capsize=3, label=f'{label}: median, quartiles')
+    table: Optional[Dict[int, Tuple[int, float]]] = (
+        PAPER_TABLES.get(key) if paper and key != NO_DRIFT else None)
+    if table:
+        axes.plot([n + shift for n in table], [v[0] for v in table.values()], 'x:',
+                  color=colour, markersize=9, markeredgewidth=2, label=f"{label}: paper's table")
+    rates.plot([c.robots + shift for c in stats], [100.0 * c.success_rate for c in stats],
+               'o-', color=colour, label=label)
 
 
 # The planners whose failures are pictured, and the classes, in this order.
@@ -303,8 +331,7 @@ def _draw_failure(result: Mapping[str, Any], kind: str):
 
     def decorate(axes) -> None:
         if kind == CROSSING:
-            _draw_crossings(axes, crossing_segments(result))
-            return
+            return   # every routes picture marks its crossings
         label = f'{kind} robot' + (f': its last {TRAP_WINDOW} steps' if kind == ORBITING
                                    else ': where it ends')
         for robot_id, robot_kind in sorted(failure.robots.items()):
@@ -369,7 +396,7 @@ def draw_failure_figures(rows: Sequence[Mapping[str, Any]],
                  (safe, f"safe ({safe['iterations']} iterations, "
                   f"{'complete' if safe['complete'] else 'not complete'}, "
                   f"{safe['violations']['segment_crossings']} crossings)", None)],
-                os.path.join(out, name))
+                os.path.join(out, name), name=scenario_label(scenario.source))
             notes.append((name, f'{planner} {kind}, {where}: of its {len(failing)} runs of '
                           f'this class, {counts[most]} are on `{most}`, the most of any '
                           'scenario; the first of those (robots, angle, seed in order); right: '
