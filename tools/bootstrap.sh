@@ -32,6 +32,62 @@ SR_SYSTEM_ROS_SETUP=/opt/ros/jazzy/setup.bash
 
 sr_say() { printf 'swarm-route: %s\n' "$*" >&2; }
 
+# Every step, in order; a step says "[k/3]" so a newcomer sees how far along it is.
+SR_STEPS=3
+# On a terminal the status line is redrawn every second; elsewhere (CI logs) a line is
+# printed every SR_PROGRESS_EVERY seconds.
+SR_PROGRESS_EVERY="${SR_PROGRESS_EVERY:-20}"
+
+sr_last_line() {
+  # The last non-empty line of the logs named, trimmed to fit a status line.
+  local file line=''
+  for file in "$@"; do
+    [[ -f "$file" ]] || continue
+    line="$(tail -c 2000 "$file" 2>/dev/null | tr '\r' '\n' | sed -e 's/\x1b\[[0-9;]*m//g' \
+      | grep -v '^[[:space:]]*$' | tail -n 1 || true)"
+  done
+  printf '%s' "${line:0:70}"
+}
+
+sr_run_step() {
+  # Run "$@" with its output in LOG, showing the step, the time it has taken and the last
+  # line of LOG (and of EXTRA, a log the command writes itself) until it ends; return its
+  # status. Usage: sr_run_step NUMBER WHAT LOG EXTRA command...
+  local number="$1" what="$2" log="$3" extra="$4" pid began=$SECONDS status=0 shown=0
+  shift 4
+  sr_say "[$number/$SR_STEPS] $what (log: $log)"
+  # Its own process group (set -m), so Ctrl-C or a TERM ends the step's every process
+  # (colcon's make and compilers too) and never leaves one running.
+  set -m
+  "$@" >"$log" 2>&1 &
+  pid=$!
+  set +m
+  # shellcheck disable=SC2064  # the pid is meant to be expanded now
+  trap "kill -TERM -- -$pid 2>/dev/null; wait $pid 2>/dev/null; printf '\\n' >&2; exit 130" \
+    INT TERM
+  local tty=false
+  if [[ -t 2 ]]; then tty=true; fi
+  while kill -0 "$pid" 2>/dev/null; do
+    sleep 1
+    local elapsed=$((SECONDS - began)) last
+    # shellcheck disable=SC2086  # EXTRA may be a glob of the packages' logs
+    last="$(sr_last_line "$log" $extra)"
+    if $tty; then
+      printf '\r\033[K  %3d s  %s' "$elapsed" "$last" >&2
+    elif ((elapsed - shown >= SR_PROGRESS_EVERY)); then
+      shown=$elapsed
+      printf '  %3d s  %s\n' "$elapsed" "$last" >&2
+    fi
+  done
+  wait "$pid" || status=$?
+  trap - INT TERM
+  if $tty; then printf '\r\033[K' >&2; fi
+  if ((status == 0)); then
+    sr_say "[$number/$SR_STEPS] done in $((SECONDS - began)) s"
+  fi
+  return "$status"
+}
+
 sr_fail() {
   # Print what failed and what to do, then stop with a non-zero status.
   printf 'swarm-route: error: %s\n' "$1" >&2
@@ -121,10 +177,10 @@ sr_create_venv() {
     python=/usr/bin/python3
   fi
   sr_check_python "$python"
-  sr_say "creating .venv with $("$python" --version 2>&1) ($mode mode)"
   local flags=()
   if [[ "$mode" == system ]]; then flags+=(--system-site-packages); fi
-  "$python" -m venv "${flags[@]}" "$SR_VENV" >"$SR_LOG/venv.log" 2>&1 \
+  sr_run_step 1 "creating .venv with $("$python" --version 2>&1) ($mode mode)" \
+      "$SR_LOG/venv.log" '' "$python" -m venv "${flags[@]}" "$SR_VENV" \
     || sr_fail "creating $SR_VENV failed; see $SR_LOG/venv.log"
 }
 
@@ -136,9 +192,11 @@ sr_pip_install() {
     awk '/^# === /{ keep = ($3 == "project:") } keep && !/^numpy==/' \
       "$SR_ROOT/requirements.txt" >"$reqs"
   fi
-  sr_say "installing Python packages into .venv (pip, log: $SR_LOG/pip.log)"
-  if ! "$SR_VENV/bin/python" -m pip install --disable-pip-version-check --progress-bar off \
-      -r "$reqs" >"$SR_LOG/pip.log" 2>&1; then
+  # --no-compile: Python compiles a module when it is first imported; compiling all of the
+  # 6400 modules of .venv up front took a third of pip's time and ~100 MB (docs/setup.md).
+  if ! sr_run_step 2 "installing Python packages into .venv (pip)" "$SR_LOG/pip.log" '' \
+      "$SR_VENV/bin/python" -m pip install --disable-pip-version-check --progress-bar off \
+      --no-compile -r "$reqs"; then
     grep -E '^(ERROR|error):' "$SR_LOG/pip.log" | head -5 >&2 || true
     sr_fail "pip install -r $reqs failed; full output in $SR_LOG/pip.log" \
       "If a download failed, check the connection to PyPI and run ./swarm-route bootstrap again."
@@ -221,10 +279,22 @@ sr_activate() {
 }
 
 sr_colcon_build() {
-  sr_say "building the workspace (colcon, log: $SR_ROOT/log/latest_build)"
   # A fresh environment: only the ROS prefix, none of a previous install/ overlay.
-  if ! (
+  # MAKEFLAGS: make's jobs without colcon's load limit (-l CPUs), under which a busy
+  # machine compiled the message package one file at a time (docs/setup.md).
+  if ! sr_run_step 3 "building the workspace (colcon)" "$SR_LOG/colcon.log" \
+      "$SR_ROOT/log/latest_build/swarm_route_msgs/stdout.log" sr_colcon_in_env; then
+    tail -n 20 "$SR_LOG/colcon.log" >&2
+    sr_fail "colcon build failed." \
+      "Summary: $SR_LOG/colcon.log" \
+      "Per-package logs: $SR_ROOT/log/latest_build/<package>/stdout_stderr.log"
+  fi
+}
+
+sr_colcon_in_env() {
+  (
     unset COLCON_PREFIX_PATH PYTHONPATH
+    export MAKEFLAGS="${MAKEFLAGS:--j$(nproc 2>/dev/null || echo 2)}"
     AMENT_PREFIX_PATH='' CMAKE_PREFIX_PATH=''
     set +u
     eval "$(sr_env_lines "$(sr_mode)" | grep -v 'install/setup.bash')"
@@ -234,12 +304,7 @@ sr_colcon_build() {
       --base-paths src --build-base build --install-base install \
       --event-handlers console_direct- console_cohesion- console_start_end+ summary+ \
       --cmake-args -DPython3_EXECUTABLE="$SR_VENV/bin/python3" -DBUILD_TESTING=OFF
-  ) >"$SR_LOG/colcon.log" 2>&1; then
-    tail -n 20 "$SR_LOG/colcon.log" >&2
-    sr_fail "colcon build failed." \
-      "Summary: $SR_LOG/colcon.log" \
-      "Per-package logs: $SR_ROOT/log/latest_build/<package>/stdout_stderr.log"
-  fi
+  )
 }
 
 sr_bootstrap() {
