@@ -63,8 +63,8 @@ sr_run_step() {
   pid=$!
   set +m
   # shellcheck disable=SC2064  # the pid is meant to be expanded now
-  trap "kill -TERM -- -$pid 2>/dev/null; wait $pid 2>/dev/null; printf '\\n' >&2; exit 130" \
-    INT TERM
+  trap "kill -TERM -- -$pid 2>/dev/null || true; wait $pid 2>/dev/null || true; \
+    printf '\\n' >&2; exit 130" INT TERM
   local tty=false
   if [[ -t 2 ]]; then tty=true; fi
   while kill -0 "$pid" 2>/dev/null; do
