@@ -221,15 +221,40 @@ def test_experiments_sweep_unicycle_bases_headless(tmp_path, capsys):
     assert status == 0
     rows = (out / 'runs.csv').read_text().splitlines()
     assert len(rows) == 3   # a header, two runs
-    # The rows are the headless driven runs' (simulate --base unicycle, seeds 1 and 2).
-    for seed, row in zip((1, 2), rows[1:]):
-        record = simulate(resolve(Scenario(robots=3, seed=seed, base='unicycle')))
-        expected = [str(seed), str(int(record.complete)), str(record.iterations)]
-        assert row.split(',')[4:7] == expected
+    # The rows are the headless driven runs' (simulate --base unicycle, seeds 1 and 2), of
+    # the safe profile: the default planner on a driven base (issue 33). The runs finish
+    # in any order.
+    by_seed = {row.split(',')[4]: row.split(',') for row in rows[1:]}
+    for seed in (1, 2):
+        record = simulate(resolve(Scenario(robots=3, seed=seed,
+                                           base='unicycle').with_profile('safe')))
+        row = by_seed[str(seed)]
+        assert row[1] == 'safe'
+        assert row[5:7] == [str(int(record.complete)), str(record.iterations)]
     assert '--base unicycle' in (out / 'report.md').read_text()
+    assert '--planner safe' in (out / 'report.md').read_text()
 
 
 def test_experiments_refuse_external_bases_headless(tmp_path, capsys):
     from swarm_route_tools.cli import main
-    assert main(['experiments', '--base', 'external', '--seeds', '1']) == 2
+    # --base offers only the bases experiments moves (issue 33); a file's is refused.
+    with pytest.raises(SystemExit) as stop:
+        main(['experiments', '--base', 'external', '--seeds', '1'])
+    assert stop.value.code == 2
+    assert "argument --base: invalid choice: 'external' (choose from 'ideal', 'unicycle')" in \
+        capsys.readouterr().err
+    path = tmp_path / 'external.yaml'
+    path.write_text('base: external\n')
+    assert main(['experiments', '--scenario', str(path), '--seeds', '1']) == 2
     assert 'experiments moves only ideal and unicycle bases headless' in capsys.readouterr().err
+
+
+@pytest.mark.parametrize('command, bases', [
+    ('simulate', "'ideal', 'unicycle'"), ('inspect', "'ideal'"),
+    ('experiments', "'ideal', 'unicycle'")])
+def test_commands_offer_only_the_bases_they_move(command, bases, capsys):
+    from swarm_route_tools.cli import build_parser
+    argv = [command, *(['bag'] if command == 'inspect' else []), '--base', 'external']
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(argv)
+    assert f'(choose from {bases})' in capsys.readouterr().err

@@ -45,7 +45,8 @@ def test_simulate_writes_the_json_result(tmp_path):
                           'max_step'}
     assert len(robot['route']) == 40
     assert set(result['violations']) == {'inside_obstacle', 'segment_crossings',
-                                         'moving_contacts', 'min_robot_distance'}
+                                         'moving_contacts', 'crossings', 'inside_positions',
+                                         'min_robot_distance'}
     assert result['violations']['moving_contacts'] == 0   # no moving obstacle to meet
     assert result['lower_bound_iterations'] <= result['iterations']
     assert all(length >= 20 for length in result['optimal_path_length'])

@@ -31,6 +31,8 @@ import os
 import sys
 from typing import Any, Callable, Dict, List, Optional
 
+import yaml
+
 from .result import result_dict, RunRecord, summary_text
 from .scenario import (BASES, load_scenario, PROFILES, resolve, Scenario, ScenarioError,
                        SENSING_MODES)
@@ -45,6 +47,33 @@ EXIT_INTERRUPTED = 130
 # driven through ROS, never headless.
 COMMAND_BASES = {'simulate': ('ideal', 'unicycle'), **{command: BASES for command in (
     'run', 'demo', 'serve', 'robot', 'world', 'coordinator', 'bases', 'irsim')}}
+
+
+# The profile of a run whose scenario file has no safety section and no --profile is given:
+# the paper's method where the paper is reproduced (ideal bases), the safe one where a user
+# commands a swarm to arrive (serve, and every driven base).
+SAFE_COMMANDS = ('serve',)
+PROFILE_DEFAULT_TEXT = ("the scenario file's safety section, else safe on a driven base "
+                        '(--base unicycle or external, --sim irsim) and paper on the ideal one')
+PROFILE_DEFAULTS = {
+    **{command: "the scenario file's safety section, else safe (a swarm commanded to arrive)"
+       for command in SAFE_COMMANDS},
+    'coordinator': (PROFILE_DEFAULT_TEXT + '; with --serve safe, as serve (give every host '
+                    'of a serving swarm the same --profile)')}
+
+
+def default_profile(command: Optional[str], scenario: Scenario) -> str:
+    """Return the profile ``command`` runs ``scenario`` with when none is asked for."""
+    return 'safe' if command in SAFE_COMMANDS or scenario.is_driven else 'paper'
+
+
+def _names_profile(path: Optional[str]) -> bool:
+    """Return True if the scenario file ``path`` (already loaded once) has a safety section."""
+    if not path:
+        return False
+    with open(path, encoding='utf-8') as stream:
+        data = yaml.safe_load(stream)
+    return isinstance(data, dict) and 'safety' in data
 
 
 class UsageError(Exception):
@@ -76,28 +105,45 @@ def ranged(kind: Callable, low: float, high: float = math.inf, open_ends: bool =
     return parse
 
 
+def finite(text: str) -> float:
+    """Return ``text`` as a float; refuse (argparse's one line) what is no finite number."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'must be a number (got {text!r})') from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f'must be a finite number (got {text!r})')
+    return value
+
+
 def add_scenario_options(parser: argparse.ArgumentParser) -> None:
     """Add the options that pick and change the scenario (the same on every host)."""
     parser.add_argument('--scenario', metavar='FILE',
                         help="scenario YAML file (default: the paper's setup)")
+    paper = Scenario()
     parser.add_argument('--robots', metavar='N', type=ranged(int, 1, what='an integer'),
-                        help='number of robots (overrides the scenario)')
+                        help="number of robots (default: the scenario's; the paper's setup: "
+                             f'{paper.robots})')
     parser.add_argument('--seed', metavar='S', type=ranged(int, 0, what='an integer'),
-                        help='scenario seed: obstacles, starts and every robot stream')
+                        help='scenario seed: obstacles, starts and every robot stream '
+                             f"(default: the scenario's; the paper's setup: {paper.seed})")
     drift = parser.add_mutually_exclusive_group()
     drift.add_argument('--drift-angle', metavar='DEG',
                        type=ranged(float, 0.0, 180.0, open_ends=True, what='an angle'),
-                       help='circular drift angle in degrees (the paper uses 60 and 90)')
+                       help='circular drift angle in degrees (the paper uses 60 and 90; '
+                            f"default: the scenario's, the paper's setup: "
+                            f'{paper.drift_angle_deg:g})')
     drift.add_argument('--no-drift', action='store_true',
                        help="turn the circular drift off (the paper's Fig. 3)")
     parser.add_argument('--max-iterations', metavar='K',
                         type=ranged(int, 1, what='an integer'),
-                        help='give up after K iterations')
+                        help="give up after K iterations (default: the scenario's; the "
+                             f"paper's setup: {paper.max_iterations})")
     parser.add_argument('--profile', choices=PROFILES,
                         help="the method's options: paper (the paper's method exactly) or safe "
                              '(swept check, drift fallback, robot radius, constriction, '
-                             "stagnation escape, target attraction); default: the scenario's "
-                             'own (paper unless its file has a safety section)')
+                             'stagnation escape, target attraction); default: '
+                             + PROFILE_DEFAULTS.get(parser.prog.split()[-1], PROFILE_DEFAULT_TEXT))
 
 
 def scenario_from_arguments(args: argparse.Namespace) -> Scenario:
@@ -105,17 +151,22 @@ def scenario_from_arguments(args: argparse.Namespace) -> Scenario:
     Load the scenario file (or the paper's defaults) and apply the options.
 
     A base the command does not move (:data:`COMMAND_BASES`) is refused: never silently
-    run another.
+    run another. Without ``--profile`` and a safety section in the file the profile is
+    :func:`default_profile`'s.
     """
     scenario = load_scenario(args.scenario) if args.scenario else Scenario()
-    if getattr(args, 'profile', None):
-        scenario = scenario.with_profile(args.profile)
     scenario = scenario.with_overrides(
         robots=args.robots, seed=args.seed, max_iterations=args.max_iterations,
         base=getattr(args, 'base', None), sensing=getattr(args, 'sensing', None),
         drift_enabled=False if args.no_drift else (True if args.drift_angle else None),
         drift_angle_deg=args.drift_angle)
     command = getattr(args, 'command', None)
+    profile = getattr(args, 'profile', None)
+    if profile is None and hasattr(args, 'profile') and not _names_profile(args.scenario):
+        serving = command == 'coordinator' and getattr(args, 'serve', False)
+        profile = default_profile('serve' if serving else command, scenario)
+    if profile:
+        scenario = scenario.with_profile(profile)
     bases = COMMAND_BASES.get(command, BASES[:1])
     if scenario.base not in bases:
         raise ScenarioError(f'{scenario.source}: base: {command} moves only {" and ".join(bases)} '
@@ -158,14 +209,18 @@ def exit_status(record: RunRecord) -> int:
     return EXIT_COMPLETE if record.complete else EXIT_NOT_COMPLETE
 
 
+# What each base is, for --help.
+BASE_HELP = {'ideal': 'ideal (at once to each PSO position, the paper)',
+             'unicycle': 'unicycle (the follower drives a kinematic stand-in, docs/driving.md)',
+             'external': 'external (bases outside swarm_route, on cmd_vel/goal_pose and odom)'}
+
+
 def add_base_option(parser: argparse.ArgumentParser) -> None:
-    """Add ``--base``: what moves the robots (a command refuses a base it does not move)."""
-    parser.add_argument('--base', choices=BASES,
-                        help='what moves the robots: ideal (at once to each PSO position, the '
-                             'paper), unicycle (the follower drives a kinematic stand-in, '
-                             'docs/driving.md), external (bases outside swarm_route, on '
-                             'cmd_vel/goal_pose and odom; ROS commands only); default: the '
-                             "scenario's own (ideal)")
+    """Add ``--base``: what moves the robots, offering only the bases the command moves."""
+    bases = COMMAND_BASES.get(parser.prog.split()[-1], BASES[:1])
+    parser.add_argument('--base', choices=bases,
+                        help='what moves the robots: ' + ', '.join(BASE_HELP[b] for b in bases)
+                             + "; default: the scenario's own (ideal)")
 
 
 def add_simulate_arguments(parser: argparse.ArgumentParser) -> None:

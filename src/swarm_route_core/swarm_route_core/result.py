@@ -24,14 +24,16 @@ import math
 from typing import Any, Dict, List, Optional, Sequence
 
 from .drive.follower import NANOSECONDS, Pose
-from .judge.metrics import (count_crossings, count_inside, count_moving_contacts, longest_step,
+from .judge.metrics import (count_crossings, count_inside, count_moving_contacts,
+                            crossing_places, inside_places, longest_step,
                             lower_bound_iterations, min_robot_distance, path_length,
                             shortest_route_lengths, step_times, Truth)
+from .judge.whereabouts import whereabouts
 from .method.particle import Avoidance
 from .safe.arrival import ARRIVAL_RULE
 from .scenario import ResolvedScenario
 from .sense.perception import ESTIMATE_ID_BLOCK
-from .world.geometry import Point, Rectangle
+from .world.geometry import Point, Rectangle, World
 
 
 @dataclass
@@ -175,8 +177,24 @@ def _violations(record: RunRecord, occupied: Sequence[Sequence[Point]], truth: T
         'moving_contacts': count_moving_contacts(occupied, resolved.moving, scenario.world,
                                                  scenario.robot_radius, times),
         'min_robot_distance': None if math.isinf(min_distance) else min_distance,
+        # Where each is: robot, iteration, the obstacles, the positions.
+        **_places(occupied, truth, record.drive),
         **({} if record.simulator_contacts is None
            else {'simulator': dict(record.simulator_contacts)}),
+    }
+
+
+def _places(occupied: List[List[Point]], truth, drive: Optional[DriveTrace]) -> Dict[str, Any]:
+    # A driven base's positions are its samples: a sample's iteration is its step's.
+    def iteration(k: int) -> int:
+        return k if drive is None else drive.iterations[k]
+    return {
+        'crossings': [{'robot': robot, 'iteration': iteration(k), 'obstacles': list(ids),
+                       'from': list(occupied[robot][k - 1]), 'to': list(occupied[robot][k])}
+                      for robot, k, ids in crossing_places(occupied, truth)],
+        'inside_positions': [{'robot': robot, 'iteration': iteration(k), 'obstacles': list(ids),
+                              'position': list(occupied[robot][k])}
+                             for robot, k, ids in inside_places(occupied, truth)],
     }
 
 
@@ -195,6 +213,19 @@ def _trajectory(drive: DriveTrace, robot_id: int) -> List[List[float]]:
 def _sampled_truth(resolved: ResolvedScenario, iterations: Sequence[int]):
     # The real obstacles at each sample: where they are in the iteration it belongs to.
     return lambda j: resolved.obstacles_at(iterations[j])
+
+
+def where_text(result: Dict[str, Any]) -> str:
+    """Return where the robots of a JSON result ended, and what to try (:mod:`whereabouts`)."""
+    scenario = result['scenario']
+    world = World(scenario['world']['width'], scenario['world']['height'])
+    radius = result.get('arrival', {}).get('radius', 0.5 * scenario['sensor_range'])
+    safety = scenario.get('safety', {})
+    safe = all(value for key, value in safety.items() if key != 'convergence') and bool(
+        safety) and safety.get('convergence') != 'none'
+    positions = [tuple(r['route'][-1]) for r in result['robots']
+                 if r['route'] and 'lost' not in r]
+    return whereabouts(positions, tuple(result['target']), world, radius, safe)
 
 
 def summary_text(result: Dict[str, Any]) -> str:
@@ -216,6 +247,8 @@ def summary_text(result: Dict[str, Any]) -> str:
         f"blocked {sum(r['blocked'] for r in robots)}, "
         f"mean path {sum(r['path_length'] for r in robots) / len(robots):.2f} units",
     ]
+    if not result['complete'] and not result.get('interrupted'):
+        lines.insert(1, f'  where: {where_text(result)}')
     if 'believed' in result:
         sensor = scenario['sensor']
         lines.append(f"  sensing by scans ({sensor['beams']} beams, {sensor['fov_deg']:g} deg, "

@@ -22,6 +22,7 @@ requirements.txt; a bar on stderr that degrades to plain lines when not a termin
 import sys
 from typing import Optional, Sequence
 
+from swarm_route_util.interfaces import NAVIGATE_ACTION
 from swarm_route_util.signals import DeferredInterrupt
 from tqdm import tqdm
 
@@ -37,6 +38,62 @@ def result_line(result) -> str:
             f'{result.robots_arrived} robots arrived: {result.reason}')
 
 
+class Progress:
+    """
+    What ``goto`` shows on stderr: the wait for a swarm, then the goal's progress bar.
+
+    "waiting for a serving swarm" with the time waited, until one is discovered; then
+    the bar of robots arrived, created at the goal's first feedback (so it never shows
+    ``0/0``) and brought to the result's numbers when it ends.
+    """
+
+    WAITING = f'waiting for a serving swarm on {NAVIGATE_ACTION}'
+
+    def __init__(self, stream=None):
+        """Show the wait on ``stream`` (default: stderr)."""
+        self._stream = stream if stream is not None else sys.stderr
+        self._wait = tqdm(desc=self.WAITING, bar_format='{desc} ({elapsed})',
+                          file=self._stream, leave=False)
+        self.bar = None
+
+    def waiting(self) -> None:
+        """Update the time waited (tqdm redraws at most every 0.1 s)."""
+        if self._wait is not None:
+            self._wait.update(0)
+
+    def found(self) -> None:
+        """End the wait: a swarm serves the action."""
+        if self._wait is not None:
+            self._wait.close()
+            self._wait = None
+
+    def feedback(self, message) -> None:
+        """Show one feedback message of the goal."""
+        self.found()
+        self._show(message.robots_arrived, message.robots_active, message.iteration,
+                   f', best fitness {message.global_best_fitness:.2f}')
+
+    def _show(self, arrived: int, active: int, iteration: int, extra: str = '') -> None:
+        text = f'iteration {iteration}{extra}'
+        if self.bar is None:
+            # Its first frame is the first feedback's, whole.
+            self.bar = tqdm(total=active, initial=arrived, postfix=text, desc='robots arrived',
+                            file=self._stream, leave=True,
+                            bar_format='{desc}: {n}/{total} |{bar}| {elapsed}{postfix}')
+            return
+        self.bar.total = active
+        self.bar.n = arrived
+        self.bar.set_postfix_str(text)
+
+    def close(self, result=None) -> None:
+        """End the display; a result brings the bar to its numbers first."""
+        self.found()
+        if self.bar is not None:
+            if result is not None:
+                self._show(result.robots_arrived, self.bar.total, result.iterations)
+            self.bar.close()
+
+
 def goto(target: Sequence[float], max_iterations: int = 0, server_timeout_s: float = 30.0,
          cancel_timeout_s: float = 30.0, domain_id: Optional[int] = None) -> int:
     """
@@ -47,47 +104,39 @@ def goto(target: Sequence[float], max_iterations: int = 0, server_timeout_s: flo
     interrupted (the goal is canceled first, waiting at most ``cancel_timeout_s``).
     """
     interrupt = DeferredInterrupt().arm()
-    # Robots arrived of those active; the goal's iteration and best fitness beside.
-    bar = tqdm(total=0, desc='robots arrived', file=sys.stderr, leave=True,
-               bar_format='{desc}: {n}/{total} |{bar}| {elapsed} {postfix}')
+    progress = Progress()
 
-    def feedback(message):
-        bar.total = message.robots_active
-        bar.n = message.robots_arrived
-        bar.set_postfix_str(f'iteration {message.iteration}, best fitness '
-                            f'{message.global_best_fitness:.2f}')
+    def check() -> None:   # after every turn of the navigator's executor
+        progress.waiting()
+        interrupt.check()
 
-    def close(result=None):
-        if result is not None:
-            bar.n = result.robots_arrived
-        bar.close()
-
-    swarm = SwarmNavigator(domain_id, 'swarm_goto', feedback, signal_handlers=False,
-                           check=interrupt.check)
+    swarm = SwarmNavigator(domain_id, 'swarm_goto', progress.feedback, signal_handlers=False,
+                           check=check)
     try:
         try:
             swarm.wait_until_ready(server_timeout_s)
+            progress.found()
             swarm.go_to(float(target[0]), float(target[1]), max_iterations)
             while not swarm.is_task_complete():
                 pass
         except NoSwarm as error:
-            close()
+            progress.close()
             print(f'FAILED: {error}')
             return EXIT_NOT_COMPLETE
         except GoalRefused as refused:
-            close(refused.result)
+            progress.close(refused.result)
             print(result_line(refused.result))
             return EXIT_BAD_INPUT
         except KeyboardInterrupt:
             swarm.check = None   # the signal came; from here the wait is the cancel's
             result = swarm.cancel(cancel_timeout_s)
-            close(result)
+            progress.close(result)
             if swarm.goal_sent:
                 print(result_line(result) if result is not None
                       else 'interrupted; the cancel was not answered')
             return EXIT_INTERRUPTED
         result = swarm.get_result()
-        close(result)
+        progress.close(result)
         print(result_line(result))
         return EXIT_COMPLETE if result.outcome == Result.OUTCOME_COMPLETE \
             else EXIT_NOT_COMPLETE

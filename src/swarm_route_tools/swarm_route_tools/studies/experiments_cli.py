@@ -130,7 +130,10 @@ def add_experiments_parser(commands) -> argparse.ArgumentParser:
     """Add the ``experiments`` subcommand to the subparsers object ``commands``."""
     parser = commands.add_parser(
         'experiments', help="the paper's grid of runs: runs.csv, report.md, figures",
-        description=__doc__.strip().splitlines()[0])
+        description="The paper's grid of runs (robot counts x drift angles x seeds, for each "
+                    'planner and scenario), its tables and its figures: runs.csv, report.md '
+                    'and PNGs in --out; a rerun resumes there. Exit status: 0 done, 1 some ROS '
+                    'runs failed to launch, 2 bad input, 130 interrupted.')
     parser.add_argument('--robots', metavar='N,N,...', type=_int_list, default=PAPER_ROBOTS,
                         help="robot counts (default 6,8,9,10,12, the paper's)")
     parser.add_argument('--angles', metavar='DEG,DEG,...', type=_angle_list,
@@ -143,10 +146,10 @@ def add_experiments_parser(commands) -> argparse.ArgumentParser:
                         help='scenario YAML files or folders of them, comma-separated '
                         "(default: the paper's setup)")
     parser.add_argument('--planner', metavar='NAME,...', type=_planner_list,
-                        default=('paper',),
                         help='planners to run side by side: paper, safe (PSO profiles), apf '
-                        '(potential field); default paper')
-    parser.add_argument('--base', choices=('ideal', 'unicycle', 'external'),
+                        '(potential field); default paper, or safe when every scenario runs '
+                        'on a driven base (--base unicycle)')
+    parser.add_argument('--base', choices=('ideal', 'unicycle'),
                         help='what moves the robots: ideal (the paper) or unicycle (the '
                              "stand-in's bases, headless or with --ros; docs/driving.md); "
                              "default: each scenario's own")
@@ -177,6 +180,16 @@ def add_experiments_parser(commands) -> argparse.ArgumentParser:
     return parser
 
 
+def _planners(args: argparse.Namespace, named: Sequence[NamedScenario]) -> Tuple[str, ...]:
+    """Return the planners asked for: the paper's where it is reproduced, else safe."""
+    # Safe when every run drives a base (issue 33); the readings are of the paper's method.
+    driven = all(n.scenario.is_driven for n in named) and args.readings is None
+    planners = planner_order(args.planner or (('safe',) if driven else ('paper',)))
+    if args.ros:
+        refuse_planners_without_nodes(planners)
+    return planners
+
+
 def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
     """Return the plan the parsed command line asks for."""
     if args.single_process and not args.ros:
@@ -190,16 +203,13 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
             readings = choice_fields(args.readings)
         except ValueError as error:
             raise ExperimentError(str(error)) from None
-        if args.ros or tuple(args.planner) != ('paper',):
+        if args.ros or args.planner not in (None, ('paper',)):
             raise ExperimentError("--readings runs the paper's method headless: it takes "
                                   'neither --ros nor --planner')
         if args.scenario and len(scenario_files(args.scenario)) > 1:
             raise ExperimentError('--readings takes one --scenario (the base of every '
                                   'reading)')
     out = args.out or ('readings' if readings else 'experiments')
-    planners = planner_order(args.planner)
-    if args.ros:
-        refuse_planners_without_nodes(planners)
     if args.scenario:
         files = scenario_files(args.scenario)
         named = [NamedScenario(name, load_scenario(path), path)
@@ -215,6 +225,7 @@ def plan_from_arguments(args: argparse.Namespace) -> ExperimentPlan:
                if args.ros else 'headless')
         raise ExperimentError(f'{refused.file or refused.name}: base: experiments moves only '
                               f'ideal and unicycle bases {how} (got {refused.scenario.base!r})')
+    planners = _planners(args, named)
     for n in named:
         # A layout that cannot be realised is bad input: say so before any run starts (the
         # largest swarm of the first seed; other seeds may still fail, and are reported
