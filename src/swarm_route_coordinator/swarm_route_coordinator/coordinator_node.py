@@ -390,10 +390,10 @@ class CoordinatorNode(GoalServing, EpisodeServing, Node):
             self._end(Result.OUTCOME_CANCELED,
                       prefix + f'{goal.stop} after {taken} iterations')
         elif taken >= goal.limit:
-            where = method_whereabouts([s.position for s in states], goal.target, self.params,
-                                       self.completion_radius)
-            self._end(Result.OUTCOME_MAX_ITERATIONS,
-                      prefix + completion_reason(False, taken, goal.limit) + f'; {where}')
+            self._end(Result.OUTCOME_MAX_ITERATIONS, prefix + completion_reason(
+                False, taken, goal.limit), where=method_whereabouts(
+                    [s.position for s in states], goal.target, self.params,
+                    self.completion_radius))
         else:
             self.phase = SwarmStatus.PHASE_RUNNING
             self.iteration += 1
@@ -404,8 +404,8 @@ class CoordinatorNode(GoalServing, EpisodeServing, Node):
                     robots_active=len(self.active), global_best=status.global_best,
                     global_best_fitness=status.global_best_fitness))
 
-    def _end(self, outcome: int, reason: str):
-        """End the running goal with ``outcome``; then the next goal, IDLE, or the exit."""
+    def _end(self, outcome: int, reason: str, where: str = ''):
+        """End the goal with ``outcome`` (the result says ``where`` the swarm is); go on."""
         goal = self.goal
         complete = outcome == Result.OUTCOME_COMPLETE
         arrived = sum(has_reached(self.states[r], self.completion_radius)
@@ -415,7 +415,7 @@ class CoordinatorNode(GoalServing, EpisodeServing, Node):
             return
         self.goal = None
         result = Result(outcome=outcome, iterations=self.iteration - goal.start,
-                        robots_arrived=arrived, reason=reason)
+                        robots_arrived=arrived, reason=reason + (f'; {where}' if where else ''))
         if not self.serving or (self.goal_count and goal.number >= self.goal_count):
             # The run's end: robots exit with it, as without serve (``run`` serves one goal).
             self.serving = False
