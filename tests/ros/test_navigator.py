@@ -56,7 +56,9 @@ def test_without_a_swarm_it_says_so_and_bad_input_is_refused_at_once(ros_domain_
 
 
 def test_goals_feedback_refusal_cancel_and_reset(ros_domain_id, tmp_path):
-    resolved = resolve(Scenario(robots=6, seed=2))
+    # serve runs the safe profile unless told otherwise (issue 33); a reset to a scenario
+    # runs that scenario's own profile (the paper's here).
+    resolved = resolve(Scenario(robots=6, seed=2).with_profile('safe'))
     _, (expected,) = simulate_goals(resolved, [((18.0, 18.0), 500)])
     seen = []
     with serving('--robots', '6', '--seed', '2', cwd=tmp_path) as (_, lines), \
@@ -89,7 +91,9 @@ def test_goals_feedback_refusal_cancel_and_reset(ros_domain_id, tmp_path):
 
 
 def test_the_examples_run_against_a_served_swarm(ros_domain_id, tmp_path):
-    resolved = resolve(Scenario(robots=6, seed=2))
+    # serve runs the safe profile unless told otherwise (issue 33); a reset to a scenario
+    # runs that scenario's own profile (the paper's here).
+    resolved = resolve(Scenario(robots=6, seed=2).with_profile('safe'))
     targets = [(18.0, 18.0), (10.0, 10.0)]
     _, outcomes = simulate_goals(resolved, [(t, 500) for t in targets])
     seeds = (2, 5)   # both COMPLETE with 6 robots (1 and 3 reach max_iterations)
