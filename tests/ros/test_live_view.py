@@ -80,7 +80,8 @@ def close(a, b):
 
 
 def test_a_client_sees_the_static_layer_late_and_the_goal_as_it_runs(ros_domain_id, tmp_path):
-    resolved = resolve(Scenario(robots=4, seed=2))
+    # serve runs the safe profile unless told otherwise (issue 33).
+    resolved = resolve(Scenario(robots=4, seed=2).with_profile('safe'))
     record, (outcome,) = simulate_goals(resolved, [((18.0, 18.0), 500)])
     port = free_port()
     with serving('--robots', '4', '--seed', '2', '--foxglove', str(port),
