@@ -40,7 +40,8 @@ def command_lines(page: Path):
     """Yield every ``./swarm-route`` command line of ``page``'s code blocks, joined."""
     for block in FENCE.findall(page.read_text(encoding='utf-8')):
         for line in block.replace('\\\n', ' ').splitlines():
-            line = re.sub(r'^\$ ', '', line.strip())
+            # A prompt before it, a shell's ``&`` (run in the background) after it.
+            line = re.sub(r'\s+&$', '', re.sub(r'^\$ ', '', line.strip()))
             if line.startswith('./swarm-route ') and '...' not in line:
                 yield line
 
