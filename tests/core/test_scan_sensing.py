@@ -110,7 +110,20 @@ def test_noise_comes_from_the_sensor_streams_and_leaves_the_routes_repeatable():
     assert first.believed != clean.believed
 
 
-def test_a_reset_to_an_episode_with_scans_is_refused_rather_than_run_by_corners():
+def test_a_reset_must_sense_the_way_the_swarm_does():
     from swarm_route_core.episode import episode_refusal
-    assert 'runs one episode so far' in episode_refusal(9, 'ideal', Scenario(sensing='scan'))
-    assert episode_refusal(9, 'ideal', Scenario()) is None
+    scans, corners = Scenario(sensing='scan'), Scenario()
+    for episode, swarm in ((scans, 'corners'), (corners, 'scan')):
+        assert 'one swarm senses one way' in episode_refusal(9, 'ideal', episode,
+                                                             sensing=swarm)
+    assert episode_refusal(9, 'ideal', scans, sensing='scan') is None
+    assert episode_refusal(9, 'ideal', corners, sensing='corners') is None
+    assert episode_refusal(9, 'ideal', scans) is None      # a node that does not sense
+    # The world's sensors stay as they were started: the robots perceive with that noise.
+    noisy = scans.with_overrides(sensor_noise_sigma=0.02)
+    assert episode_refusal(9, 'ideal', noisy, sensing='scan', sensor=scans.sensor) == (
+        'the episode scans with sensor.noise_sigma 0.02 (ours 0): the sensors stay as the '
+        'swarm was started; start another swarm for these')
+    assert episode_refusal(9, 'ideal', noisy.with_overrides(seed=7), sensing='scan',
+                           sensor=noisy.sensor) is None
+    assert episode_refusal(9, 'ideal', corners, sensing='corners', sensor=scans.sensor) is None

@@ -235,13 +235,20 @@ def test_the_world_plays_the_lidars_of_ideal_bases_only(ros_context, tmp_path, t
         world.destroy_node()
 
 
-def test_a_serving_swarm_that_sees_runs_goals_as_headless(ros_domain_id, tmp_path):
+def test_a_serving_swarm_that_sees_runs_goals_and_episodes_as_headless(ros_domain_id,
+                                                                       tmp_path):
     from swarm_route_core.scenario import resolve, Scenario
-    from swarm_route_core.simulator import simulate_goals
+    from swarm_route_core.simulator import simulate, simulate_goals
+    from swarm_route_tools.running.navigator import ResetRefused, SwarmNavigator
     from test_serve_command import goto, serving
     targets = [(18.0, 18.0), (3.0, 17.0)]
     scenario = Scenario(robots=3, seed=4, sensing='scan').with_profile('safe')
     _, outcomes = simulate_goals(resolve(scenario), [(t, 500) for t in targets])
+    # A new episode forgets the belief and draws fresh sensor streams: the run of a swarm
+    # started for seed 5. Its sensors stay as they were started (the robots perceive with
+    # that noise): another noise is refused.
+    episode = scenario.with_overrides(seed=5)
+    fresh = simulate(resolve(episode))
     with serving('--sensing', 'scan', '--profile', 'safe', '--robots', '3', '--seed', '4',
                  '--single-process', cwd=tmp_path) as (_, lines):
         lines.wait_for('IDLE at iteration 0', 90.0)
@@ -250,3 +257,15 @@ def test_a_serving_swarm_that_sees_runs_goals_as_headless(ros_domain_id, tmp_pat
             assert done.returncode == 0, done.stdout + done.stderr
             assert done.stdout.startswith(f'COMPLETE after {expected.iterations} iterations'), (
                 done.stdout)
+        with SwarmNavigator(ros_domain_id) as swarm:
+            swarm.wait_until_ready(30.0)
+            with pytest.raises(ResetRefused, match='one swarm senses one way'):
+                swarm.reset(scenario=Scenario(robots=3, seed=5).with_profile('safe'))
+            with pytest.raises(ResetRefused, match='sensor.noise_sigma 0.02 .ours 0.'):
+                swarm.reset(scenario=episode.with_overrides(sensor_noise_sigma=0.02))
+            swarm.reset(scenario=episode)
+            swarm.go_to(*episode.target)
+            while not swarm.is_task_complete():
+                pass
+            result = swarm.get_result()
+            assert (result.iterations, result.robots_arrived) == (fresh.iterations, 3)

@@ -33,7 +33,9 @@ from .drive.follower import FollowerLimits
 from .judge.broadcast_check import BroadcastCheck, profile_moves_of
 from .scenario import (EXTERNAL_BASE, limits_difference, parse_scenario, resolve, ResolvedScenario,
                        SCAN, Scenario, scenario_to_dict, ScenarioError)
+from .scenario_checks import SENSOR_KEYS
 from .simulator import method_parameters
+from .world.raycast import Sensor
 
 # The overrides a reset's options may set: option key -> (Scenario field, kind).
 OPTION_KINDS = {'robots': int, 'max_iterations': int, 'drift_enabled': bool,
@@ -98,11 +100,16 @@ def episode_scenario(text: str, seed: int, options: str = '') -> ResolvedScenari
 
 
 def episode_refusal(robots: int, base: str, episode: Scenario,
-                    limits: Optional[FollowerLimits] = None) -> Optional[str]:
+                    limits: Optional[FollowerLimits] = None,
+                    sensing: Optional[str] = None,
+                    sensor: Optional[Sensor] = None) -> Optional[str]:
     """
     Return why a swarm of ``robots`` on ``base`` cannot begin ``episode`` (None: it can).
 
-    With ``limits`` (the stand-in's bases), a driven episode must drive with those.
+    With ``limits`` (the stand-in's bases), a driven episode must drive with those; with
+    ``sensing`` (the node's: corners or scan), the episode must sense that way, and with
+    ``sensor`` (the world's range sensors) an episode with scans must scan with it: the
+    robots perceive with the noise they were started with.
     """
     if episode.robots != robots:
         return (f'the episode has {episode.robots} robots, the swarm {robots}: one swarm '
@@ -110,9 +117,14 @@ def episode_refusal(robots: int, base: str, episode: Scenario,
     if EXTERNAL_BASE in (episode.base, base):
         return (f'base {EXTERNAL_BASE}: only the stand-in world can put the robots back at '
                 'their starts; restart the swarm instead')
-    if episode.sensing == SCAN:
-        return ('sensing scan: a swarm that sees by scans runs one episode so far (its '
-                'sensors and beliefs are not reset); restart the swarm for another')
+    if sensing is not None and episode.sensing != sensing:
+        return (f'the episode senses by {episode.sensing}, the swarm by {sensing}: one swarm '
+                'senses one way; start another swarm for that')
+    difference = (sensor_difference(sensor, episode.sensor)
+                  if sensor is not None and episode.sensing == SCAN else None)
+    if difference:
+        return (f'the episode scans with {difference}: the sensors stay as the swarm was '
+                'started; start another swarm for these')
     if episode.base != base:
         return (f'the episode runs base {episode.base}, the swarm {base}: one swarm serves '
                 'one base')
@@ -121,6 +133,15 @@ def episode_refusal(robots: int, base: str, episode: Scenario,
     if difference:
         return (f'the episode drives with {difference}: the bases keep the limits they were '
                 'started with; start another swarm for these')
+    return None
+
+
+def sensor_difference(ours: Sensor, theirs: Sensor) -> Optional[str]:
+    """Return the first key of ``theirs`` that differs from ``ours`` (None: the same)."""
+    for key, _, _ in SENSOR_KEYS:
+        mine, other = getattr(ours, key), getattr(theirs, key)
+        if mine != other:
+            return f'sensor.{key} {other:g} (ours {mine:g})'
     return None
 
 

@@ -132,7 +132,7 @@ class RobotNode(Node):
                                     self._finish_drive, self._sensor_failed,
                                     settle=self.settle_at_rest)
         serve_episode_reset(self, robot_reset_service(self.robot_id), self.robot_count,
-                            self.begin_episode, self.base)
+                            self.begin_episode, self.base, sensing=self.sensing)
         drift = f'{self.params.drift_angle_deg:g} deg' if self.params.drift_enabled else 'off'
         base = '' if self.limits is None else f', base {self.base} ({self.drive_mode})'
         self.get_logger().info(

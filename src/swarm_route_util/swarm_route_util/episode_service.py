@@ -30,6 +30,7 @@ from rclpy.node import Node
 from swarm_route_core.drive.follower import FollowerLimits
 from swarm_route_core.episode import episode_refusal, episode_scenario
 from swarm_route_core.scenario import ResolvedScenario, Scenario, ScenarioError
+from swarm_route_core.world.raycast import Sensor
 from swarm_route_msgs.srv import Reset
 
 # The base of the stand-in world's robots.
@@ -37,34 +38,38 @@ DEFAULT_BASE = Scenario.base
 
 
 def resolve_request(request: Reset.Request, robots: int, base: Optional[str] = DEFAULT_BASE,
-                    limits: Optional[FollowerLimits] = None):
+                    limits: Optional[FollowerLimits] = None, sensing: Optional[str] = None,
+                    sensor: Optional[Sensor] = None):
     """
     Return ``(resolved, None)`` for a reset a swarm of ``robots`` on ``base`` can take.
 
     Else ``(None, reason)``. ``base`` None takes the episode's (the world: whatever moves the
-    robots, it holds the obstacles); ``limits``, the stand-in's, must be the episode's too.
+    robots, it holds the obstacles); ``limits``, the stand-in's, must be the episode's too,
+    and so must ``sensing`` and ``sensor``, the node's (None: any).
     """
     try:
         resolved = episode_scenario(request.scenario, int(request.seed), request.options)
     except ScenarioError as error:
         return None, f'refused: {error}'
     s = resolved.scenario
-    refusal = episode_refusal(robots, s.base if base is None else base, s, limits)
+    refusal = episode_refusal(robots, s.base if base is None else base, s, limits, sensing,
+                              sensor)
     return (None, f'refused: {refusal}') if refusal else (resolved, None)
 
 
 def serve_episode_reset(node: Node, name: str, robots: int,
                         begin: Callable[[ResolvedScenario], None],
                         base: Optional[str] = DEFAULT_BASE,
-                        limits: Optional[FollowerLimits] = None):
+                        limits: Optional[FollowerLimits] = None, sensing: Optional[str] = None,
+                        sensor: Optional[Sensor] = None):
     """
     Serve ``Reset`` on ``name`` for a world, the stand-in or a robot of a swarm of ``robots``.
 
-    ``base`` and ``limits`` are the node's (see :func:`resolve_request`); ``begin(resolved)``
-    starts the episode. Return the service.
+    ``base``, ``limits``, ``sensing`` and ``sensor`` are the node's (see
+    :func:`resolve_request`); ``begin(resolved)`` starts the episode. Return the service.
     """
     def reset_callback(request: Reset.Request, response: Reset.Response):
-        resolved, reason = resolve_request(request, robots, base, limits)
+        resolved, reason = resolve_request(request, robots, base, limits, sensing, sensor)
         if resolved is None:
             response.success, response.reason = False, reason
             return response

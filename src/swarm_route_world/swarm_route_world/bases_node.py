@@ -54,7 +54,7 @@ from std_msgs.msg import Header
 from swarm_route_core.drive.follower import FollowerLimits, Pose
 from swarm_route_core.drive.lockstep import STOP
 from swarm_route_core.drive.stand_in import FreeBases, Goal, LockStepBases, Motion, Tick
-from swarm_route_core.scenario import ResolvedScenario
+from swarm_route_core.scenario import ResolvedScenario, SCAN
 from swarm_route_core.world.geometry import Point
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_util.drive_messages import command_of, odometry_msg, pose_msg, time_msg
@@ -139,7 +139,9 @@ class BasesNode(Node):
                                      every_message(LATCHED_QOS))
         self.create_timer(REPUBLISH_PERIOD_S, self.republish_callback, clock=steady)
         self.create_timer(SCAN_PERIOD_S, self.scan_callback, clock=steady)
-        serve_episode_reset(self, BASES_RESET_SERVICE, count, self.begin_episode, base, limits)
+        # Casting scans, the bases take scan episodes only (the world and robots check too).
+        serve_episode_reset(self, BASES_RESET_SERVICE, count, self.begin_episode, base, limits,
+                            sensing=SCAN if self.scans is not None else None)
         self._publish(self.bases.snapshot())
         mode = ('lock-step' if self.real_time_factor == 0
                 else f'{self.real_time_factor:g} x real time')

@@ -131,7 +131,8 @@ class WorldNode(Node):
                                                                            robot),
                 qos_profile=SENSE_QOS)
         serve_episode_reset(self, WORLD_RESET_SERVICE, self.scenario.robots, self.begin_episode,
-                            base=None)
+                            base=None, sensing=self.scenario.sensing,
+                            sensor=self.scenario.sensor)
         # Scans: the robots ask for no corners; the world plays their LiDARs (ideal bases;
         # the stand-in bases do for driven ones) and learns where they are from the statuses.
         cast = declare(self, 'cast_scans', True,
