@@ -100,7 +100,7 @@ def test_a_long_route_is_sent_in_pieces_and_whole_to_a_late_client():
     assert sent[ROUTE_CHUNK * 2 // 3 - 1:ROUTE_CHUNK * 2 // 3 + 1] == [
         ['route_1_0'], ['route_1_0', 'route_1_1']]
     assert max(len(ids) for ids in sent) == 2
-    pieces = entities(scene.routes_layer())
+    pieces = {k: e for k, e in entities(scene.moving_layer()).items() if k.startswith('route_')}
     assert sorted(pieces) == ['route_1_0', 'route_1_1', 'route_1_2']
     drawn = [(p.x, p.y) for p in pieces['route_1_0'].lines[0].points]
     for k in (1, 2):
@@ -131,3 +131,66 @@ def test_radii_must_be_positive(radii):
 def test_robots_get_distinct_colours():
     colours = set(map(robot_rgb, range(12)))
     assert len(colours) == 12 and all(0 <= v <= 1 for c in colours for v in c)
+
+
+def test_robot_colours_are_the_palette_of_the_markers_and_plots():
+    from swarm_route_util.palette import ROBOT_RGB
+    scene = LiveScene(0.25, 1.0)
+    for robot in (0, 9, 10, 19, 20):
+        body = entities(scene.robot_moved(robot, 0, (1.0, 1.0)))[f'robot_{robot}']
+        assert rgb(body.cylinders[0].color) == pytest.approx(ROBOT_RGB[robot % 20])
+    # tab10 first: robot 0 is matplotlib's 'tab:blue', as the route plots always drew it.
+    assert ROBOT_RGB[0] == (31 / 255, 119 / 255, 180 / 255)
+    assert len(set(ROBOT_RGB)) == 20
+
+
+def test_a_drift_event_marks_where_the_drift_began():
+    scene = LiveScene(0.25, 1.0)
+    scene.robot_moved(2, 0, (1.0, 1.0))
+    scene.robot_moved(2, 1, (1.5, 1.0))
+    update = entities(scene.robot_moved(2, 2, (2.0, 2.0), drifted=True))
+    cross = update['drift_2_0']
+    points = [(p.x, p.y) for p in cross.lines[0].points]
+    # The cross's two strokes meet where the robot was before the drift: (1.5, 1.0).
+    assert [((a[0] + b[0]) / 2, (a[1] + b[1]) / 2) for a, b in (points[:2], points[2:])] == \
+        [(1.5, 1.0), (1.5, 1.0)]
+    assert {(kv.key, kv.value) for kv in cross.metadata} == {('robot', '2'), ('iteration', '2')}
+    assert 'drift_2_1' in entities(scene.robot_moved(2, 3, (2.5, 2.0), drifted=True))
+    assert not any(k.startswith('drift_') for k in entities(scene.robot_moved(2, 4, (3, 2))))
+    # A late client gets both; a new episode deletes them.
+    assert {'drift_2_0', 'drift_2_1'} <= entities(scene.moving_layer()).keys()
+    again = DECODED.FromString(scene.robot_moved(2, 0, (1.0, 1.0)).encode())
+    assert {'drift_2_0', 'drift_2_1'} <= {d.id for d in again.deletions}
+    assert not any(k.startswith('drift_') for k in entities(scene.moving_layer()))
+
+
+def test_the_waypoint_and_the_global_best_are_kept_for_a_late_client():
+    scene = LiveScene(0.25, 1.0)
+    waypoint = entities(scene.set_waypoint(4, 7, (3.0, 5.0)))['waypoint_4']
+    assert (waypoint.cubes[0].pose.position.x, waypoint.cubes[0].pose.position.y) == (3, 5)
+    assert [(kv.key, kv.value) for kv in waypoint.metadata] == [('iteration', '7')]
+    best = entities(scene.set_global_best((6.0, 7.0), 2.5, 4, 7))['global_best']
+    assert (best.spheres[0].pose.position.x, best.spheres[0].pose.position.y) == (6, 7)
+    assert {kv.key: kv.value for kv in best.metadata} == {
+        'fitness': '2.5', 'robot': '4', 'iteration': '7'}
+    assert scene.set_global_best((6.0, 7.0), 2.5, 4, 8) is None   # unchanged: nothing sent
+    assert scene.set_waypoint(4, 8, (3.5, 5.0), draw=False) is None
+    late = entities(scene.moving_layer())
+    assert late['waypoint_4'].cubes[0].pose.position.x == 3.5
+    assert late['global_best'].spheres[0].pose.position.x == 6.0
+
+
+def test_a_driven_trajectory_grows_in_pieces_and_a_base_at_rest_sends_nothing():
+    scene = LiveScene(0.25, 1.0)
+    samples = [(0.1 * i, 0.0) for i in range(ROUTE_CHUNK + 3)]
+    for point in samples:
+        update = entities(scene.base_moved(5, point))
+        assert all(k.startswith('trajectory_5_') for k in update)
+    assert scene.base_moved(5, samples[-1]) is None
+    pieces = {k: e for k, e in entities(scene.moving_layer()).items()
+              if k.startswith('trajectory_')}
+    assert sorted(pieces) == ['trajectory_5_0', 'trajectory_5_1']
+    drawn = [(p.x, p.y) for p in pieces['trajectory_5_0'].lines[0].points]
+    drawn += [(p.x, p.y) for p in pieces['trajectory_5_1'].lines[0].points][1:]
+    assert drawn == samples
+    assert rgb(pieces['trajectory_5_0'].lines[0].color) == pytest.approx(robot_rgb(5))

@@ -34,6 +34,7 @@ from swarm_route_core.scenario import ResolvedScenario
 from swarm_route_core.world.geometry import Point, Rectangle
 from swarm_route_util.drive_messages import pose_msg
 from swarm_route_util.interfaces import FRAME_ID
+from swarm_route_util.palette import ROBOT_RGB
 from visualization_msgs.msg import Marker, MarkerArray
 
 OBSTACLE_HEIGHT = 0.5    # [units], drawn height of an obstacle box
@@ -47,11 +48,9 @@ TARGET_COLOUR = ColorRGBA(r=0.85, g=0.1, b=0.1, a=1.0)
 DISK_COLOUR = ColorRGBA(r=0.85, g=0.1, b=0.1, a=0.25)
 START_COLOUR = ColorRGBA(r=0.2, g=0.4, b=0.9, a=0.3)
 TEXT_COLOUR = ColorRGBA(r=1.0, g=1.0, b=1.0, a=1.0)
-# Robot i is drawn in ROBOT_COLOURS[i % 10] (matplotlib's tab10, as in the route plots);
-# the shipped RViz config colours /robot_<i>/path the same way.
-ROBOT_COLOURS = tuple(ColorRGBA(r=r / 255, g=g / 255, b=b / 255, a=1.0) for r, g, b in (
-    (31, 119, 180), (255, 127, 14), (44, 160, 44), (214, 39, 40), (148, 103, 189),
-    (140, 86, 75), (227, 119, 194), (127, 127, 127), (188, 189, 34), (23, 190, 207)))
+# Robot i is drawn in ROBOT_COLOURS[i % 20], the palette of the live scene and the plots;
+# the shipped RViz config colours /robot_<i>/path the same way (its first ten).
+ROBOT_COLOURS = tuple(ColorRGBA(r=r, g=g, b=b, a=1.0) for r, g, b in ROBOT_RGB)
 
 
 def _pose(point: Point, z: float = 0.0) -> Pose:

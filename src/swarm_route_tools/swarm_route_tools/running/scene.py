@@ -27,8 +27,15 @@ swarm's messages and serves what it returns. Two layers:
   along its velocity (entity ``robot_<i>``, its iteration in the metadata) and its route so
   far, in pieces of :data:`ROUTE_CHUNK` steps (entities ``route_<i>_<k>``, piece ``k`` from
   iteration ``k * ROUTE_CHUNK`` to ``(k + 1) * ROUTE_CHUNK``): only the piece that grew is
-  sent, so a broadcast costs the same late in a run as early. :meth:`LiveScene.routes_layer`
-  is every piece, for a client that subscribes late.
+  sent, so a broadcast costs the same late in a run as early. With it: the step's waypoint
+  (``waypoint_<i>``: where the step sends the robot; on an ideal base where it is), every
+  drift event (``drift_<i>_<n>``, a black cross where robot ``i`` began its ``n``-th circular
+  drift), the global best (``global_best``, a gold sphere) and, on a driven base, the
+  trajectory its base drove (``trajectory_<i>_<k>``, in pieces of :data:`ROUTE_CHUNK`
+  samples). :meth:`LiveScene.moving_layer` is all of it, for a client that subscribes late.
+
+Robot ``i``'s colour is :func:`swarm_route_util.palette.robot_rgb`, as in the markers and
+the route plots.
 """
 
 import math
@@ -37,7 +44,9 @@ from typing import Dict, Iterable, List, Optional, Sequence, Tuple
 from foxglove.messages import (ArrowPrimitive, Color, CubePrimitive, CylinderPrimitive,
                                KeyValuePair, LinePrimitive, LinePrimitiveLineType, Point3,
                                Pose, Quaternion, SceneEntity, SceneEntityDeletion,
-                               SceneEntityDeletionType, SceneUpdate, Vector3)
+                               SceneEntityDeletionType, SceneUpdate, SpherePrimitive,
+                               Vector3)
+from swarm_route_util.palette import robot_rgb
 
 Rectangle = Tuple[float, float, float, float]   # (min_x, min_y, max_x, max_y) [units]
 Point = Tuple[float, float]
@@ -52,22 +61,15 @@ OBSTACLE_HEIGHT = 0.5    # [units] how tall the obstacles are drawn
 ROBOT_HEIGHT = 0.1       # [units]
 ARROW_LENGTH = 1.0       # [units]
 ROUTE_CHUNK = 50         # [iterations] steps of a route per entity
+GLOBAL_BEST = Color(r=1.0, g=0.8, b=0.0, a=1.0)
+DRIFT = Color(r=0.0, g=0.0, b=0.0, a=1.0)
+DRIFT_CROSS = 0.2        # [units] half the width of a drift event's cross
 
 
-def robot_rgb(robot: int) -> Tuple[float, float, float]:
-    """Return robot ``robot``'s colour (red, green, blue in 0..1): hues by the golden angle."""
-    hue = (robot * 0.618033988749895) % 1.0
-    sector, fraction = divmod(hue * 6.0, 1.0)
-    rising, falling = fraction, 1.0 - fraction
-    rgb = [(1, rising, 0), (falling, 1, 0), (0, 1, rising), (0, falling, 1),
-           (rising, 0, 1), (1, 0, falling)][int(sector) % 6]
-    return tuple(float(v) for v in rgb)
-
-
-def robot_color(robot: int) -> Color:
-    """Return robot ``robot``'s colour, opaque."""
+def robot_color(robot: int, alpha: float = 1.0) -> Color:
+    """Return robot ``robot``'s colour (:mod:`swarm_route_util.palette`, as markers and plots)."""
     r, g, b = robot_rgb(robot)
-    return Color(r=r, g=g, b=b, a=1.0)
+    return Color(r=r, g=g, b=b, a=alpha)
 
 
 def _yaw(angle: float) -> Quaternion:
@@ -99,6 +101,25 @@ def _key(rectangle: Rectangle) -> Tuple[float, ...]:
     return tuple(round(float(v), 6) for v in rectangle)
 
 
+def _metadata(**values) -> List[KeyValuePair]:
+    return [KeyValuePair(key=key, value=str(value)) for key, value in values.items()]
+
+
+def _deletion(name: str) -> SceneEntityDeletion:
+    return SceneEntityDeletion(type=SceneEntityDeletionType.MatchingId, id=name)
+
+
+def _pieces(points: int) -> int:
+    """Return how many pieces a line of ``points`` points is drawn in."""
+    return max(1, (points - 1) // ROUTE_CHUNK + 1)
+
+
+def _grown(points: int) -> List[int]:
+    """Return the pieces a line's newest point changed: its own, and the one it ends."""
+    last = points - 1
+    return sorted({last // ROUTE_CHUNK, max(0, (last - 1) // ROUTE_CHUNK)})
+
+
 class LiveScene:
     """The scene so far; each method takes what the swarm said and returns what to show."""
 
@@ -111,8 +132,7 @@ class LiveScene:
         self.true_obstacles: Dict[Tuple[float, ...], Rectangle] = {}
         self.discovered: Dict[Tuple[float, ...], Rectangle] = {}
         self.target: Optional[Point] = None
-        self.routes: Dict[int, List[Point]] = {}
-        self.iterations: Dict[int, int] = {}
+        self.restart()
 
     def set_true_obstacles(self, rectangles: Iterable[Rectangle]) -> Optional[SceneUpdate]:
         """Take the world's obstacles; return the static layer if it changed."""
@@ -139,8 +159,16 @@ class LiveScene:
         return self.static_layer()
 
     def restart(self) -> None:
-        """Forget the routes and discoveries (a new episode); the true obstacles stay."""
-        self.routes, self.iterations, self.discovered = {}, {}, {}
+        """Forget what the swarm did and discovered (a new episode); the true obstacles stay."""
+        self.routes: Dict[int, List[Point]] = {}
+        self.iterations: Dict[int, int] = {}
+        self.discovered = {}
+        self.bodies: Dict[int, SceneEntity] = {}
+        self.waypoints: Dict[int, SceneEntity] = {}
+        self.drifts: Dict[int, List[SceneEntity]] = {}
+        self.trajectories: Dict[int, List[Point]] = {}
+        self.global_best: Optional[Tuple[Point, float, int]] = None
+        self._global_best_entity: Optional[SceneEntity] = None
 
     def static_layer(self) -> SceneUpdate:
         """Return the whole static layer: obstacles unseen and discovered, the target."""
@@ -156,57 +184,125 @@ class LiveScene:
         return SceneUpdate(entities=entities)
 
     def robot_moved(self, robot: int, iteration: int, position: Point,
-                    velocity: Sequence[float] = (0.0, 0.0),
-                    draw: bool = True) -> Optional[SceneUpdate]:
+                    velocity: Sequence[float] = (0.0, 0.0), draw: bool = True,
+                    drifted: bool = False) -> Optional[SceneUpdate]:
         """
         Take robot ``robot``'s position at ``iteration``; return its disc and route's end.
 
-        With ``draw`` False, only keep the position (no client listens) and return None.
+        ``drifted``: the step to ``iteration`` was a circular drift, begun where the robot
+        was before it (a drift event). With ``draw`` False, only keep what was said (no
+        client listens) and return None.
         """
         x, y = float(position[0]), float(position[1])
         route = self.routes.setdefault(robot, [])
         deletions = []
         if iteration < self.iterations.get(robot, -1):
-            # A new episode's first state: the old route's pieces go.
-            deletions = [SceneEntityDeletion(type=SceneEntityDeletionType.MatchingId,
-                                             id=f'route_{robot}_{k}')
-                         for k in range(1, self._pieces(len(route)))]
-            route.clear()
+            deletions = self._forget(robot)
+        events = []
+        if drifted and route:
+            events.append(self._drift(robot, iteration, route[-1]))
         route.append((x, y))
         self.iterations[robot] = iteration
-        if not draw:
-            return None
         color = robot_color(robot)
         vx, vy = float(velocity[0]), float(velocity[1])
         arrows = [] if vx == 0.0 and vy == 0.0 else [ArrowPrimitive(
             pose=_pose(x, y, ROBOT_HEIGHT, math.atan2(vy, vx)), shaft_length=ARROW_LENGTH,
             shaft_diameter=0.08, head_length=0.25, head_diameter=0.2, color=color)]
-        body = self._entity(f'robot_{robot}', cylinders=[disc(x, y, self.robot_radius, color)],
-                            arrows=arrows,
-                            metadata=[KeyValuePair(key='iteration', value=str(iteration))])
-        # The newest point ends one piece and, on a piece's boundary, begins the next.
-        last = len(route) - 1
-        pieces = {last // ROUTE_CHUNK, max(0, (last - 1) // ROUTE_CHUNK)}
-        lines = [self._route_piece(robot, k) for k in sorted(pieces)]
-        return SceneUpdate(deletions=deletions, entities=[body, *lines])
+        self.bodies[robot] = self._entity(
+            f'robot_{robot}', cylinders=[disc(x, y, self.robot_radius, color)], arrows=arrows,
+            metadata=_metadata(iteration=iteration))
+        if not draw:
+            return None
+        lines = [self._piece('route', robot, k) for k in _grown(len(route))]
+        return SceneUpdate(deletions=deletions, entities=[self.bodies[robot], *lines, *events])
 
-    @staticmethod
-    def _pieces(points: int) -> int:
-        """Return how many pieces a route of ``points`` points is drawn in."""
-        return max(1, (points - 1) // ROUTE_CHUNK + 1)
+    def _forget(self, robot: int) -> List[SceneEntityDeletion]:
+        """Forget robot ``robot``'s last episode (its first state came); return the deletions."""
+        deletions = [_deletion(f'route_{robot}_{k}')
+                     for k in range(1, _pieces(len(self.routes[robot])))]
+        trajectory = self.trajectories.pop(robot, [])
+        deletions += [_deletion(f'trajectory_{robot}_{k}')
+                      for k in range(_pieces(len(trajectory)) if trajectory else 0)]
+        deletions += [_deletion(f'drift_{robot}_{n}')
+                      for n in range(len(self.drifts.pop(robot, [])))]
+        if self.waypoints.pop(robot, None) is not None:
+            deletions.append(_deletion(f'waypoint_{robot}'))
+        self.routes[robot].clear()
+        return deletions
 
-    def _route_piece(self, robot: int, k: int) -> SceneEntity:
-        """Return piece ``k`` of robot ``robot``'s route: points ``k * ROUTE_CHUNK`` on."""
-        points = self.routes[robot][k * ROUTE_CHUNK:(k + 1) * ROUTE_CHUNK + 1]
-        return self._entity(f'route_{robot}_{k}', lines=[LinePrimitive(
-            type=LinePrimitiveLineType.LineStrip, thickness=0.06, color=robot_color(robot),
-            points=[Point3(x=px, y=py, z=0.02) for px, py in points])])
+    def _drift(self, robot: int, iteration: int, start: Point) -> SceneEntity:
+        """Keep and return a drift event: a cross where robot ``robot`` began a drift."""
+        events = self.drifts.setdefault(robot, [])
+        x, y, d = start[0], start[1], DRIFT_CROSS
+        cross = LinePrimitive(type=LinePrimitiveLineType.LineList, thickness=0.05, color=DRIFT,
+                              points=[Point3(x=x - d, y=y - d, z=0.05),
+                                      Point3(x=x + d, y=y + d, z=0.05),
+                                      Point3(x=x - d, y=y + d, z=0.05),
+                                      Point3(x=x + d, y=y - d, z=0.05)])
+        events.append(self._entity(f'drift_{robot}_{len(events)}', lines=[cross],
+                                   metadata=_metadata(robot=robot, iteration=iteration)))
+        return events[-1]
 
-    def routes_layer(self) -> SceneUpdate:
-        """Return every piece of every route so far (for a client that subscribes late)."""
-        return SceneUpdate(entities=[
-            self._route_piece(robot, k) for robot, route in sorted(self.routes.items())
-            for k in range(self._pieces(len(route)))])
+    def set_waypoint(self, robot: int, iteration: int, waypoint: Point,
+                     draw: bool = True) -> Optional[SceneUpdate]:
+        """Take the waypoint [units] of robot ``robot``'s step ``iteration``; return it."""
+        x, y = float(waypoint[0]), float(waypoint[1])
+        side = self.robot_radius
+        self.waypoints[robot] = self._entity(
+            f'waypoint_{robot}', metadata=_metadata(iteration=iteration),
+            cubes=[CubePrimitive(pose=_pose(x, y, 0.01), size=Vector3(x=side, y=side, z=0.02),
+                                 color=robot_color(robot, alpha=0.5))])
+        return SceneUpdate(entities=[self.waypoints[robot]]) if draw else None
+
+    def set_global_best(self, best: Point, fitness: float, robot: int, iteration: int,
+                        draw: bool = True) -> Optional[SceneUpdate]:
+        """Take the global best [units] and its fitness [units]; return it if it changed."""
+        value = ((float(best[0]), float(best[1])), float(fitness), int(robot))
+        if value == self.global_best:
+            return None
+        self.global_best = value
+        (x, y), fitness, robot = value
+        self._global_best_entity = self._entity(
+            'global_best', metadata=_metadata(fitness=fitness, robot=robot, iteration=iteration),
+            spheres=[SpherePrimitive(pose=_pose(x, y, 0.15),
+                                     size=Vector3(x=0.3, y=0.3, z=0.3), color=GLOBAL_BEST)])
+        return SceneUpdate(entities=[self._global_best_entity]) if draw else None
+
+    def base_moved(self, robot: int, position: Point,
+                   draw: bool = True) -> Optional[SceneUpdate]:
+        """Take where robot ``robot``'s driven base is [units]; return its trajectory's end."""
+        point = (float(position[0]), float(position[1]))
+        trajectory = self.trajectories.setdefault(robot, [])
+        if trajectory and trajectory[-1] == point:
+            return None   # a base at rest
+        trajectory.append(point)
+        if not draw:
+            return None
+        return SceneUpdate(entities=[self._piece('trajectory', robot, k)
+                                     for k in _grown(len(trajectory))])
+
+    def _piece(self, kind: str, robot: int, k: int) -> SceneEntity:
+        """Return piece ``k`` of robot ``robot``'s route or trajectory (``kind``)."""
+        line = (self.routes if kind == 'route' else self.trajectories)[robot]
+        points = line[k * ROUTE_CHUNK:(k + 1) * ROUTE_CHUNK + 1]
+        route = kind == 'route'
+        return self._entity(f'{kind}_{robot}_{k}', lines=[LinePrimitive(
+            type=LinePrimitiveLineType.LineStrip, thickness=0.06 if route else 0.03,
+            color=robot_color(robot, alpha=1.0 if route else 0.6),
+            points=[Point3(x=px, y=py, z=0.02 if route else 0.03) for px, py in points])])
+
+    def moving_layer(self) -> SceneUpdate:
+        """Return the whole moving layer so far, for a client that subscribes late."""
+        entities = [self._piece(kind, robot, k)
+                    for kind, lines in (('route', self.routes),
+                                        ('trajectory', self.trajectories))
+                    for robot, line in sorted(lines.items()) for k in range(_pieces(len(line)))]
+        entities += [self.bodies[r] for r in sorted(self.bodies)]
+        entities += [self.waypoints[r] for r in sorted(self.waypoints)]
+        entities += [e for r in sorted(self.drifts) for e in self.drifts[r]]
+        if self._global_best_entity is not None:
+            entities.append(self._global_best_entity)
+        return SceneUpdate(entities=entities)
 
     @staticmethod
     def _entity(name: str, **primitives) -> SceneEntity:

@@ -20,6 +20,7 @@ from typing import Any, Callable, Dict, Mapping, Optional, Sequence, Tuple
 import matplotlib
 from matplotlib.patches import Circle, Rectangle
 from swarm_route_core.scenario import PROFILE_OPTIONS
+from swarm_route_util.palette import robot_rgb
 
 Limits = Tuple[Tuple[float, float], Tuple[float, float]]
 Decorate = Callable[[Any], None]
@@ -152,15 +153,13 @@ def _draw_world(axes, result: Mapping[str, Any]) -> None:
 
 def _draw_robots(axes, result: Mapping[str, Any]) -> None:
     """Draw every route (a driven base's samples too), its start, its end and its drifts."""
-    import matplotlib.pyplot as plt
-    colours = plt.get_cmap('tab10')
     labels = {'start': 'start', 'end': 'end', 'drift': 'drift'}
     for robot in result['robots']:
         route = robot['route']
         if not route:
             continue
         xs, ys = zip(*route)
-        colour = colours(robot['id'] % 10)
+        colour = robot_rgb(robot['id'])
         if 'trajectory' in robot:
             # A driven base: the samples driven, and the iterations' positions as dots.
             _, tx, ty, _ = zip(*robot['trajectory'])
