@@ -41,6 +41,7 @@ from .running.log_folder import new_log_folder
 from .running.options import (add_discovery_server_option, add_drive_options,
                               add_foxglove_option, add_ros_arguments, driving_from, sim_problem)
 from .running.soak import add_soak_parser
+from .running.watch import add_watch_parser
 from .studies.experiments_cli import add_experiments_parser
 
 
@@ -313,6 +314,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_experiments_parser(commands)
     add_bench_parser(commands)
     add_soak_parser(commands)
+    add_watch_parser(commands)
     add_host_parsers(commands)
     return parser
 
