@@ -22,6 +22,10 @@ import subprocess
 import sys
 import time
 
+from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+from google.protobuf.json_format import MessageToDict
+from mcap.reader import make_reader
+from PIL import Image
 import pytest
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -130,6 +134,59 @@ def test_inspect_gives_the_live_json(recorded):
     wrong = cli('inspect', str(foreign), '--seed', str(SEED + 1), cwd=folder)
     assert wrong.returncode == 2
     assert 'obstacles on /world/obstacles' in wrong.stderr
+
+
+def mcap_messages(path):
+    """Return {topic: [decoded message dicts]} of an MCAP file, with the schemas it holds."""
+    decoders, messages = {}, {}
+    with open(path, 'rb') as stream:
+        for schema, channel, message in make_reader(stream).iter_messages():
+            if channel.id not in decoders:
+                if channel.message_encoding == 'json':
+                    assert schema.encoding == 'jsonschema', schema.encoding
+                    decoders[channel.id] = json.loads
+                else:
+                    assert (channel.message_encoding, schema.encoding) == ('protobuf',
+                                                                           'protobuf')
+                    pool = descriptor_pool.DescriptorPool()
+                    for file in descriptor_pb2.FileDescriptorSet.FromString(schema.data).file:
+                        pool.Add(file)
+                    cls = message_factory.GetMessageClass(pool.FindMessageTypeByName(
+                        schema.name))
+                    decoders[channel.id] = lambda data, cls=cls: MessageToDict(
+                        cls.FromString(data), preserving_proto_field_name=True)
+            messages.setdefault(channel.topic, []).append(decoders[channel.id](message.data))
+    return messages
+
+
+def test_inspect_writes_the_scene_into_an_mcap_and_the_run_into_a_gif(recorded):
+    folder, bag, live = recorded
+    done = cli('inspect', str(bag), '--scene', 'scene.mcap', '--animate', 'run.gif',
+               cwd=folder)
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert 'wrote the scene of' in done.stdout and 'wrote run.gif' in done.stdout
+    messages = mcap_messages(folder / 'scene.mcap')
+    assert set(messages) == {'/swarm/scene', '/swarm/scene/static', '/swarm/status_json'}
+    # Every robot at every iteration, where the run's route has it.
+    seen = {}
+    for update in messages['/swarm/scene']:
+        for entity in update.get('entities', []):
+            if entity['id'].startswith('robot_'):
+                k = int({kv['key']: kv['value'] for kv in entity['metadata']}['iteration'])
+                p = entity['cylinders'][0]['pose']['position']
+                seen[int(entity['id'][6:]), k] = [p.get('x', 0.0), p.get('y', 0.0)]
+    assert seen == {(r['id'], k): position for r in live['robots']
+                    for k, position in enumerate(r['route'])}
+    statuses = messages['/swarm/status_json']
+    assert statuses[-1]['phase'] == 'COMPLETE'
+    assert statuses[-1]['iteration'] == live['iterations']
+    static = [e for u in messages['/swarm/scene/static'] for e in u.get('entities', [])]
+    assert {e['id'] for e in static} == {'obstacles_unseen', 'obstacles_discovered', 'target'}
+    # Written again over it: refused, the file kept.
+    again = cli('inspect', str(bag), '--scene', 'scene.mcap', cwd=folder)
+    assert again.returncode == 2 and 'exists already' in again.stderr
+    gif = Image.open(folder / 'run.gif')
+    assert gif.format == 'GIF' and gif.n_frames > live['iterations'] // 2
 
 
 def test_sigint_midway_leaves_a_complete_bag(ros_domain_id, ros_context, tmp_path):

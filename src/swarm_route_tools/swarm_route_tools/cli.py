@@ -72,20 +72,43 @@ def _replace_old_bag(path: str) -> None:
     shutil.rmtree(path)
 
 
-def report(record, json_path: Optional[str], plot_path: Optional[str]) -> int:
-    """Print the summary, write the JSON and the plot; return the exit status."""
+def report(record, json_path: Optional[str], plot_path: Optional[str],
+           animate_path: Optional[str] = None) -> int:
+    """Print the summary, write the JSON, the plot and the animation; return the exit status."""
     result = core_report(record, json_path)
     if plot_path:
         from .studies.plots import plot_routes, scenario_label
         make_folder(plot_path)
         plot_routes(result, plot_path, name=scenario_label(record.resolved.scenario.source))
+    if animate_path:
+        from .studies.animation import animate_routes
+        make_folder(animate_path)
+        frames = animate_routes(result, animate_path)
+        print(f'wrote {animate_path} ({frames} frames)', flush=True)
     return exit_status(record)
+
+
+def file_ending(ending: str):
+    """Return an argparse type: a file name that ends in ``ending`` (as ``.gif``)."""
+    def checked(text: str) -> str:
+        if not text.lower().endswith(ending):
+            raise argparse.ArgumentTypeError(f'{text!r}: the file name must end in {ending}')
+        return text
+    return checked
+
+
+def add_animate_option(parser: argparse.ArgumentParser) -> None:
+    """Add ``--animate FILE.gif`` (simulate, inspect)."""
+    parser.add_argument('--animate', metavar='FILE.gif', type=file_ending('.gif'),
+                        help='write the run as an animated GIF: robots moving, obstacles '
+                             'appearing as they are discovered')
 
 
 def simulate_command(args: argparse.Namespace) -> int:
     """Run the headless simulator and report."""
     from swarm_route_core.simulator import simulate
-    return report(simulate(resolve(scenario_from_arguments(args))), args.json, args.plot)
+    return report(simulate(resolve(scenario_from_arguments(args))), args.json, args.plot,
+                  args.animate)
 
 
 def _swarm_text(scenario, single_process: bool, sim: str = 'stand-in') -> str:
@@ -211,6 +234,8 @@ def _bag_folder(path: str) -> str:
 def inspect_command(args: argparse.Namespace) -> int:
     """Rebuild a recorded run from its bag and report it like ``run``."""
     from .running.replay import BagError, read_run
+    if args.scene and os.path.exists(args.scene):
+        raise UsageError(f'{args.scene} exists already; the scene is never written over a file')
 
     def scenario_for(robot_count: int):
         if args.robots is None:
@@ -224,7 +249,15 @@ def inspect_command(args: argparse.Namespace) -> int:
         raise UsageError(str(error)) from None
     counts = ', '.join(f'{n} on {topic}' for topic, n in sorted(run.message_counts.items()))
     print(f'{args.bag}: {counts}; scenario from {run.scenario_source}')
-    return report(run.record, args.json, args.plot)
+    if args.scene:
+        from .running.scene_mcap import write_scene
+        make_folder(args.scene)
+        try:
+            fed = write_scene(args.bag, args.scene, run.record.resolved)
+        except BagError as error:
+            raise UsageError(str(error)) from None
+        print(f'wrote the scene of {sum(fed.values())} messages into {args.scene}', flush=True)
+    return report(run.record, args.json, args.plot, args.animate)
 
 
 def _add_goto_parser(commands) -> None:
@@ -258,6 +291,7 @@ def build_parser() -> argparse.ArgumentParser:
                     'as run, in milliseconds. Exit status: 0 complete, 1 not complete, 2 bad '
                     'input.')
     add_scenario_arguments(simulate)
+    add_animate_option(simulate)
     simulate.set_defaults(handler=simulate_command)
     run = commands.add_parser(
         'run', help='run the swarm through the real ROS 2 nodes (world, coordinator, robots)',
@@ -310,6 +344,10 @@ def build_parser() -> argparse.ArgumentParser:
                     "give those of the recorded run; the bag's obstacles and starts must match.")
     inspect.add_argument('bag', metavar='DIR', help='the bag folder (ours or ros2 bag record)')
     add_scenario_arguments(inspect)
+    add_animate_option(inspect)
+    inspect.add_argument('--scene', metavar='FILE.mcap', type=file_ending('.mcap'),
+                         help='write the live scene of the run (the channels of --foxglove) '
+                              'into a new MCAP file for the Foxglove app; docs/watching.md')
     inspect.set_defaults(handler=inspect_command)
     add_experiments_parser(commands)
     add_bench_parser(commands)

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import json
 import math
 import os
-from typing import Callable, Dict, List, Optional
+from typing import Callable, Dict, List, Optional, Tuple
 
 from rosbags.interfaces import MessageDefinitionFormat
 from rosbags.rosbag2 import Reader
@@ -100,6 +100,28 @@ def resolved_from_dict(data: dict, source: str) -> ResolvedScenario:
                             numbered_moving(scenario, len(scenario.obstacles)))
 
 
+def read_messages(path: str, wanted: Callable[[str], bool]) -> List[Tuple[int, str, object]]:
+    """
+    Return ``(timestamp [ns], topic, message)`` of the bag's topics ``wanted``, in time order.
+
+    Raises BagError if the bag cannot be read or has none of those topics.
+    """
+    try:
+        with Reader(path) as reader:
+            connections = [c for c in reader.connections if wanted(c.topic)]
+            if not connections:
+                raise BagError(f'{path}: the bag has none of the topics {BROADCAST_TOPIC}, '
+                               f'{STATUS_TOPIC}, {OBSTACLES_TOPIC}')
+            typestore = stored_typestore(connections)
+            messages = [(timestamp, connection.topic,
+                         typestore.deserialize_cdr(raw, connection.msgtype))
+                        for connection, timestamp, raw in reader.messages(connections)]
+    except (ReaderError, OSError) as error:
+        raise BagError(f'{path}: cannot read the bag: {error}') from None
+    messages.sort(key=lambda item: item[0])   # stable: receive order within a timestamp
+    return messages
+
+
 def read_run(path: str, fallback: Optional[Callable[[int], ResolvedScenario]] = None) -> BagRun:
     """
     Rebuild the run recorded in the bag at ``path``.
@@ -108,21 +130,11 @@ def read_run(path: str, fallback: Optional[Callable[[int], ResolvedScenario]] = 
     Raises BagError if the bag cannot be read, lacks the swarm's topics, or its obstacles
     or starts contradict the scenario.
     """
+    messages = read_messages(path, (BROADCAST_TOPIC, STATUS_TOPIC, OBSTACLES_TOPIC).__contains__)
     try:
-        with Reader(path) as reader:
-            connections = [c for c in reader.connections
-                           if c.topic in (BROADCAST_TOPIC, STATUS_TOPIC, OBSTACLES_TOPIC)]
-            if not connections:
-                raise BagError(f'{path}: the bag has none of the topics {BROADCAST_TOPIC}, '
-                               f'{STATUS_TOPIC}, {OBSTACLES_TOPIC}')
-            typestore = stored_typestore(connections)
-            messages = [(timestamp, connection.topic,
-                         typestore.deserialize_cdr(raw, connection.msgtype))
-                        for connection, timestamp, raw in reader.messages(connections)]
         custom = _custom_data(path)
-    except (ReaderError, OSError, yaml.YAMLError) as error:
+    except (OSError, yaml.YAMLError) as error:
         raise BagError(f'{path}: cannot read the bag: {error}') from None
-    messages.sort(key=lambda item: item[0])   # stable: receive order within a timestamp
     counts: Dict[str, int] = {}
     for _, topic, _ in messages:
         counts[topic] = counts.get(topic, 0) + 1

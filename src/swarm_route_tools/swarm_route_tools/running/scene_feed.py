@@ -86,7 +86,7 @@ class SceneFeed:
 
     def broadcast(self, msg, log_time: Optional[int] = None) -> None:
         """Show a robot's state (``/swarm/broadcast``): where it is, its route, its finds."""
-        if msg.discovered_obstacles:
+        if len(msg.discovered_obstacles) > 0:
             self._log(self.static_channel,
                       self.scene.discover(_rectangles(msg.discovered_obstacles)), log_time)
         robot, iteration = int(msg.robot_id), int(msg.iteration)
@@ -121,7 +121,8 @@ class SceneFeed:
         self._digest = msg.scenario_digest
         self._log(self.static_channel, self.scene.set_target((msg.target.x, msg.target.y)),
                   log_time)
-        if msg.phase != SwarmStatus.PHASE_WAITING and msg.active_robots:
+        # len(): a bag's (rosbags) arrays are numpy arrays, whose truth is ambiguous.
+        if msg.phase != SwarmStatus.PHASE_WAITING and len(msg.active_robots) > 0:
             self._log(self.scene_channel, self.scene.set_global_best(
                 (msg.global_best.x, msg.global_best.y), msg.global_best_fitness,
                 msg.global_best_robot, msg.iteration, self.scene_channel.has_sinks()),
