@@ -177,6 +177,11 @@ def test_the_waypoint_and_the_global_best_are_kept_for_a_late_client():
     assert scene.set_waypoint(4, 8, (3.5, 5.0), draw=False) is None
     late = entities(scene.moving_layer())
     assert late['waypoint_4'].cubes[0].pose.position.x == 3.5
+    # On an ideal base the waypoint is where the step ended, in the robot's own update.
+    moved = entities(scene.robot_moved(4, 8, (4.0, 5.5), waypoint=True))
+    assert (moved['waypoint_4'].cubes[0].pose.position.x, [
+        (kv.key, kv.value) for kv in moved['waypoint_4'].metadata]) == (4.0, [('iteration', '8')])
+    assert 'waypoint_4' not in entities(scene.robot_moved(4, 9, (4.5, 5.5)))
     assert late['global_best'].spheres[0].pose.position.x == 6.0
 
 

@@ -168,3 +168,48 @@ def test_a_port_in_use_is_refused_in_one_line(ros_domain_id, tmp_path):
     assert done.returncode == 2, done.stdout + done.stderr
     last = done.stderr.strip().splitlines()[-1]
     assert f'127.0.0.1:{port}: cannot listen there' in last and 'in use' in last, last
+
+
+def dedup(points):
+    """Return ``points`` without a point equal to the one before it (a base at rest)."""
+    return [p for i, p in enumerate(points) if i == 0 or p != points[i - 1]]
+
+
+def test_a_client_sees_the_driven_trajectories_and_waypoints(ros_domain_id, tmp_path):
+    port = free_port()
+    result = tmp_path / 'result.json'
+    run = subprocess.Popen(CLI + ['run', '--base', 'unicycle', '--robots', '2', '--seed', '2',
+                                  '--foxglove', str(port), '--json', str(result)],
+                           cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                           text=True)
+    try:
+        client = FoxgloveClient(port, timeout=60.0)
+        assert client.read(lambda c: SCENE in c.channels, 10.0)
+        client.subscribe(SCENE)
+        client.read(lambda c: False, 300.0)   # until the run ends and its server with it
+        out, err = run.communicate(timeout=60.0)
+    finally:
+        if run.poll() is None:
+            run.kill()
+    assert run.returncode == 0, out + err
+    robots = json.loads(result.read_text())['robots']
+    pieces = {}
+    for entity in entities(client, SCENE):
+        if entity['id'].startswith('trajectory_'):
+            robot, k = map(int, entity['id'][11:].split('_'))
+            pieces[robot, k] = [(p.get('x', 0.0), p.get('y', 0.0))
+                                for p in entity['lines'][0]['points']]
+    for robot in robots:
+        drawn = []
+        for (r, k), points in sorted(pieces.items()):
+            if r == robot['id']:
+                drawn.extend(points if k == 0 else points[1:])
+        driven = dedup([(x, y) for _, x, y, _ in robot['trajectory']])
+        # The odometry before the robot's first broadcast (at rest at its start) may come
+        # before the view follows it; every sample from the first move on is drawn.
+        assert len(drawn) >= len(driven) - 1, (len(drawn), len(driven))
+        assert close(drawn, driven[len(driven) - len(drawn):]), robot['id']
+        # Each step's waypoint came from robot_<i>/waypoint: steps 1 to the last.
+        steps = {int(e['metadata'][0]['value']) for e in entities(client, SCENE)
+                 if e['id'] == f"waypoint_{robot['id']}"}
+        assert set(range(1, len(robot['route']))) <= steps, sorted(steps)

@@ -28,6 +28,12 @@ pytestmark = pytest.mark.ros
 RUN_TIMEOUT = 240.0   # [s] a 3-robot run from launch to outcome on a loaded machine
 
 
+def complete_seen(client):
+    """Return the iteration of the COMPLETE status the client got, None before it."""
+    return next((s['iteration'] for s in client.messages.get('/swarm/status_json', [])
+                 if s['phase'] == 'COMPLETE'), None)
+
+
 def test_watch_beside_a_run_serves_its_routes_drifts_and_waypoints(ros_domain_id, tmp_path):
     port = free_port()
     watch = subprocess.Popen(CLI + ['watch', str(port)], cwd=tmp_path, stdout=subprocess.PIPE,
@@ -38,16 +44,21 @@ def test_watch_beside_a_run_serves_its_routes_drifts_and_waypoints(ros_domain_id
         assert client.read(lambda c: SCENE in c.channels, 10.0)
         client.subscribe(SCENE, '/swarm/status_json')
         lines.wait_for('serving the live scene to Foxglove', 30.0)
-        # Seed 5: three robots COMPLETE after 40 iterations, with drifts.
-        done = subprocess.run(CLI + ['run', '--robots', '3', '--seed', '5', '--json',
-                                     'result.json'], cwd=tmp_path, capture_output=True,
-                              text=True, timeout=RUN_TIMEOUT)
-        assert done.returncode == 0, done.stdout + done.stderr
+        # Seed 5: three robots COMPLETE after 40 iterations, with drifts. The client reads
+        # while the run goes on, as the app does.
+        run = subprocess.Popen(CLI + ['run', '--robots', '3', '--seed', '5', '--json',
+                                      'result.json'], cwd=tmp_path, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+        try:
+            assert client.read(lambda c: complete_seen(c) is not None and all(
+                (r, complete_seen(c)) in positions_seen(c) for r in range(3)), RUN_TIMEOUT)
+            out, err = run.communicate(timeout=60.0)
+        finally:
+            if run.poll() is None:
+                run.kill()
+        assert run.returncode == 0, out + err
         result = json.loads((tmp_path / 'result.json').read_text())
-        last = result['iterations']
-        assert client.read(lambda c: any(s['phase'] == 'COMPLETE'
-                                         for s in c.messages.get('/swarm/status_json', []))
-                           and all((r, last) in positions_seen(c) for r in range(3)), 30.0)
+        assert complete_seen(client) == result['iterations']
         client.close()
         watch.send_signal(signal.SIGINT)
         assert watch.wait(timeout=30.0) == 0, lines.seen

@@ -185,13 +185,14 @@ class LiveScene:
 
     def robot_moved(self, robot: int, iteration: int, position: Point,
                     velocity: Sequence[float] = (0.0, 0.0), draw: bool = True,
-                    drifted: bool = False) -> Optional[SceneUpdate]:
+                    drifted: bool = False, waypoint: bool = False) -> Optional[SceneUpdate]:
         """
         Take robot ``robot``'s position at ``iteration``; return its disc and route's end.
 
         ``drifted``: the step to ``iteration`` was a circular drift, begun where the robot
-        was before it (a drift event). With ``draw`` False, only keep what was said (no
-        client listens) and return None.
+        was before it (a drift event). ``waypoint``: the step's waypoint is where the robot
+        is (an ideal base), sent in the same update. With ``draw`` False, only keep what was
+        said (no client listens) and return None.
         """
         x, y = float(position[0]), float(position[1])
         route = self.routes.setdefault(robot, [])
@@ -211,6 +212,8 @@ class LiveScene:
         self.bodies[robot] = self._entity(
             f'robot_{robot}', cylinders=[disc(x, y, self.robot_radius, color)], arrows=arrows,
             metadata=_metadata(iteration=iteration))
+        if waypoint:
+            events.append(self._waypoint(robot, iteration, (x, y)))
         if not draw:
             return None
         lines = [self._piece('route', robot, k) for k in _grown(len(route))]
@@ -246,13 +249,18 @@ class LiveScene:
     def set_waypoint(self, robot: int, iteration: int, waypoint: Point,
                      draw: bool = True) -> Optional[SceneUpdate]:
         """Take the waypoint [units] of robot ``robot``'s step ``iteration``; return it."""
+        entity = self._waypoint(robot, iteration, waypoint)
+        return SceneUpdate(entities=[entity]) if draw else None
+
+    def _waypoint(self, robot: int, iteration: int, waypoint: Point) -> SceneEntity:
+        """Keep and return robot ``robot``'s waypoint of step ``iteration``: a flat square."""
         x, y = float(waypoint[0]), float(waypoint[1])
         side = self.robot_radius
         self.waypoints[robot] = self._entity(
             f'waypoint_{robot}', metadata=_metadata(iteration=iteration),
             cubes=[CubePrimitive(pose=_pose(x, y, 0.01), size=Vector3(x=side, y=side, z=0.02),
                                  color=robot_color(robot, alpha=0.5))])
-        return SceneUpdate(entities=[self.waypoints[robot]]) if draw else None
+        return self.waypoints[robot]
 
     def set_global_best(self, best: Point, fitness: float, robot: int, iteration: int,
                         draw: bool = True) -> Optional[SceneUpdate]:

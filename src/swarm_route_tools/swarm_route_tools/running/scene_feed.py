@@ -91,14 +91,12 @@ class SceneFeed:
                       self.scene.discover(_rectangles(msg.discovered_obstacles)), log_time)
         robot, iteration = int(msg.robot_id), int(msg.iteration)
         position = (msg.position.x, msg.position.y)
-        draw = self.scene_channel.has_sinks()
+        # Until its waypoint topic speaks (a driven base), a step's waypoint is where it ended.
         self._log(self.scene_channel, self.scene.robot_moved(
-            robot, iteration, position, (msg.velocity.x, msg.velocity.y), draw=draw,
-            drifted=msg.avoidance == RobotState.AVOIDANCE_DRIFT), log_time)
-        if robot not in self._waypoints_heard:
-            # An ideal base: the step's waypoint is where the robot is.
-            self._log(self.scene_channel,
-                      self.scene.set_waypoint(robot, iteration, position, draw), log_time)
+            robot, iteration, position, (msg.velocity.x, msg.velocity.y),
+            draw=self.scene_channel.has_sinks(),
+            drifted=msg.avoidance == RobotState.AVOIDANCE_DRIFT,
+            waypoint=robot not in self._waypoints_heard), log_time)
 
     def waypoint(self, robot: int, msg, log_time: Optional[int] = None) -> None:
         """Show a driven robot's waypoint, a PoseStamped from ``robot_<i>/waypoint``."""
