@@ -75,9 +75,17 @@ def test_goals_feedback_refusal_cancel_and_reset(ros_domain_id, tmp_path):
         with pytest.raises(GoalRefused, match='lies outside the world') as refused:
             swarm.go_to(25.0, 3.0)
         assert outcome_name(refused.value.result) == 'REJECTED'
-        swarm.go_to(3.0, 17.0)
-        canceled = swarm.cancel()
-        assert outcome_name(canceled) == 'CANCELED' and swarm.is_task_complete()
+        # A cancel sent after the goal's first step ends it CANCELED; on a loaded host this
+        # process may be held up until a short goal has completed (15 steps), so the goal is
+        # sent again the other way until a cancel arrives in time (every try ends either way).
+        outcomes = []
+        for x, y in ((3.0, 17.0), (17.0, 3.0)) * 3:
+            swarm.go_to(x, y)
+            outcomes.append(outcome_name(swarm.cancel()))
+            assert swarm.is_task_complete() and outcomes[-1] in ('CANCELED', 'COMPLETE')
+            if outcomes[-1] == 'CANCELED':
+                break
+        assert outcomes[-1] == 'CANCELED', outcomes
         with pytest.raises(ResetRefused, match='one swarm serves one robot count'):
             swarm.reset(seed=4, scenario=Scenario(robots=7))
         # A new episode: the same run as a swarm started for seed 5.
