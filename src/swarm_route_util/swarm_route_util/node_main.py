@@ -23,7 +23,8 @@ context shut down under one, and the node's timers, subscriptions, services and 
 gone before its context is.
 
 Every node of the swarm spins on :func:`create_executor`'s executor, in its own process or
-all together in one.
+all together in one. Once its node is created, a process logs when it began, entered
+``main`` and was initialised (:mod:`startup_times`): the bench's start-up split.
 """
 
 import faulthandler
@@ -41,6 +42,7 @@ from rclpy.signals import SignalHandlerOptions
 
 from .parameters import ParameterError
 from .signals import DeferredInterrupt
+from .startup_times import process_began, startup_text
 
 EXIT_BAD_PARAMETERS = 2
 # How long a finished node waits for its last messages to be acknowledged [s], and how
@@ -97,13 +99,17 @@ def run_node(factory: Callable[[], Node], name: str,
     happens to be (inside a callback, or inside ``destroy_node``) and shut the context down
     from another thread while a callback still publishes or logs.
     """
+    times = {'process': process_began(), 'main': time.time()}
     rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
+    times['initialised'] = time.time()
     interrupt = DeferredInterrupt().arm()
     node = None
     executor = create_executor()
     try:
         node = factory()
         executor.add_node(node)
+        times['ready'] = time.time()
+        node.get_logger().info(startup_text(times))
         while (interrupt.signal is None and rclpy.ok()
                and not getattr(node, 'finished', False)):
             executor.spin_once(timeout_sec=SPIN_PERIOD_S)

@@ -52,10 +52,11 @@ import sys
 import time
 from typing import Any, Dict, List, Optional
 
-from .bench_table import table
+from .bench_table import startup_table, table
 from .process_usage import median_known, NODE_LABELS
 from .scale import run_scale, scale_load_table, SCALE_SCENARIO, scale_table
 from .scans import run_scans, scans_table
+from .startup_split import PARTS
 from .workers import worker_main, WORKER_TIMEOUT_S
 
 
@@ -73,11 +74,13 @@ PROFILES = {
     'quick': {'headless_repeats': 1, 'pingpong_repeats': 1, 'pingpong_rounds': 500,
               'repeats': 1, 'max_iterations': 15, 'big_max_iterations': 8,
               'delivery_iterations': 3,
-              'one_process': [6, 12, 24, 48, 100], 'processes': [6, 12, 24]},
+              'one_process': [6, 12, 24, 48, 100], 'processes': [6, 12, 24],
+              'processes_exec': [12], 'startup': [12, 48]},
     'full': {'headless_repeats': 5, 'pingpong_repeats': 3, 'pingpong_rounds': 2000,
              'repeats': 3, 'max_iterations': 40, 'big_max_iterations': 20,
              'delivery_iterations': 5,
-             'one_process': [6, 12, 24, 48, 100], 'processes': [6, 12, 24, 48]},
+             'one_process': [6, 12, 24, 48, 100], 'processes': [6, 12, 24, 48],
+             'processes_exec': [12], 'startup': [12, 48]},
 }
 BIG_SWARM = 48   # from this many robots on, runs are capped at big_max_iterations
 
@@ -93,6 +96,9 @@ def add_bench_parser(commands) -> None:
                        help='where to write the measurements (default: bench.json)')
     bench.add_argument('--scale-only', action='store_true',
                        help='only the scale section (headless, no ROS)')
+    bench.add_argument('--startup-only', action='store_true',
+                       help='only the start-up section: 12 and 48 robots as processes, '
+                            'forked and exec\'d, split into imports, init and discovery')
     bench.add_argument('--scans-only', action='store_true',
                        help='only the scans section: scan and perception per robot-step')
     bench.add_argument('--scale-scenario', metavar='FILE', default=SCALE_SCENARIO,
@@ -157,8 +163,13 @@ class Bench:
 
 
 def ros_runs(bench: Bench, robots: int, single_process: bool, profile: Dict[str, Any],
-             progress) -> Dict[str, Any]:
-    """Return the medians over ``profile['repeats']`` runs at ``robots`` robots."""
+             progress, spawn: str = '') -> Dict[str, Any]:
+    """
+    Return the medians over ``profile['repeats']`` runs at ``robots`` robots.
+
+    ``spawn`` (``fork`` or ``exec``, :data:`processes.SPAWNS`) says how node processes are
+    started; empty: the default.
+    """
     cap = profile['big_max_iterations'] if robots >= BIG_SWARM else profile['max_iterations']
     runs = []
     for repeat in range(profile['repeats']):
@@ -166,18 +177,23 @@ def ros_runs(bench: Bench, robots: int, single_process: bool, profile: Dict[str,
                 '--max-iterations', str(cap)]
         if single_process:
             args.append('--single-process')
+        if spawn:
+            args += ['--spawn', spawn]
         result = bench.worker(*args)
         if result is not None and result.get('timing'):
             runs.append(result)
         elif result is not None:
             bench.failures.append(f'{" ".join(args)}: no iterations timed after '
                                   f'{result["iterations"]} iterations: {result.get("reason")}')
-        progress(f'{"one process" if single_process else "processes"} {robots} robots, '
-                 f'run {repeat + 1}: ' + (f'{result["timing"]["per_iteration_s"] * 1e3:.2f} '
-                                          'ms/iteration' if runs and result is runs[-1]
-                                          else 'failed'))
+        progress(f'{"one process" if single_process else "processes"} {robots} robots'
+                 f'{f" ({spawn})" if spawn else ""}, run {repeat + 1}: '
+                 + (f'{result["timing"]["per_iteration_s"] * 1e3:.2f} ms/iteration, start-up '
+                    f'{result["timing"]["startup_s"]:.2f} s (load {os.getloadavg()[0]:.1f})'
+                    if runs and result is runs[-1] else 'failed'))
     return {
-        'robots': robots, 'runs': len(runs), 'max_iterations': cap,
+        'robots': robots, 'runs': len(runs), 'max_iterations': cap, 'spawn': spawn,
+        'startup_split': {key: median_known([r.get('startup_split', {}).get(key)
+                                             for r in runs]) for key, _ in PARTS},
         'per_iteration_s': median_known([r['timing']['per_iteration_s'] for r in runs]),
         'startup_s': median_known([r['timing']['startup_s'] for r in runs]),
         'memory_per_robot_kib': median_known([r['memory_per_robot_kib'] for r in runs]),
@@ -227,10 +243,13 @@ def run_bench(quick: bool, progress=print,
                                            if rtts else 'failed'))
     result['floor'] = floor
     result['critical_path'] = {'hops': CRITICAL_PATH_HOPS, 'path': list(CRITICAL_PATH)}
-    for label, counts, single in (('one_process', profile['one_process'], True),
-                                  ('processes', profile['processes'], False)):
-        rows = [ros_runs(bench, n, single, profile, progress) for n in counts]
-        rtt = floor[label]['rtt_s']
+    for label, counts, single, spawn in (
+            ('one_process', profile['one_process'], True, ''),
+            ('processes', profile['processes'], False, ''),
+            # Each node its script run anew, as before the fork server: side by side.
+            ('processes_exec', profile['processes_exec'], False, 'exec')):
+        rows = [ros_runs(bench, n, single, profile, progress, spawn) for n in counts]
+        rtt = floor['one_process' if single else 'processes']['rtt_s']
         for row in rows:
             if row['per_iteration_s'] and rtt:
                 row['floor_s'] = CRITICAL_PATH_HOPS * rtt / 2
@@ -260,12 +279,41 @@ def run_bench(quick: bool, progress=print,
     return result
 
 
+def run_startup(quick: bool, progress=print) -> Dict[str, Any]:
+    """
+    Return the start-up section: swarms as processes, forked and exec'd, side by side.
+
+    For each robot count of the profile's ``startup``, a forked run and an exec'd one in
+    turn (so that both meet the same load), with the floor of the same minute.
+    """
+    profile = PROFILES['quick' if quick else 'full']
+    began = time.monotonic()
+    bench = Bench()
+    floor = bench.worker('pingpong', '--rounds', str(profile['pingpong_rounds']), '--across')
+    rtt = floor['rtt_s'] if floor else None
+    rows = []
+    for robots in profile['startup']:
+        for spawn in ('fork', 'exec'):
+            row = ros_runs(bench, robots, False, profile, progress, spawn)
+            if row['per_iteration_s'] and rtt:
+                row['floor_s'] = CRITICAL_PATH_HOPS * rtt / 2
+                row['ratio_to_floor'] = row['per_iteration_s'] / row['floor_s']
+            row['load_average'] = os.getloadavg()[0]
+            rows.append(row)
+    return {'floor_rtt_s': rtt, 'rows': rows, 'failures': bench.failures,
+            'bench_s': time.monotonic() - began}
+
+
 def bench_command(args) -> int:
     """Run the bench, print the table, write the JSON; return the exit status."""
     def progress(text):
         print(f'  {text}', file=sys.stderr, flush=True)
 
-    if args.scans_only:
+    if args.startup_only:
+        result = {'startup': run_startup(args.quick, progress)}
+        result['bench_s'] = result['startup']['bench_s']
+        print(startup_table(result['startup']))
+    elif args.scans_only:
         began = time.monotonic()
         result = {'scans': run_scans(1 if args.quick else PROFILES['full']['headless_repeats'])}
         result['bench_s'] = time.monotonic() - began

@@ -20,11 +20,12 @@ table of the ROS runs (one process and processes); one of the deliveries per ite
 the scale section's tables (:mod:`scale`) and every failure.
 """
 
-from typing import Any, Dict, Optional
+from typing import Any, Dict, List, Optional
 
 from .process_usage import NODE_LABELS
 from .scale import scale_load_table, scale_table
 from .scans import scans_table
+from .startup_split import PARTS
 
 
 def _ms(value: Optional[float], digits: int = 2) -> str:
@@ -65,8 +66,9 @@ def table(result: Dict[str, Any]) -> str:
         '| memory per robot [MiB] | memory total [MiB] | CPU per iteration [ms]: '
         'coordinator, world, robot | routes = headless |',
         '|---|---|---|---|---|---|---|---|---|---|']
-    for label, name in (('one_process', 'one process'), ('processes', 'processes')):
-        for row in result[label]:
+    for label, name in (('one_process', 'one process'), ('processes', 'processes'),
+                        ('processes_exec', 'processes (exec)')):
+        for row in result.get(label, []):
             lines.append(
                 f'| {name} | {row["robots"]} | {_ms(row["per_iteration_s"])} | '
                 f'{_ms(row.get("floor_s"), 3)} | {_num(row.get("ratio_to_floor"), ".1f")} | '
@@ -75,6 +77,8 @@ def table(result: Dict[str, Any]) -> str:
                 f'{_mib(row["memory_total_kib"], ".0f")} | '
                 f'{_cpu(row.get("cpu_per_iteration_ms"))} | '
                 f'{ {True: "yes", False: "NO", None: "-"}[row["routes_equal_headless"]]} |')
+    lines += ['', split_table([row for label in ('processes', 'processes_exec')
+                               for row in result.get(label, [])])]
     d = result['deliveries']
     lines += ['', '| robots | deliveries per iteration | per robot^2 | one process: '
               'per iteration [ms] | per delivery [us] |', '|---|---|---|---|---|']
@@ -91,4 +95,32 @@ def table(result: Dict[str, Any]) -> str:
         lines += ['', scale_table(result['scale']), '', scale_load_table(result['scale'])]
     for failure in result['failures']:
         lines.append(f'failed: {failure}')
+    return '\n'.join(lines)
+
+
+def split_table(rows: List[Dict[str, Any]]) -> str:
+    """Return the start-up split of swarms as processes: one row per robot count and spawn."""
+    lines = ['| robots | spawn | start-up [s] | ' + ' | '.join(f'{name} [s]' for _, name in PARTS)
+             + ' |', '|---|---|---|' + '---|' * len(PARTS)]
+    for row in rows:
+        split = row.get('startup_split') or {}
+        lines.append(f'| {row["robots"]} | {row.get("spawn") or "fork"} | '
+                     f'{_num(row["startup_s"], ".2f")} | '
+                     + ' | '.join(_num(split.get(key), '.2f') for key, _ in PARTS) + ' |')
+    return '\n'.join(lines)
+
+
+def startup_table(section: Dict[str, Any]) -> str:
+    """Return ``bench --startup-only``'s results: per iteration and the start-up split."""
+    rtt = section['floor_rtt_s']
+    lines = [f'middleware floor across processes: {_num(rtt and rtt * 1e6, ".0f")} us round '
+             'trip', '', '| robots | spawn | per iteration [ms] | floor [ms] | ratio | '
+             'start-up [s] | load average | routes = headless |', '|---|---|---|---|---|---|---|---|']
+    for row in section['rows']:
+        lines.append(f'| {row["robots"]} | {row["spawn"]} | {_ms(row["per_iteration_s"])} | '
+                     f'{_ms(row.get("floor_s"), 3)} | {_num(row.get("ratio_to_floor"), ".1f")} | '
+                     f'{_num(row["startup_s"], ".2f")} | {row["load_average"]:.1f} | '
+                     f'{ {True: "yes", False: "NO", None: "-"}[row["routes_equal_headless"]]} |')
+    lines += ['', split_table(section['rows'])]
+    lines += [f'failed: {failure}' for failure in section['failures']]
     return '\n'.join(lines)

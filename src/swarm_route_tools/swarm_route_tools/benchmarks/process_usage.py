@@ -15,7 +15,7 @@
 """
 What the bench's node processes use: peak memory (VmHWM) and CPU time, read from /proc.
 
-:class:`ChildUsage` samples every child of this process in a thread while a run goes on;
+:class:`ChildUsage` samples every descendant of this process in a thread while a run goes on;
 :func:`cpu_per_iteration_ms` turns the samples into each node's CPU time per iteration.
 Linux only (``/proc``); a process that cannot be read is skipped.
 """
@@ -71,15 +71,16 @@ def cpu_since(samples: List[Tuple[float, float]], since: float) -> Optional[floa
     return samples[-1][1] - (before[-1] if before else samples[0][1])
 
 
-def _children() -> List[int]:
+def _children(pid: str = 'self') -> List[int]:
+    """Return the descendants of ``pid``: node processes forked by a fork server count."""
     pids = []
     try:
-        for task in os.listdir('/proc/self/task'):
-            with open(f'/proc/self/task/{task}/children') as children:
-                pids += [int(pid) for pid in children.read().split()]
+        for task in os.listdir(f'/proc/{pid}/task'):
+            with open(f'/proc/{pid}/task/{task}/children') as children:
+                pids += [int(child) for child in children.read().split()]
     except OSError:
         pass
-    return pids
+    return pids + [grandchild for child in pids for grandchild in _children(str(child))]
 
 
 def _vm_hwm_kib(pid: int) -> Optional[int]:
@@ -104,16 +105,18 @@ def _cpu_s(pid: int) -> Optional[float]:
 
 
 def _label(pid: int) -> str:
+    """
+    Return which node process ``pid`` is, by its name (``/proc/<pid>/comm``).
+
+    A node run from its script has the script's name (``robot``); one forked by the fork
+    server the name it was given, its label (``robot_3``).
+    """
     try:
-        with open(f'/proc/{pid}/cmdline', 'rb') as cmdline:
-            args = cmdline.read().split(b'\0')
+        with open(f'/proc/{pid}/comm') as comm:
+            name = comm.read().strip()
     except OSError:
         return '?'
-    for arg in args:
-        name = os.path.basename(arg.decode(errors='replace'))
-        if name in NODE_LABELS:
-            return name
-    return 'other'
+    return 'robot' if name.startswith('robot_') else name if name in NODE_LABELS else 'other'
 
 
 def cpu_per_iteration_ms(peaks: Dict[int, Dict[str, Any]], running_since: float,

@@ -31,6 +31,7 @@ import time
 from typing import Any, Dict, List
 
 from .process_usage import ChildUsage, cpu_per_iteration_ms
+from .startup_split import startup_split
 
 WORKER_TIMEOUT_S = 240.0
 
@@ -47,17 +48,20 @@ def worker_run(robots: int, single_process: bool, seed: int, max_iterations: int
     os.environ['ROS_DOMAIN_ID'] = str(domain_id)   # the node processes' domain
     usage = None if single_process else ChildUsage()
     began = time.monotonic()
+    began_epoch = time.time()
     with tempfile.TemporaryDirectory(prefix='swarm-route-bench-') as log_dir:
         try:
             record = run_swarm(resolved, '', single_process, log_dir,
                                Deadlines(startup_s=120.0, step_s=30.0), domain_id=domain_id)
         finally:
             peaks = usage.stop() if usage else {}
+        split = startup_split(log_dir, began_epoch, record.timing or {})
     own_kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     robot_kib = [p['kib'] for p in peaks.values() if p['label'] == 'robot']
     result = {'robots': robots, 'seed': seed, 'iterations': record.iterations,
               'complete': record.complete, 'reason': record.reason, 'timing': record.timing,
-              'routes_equal_headless': record.routes == simulate(resolved).routes}
+              'routes_equal_headless': record.routes == simulate(resolved).routes,
+              'startup_split': split, 'spawn': os.environ.get('SWARM_ROUTE_SPAWN', '')}
     if single_process:
         result['memory_total_kib'] = own_kib
         result['memory_per_robot_kib'] = own_kib / robots
@@ -141,7 +145,11 @@ def worker_main(argv: List[str]) -> int:
     parser.add_argument('--rounds', type=int, default=1000)
     parser.add_argument('--across', action='store_true')
     parser.add_argument('--domain', type=int, required=True)
+    parser.add_argument('--spawn', choices=('fork', 'exec'), default=None,
+                        help='how the node processes are started (SWARM_ROUTE_SPAWN)')
     args = parser.parse_args(argv)
+    if args.spawn:
+        os.environ['SWARM_ROUTE_SPAWN'] = args.spawn
     if args.kind == 'run':
         result = worker_run(args.robots, args.single_process, args.seed,
                             args.max_iterations, args.domain)

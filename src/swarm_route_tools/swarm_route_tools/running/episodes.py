@@ -43,7 +43,7 @@ from .goal_client import GoalClient
 from .launcher import launch_nodes
 from .monitor import RunMonitor
 from .node_specs import Deadlines, swarm_nodes
-from .processes import Child, stop_processes, use_discovery_profile
+from .processes import Child, prestart, stop_processes, use_discovery_profile
 from .run_end import check_children, FINAL_GRACE_S, LaunchError
 
 SPIN_S = 0.02   # the longest one turn of the loop blocks [s]
@@ -58,7 +58,10 @@ class EpisodeSwarm:
         self.robots = first.scenario.robots
         self.deadlines = deadlines or Deadlines()
         self.episodes = 0
+        nodes = swarm_nodes(first, '', self.deadlines, observers=1, serve=True)
         use_discovery_profile()
+        if not single_process:
+            prestart(nodes)   # its imports overlap this process's start below
         self.context = rclpy.Context()
         rclpy.init(context=self.context, domain_id=domain_id,
                    signal_handler_options=SignalHandlerOptions.NO)
@@ -76,8 +79,7 @@ class EpisodeSwarm:
         self.reset_client = self.monitor.create_client(Reset, RESET_SERVICE)
         try:
             self.created, self.children = launch_nodes(
-                swarm_nodes(first, '', self.deadlines, observers=1, serve=True),
-                single_process, self.context, self.executor, log_dir, domain_id)
+                nodes, single_process, self.context, self.executor, log_dir, domain_id)
         except BaseException:
             self.close()
             raise

@@ -40,7 +40,7 @@ from .goal_client import GoalClient
 from .live_view import open_live_view
 from .monitor import RunMonitor, StatusWatcher
 from .node_specs import create_nodes, Deadlines, Driving, IRSIM, NodeSpec, swarm_nodes
-from .processes import (Child, exit_text, start_discovery_server, start_processes,
+from .processes import (Child, exit_text, prestart, start_discovery_server, start_processes,
                         stop_processes, use_discovery_profile)
 from .run_end import (await_final_drawing, await_own_exits, check_children, FINAL_GRACE_S,
                       interrupted_record, keep_failed_record, LaunchError, RunInterrupted)
@@ -74,6 +74,8 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     nodes = swarm_nodes(resolved, scenario_file, deadlines, observers=observers, serve=True,
                         goals=1, driving=driving)
     use_discovery_profile()
+    if not single_process:
+        prestart(nodes)   # its imports overlap this process's start below
     server = start_discovery_server(log_dir) if discovery_server else None
     began = time.monotonic()
     context = rclpy.Context()
@@ -219,6 +221,8 @@ def serve_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: 
     nodes = swarm_nodes(resolved, scenario_file, deadlines or Deadlines(), serve=True,
                         driving=driving)
     use_discovery_profile()
+    if not single_process:
+        prestart(nodes)
     server = start_discovery_server(log_dir) if discovery_server else None
     context = rclpy.Context()
     rclpy.init(context=context, domain_id=domain_id,

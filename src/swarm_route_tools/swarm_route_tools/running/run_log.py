@@ -78,6 +78,7 @@ class RunLog:
         self.lost: Dict[int, Tuple[int, str]] = {}
         self.final = None                                  # the COMPLETE or FAILED status
         self.running_since: Optional[float] = None         # [s], the caller's clock
+        self.gathered_since: Optional[float] = None        # [s], the first RUNNING or IDLE
         self.final_since: Optional[float] = None           # [s], the caller's clock
         self._active: Optional[List[int]] = None
         self._iteration = 0
@@ -191,6 +192,8 @@ class RunLog:
         active = [int(r) for r in msg.active_robots]
         self.statuses.append((iteration, phase))
         self.gathered = self.gathered or phase in (PHASE_RUNNING, PHASE_IDLE)
+        if self.gathered and self.gathered_since is None:
+            self.gathered_since = now
         if phase == PHASE_RUNNING and self.running_since is None:
             self.running_since = now
         if self._active is not None:
@@ -299,4 +302,5 @@ class RunLog:
         iterations = max(int(self.final.iteration), 1)
         loop = self.final_since - self.running_since
         return {'startup_s': self.running_since - began, 'iterations_s': loop,
-                'per_iteration_s': loop / iterations}
+                'per_iteration_s': loop / iterations,
+                'gathered_s': (self.gathered_since or self.running_since) - began}

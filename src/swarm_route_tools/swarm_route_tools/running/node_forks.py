@@ -1,0 +1,186 @@
+# Copyright 2026 The swarm_route Authors
+#
+# Licensed under the Apache License, Version 2.0 (the "License");
+# you may not use this file except in compliance with the License.
+# You may obtain a copy of the License at
+#
+#     http://www.apache.org/licenses/LICENSE-2.0
+#
+# Unless required by applicable law or agreed to in writing, software
+# distributed under the License is distributed on an "AS IS" BASIS,
+# WITHOUT WARRANTIES OR CONDITIONS OF ANY KIND, either express or implied.
+# See the License for the specific language governing permissions and
+# limitations under the License.
+
+"""
+The fork server's client: node processes forked from a server that imported their code.
+
+:class:`ForkServer` starts ``python3 -m swarm_route_tools.running.fork_server`` (see there)
+and asks it for node processes; each is a :class:`ForkedProcess`, which offers what the
+launcher uses of ``subprocess.Popen`` (``pid``, ``poll``, ``wait``, ``send_signal``,
+``returncode``), its exit code as the server saw it. The server is a fresh interpreter, so it
+may be started from a process that already has an rclpy context (a test's, the launcher's
+monitor): nothing of it is forked.
+"""
+
+import json
+import os
+import select
+import signal
+import subprocess
+import sys
+import time
+from typing import Dict, List, Optional
+
+# How long the server may take to answer a request, its imports included [s] (some 1.2 s of
+# CPU: at load 8 on 2 cores, several seconds).
+ANSWER_TIMEOUT_S = 120.0
+# How long the children of a server that died may take to end by their SIGTERM [s].
+LOST_GRACE_S = 10.0
+
+
+class ForkServerError(RuntimeError):
+    """The fork server could not start a node process."""
+
+
+class ForkedProcess:
+    """A node process the fork server started, seen as ``subprocess.Popen`` would show it."""
+
+    def __init__(self, server: 'ForkServer', pid: int, args: List[str]):
+        """Belong to ``server``; ``args`` is the command line it stands for."""
+        self._server = server
+        self.pid = pid
+        self.args = args
+        self.returncode: Optional[int] = None
+
+    def poll(self) -> Optional[int]:
+        """Return the exit code if the process has ended, else None."""
+        if self.returncode is None:
+            self._server.collect(0.0)
+        return self.returncode
+
+    def wait(self, timeout: Optional[float] = None) -> int:
+        """Wait for the end; return the exit code (``subprocess.TimeoutExpired`` on time)."""
+        deadline = None if timeout is None else time.monotonic() + timeout
+        while self.poll() is None:
+            left = None if deadline is None else deadline - time.monotonic()
+            if left is not None and left <= 0:
+                raise subprocess.TimeoutExpired(self.args, timeout)
+            self._server.collect(left)
+        return self.returncode
+
+    def send_signal(self, sig: int) -> None:
+        """Send ``sig`` unless the process is known to have ended."""
+        if self.poll() is None:
+            os.kill(self.pid, sig)
+
+    def terminate(self) -> None:
+        """Send SIGTERM."""
+        self.send_signal(signal.SIGTERM)
+
+    def kill(self) -> None:
+        """Send SIGKILL."""
+        self.send_signal(signal.SIGKILL)
+
+
+class ForkServer:
+    """A running fork server loaded with some node executables."""
+
+    def __init__(self, command: List[str], entries: List[str], environment: Dict[str, str]):
+        """Start the server: ``command`` prefixes its own (``setpriv --pdeathsig``, ...)."""
+        self.entries = set(entries)
+        self.environment = dict(environment)
+        self.process = subprocess.Popen(
+            command + [sys.executable, '-m', 'swarm_route_tools.running.fork_server',
+                       *sorted(self.entries)],
+            stdin=subprocess.PIPE, stdout=subprocess.PIPE, start_new_session=True,
+            env=self.environment)
+        self._buffer = b''
+        self._answers: List[dict] = []
+        self._forked: Dict[int, ForkedProcess] = {}
+        self.threads: Optional[int] = None   # the server's threads when it began forking
+
+    def alive(self) -> bool:
+        """Tell whether the server still runs and can fork."""
+        return self.process.poll() is None and self.process.stdin is not None
+
+    def start(self, entry: str, argv: List[str], name: str, log_path: str,
+              environment: Dict[str, str]) -> ForkedProcess:
+        """Fork the node ``entry`` (``PACKAGE/EXECUTABLE``) with ``argv`` as ``sys.argv``."""
+        request = {'entry': entry.split('/'), 'argv': argv, 'name': name, 'log': log_path,
+                   'env': environment}
+        # The log is there (and empty) once this returns, as for a process run anew.
+        open(log_path, 'wb').close()
+        try:
+            self.process.stdin.write((json.dumps(request) + '\n').encode())
+            self.process.stdin.flush()
+        except (BrokenPipeError, OSError) as error:
+            raise ForkServerError(f'the fork server is gone ({error})') from None
+        deadline = time.monotonic() + ANSWER_TIMEOUT_S
+        while not self._answers:
+            if not self.collect(deadline - time.monotonic()) and time.monotonic() > deadline:
+                raise ForkServerError(f'the fork server did not answer within '
+                                      f'{ANSWER_TIMEOUT_S:g} s')
+        answer = self._answers.pop(0)
+        if 'error' in answer:
+            raise ForkServerError(answer['error'])
+        forked = ForkedProcess(self, answer['pid'], argv)
+        self._forked[forked.pid] = forked
+        return forked
+
+    def collect(self, timeout: Optional[float]) -> bool:
+        """Take what the server said within ``timeout`` [s]; return True if anything came."""
+        out = self.process.stdout
+        if out is None:
+            return False
+        ready, _, _ = select.select([out], [], [], None if timeout is None
+                                    else max(0.0, timeout))
+        if not ready:
+            return False
+        chunk = os.read(out.fileno(), 65536)
+        if not chunk:
+            self._lost()
+            return True
+        self._buffer += chunk
+        *lines, self._buffer = self._buffer.split(b'\n')
+        for line in lines:
+            event = json.loads(line)
+            if 'exited' in event:
+                forked = self._forked.pop(event['exited'], None)
+                if forked is not None:
+                    forked.returncode = event['code']
+            elif 'ready' in event:
+                self.threads = event['threads']
+            else:
+                self._answers.append(event)
+        return True
+
+    def _lost(self) -> None:
+        """The server is gone: its children got SIGTERM (their death signal) and end so."""
+        self.process.stdout.close()
+        self.process.stdout = None
+        self._answers.append({'error': f'the fork server ended ({self.process.wait()})'})
+        for forked in self._forked.values():
+            deadline = time.monotonic() + LOST_GRACE_S
+            while _exists(forked.pid) and time.monotonic() < deadline:
+                time.sleep(0.05)
+            if _exists(forked.pid):
+                os.kill(forked.pid, signal.SIGKILL)
+            forked.returncode = -signal.SIGTERM
+        self._forked = {}
+
+    def close(self) -> None:
+        """Let the server end once its children have (no more requests)."""
+        if self.process.stdin is not None:
+            self.process.stdin.close()
+            self.process.stdin = None
+
+
+def _exists(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
