@@ -27,7 +27,7 @@ import time
 
 import pytest
 from swarm_route_core.scenario import resolve, Scenario
-from swarm_route_tools.running import processes
+from swarm_route_tools.running import node_forks
 from swarm_route_tools.running.node_specs import Deadlines, swarm_nodes
 from swarm_route_tools.running.processes import start_processes, stop_processes
 from swarm_route_util.node_main import EXIT_BAD_PARAMETERS
@@ -58,8 +58,8 @@ def _log(child):
 @pytest.mark.node_log_errors(r'robot_id: must be below robot_count 1')
 def test_a_refused_parameter_gives_status_2_and_its_line_both_ways(tmp_path, monkeypatch):
     statuses, lines = {}, {}
-    for kind in processes.SPAWNS:
-        monkeypatch.setenv(processes.SPAWN_VARIABLE, kind)
+    for kind in node_forks.SPAWNS:
+        monkeypatch.setenv(node_forks.SPAWN_VARIABLE, kind)
         spec = _specs()['robot_0']
         spec.parameters['robot_id'] = 5
         spec.namespace = 'robot_5'
@@ -75,9 +75,9 @@ def test_a_refused_parameter_gives_status_2_and_its_line_both_ways(tmp_path, mon
     assert 'robot_id: must be below robot_count 1' in lines['fork'][0]
 
 
-def test_a_forked_node_is_named_by_its_label_and_ends_by_sigkill_as_minus_9(tmp_path,
-                                                                              monkeypatch):
-    monkeypatch.setenv(processes.SPAWN_VARIABLE, 'fork')
+def test_a_forked_node_is_named_by_its_label_and_ends_by_sigkill_as_minus_9(
+        tmp_path, monkeypatch):
+    monkeypatch.setenv(node_forks.SPAWN_VARIABLE, 'fork')
     specs = _specs()
     children = start_processes([specs['world']], str(tmp_path))
     try:
@@ -95,12 +95,12 @@ def test_a_forked_node_is_named_by_its_label_and_ends_by_sigkill_as_minus_9(tmp_
 
 
 def test_the_nodes_of_a_dead_fork_server_end_by_their_death_signal(tmp_path, monkeypatch):
-    monkeypatch.setenv(processes.SPAWN_VARIABLE, 'fork')
+    monkeypatch.setenv(node_forks.SPAWN_VARIABLE, 'fork')
     specs = _specs()
     children = start_processes([specs['world']], str(tmp_path))
     try:
         world, = children
-        server = processes.fork_server([], processes.node_environment())
+        server = node_forks.fork_server([], node_forks.node_environment())
         os.kill(server.process.pid, signal.SIGKILL)
         # The world heard SIGTERM (PR_SET_PDEATHSIG) and ended; the launcher says so.
         assert _wait(world.process) == -signal.SIGTERM
@@ -114,6 +114,6 @@ def test_the_nodes_of_a_dead_fork_server_end_by_their_death_signal(tmp_path, mon
             time.sleep(0.05)
         # The next start gets a new server.
         assert not server.alive()
-        assert processes.fork_server([], processes.node_environment()) is not server
+        assert node_forks.fork_server([], node_forks.node_environment()) is not server
     finally:
         stop_processes(children)

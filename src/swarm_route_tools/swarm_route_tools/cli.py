@@ -105,8 +105,16 @@ def _driven_scenario(args: argparse.Namespace):
     return resolve(scenario_from_arguments(args))
 
 
+def _prestart(args: argparse.Namespace) -> None:
+    """Start the fork server of the node processes now: its imports overlap this command's."""
+    if not args.single_process and getattr(args, 'sim', None) != 'irsim':
+        from .running.node_forks import prestart_fork_server
+        prestart_fork_server()
+
+
 def run_command(args: argparse.Namespace) -> int:
     """Run the swarm through the real ROS 2 nodes and report."""
+    _prestart(args)
     from swarm_route_util.parameters import ParameterError
     from .running.launcher import run_swarm
     from .running.live_view import FoxgloveAddressError
@@ -144,6 +152,7 @@ def run_command(args: argparse.Namespace) -> int:
 
 def serve_command(args: argparse.Namespace) -> int:
     """Start the swarm and keep it up, serving /swarm/navigate, until Ctrl-C."""
+    _prestart(args)
     from swarm_route_util.parameters import ParameterError
     from .running.launcher import serve_swarm
     from .running.live_view import FoxgloveAddressError

@@ -98,7 +98,7 @@ def add_bench_parser(commands) -> None:
                        help='only the scale section (headless, no ROS)')
     bench.add_argument('--startup-only', action='store_true',
                        help='only the start-up section: 12 and 48 robots as processes, '
-                            'forked and exec\'d, split into imports, init and discovery')
+                            'forked and run anew, split into imports, init and discovery')
     bench.add_argument('--scans-only', action='store_true',
                        help='only the scans section: scan and perception per robot-step')
     bench.add_argument('--scale-scenario', metavar='FILE', default=SCALE_SCENARIO,
@@ -167,7 +167,7 @@ def ros_runs(bench: Bench, robots: int, single_process: bool, profile: Dict[str,
     """
     Return the medians over ``profile['repeats']`` runs at ``robots`` robots.
 
-    ``spawn`` (``fork`` or ``exec``, :data:`processes.SPAWNS`) says how node processes are
+    ``spawn`` (``fork`` or ``exec``, :data:`node_forks.SPAWNS`) says how node processes are
     started; empty: the default.
     """
     cap = profile['big_max_iterations'] if robots >= BIG_SWARM else profile['max_iterations']

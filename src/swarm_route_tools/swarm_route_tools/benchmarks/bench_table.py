@@ -115,7 +115,7 @@ def startup_table(section: Dict[str, Any]) -> str:
     rtt = section['floor_rtt_s']
     lines = [f'middleware floor across processes: {_num(rtt and rtt * 1e6, ".0f")} us round '
              'trip', '', '| robots | spawn | per iteration [ms] | floor [ms] | ratio | '
-             'start-up [s] | load average | routes = headless |', '|---|---|---|---|---|---|---|---|']
+             'start-up [s] | load average | routes = headless |', '|---' * 8 + '|']
     for row in section['rows']:
         lines.append(f'| {row["robots"]} | {row["spawn"]} | {_ms(row["per_iteration_s"])} | '
                      f'{_ms(row.get("floor_s"), 3)} | {_num(row.get("ratio_to_floor"), ".1f")} | '

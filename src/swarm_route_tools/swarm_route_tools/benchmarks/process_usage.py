@@ -53,7 +53,10 @@ class ChildUsage:
                 peak, cpu = _vm_hwm_kib(pid), _cpu_s(pid)
                 if peak is None or cpu is None:
                     continue
-                entry = self.peaks.setdefault(pid, {'label': _label(pid), 'kib': 0, 'cpu': []})
+                entry = self.peaks.setdefault(pid, {'label': 'other', 'kib': 0, 'cpu': []})
+                if entry['label'] == 'other':
+                    # A forked node takes its name a moment after the fork.
+                    entry['label'] = _label(pid)
                 entry['kib'] = max(entry['kib'], peak)
                 entry['cpu'].append((now, cpu))
 

@@ -39,6 +39,9 @@ WORKER_TIMEOUT_S = 240.0
 def worker_run(robots: int, single_process: bool, seed: int, max_iterations: int,
                domain_id: int) -> Dict[str, Any]:
     """Run one swarm through ``launcher.run_swarm``; return its timing and memory."""
+    from ..running.node_forks import prestart_fork_server
+    if not single_process:
+        prestart_fork_server()   # as ``run`` does, before its own imports
     from swarm_route_core.scenario import resolve, Scenario
     from swarm_route_core.simulator import simulate
 

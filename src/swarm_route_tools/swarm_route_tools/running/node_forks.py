@@ -26,6 +26,7 @@ monitor): nothing of it is forked.
 import json
 import os
 import select
+import shutil
 import signal
 import subprocess
 import sys
@@ -37,6 +38,71 @@ from typing import Dict, List, Optional
 ANSWER_TIMEOUT_S = 120.0
 # How long the children of a server that died may take to end by their SIGTERM [s].
 LOST_GRACE_S = 10.0
+
+# How node processes are started: forked by the fork server, or each its script run anew.
+SPAWN_VARIABLE = 'SWARM_ROUTE_SPAWN'
+SPAWNS = ('fork', 'exec')
+# The executables every fork server loads (others, IR-SIM's bridge, only when asked for).
+FORKED_ENTRIES = ('swarm_route_world/world', 'swarm_route_world/bases',
+                  'swarm_route_coordinator/coordinator', 'swarm_route_robot/robot')
+# Variables a node reads only once it runs (rclpy.init, its first participant): a fork
+# server started under other values of these serves on. Any other change starts a new one.
+LATE_VARIABLES = ('ROS_DOMAIN_ID', 'ROS_DISCOVERY_SERVER', 'ROS_AUTOMATIC_DISCOVERY_RANGE',
+                  'ROS_STATIC_PEERS', 'ROS_LOCALHOST_ONLY', 'ROS_LOG_DIR',
+                  'FASTRTPS_DEFAULT_PROFILES_FILE', 'FASTDDS_DEFAULT_PROFILES_FILE',
+                  'SWARM_ROUTE_EXECUTOR', SPAWN_VARIABLE)
+_fork_server: Optional['ForkServer'] = None
+
+
+def spawn_kind() -> str:
+    """Return how node processes are started: ``SWARM_ROUTE_SPAWN`` (default ``fork``)."""
+    kind = os.environ.get(SPAWN_VARIABLE, '') or SPAWNS[0]
+    if kind not in SPAWNS:
+        raise ValueError(f'{SPAWN_VARIABLE} must be one of {", ".join(SPAWNS)} (got {kind!r})')
+    return kind
+
+
+def die_with_parent(command: List[str]) -> List[str]:
+    """Prefix ``command`` so the child gets SIGTERM if this process dies, even by SIGKILL."""
+    setpriv = shutil.which('setpriv')
+    return [setpriv, '--pdeathsig', 'TERM', '--'] + command if setpriv else command
+
+
+def node_environment(domain_id: Optional[int] = None) -> Dict[str, str]:
+    """Return the environment of a node process: this one's, under ``-O``, on ``domain_id``."""
+    # Without -O, every field assignment of a generated message runs an import and a type
+    # check: deserialising one RobotState costs 76 us, 23 us with it (./swarm-route bench).
+    # The nodes have no asserts; the tests run them in-process without -O.
+    environment = dict(os.environ, PYTHONOPTIMIZE='1')
+    if domain_id is not None:
+        environment['ROS_DOMAIN_ID'] = str(domain_id)
+    return environment
+
+
+def fork_server(entries: List[str], environment: Dict[str, str]) -> 'ForkServer':
+    """
+    Return this process's fork server, loaded with ``entries``, for ``environment``.
+
+    Kept for the next run (experiments, tests): one started under another environment (but
+    for :data:`LATE_VARIABLES`), or without one of ``entries``, is closed and replaced.
+    """
+    global _fork_server
+    wanted = set(FORKED_ENTRIES) | set(entries)
+    steady = {k: v for k, v in environment.items() if k not in LATE_VARIABLES}
+    server = _fork_server
+    if server is not None and (not server.alive() or not wanted <= server.entries or steady != {
+            k: v for k, v in server.environment.items() if k not in LATE_VARIABLES}):
+        server.close()
+        server = None
+    if server is None:
+        server = _fork_server = ForkServer(die_with_parent([]), sorted(wanted), environment)
+    return server
+
+
+def prestart_fork_server(entries: List[str] = ()) -> None:
+    """Start the fork server now (if node processes are forked): its imports take a while."""
+    if spawn_kind() == 'fork':
+        fork_server(list(entries), node_environment())
 
 
 class ForkServerError(RuntimeError):
@@ -156,7 +222,11 @@ class ForkServer:
         return True
 
     def _lost(self) -> None:
-        """The server is gone: its children got SIGTERM (their death signal) and end so."""
+        """
+        Take the server's end: its children got SIGTERM (their death signal) and end so.
+
+        Their own exit statuses went with the server; each is reported as ended by SIGTERM.
+        """
         self.process.stdout.close()
         self.process.stdout = None
         self._answers.append({'error': f'the fork server ended ({self.process.wait()})'})

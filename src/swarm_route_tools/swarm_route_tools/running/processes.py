@@ -28,39 +28,19 @@ each other quickly.
 
 from dataclasses import dataclass
 import os
-import shutil
 import signal
 import subprocess
 import time
-from typing import Dict, List, Optional, Union
+from typing import List, Optional, Union
 
 from ament_index_python.packages import get_package_share_directory
 
-from .node_forks import ForkedProcess, ForkServer
+from .node_forks import (die_with_parent, fork_server, ForkedProcess, node_environment,
+                         prestart_fork_server, spawn_kind)
 from .node_specs import NodeSpec
 
 # SIGTERM, then SIGKILL: each gets this long to end a child [s].
 STOP_GRACE_S = 2.0
-
-# How node processes are started: forked by the fork server, or each its script run anew.
-SPAWN_VARIABLE = 'SWARM_ROUTE_SPAWN'
-SPAWNS = ('fork', 'exec')
-# The executables every fork server loads (others, IR-SIM's bridge, only when asked for).
-FORKED_ENTRIES = ('swarm_route_world/world', 'swarm_route_world/bases',
-                  'swarm_route_coordinator/coordinator', 'swarm_route_robot/robot')
-# Variables a node reads only once it runs (rclpy.init, its first participant): a fork
-# server started under other values of these serves on. Any other change starts a new one.
-LATE_VARIABLES = ('ROS_DOMAIN_ID', 'ROS_DISCOVERY_SERVER', 'ROS_AUTOMATIC_DISCOVERY_RANGE',
-                  'ROS_STATIC_PEERS', 'ROS_LOCALHOST_ONLY', 'ROS_LOG_DIR',
-                  'FASTRTPS_DEFAULT_PROFILES_FILE', 'FASTDDS_DEFAULT_PROFILES_FILE',
-                  'SWARM_ROUTE_EXECUTOR', SPAWN_VARIABLE)
-_fork_server: Optional[ForkServer] = None
-
-
-def _die_with_parent(command: List[str]) -> List[str]:
-    """Prefix ``command`` so the child gets SIGTERM if this process dies, even by SIGKILL."""
-    setpriv = shutil.which('setpriv')
-    return [setpriv, '--pdeathsig', 'TERM', '--'] + command if setpriv else command
 
 
 @dataclass
@@ -70,47 +50,6 @@ class Child:
     spec: NodeSpec
     process: Union[subprocess.Popen, ForkedProcess]
     log_path: str
-    started_at: float = 0.0   # when it was started [s since the epoch]
-
-
-def spawn_kind() -> str:
-    """Return how node processes are started: ``SWARM_ROUTE_SPAWN`` (default ``fork``)."""
-    kind = os.environ.get(SPAWN_VARIABLE, '') or SPAWNS[0]
-    if kind not in SPAWNS:
-        raise ValueError(f'{SPAWN_VARIABLE} must be one of {", ".join(SPAWNS)} (got {kind!r})')
-    return kind
-
-
-def fork_server(entries: List[str], environment: Dict[str, str]) -> ForkServer:
-    """
-    Return this process's fork server, loaded with ``entries``, for ``environment``.
-
-    Kept for the next run (experiments, tests): one started under another environment (but
-    for :data:`LATE_VARIABLES`), or without one of ``entries``, is closed and replaced.
-    """
-    global _fork_server
-    wanted = set(FORKED_ENTRIES) | set(entries)
-    steady = {k: v for k, v in environment.items() if k not in LATE_VARIABLES}
-    server = _fork_server
-    if server is not None and (not server.alive() or not wanted <= server.entries or steady != {
-            k: v for k, v in server.environment.items() if k not in LATE_VARIABLES}):
-        server.close()
-        server = None
-    if server is None:
-        server = _fork_server = ForkServer(_die_with_parent([]), sorted(wanted),
-                                           environment)
-    return server
-
-
-def node_environment(domain_id: Optional[int] = None) -> Dict[str, str]:
-    """Return the environment of a node process: this one's, under ``-O``, on ``domain_id``."""
-    # Without -O, every field assignment of a generated message runs an import and a type
-    # check: deserialising one RobotState costs 76 us, 23 us with it (./swarm-route bench).
-    # The nodes have no asserts; the tests run them in-process without -O.
-    environment = dict(os.environ, PYTHONOPTIMIZE='1')
-    if domain_id is not None:
-        environment['ROS_DOMAIN_ID'] = str(domain_id)
-    return environment
 
 
 def _entries(nodes: List[NodeSpec]) -> List[str]:
@@ -124,8 +63,7 @@ def prestart(nodes: List[NodeSpec]) -> None:
     Called before this process's own ``rclpy.init`` and monitor, so that the server's
     imports overlap them; :func:`start_processes` then finds it ready or nearly.
     """
-    if spawn_kind() == 'fork':
-        fork_server(_entries(nodes), node_environment())
+    prestart_fork_server(_entries(nodes))
 
 
 def start_processes(nodes: List[NodeSpec], log_dir: str,
@@ -143,17 +81,16 @@ def start_processes(nodes: List[NodeSpec], log_dir: str,
     try:
         for spec in nodes:
             log_path = os.path.join(log_dir, f'{spec.label}.log')
-            started_at = time.time()
             if server is not None:
                 process = server.start(f'{spec.package}/{spec.executable}', spec.command(),
                                        spec.label, log_path, environment)
             else:
                 with open(log_path, 'wb') as log:
                     process = subprocess.Popen(
-                        _die_with_parent(spec.command()), stdin=subprocess.DEVNULL,
+                        die_with_parent(spec.command()), stdin=subprocess.DEVNULL,
                         stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
                         env=environment)
-            children.append(Child(spec, process, log_path, started_at))
+            children.append(Child(spec, process, log_path))
     except BaseException:
         stop_processes(children)
         raise
@@ -230,7 +167,7 @@ def start_discovery_server(log_dir: str) -> Child:
     log_path = os.path.join(log_dir, 'discovery_server.log')
     with open(log_path, 'wb') as log:
         process = subprocess.Popen(
-            _die_with_parent(server_command('127.0.0.1', port)), stdin=subprocess.DEVNULL,
+            die_with_parent(server_command('127.0.0.1', port)), stdin=subprocess.DEVNULL,
             stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     os.environ['ROS_DISCOVERY_SERVER'] = server_variable('127.0.0.1', port)
     return Child(NodeSpec('fastdds', 'fast-discovery-server', 'discovery_server', {},
