@@ -86,8 +86,15 @@ def test_a_forked_node_is_named_by_its_label_and_ends_by_sigkill_as_minus_9(
         while 'start-up [s since the epoch]' not in _log(world):
             assert time.monotonic() < deadline, _log(world)
             time.sleep(0.05)
+        # What ps, pgrep -f and /proc show: the name, command line and environment it would
+        # have run from its script with.
         with open(f'/proc/{world.process.pid}/comm') as comm:
             assert comm.read().strip() == 'world'
+        with open(f'/proc/{world.process.pid}/cmdline', 'rb') as cmdline:
+            assert cmdline.read().rstrip(b'\0').decode().split('\0') == specs['world'].command()
+        with open(f'/proc/{world.process.pid}/environ', 'rb') as environ:
+            shown = environ.read().rstrip(b'\0').decode().split('\0')
+        assert shown == [f'{k}={v}' for k, v in node_forks.node_environment().items()]
         world.process.send_signal(signal.SIGKILL)
         assert _wait(world.process) == -signal.SIGKILL
     finally:

@@ -200,7 +200,7 @@ def ros_runs(bench: Bench, robots: int, single_process: bool, profile: Dict[str,
         'memory_total_kib': median_known([r['memory_total_kib'] for r in runs]),
         'cpu_per_iteration_ms': {
             label: median_known([r.get('cpu_per_iteration_ms', {}).get(label) for r in runs])
-            for label in NODE_LABELS},
+            for label in NODE_LABELS + ('all_processes',)},
         'routes_equal_headless': all(r['routes_equal_headless'] for r in runs) if runs
         else None,
     }

@@ -115,11 +115,15 @@ def startup_table(section: Dict[str, Any]) -> str:
     rtt = section['floor_rtt_s']
     lines = [f'middleware floor across processes: {_num(rtt and rtt * 1e6, ".0f")} us round '
              'trip', '', '| robots | spawn | per iteration [ms] | floor [ms] | ratio | '
-             'start-up [s] | load average | routes = headless |', '|---' * 8 + '|']
+             'start-up [s] | load average | CPU per iteration [ms]: coordinator, world, robot '
+             '| CPU per iteration, all processes [ms] | routes = headless |',
+             '|---' * 10 + '|']
     for row in section['rows']:
+        cpu = row.get('cpu_per_iteration_ms') or {}
         lines.append(f'| {row["robots"]} | {row["spawn"]} | {_ms(row["per_iteration_s"])} | '
                      f'{_ms(row.get("floor_s"), 3)} | {_num(row.get("ratio_to_floor"), ".1f")} | '
                      f'{_num(row["startup_s"], ".2f")} | {row["load_average"]:.1f} | '
+                     f'{_cpu(cpu)} | {_num(cpu.get("all_processes"), ".1f")} | '
                      f'{ {True: "yes", False: "NO", None: "-"}[row["routes_equal_headless"]]} |')
     lines += ['', split_table(section['rows'])]
     lines += [f'failed: {failure}' for failure in section['failures']]

@@ -61,17 +61,20 @@ class ChildUsage:
                 entry['cpu'].append((now, cpu))
 
 
-def cpu_since(samples: List[Tuple[float, float]], since: float) -> Optional[float]:
+def cpu_since(samples: List[Tuple[float, float]], since: float,
+              until: Optional[float] = None) -> Optional[float]:
     """
-    Return the CPU time [s] a process used from ``since`` to its last sample.
+    Return the CPU time [s] a process used from ``since`` to its last sample (by ``until``).
 
     ``samples`` are ``(time, CPU time)`` pairs in time order; the count starts at the last
-    sample taken by ``since`` (the first, if none was).
+    sample taken by ``since`` (the first, if none was) and ends at the first sample taken
+    at or after ``until`` (the last, if none was, or without ``until``).
     """
     if not samples:
         return None
     before = [cpu for when, cpu in samples if when <= since]
-    return samples[-1][1] - (before[-1] if before else samples[0][1])
+    after = [cpu for when, cpu in samples if until is not None and when >= until]
+    return (after[0] if after else samples[-1][1]) - (before[-1] if before else samples[0][1])
 
 
 def _children(pid: str = 'self') -> List[int]:
@@ -112,30 +115,36 @@ def _label(pid: int) -> str:
     Return which node process ``pid`` is, by its name (``/proc/<pid>/comm``).
 
     A node run from its script has the script's name (``robot``); one forked by the fork
-    server the name it was given, its label (``robot_3``).
+    server takes that name a moment after the fork.
     """
     try:
         with open(f'/proc/{pid}/comm') as comm:
             name = comm.read().strip()
     except OSError:
         return '?'
-    return 'robot' if name.startswith('robot_') else name if name in NODE_LABELS else 'other'
+    return name if name in NODE_LABELS else 'other'
 
 
 def cpu_per_iteration_ms(peaks: Dict[int, Dict[str, Any]], running_since: float,
-                         iterations: int) -> Dict[str, Optional[float]]:
+                         iterations: int,
+                         until: Optional[float] = None) -> Dict[str, Optional[float]]:
     """
     Return each node's CPU time per iteration [ms] from ``running_since`` (the first step).
 
-    ``coordinator`` and ``world`` are their processes'; ``robot`` is the median robot's.
-    The count ends at a process's last sample, at most a sampling period before it exited.
+    ``coordinator`` and ``world`` are their processes'; ``robot`` is the median robot's;
+    ``all_processes`` the sum over every process sampled. The count ends at ``until`` (the outcome, so that the nodes' teardown is not counted),
+    or at a process's last sample, at most a sampling period before it exited.
     """
     per: Dict[str, List[float]] = {label: [] for label in NODE_LABELS}
+    total = 0.0
     for entry in peaks.values():
-        used = cpu_since(entry['cpu'], running_since)
+        used = cpu_since(entry['cpu'], running_since, until)
+        if used is not None and iterations:
+            total += used / iterations * 1e3
         if entry['label'] in per and used is not None and iterations:
             per[entry['label']].append(used / iterations * 1e3)
-    return {label: median_known(values) for label, values in per.items()}
+    return {**{label: median_known(values) for label, values in per.items()},
+            'all_processes': total if iterations else None}
 
 
 def median_known(values: List[Optional[float]]) -> Optional[float]:

@@ -73,8 +73,11 @@ def worker_run(robots: int, single_process: bool, seed: int, max_iterations: int
         result['memory_per_robot_kib'] = (statistics.median(robot_kib) if robot_kib
                                           else None)
         result['robot_processes_sampled'] = len(robot_kib)
+        timing = record.timing or {}
+        running = began + timing.get('startup_s', 0.0)
         result['cpu_per_iteration_ms'] = cpu_per_iteration_ms(
-            peaks, began + (record.timing or {}).get('startup_s', 0.0), record.iterations)
+            peaks, running, record.iterations, running + timing.get('iterations_s', 0.0)
+            if timing else None)
     return result
 
 

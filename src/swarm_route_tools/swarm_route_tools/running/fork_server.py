@@ -24,10 +24,11 @@ thread, so a fork after ``rclpy.init`` would leave the child with locks held by 
 does not have).
 
 It reads one request a line on stdin (JSON: ``entry`` [package, executable], ``argv``,
-``env``, ``log``, ``name``) and forks: the child starts a session of its own, gets SIGTERM
+``env``, ``log``) and forks: the child starts a session of its own, gets SIGTERM
 when this server dies, writes its output to ``log``, takes ``env`` as its environment and
 ``argv`` as ``sys.argv``, and runs the entry point, ending as a process started from its
-script would (its exit status; an uncaught exception's traceback and status 1). The server
+script would (its exit status; an uncaught exception's traceback and status 1), under the
+name, command line and environment ``ps`` would show of it (:func:`retitle`). The server
 answers on stdout with one JSON line per event: ``{"pid": N}`` for each request, in order,
 or ``{"error": text}``; ``{"exited": N, "code": C}`` once child N has ended, ``C`` as
 ``subprocess.Popen.returncode`` gives it (minus the signal that ended it). When stdin
@@ -46,6 +47,8 @@ from typing import Callable, Dict, List
 
 PR_SET_NAME = 15          # prctl(2): the thread's name, as /proc/<pid>/comm shows it
 PR_SET_PDEATHSIG = 1      # prctl(2): the signal this process gets when its parent dies
+# An argument that only makes room in the command line for a node's (see retitle).
+ROOM_OPTION = '--room='
 
 
 def entry_point(package: str, executable: str) -> Callable[[], object]:
@@ -80,16 +83,22 @@ def _report(event: Dict) -> None:
     os.write(1, (json.dumps(event) + '\n').encode())
 
 
-def run_child(main: Callable[[], object], request: Dict, server: int, keep: List[int]) -> None:
-    """Become the node process of ``request`` and run ``main``; never return."""
+def run_child(main: Callable[[], object], request: Dict, server: int,
+              others: List[int]) -> None:
+    """
+    Become the node process of ``request`` and run ``main``; never return.
+
+    ``others`` are the server's descriptors of its other children: closed here.
+    """
     status = 1
     try:
         os.setsid()
         _prctl(PR_SET_PDEATHSIG, signal.SIGTERM)
         if os.getppid() != server:   # the server died before prctl: so must this
             os._exit(1)
-        for fd in keep:
+        for fd in others:
             os.close(fd)
+        # The requests and answers (0 and 1) give way to /dev/null and the log.
         null = os.open(os.devnull, os.O_RDONLY)
         log = os.open(request['log'], os.O_WRONLY | os.O_CREAT, 0o644)
         os.dup2(null, 0)
@@ -98,9 +107,12 @@ def run_child(main: Callable[[], object], request: Dict, server: int, keep: List
         os.close(null)
         os.close(log)
         os.environ.clear()
+        ctypes.CDLL(None).clearenv()   # no variable points into the area retitle rewrites
         os.environ.update(request['env'])
         sys.argv = list(request['argv'])
-        _prctl(PR_SET_NAME, request['name'].encode()[:15])
+        # Its name, as the kernel names a process run from a script: the script's.
+        _prctl(PR_SET_NAME, os.path.basename(request['argv'][0]).encode()[:15])
+        retitle(request['argv'], request['env'])
         try:
             status = main()
         except SystemExit as done:
@@ -116,6 +128,34 @@ def run_child(main: Callable[[], object], request: Dict, server: int, keep: List
         status = 1
     from swarm_route_util.process_end import end_process
     end_process(status if isinstance(status, (int, str)) or status is None else 1)
+
+
+def retitle(argv: List[str], environment: Dict[str, str]) -> bool:
+    """
+    Show ``argv`` and ``environment`` as this process's (``/proc/self/cmdline``, ``environ``).
+
+    What ``ps``, ``pgrep -f`` and ``/proc`` show of a process is the memory its command line
+    and environment were given at exec: the server's. Rewritten in place (through
+    ``/proc/self/mem``, as setproctitle(3) does), a forked node shows the command line and
+    environment it would have run from its script. The server is started with room to spare
+    in both (:mod:`node_forks`); what does not fit is left as it was (returns False).
+    """
+    try:
+        with open('/proc/self/stat') as stat:
+            arg_start, arg_end, env_start, env_end = (
+                int(field) for field in stat.read().rsplit(')', 1)[1].split()[45:49])
+    except (OSError, ValueError):
+        return False
+    args = b''.join(arg.encode() + b'\0' for arg in argv)
+    env = b''.join(f'{k}={v}'.encode() + b'\0' for k, v in environment.items())
+    if len(args) > arg_end - arg_start or len(env) > env_end - env_start:
+        return False
+    with open('/proc/self/mem', 'r+b', buffering=0) as memory:
+        memory.seek(arg_start)
+        memory.write(args.ljust(arg_end - arg_start, b'\0'))
+        memory.seek(env_start)
+        memory.write(env.ljust(env_end - env_start, b'\0'))
+    return True
 
 
 def _exit_code(status: int) -> int:
@@ -153,7 +193,7 @@ def serve(mains: Dict[str, Callable[[], object]]) -> None:
                 sys.stderr.flush()
                 pid = os.fork()
                 if pid == 0:
-                    run_child(main, request, os.getppid(), [0, 1] + list(children))
+                    run_child(main, request, os.getppid(), list(children))
                 children[os.pidfd_open(pid)] = pid
                 _report({'pid': pid})
 
@@ -161,7 +201,7 @@ def serve(mains: Dict[str, Callable[[], object]]) -> None:
 def main(argv: List[str]) -> int:
     """Load the named entry points (``PACKAGE/EXECUTABLE``), then serve until stdin closes."""
     mains = {}
-    for name in argv:
+    for name in [arg for arg in argv if not arg.startswith(ROOM_OPTION)]:
         package, executable = name.split('/')
         mains[name] = entry_point(package, executable)
     # The executor every node spins on is imported when it is made: import it here.

@@ -39,6 +39,10 @@ ANSWER_TIMEOUT_S = 120.0
 # How long the children of a server that died may take to end by their SIGTERM [s].
 LOST_GRACE_S = 10.0
 
+# The room the server's command line and environment keep for a node's [bytes]: a node's
+# command line is some 3 kB at 48 robots.
+ROOM_BYTES = 32768
+
 # How node processes are started: forked by the fork server, or each its script run anew.
 SPAWN_VARIABLE = 'SWARM_ROUTE_SPAWN'
 SPAWNS = ('fork', 'exec')
@@ -156,11 +160,12 @@ class ForkServer:
         """Start the server: ``command`` prefixes its own (``setpriv --pdeathsig``, ...)."""
         self.entries = set(entries)
         self.environment = dict(environment)
+        # Room for each node's own command line and environment (fork_server.retitle).
         self.process = subprocess.Popen(
             command + [sys.executable, '-m', 'swarm_route_tools.running.fork_server',
-                       *sorted(self.entries)],
+                       *sorted(self.entries), '--room=' + '_' * ROOM_BYTES],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, start_new_session=True,
-            env=self.environment)
+            env=dict(self.environment, SWARM_ROUTE_FORK_ROOM='_' * ROOM_BYTES))
         self._buffer = b''
         self._answers: List[dict] = []
         self._forked: Dict[int, ForkedProcess] = {}
@@ -170,10 +175,10 @@ class ForkServer:
         """Tell whether the server still runs and can fork."""
         return self.process.poll() is None and self.process.stdin is not None
 
-    def start(self, entry: str, argv: List[str], name: str, log_path: str,
+    def start(self, entry: str, argv: List[str], log_path: str,
               environment: Dict[str, str]) -> ForkedProcess:
         """Fork the node ``entry`` (``PACKAGE/EXECUTABLE``) with ``argv`` as ``sys.argv``."""
-        request = {'entry': entry.split('/'), 'argv': argv, 'name': name, 'log': log_path,
+        request = {'entry': entry.split('/'), 'argv': argv, 'log': log_path,
                    'env': environment}
         # The log is there (and empty) once this returns, as for a process run anew.
         open(log_path, 'wb').close()

@@ -83,7 +83,7 @@ def start_processes(nodes: List[NodeSpec], log_dir: str,
             log_path = os.path.join(log_dir, f'{spec.label}.log')
             if server is not None:
                 process = server.start(f'{spec.package}/{spec.executable}', spec.command(),
-                                       spec.label, log_path, environment)
+                                       log_path, environment)
             else:
                 with open(log_path, 'wb') as log:
                     process = subprocess.Popen(
