@@ -132,8 +132,9 @@ def cpu_per_iteration_ms(peaks: Dict[int, Dict[str, Any]], running_since: float,
     Return each node's CPU time per iteration [ms] from ``running_since`` (the first step).
 
     ``coordinator`` and ``world`` are their processes'; ``robot`` is the median robot's;
-    ``all_processes`` the sum over every process sampled. The count ends at ``until`` (the outcome, so that the nodes' teardown is not counted),
-    or at a process's last sample, at most a sampling period before it exited.
+    ``all_processes`` the sum over every process sampled. The count ends at ``until`` (the
+    outcome, so that the nodes' teardown is not counted), or at a process's last sample, at
+    most a sampling period before it exited.
     """
     per: Dict[str, List[float]] = {label: [] for label in NODE_LABELS}
     total = 0.0
