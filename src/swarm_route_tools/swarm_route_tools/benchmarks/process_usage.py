@@ -15,7 +15,7 @@
 """
 What the bench's node processes use: peak memory (VmHWM) and CPU time, read from /proc.
 
-:class:`ChildUsage` samples every child of this process in a thread while a run goes on;
+:class:`ChildUsage` samples every descendant of this process in a thread while a run goes on;
 :func:`cpu_per_iteration_ms` turns the samples into each node's CPU time per iteration.
 Linux only (``/proc``); a process that cannot be read is skipped.
 """
@@ -53,33 +53,40 @@ class ChildUsage:
                 peak, cpu = _vm_hwm_kib(pid), _cpu_s(pid)
                 if peak is None or cpu is None:
                     continue
-                entry = self.peaks.setdefault(pid, {'label': _label(pid), 'kib': 0, 'cpu': []})
+                entry = self.peaks.setdefault(pid, {'label': 'other', 'kib': 0, 'cpu': []})
+                if entry['label'] == 'other':
+                    # A forked node takes its name a moment after the fork.
+                    entry['label'] = _label(pid)
                 entry['kib'] = max(entry['kib'], peak)
                 entry['cpu'].append((now, cpu))
 
 
-def cpu_since(samples: List[Tuple[float, float]], since: float) -> Optional[float]:
+def cpu_since(samples: List[Tuple[float, float]], since: float,
+              until: Optional[float] = None) -> Optional[float]:
     """
-    Return the CPU time [s] a process used from ``since`` to its last sample.
+    Return the CPU time [s] a process used from ``since`` to its last sample (by ``until``).
 
     ``samples`` are ``(time, CPU time)`` pairs in time order; the count starts at the last
-    sample taken by ``since`` (the first, if none was).
+    sample taken by ``since`` (the first, if none was) and ends at the first sample taken
+    at or after ``until`` (the last, if none was, or without ``until``).
     """
     if not samples:
         return None
     before = [cpu for when, cpu in samples if when <= since]
-    return samples[-1][1] - (before[-1] if before else samples[0][1])
+    after = [cpu for when, cpu in samples if until is not None and when >= until]
+    return (after[0] if after else samples[-1][1]) - (before[-1] if before else samples[0][1])
 
 
-def _children() -> List[int]:
+def _children(pid: str = 'self') -> List[int]:
+    """Return the descendants of ``pid``: node processes forked by a fork server count."""
     pids = []
     try:
-        for task in os.listdir('/proc/self/task'):
-            with open(f'/proc/self/task/{task}/children') as children:
-                pids += [int(pid) for pid in children.read().split()]
+        for task in os.listdir(f'/proc/{pid}/task'):
+            with open(f'/proc/{pid}/task/{task}/children') as children:
+                pids += [int(child) for child in children.read().split()]
     except OSError:
         pass
-    return pids
+    return pids + [grandchild for child in pids for grandchild in _children(str(child))]
 
 
 def _vm_hwm_kib(pid: int) -> Optional[int]:
@@ -104,32 +111,41 @@ def _cpu_s(pid: int) -> Optional[float]:
 
 
 def _label(pid: int) -> str:
+    """
+    Return which node process ``pid`` is, by its name (``/proc/<pid>/comm``).
+
+    A node run from its script has the script's name (``robot``); one forked by the fork
+    server takes that name a moment after the fork.
+    """
     try:
-        with open(f'/proc/{pid}/cmdline', 'rb') as cmdline:
-            args = cmdline.read().split(b'\0')
+        with open(f'/proc/{pid}/comm') as comm:
+            name = comm.read().strip()
     except OSError:
         return '?'
-    for arg in args:
-        name = os.path.basename(arg.decode(errors='replace'))
-        if name in NODE_LABELS:
-            return name
-    return 'other'
+    return name if name in NODE_LABELS else 'other'
 
 
 def cpu_per_iteration_ms(peaks: Dict[int, Dict[str, Any]], running_since: float,
-                         iterations: int) -> Dict[str, Optional[float]]:
+                         iterations: int,
+                         until: Optional[float] = None) -> Dict[str, Optional[float]]:
     """
     Return each node's CPU time per iteration [ms] from ``running_since`` (the first step).
 
-    ``coordinator`` and ``world`` are their processes'; ``robot`` is the median robot's.
-    The count ends at a process's last sample, at most a sampling period before it exited.
+    ``coordinator`` and ``world`` are their processes'; ``robot`` is the median robot's;
+    ``all_processes`` the sum over every process sampled. The count ends at ``until`` (the
+    outcome, so that the nodes' teardown is not counted), or at a process's last sample, at
+    most a sampling period before it exited.
     """
     per: Dict[str, List[float]] = {label: [] for label in NODE_LABELS}
+    total = 0.0
     for entry in peaks.values():
-        used = cpu_since(entry['cpu'], running_since)
+        used = cpu_since(entry['cpu'], running_since, until)
+        if used is not None and iterations:
+            total += used / iterations * 1e3
         if entry['label'] in per and used is not None and iterations:
             per[entry['label']].append(used / iterations * 1e3)
-    return {label: median_known(values) for label, values in per.items()}
+    return {**{label: median_known(values) for label, values in per.items()},
+            'all_processes': total if iterations else None}
 
 
 def median_known(values: List[Optional[float]]) -> Optional[float]:

@@ -15,8 +15,12 @@
 """
 Node processes: starting them, stopping them, saying how they ended; Fast DDS discovery.
 
-Every process started here gets SIGTERM if this process dies, even by SIGKILL, and
-:func:`stop_processes` ends whatever still runs (SIGTERM, then SIGKILL).
+Every node is its own process. By default (``SWARM_ROUTE_SPAWN`` ``fork``) it is forked by
+a fork server (:mod:`fork_server`) that imported the nodes' code once, which saves each
+process the 1.2 s of CPU its imports cost; ``SWARM_ROUTE_SPAWN=exec`` runs each node's
+script as ``ros2 run`` would. Either way it runs the same entry point with the same command
+line, gets SIGTERM if this process dies, even by SIGKILL, and :func:`stop_processes` ends
+whatever still runs (SIGTERM, then SIGKILL).
 :func:`use_discovery_profile` and :func:`start_discovery_server` set this process's
 environment before its first participant, so that it and every node process it starts find
 each other quickly.
@@ -24,24 +28,19 @@ each other quickly.
 
 from dataclasses import dataclass
 import os
-import shutil
 import signal
 import subprocess
 import time
-from typing import List, Optional
+from typing import List, Optional, Union
 
 from ament_index_python.packages import get_package_share_directory
 
+from .node_forks import (die_with_parent, fork_server, ForkedProcess, node_environment,
+                         prestart_fork_server, spawn_kind)
 from .node_specs import NodeSpec
 
 # SIGTERM, then SIGKILL: each gets this long to end a child [s].
 STOP_GRACE_S = 2.0
-
-
-def _die_with_parent(command: List[str]) -> List[str]:
-    """Prefix ``command`` so the child gets SIGTERM if this process dies, even by SIGKILL."""
-    setpriv = shutil.which('setpriv')
-    return [setpriv, '--pdeathsig', 'TERM', '--'] + command if setpriv else command
 
 
 @dataclass
@@ -49,8 +48,22 @@ class Child:
     """A started node process and its log file."""
 
     spec: NodeSpec
-    process: subprocess.Popen
+    process: Union[subprocess.Popen, ForkedProcess]
     log_path: str
+
+
+def _entries(nodes: List[NodeSpec]) -> List[str]:
+    return [f'{spec.package}/{spec.executable}' for spec in nodes]
+
+
+def prestart(nodes: List[NodeSpec]) -> None:
+    """
+    Have the fork server for ``nodes`` start importing now (if node processes are forked).
+
+    Called before this process's own ``rclpy.init`` and monitor, so that the server's
+    imports overlap them; :func:`start_processes` then finds it ready or nearly.
+    """
+    prestart_fork_server(_entries(nodes))
 
 
 def start_processes(nodes: List[NodeSpec], log_dir: str,
@@ -62,20 +75,21 @@ def start_processes(nodes: List[NodeSpec], log_dir: str,
     process has (the caller's own participants are on it), else they inherit the variable.
     """
     os.makedirs(log_dir, exist_ok=True)
-    # Without -O, every field assignment of a generated message runs an import and a type
-    # check: deserialising one RobotState costs 76 us, 23 us with it (./swarm-route bench).
-    # The nodes have no asserts; the tests run them in-process without -O.
-    environment = dict(os.environ, PYTHONOPTIMIZE='1')
-    if domain_id is not None:
-        environment['ROS_DOMAIN_ID'] = str(domain_id)
+    environment = node_environment(domain_id)
+    server = fork_server(_entries(nodes), environment) if spawn_kind() == 'fork' else None
     children = []
     try:
         for spec in nodes:
             log_path = os.path.join(log_dir, f'{spec.label}.log')
-            with open(log_path, 'wb') as log:
-                process = subprocess.Popen(
-                    _die_with_parent(spec.command()), stdin=subprocess.DEVNULL, stdout=log,
-                    stderr=subprocess.STDOUT, start_new_session=True, env=environment)
+            if server is not None:
+                process = server.start(f'{spec.package}/{spec.executable}', spec.command(),
+                                       log_path, environment)
+            else:
+                with open(log_path, 'wb') as log:
+                    process = subprocess.Popen(
+                        die_with_parent(spec.command()), stdin=subprocess.DEVNULL,
+                        stdout=log, stderr=subprocess.STDOUT, start_new_session=True,
+                        env=environment)
             children.append(Child(spec, process, log_path))
     except BaseException:
         stop_processes(children)
@@ -153,7 +167,7 @@ def start_discovery_server(log_dir: str) -> Child:
     log_path = os.path.join(log_dir, 'discovery_server.log')
     with open(log_path, 'wb') as log:
         process = subprocess.Popen(
-            _die_with_parent(server_command('127.0.0.1', port)), stdin=subprocess.DEVNULL,
+            die_with_parent(server_command('127.0.0.1', port)), stdin=subprocess.DEVNULL,
             stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
     os.environ['ROS_DISCOVERY_SERVER'] = server_variable('127.0.0.1', port)
     return Child(NodeSpec('fastdds', 'fast-discovery-server', 'discovery_server', {},
