@@ -177,11 +177,56 @@ sr_create_venv() {
     python=/usr/bin/python3
   fi
   sr_check_python "$python"
-  local flags=()
+  # --without-pip: uv installs into the venv from outside; pip is added (ensurepip) only when
+  # bootstrap falls back to it. ensurepip's pip and setuptools took 6 to 43 s.
+  local flags=(--without-pip)
   if [[ "$mode" == system ]]; then flags+=(--system-site-packages); fi
   sr_run_step 1 "creating .venv with $("$python" --version 2>&1) ($mode mode)" \
       "$SR_LOG/venv.log" '' "$python" -m venv "${flags[@]}" "$SR_VENV" \
     || sr_fail "creating $SR_VENV failed; see $SR_LOG/venv.log"
+}
+
+# uv installs requirements.txt (parallel downloads, a Rust installer: about 30 s instead of
+# pip's 130 to 290 s, docs/setup.md); it comes from PyPI, pinned, into .venv/swarm-route-uv.
+# SWARM_ROUTE_INSTALLER=pip forces pip; pip is also used when uv cannot be had.
+SR_UV_VERSION=0.13.8
+SR_UV_HOME="$SR_VENV/swarm-route-uv"
+
+sr_find_uv() {
+  # Print the uv to use, installing the pinned one when needed; fail when there is none.
+  local python="$1"
+  if [[ -x "$SR_UV_HOME/bin/uv" ]] && "$SR_UV_HOME/bin/uv" --version >/dev/null 2>&1; then
+    echo "$SR_UV_HOME/bin/uv"
+    return
+  fi
+  if command -v uv >/dev/null 2>&1 && uv --version >/dev/null 2>&1; then
+    command -v uv
+    return
+  fi
+  echo "uv $SR_UV_VERSION: pip install --target $SR_UV_HOME" >&2
+  "$python" -m pip install --disable-pip-version-check --progress-bar off --no-compile \
+      --target "$SR_UV_HOME" "uv==$SR_UV_VERSION" >&2 || return 1
+  "$SR_UV_HOME/bin/uv" --version >&2 || return 1
+  echo "$SR_UV_HOME/bin/uv"
+}
+
+sr_install_requirements() {
+  # Install REQS into .venv with uv, or with pip when uv cannot be had (step 2's command).
+  local reqs="$1" uv base
+  base="$(awk -F' = ' '$1 == "executable" { print $2 }' "$SR_VENV/pyvenv.cfg")"
+  if [[ "${SWARM_ROUTE_INSTALLER:-uv}" != pip ]] && uv="$(sr_find_uv "${base:-python3}")"; then
+    echo "installing with $uv ($("$uv" --version))"
+    "$uv" pip install --python "$SR_VENV/bin/python" --no-progress -r "$reqs"
+    return
+  fi
+  echo "installing with pip (SWARM_ROUTE_INSTALLER=${SWARM_ROUTE_INSTALLER:-uv}, or no uv)"
+  if ! "$SR_VENV/bin/python" -m pip --version >/dev/null 2>&1; then
+    "$SR_VENV/bin/python" -m ensurepip --default-pip
+  fi
+  # --no-compile: Python compiles a module when it is first imported; compiling all of the
+  # 6400 modules of .venv up front took a third of pip's time and ~100 MB (docs/setup.md).
+  "$SR_VENV/bin/python" -m pip install --disable-pip-version-check --progress-bar off \
+    --no-compile -r "$reqs"
 }
 
 sr_pip_install() {
@@ -192,14 +237,12 @@ sr_pip_install() {
     awk '/^# === /{ keep = ($3 == "project:") } keep && !/^numpy==/' \
       "$SR_ROOT/requirements.txt" >"$reqs"
   fi
-  # --no-compile: Python compiles a module when it is first imported; compiling all of the
-  # 6400 modules of .venv up front took a third of pip's time and ~100 MB (docs/setup.md).
-  if ! sr_run_step 2 "installing Python packages into .venv (pip)" "$SR_LOG/pip.log" '' \
-      "$SR_VENV/bin/python" -m pip install --disable-pip-version-check --progress-bar off \
-      --no-compile -r "$reqs"; then
+  if ! sr_run_step 2 "installing Python packages into .venv (uv, else pip)" \
+      "$SR_LOG/pip.log" '' sr_install_requirements "$reqs"; then
     grep -E '^(ERROR|error):' "$SR_LOG/pip.log" | head -5 >&2 || true
-    sr_fail "pip install -r $reqs failed; full output in $SR_LOG/pip.log" \
-      "If a download failed, check the connection to PyPI and run ./swarm-route bootstrap again."
+    sr_fail "installing $reqs failed; full output in $SR_LOG/pip.log" \
+      "If a download failed, check the connection to PyPI and run ./swarm-route bootstrap again." \
+      "SWARM_ROUTE_INSTALLER=pip ./swarm-route bootstrap uses pip instead of uv."
   fi
 }
 
@@ -300,10 +343,16 @@ sr_colcon_in_env() {
     eval "$(sr_env_lines "$(sr_mode)" | grep -v 'install/setup.bash')"
     set -u
     cd "$SR_ROOT"
+    local cmake_args=(-DPython3_EXECUTABLE="$SR_VENV/bin/python3" -DBUILD_TESTING=OFF)
+    # ccache, where the machine has it, makes a rebuild of the message package (a new build/)
+    # compile nothing it compiled before.
+    if command -v ccache >/dev/null 2>&1; then
+      cmake_args+=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+    fi
     colcon --log-base log build --symlink-install \
       --base-paths src --build-base build --install-base install \
       --event-handlers console_direct- console_cohesion- console_start_end+ summary+ \
-      --cmake-args -DPython3_EXECUTABLE="$SR_VENV/bin/python3" -DBUILD_TESTING=OFF
+      --cmake-args "${cmake_args[@]}"
   )
 }
 

@@ -30,6 +30,16 @@ set(action_files
   "action/NavigateSwarm.action"
 )
 
+# Only the C type supports by default: the Python messages use the C ones (the dispatch, Fast
+# DDS's and introspection); the four C++ generators (C++ headers, their dispatch, Fast DDS and
+# introspection) serve C++ nodes only, of which swarm_route has none, and were 60 % of the
+# build's CPU time (docs/setup.md). -DSWARM_ROUTE_MSGS_CPP=ON generates them as well.
+option(SWARM_ROUTE_MSGS_CPP "Also generate the C++ messages and type supports" OFF)
+if(NOT SWARM_ROUTE_MSGS_CPP)
+  list(FILTER AMENT_EXTENSIONS_rosidl_generate_idl_interfaces EXCLUDE REGEX
+    "^rosidl_(generator|typesupport|typesupport_fastrtps|typesupport_introspection)_cpp:")
+endif()
+
 rosidl_generate_interfaces(${PROJECT_NAME}
   ${msg_files}
   ${srv_files}
