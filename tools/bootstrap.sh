@@ -330,7 +330,8 @@ sr_colcon_build() {
     tail -n 20 "$SR_LOG/colcon.log" >&2
     sr_fail "colcon build failed." \
       "Summary: $SR_LOG/colcon.log" \
-      "Per-package logs: $SR_ROOT/log/latest_build/<package>/stdout_stderr.log"
+      "Per-package logs: $SR_ROOT/log/latest_build/swarm_route_msgs/stdout_stderr.log," \
+      "  $SR_ROOT/log/python/latest_build/<package>/stdout_stderr.log (the Python packages)"
   fi
 }
 
@@ -349,10 +350,19 @@ sr_colcon_in_env() {
     if command -v ccache >/dev/null 2>&1; then
       cmake_args+=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
     fi
-    colcon --log-base log build --symlink-install \
-      --base-paths src --build-base build --install-base install \
-      --event-handlers console_direct- console_cohesion- console_start_end+ summary+ \
-      --cmake-args "${cmake_args[@]}"
+    local common=(--symlink-install --base-paths src --build-base build --install-base install
+      --event-handlers console_direct- console_cohesion- console_start_end+ summary+)
+    # Two colcons at once: the message package, and the Python packages beside it. colcon
+    # would build these after it (they run with its messages), but none needs it to build:
+    # --packages-ignore makes it unknown to the second colcon. Under load they took 90 s after
+    # the message package (docs/setup.md).
+    colcon --log-base log build "${common[@]}" --packages-select swarm_route_msgs \
+      --cmake-args "${cmake_args[@]}" &
+    local msgs=$! status=0
+    colcon --log-base log/python build "${common[@]}" --packages-ignore swarm_route_msgs \
+      || status=$?
+    wait "$msgs" || status=$?
+    exit "$status"
   )
 }
 
