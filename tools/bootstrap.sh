@@ -321,6 +321,101 @@ sr_activate() {
   set -u
 }
 
+# sr_activate costs 0.2 to 0.7 s a command (colcon's setup.bash runs Python and sources every
+# package's hooks); its outcome is cached in .venv/swarm-route.env: the variables it sets and
+# unsets, under a key of everything it reads. The files: the stamp, this script, colcon's
+# setup scripts, each installed package's hooks, a system ROS's setup.bash. The incoming
+# values: of SR_ENV_INPUTS and of every variable the last activation changed. Any of them
+# different, and the cache is computed again.
+SR_ENV_CACHE="$SR_VENV/swarm-route.env"
+SR_ENV_INPUTS=(PATH PYTHONPATH PYTHONHOME LD_LIBRARY_PATH AMENT_PREFIX_PATH CMAKE_PREFIX_PATH
+  COLCON_PREFIX_PATH PKG_CONFIG_PATH VIRTUAL_ENV ROS_DISTRO ROS_VERSION ROS_PYTHON_VERSION
+  RMW_IMPLEMENTATION _ROS_WHEELS_BOOTSTRAP_COMPLETE SWARM_ROUTE_ROS SWARM_ROUTE_PYTHON
+  COLCON_TRACE COLCON_PYTHON_EXECUTABLE AMENT_TRACE_SETUP_FILES AMENT_PYTHON_EXECUTABLE)
+
+sr_env_key() {
+  # The cache's key for the current shell; NAMES... are the variables the cache changes.
+  # Usage: sr_env_key VALUES_OF EXPORTED NAMES... (VALUES_OF: the name of an associative
+  # array of the incoming values, '' for the current shell's, not "sr_values"; EXPORTED: the
+  # incoming shell's exported names, "compgen -e", '' for the current shell's). The exported
+  # names count too: a variable the activation unsets changes nothing while it is not set.
+  local values_of="${1:-sr_no_values}" exported="$2" name
+  shift 2
+  local -A sr_no_values=()
+  local -n sr_values="$values_of"
+  if [[ -z "$exported" ]]; then exported="$(compgen -e)"; fi
+  printf 'exported %s\n' "${exported//$'\n'/ }"
+  stat -L -c '%n %i %s %.9Y' "$SR_STAMP" "$SR_ROOT/tools/bootstrap.sh" "$SR_SYSTEM_ROS_SETUP" \
+    "$SR_ROOT"/install/{setup.bash,local_setup.bash,_local_setup_util_sh.py} \
+    "$SR_ROOT"/install/*/share/*/{package.dsv,hook/*} 2>/dev/null || true
+  for name in "${SR_ENV_INPUTS[@]}" "$@"; do
+    if [[ "$values_of" != sr_no_values ]]; then
+      if [[ -v "sr_values[$name]" ]]; then
+        printf '%s=%q\n' "$name" "${sr_values[$name]}"
+      else
+        printf '%s unset\n' "$name"
+      fi
+    elif [[ -v "$name" ]]; then
+      printf '%s=%q\n' "$name" "${!name}"
+    else
+      printf '%s unset\n' "$name"
+    fi
+  done
+}
+
+sr_activate_cached() {
+  # sr_activate, from the cache when its key is the current one (see SR_ENV_CACHE). The
+  # cache is one file read at once (a writer replaces it whole): its first line names the
+  # variables it changes, then comes its key, a line '--', and the lines that change them.
+  local content names key body
+  if [[ -f "$SR_ENV_CACHE" ]]; then
+    content="$(<"$SR_ENV_CACHE")"
+    names="${content%%$'\n'*}"
+    body="${content#*$'\n--\n'}"
+    key="${content#*$'\n'}"
+    key="${key%%$'\n--\n'*}"
+    # shellcheck disable=SC2086  # the names are words
+    if [[ "$content" == *$'\n--\n'* && "$key" == "$(sr_env_key '' '' $names)" ]]; then
+      set +u
+      eval "$body"
+      set -u
+      return
+    fi
+  fi
+  sr_write_env_cache
+}
+
+sr_write_env_cache() {
+  # Activate the slow way and write what it changed, with the key, to SR_ENV_CACHE.
+  local -A before=() after=()
+  local entry name changed=() lines=() exported
+  exported="$(compgen -e)"
+  while IFS= read -r -d '' entry; do before["${entry%%=*}"]="${entry#*=}"; done < <(env -0)
+  sr_activate
+  while IFS= read -r -d '' entry; do after["${entry%%=*}"]="${entry#*=}"; done < <(env -0)
+  for name in "${!after[@]}"; do
+    case "$name" in _|PWD|OLDPWD|SHLVL|*[!A-Za-z0-9_]*) continue ;; esac
+    if [[ ! -v "before[$name]" || "${before[$name]}" != "${after[$name]}" ]]; then
+      changed+=("$name")
+      lines+=("export $name=$(printf '%q' "${after[$name]}")")
+    fi
+  done
+  for name in "${!before[@]}"; do
+    case "$name" in _|PWD|OLDPWD|SHLVL|*[!A-Za-z0-9_]*) continue ;; esac
+    if [[ ! -v "after[$name]" ]]; then
+      changed+=("$name")
+      lines+=("unset $name")
+    fi
+  done
+  local tmp="$SR_ENV_CACHE.$$"
+  {
+    printf '%s\n' "${changed[*]}"
+    sr_env_key before "$exported" "${changed[@]}"
+    printf -- '--\n'
+    printf '%s\n' "${lines[@]}"
+  } >"$tmp" 2>/dev/null && mv -f "$tmp" "$SR_ENV_CACHE" 2>/dev/null || rm -f "$tmp"
+}
+
 sr_colcon_build() {
   # A fresh environment: only the ROS prefix, none of a previous install/ overlay.
   # MAKEFLAGS: make's jobs without colcon's load limit (-l CPUs), under which a busy
