@@ -27,11 +27,11 @@ VOLATILE = {'_', 'PWD', 'OLDPWD', 'SHLVL'}
 # A workspace's install/setup.bash of our own: it counts how often it is sourced, prepends
 # to PATH, unsets a variable and builds SR_TEST_VALUE from its incoming value (a variable
 # outside bootstrap's fixed list of inputs).
-SETUP = '''echo sourced >> "{root}/sourced"
+SETUP = """echo sourced >> "{root}/sourced"
 export PATH="/opt/fake/bin:$PATH"
 export SR_TEST_VALUE="{value}${{SR_TEST_VALUE:-}}"
 unset SR_TEST_GONE
-'''
+"""
 
 
 def activate(root, how='sr_activate_cached', **env):
