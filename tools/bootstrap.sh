@@ -136,9 +136,13 @@ sr_stamp_line() {
 }
 
 sr_stamp_value() {
-  # Value of KEY in the existing stamp, empty when there is none.
+  # Value of KEY in the existing stamp, empty when there is none (bash only: every command
+  # asks it, and a process more costs most on a loaded machine).
   [[ -f "$SR_STAMP" ]] || return 0
-  awk -v key="$1" '$1 == key { print $2 }' "$SR_STAMP"
+  local key value
+  while read -r key value; do
+    if [[ "$key" == "$1" ]]; then printf '%s\n' "$value"; fi
+  done <"$SR_STAMP"
 }
 
 sr_check_python() {
@@ -343,8 +347,8 @@ sr_env_key() {
   shift 2
   local -A sr_no_values=()
   local -n sr_values="$values_of"
-  if [[ -z "$exported" ]]; then exported="$(compgen -e)"; fi
-  printf 'exported %s\n' "${exported//$'\n'/ }"
+  printf 'exported\n'
+  if [[ -z "$exported" ]]; then compgen -e || true; else printf '%s\n' "$exported"; fi
   stat -L -c '%n %i %s %.9Y' "$SR_STAMP" "$SR_ROOT/tools/bootstrap.sh" "$SR_SYSTEM_ROS_SETUP" \
     "$SR_ROOT"/install/{setup.bash,local_setup.bash,_local_setup_util_sh.py} \
     "$SR_ROOT"/install/*/share/*/{package.dsv,hook/*} 2>/dev/null || true
