@@ -371,19 +371,22 @@ sr_activate_cached() {
   # sr_activate, from the cache when its key is the current one (see SR_ENV_CACHE). The
   # cache is one file read at once (a writer replaces it whole): its first line names the
   # variables it changes, then comes its key, a line '--', and the lines that change them.
-  local content names key body
-  if [[ -f "$SR_ENV_CACHE" ]]; then
-    content="$(<"$SR_ENV_CACHE")"
-    names="${content%%$'\n'*}"
-    body="${content#*$'\n--\n'}"
-    key="${content#*$'\n'}"
-    key="${key%%$'\n--\n'*}"
-    # shellcheck disable=SC2086  # the names are words
-    if [[ "$content" == *$'\n--\n'* && "$key" == "$(sr_env_key '' '' $names)" ]]; then
-      set +u
-      eval "$body"
-      set -u
-      return
+  # (Read as lines: bash's ${x#*pattern} on its 10 kB took 0.4 s.)
+  local lines=() i key body
+  if [[ -f "$SR_ENV_CACHE" ]] && mapfile -t lines <"$SR_ENV_CACHE" && ((${#lines[@]} > 1)); then
+    for ((i = 1; i < ${#lines[@]}; i++)); do
+      if [[ "${lines[i]}" == -- ]]; then break; fi
+    done
+    if ((i < ${#lines[@]})); then
+      printf -v key '%s\n' "${lines[@]:1:i-1}"
+      # shellcheck disable=SC2086  # the names are words
+      if [[ "${key%$'\n'}" == "$(sr_env_key '' '' ${lines[0]})" ]]; then
+        printf -v body '%s\n' "${lines[@]:i+1}"
+        set +u
+        eval "$body"
+        set -u
+        return
+      fi
     fi
   fi
   sr_write_env_cache
