@@ -136,9 +136,13 @@ sr_stamp_line() {
 }
 
 sr_stamp_value() {
-  # Value of KEY in the existing stamp, empty when there is none.
+  # Value of KEY in the existing stamp, empty when there is none (bash only: every command
+  # asks it, and a process more costs most on a loaded machine).
   [[ -f "$SR_STAMP" ]] || return 0
-  awk -v key="$1" '$1 == key { print $2 }' "$SR_STAMP"
+  local key value
+  while read -r key value; do
+    if [[ "$key" == "$1" ]]; then printf '%s\n' "$value"; fi
+  done <"$SR_STAMP"
 }
 
 sr_check_python() {
@@ -177,11 +181,56 @@ sr_create_venv() {
     python=/usr/bin/python3
   fi
   sr_check_python "$python"
-  local flags=()
+  # --without-pip: uv installs into the venv from outside; pip is added (ensurepip) only when
+  # bootstrap falls back to it. ensurepip's pip and setuptools took 6 to 43 s.
+  local flags=(--without-pip)
   if [[ "$mode" == system ]]; then flags+=(--system-site-packages); fi
   sr_run_step 1 "creating .venv with $("$python" --version 2>&1) ($mode mode)" \
       "$SR_LOG/venv.log" '' "$python" -m venv "${flags[@]}" "$SR_VENV" \
     || sr_fail "creating $SR_VENV failed; see $SR_LOG/venv.log"
+}
+
+# uv installs requirements.txt (parallel downloads, a Rust installer: about 30 s instead of
+# pip's 130 to 290 s, docs/setup.md); it comes from PyPI, pinned, into .venv/swarm-route-uv.
+# SWARM_ROUTE_INSTALLER=pip forces pip; pip is also used when uv cannot be had.
+SR_UV_VERSION=0.13.8
+SR_UV_HOME="$SR_VENV/swarm-route-uv"
+
+sr_find_uv() {
+  # Print the uv to use, installing the pinned one when needed; fail when there is none.
+  local python="$1"
+  if [[ -x "$SR_UV_HOME/bin/uv" ]] && "$SR_UV_HOME/bin/uv" --version >/dev/null 2>&1; then
+    echo "$SR_UV_HOME/bin/uv"
+    return
+  fi
+  if command -v uv >/dev/null 2>&1 && uv --version >/dev/null 2>&1; then
+    command -v uv
+    return
+  fi
+  echo "uv $SR_UV_VERSION: pip install --target $SR_UV_HOME" >&2
+  "$python" -m pip install --disable-pip-version-check --progress-bar off --no-compile \
+      --target "$SR_UV_HOME" "uv==$SR_UV_VERSION" >&2 || return 1
+  "$SR_UV_HOME/bin/uv" --version >&2 || return 1
+  echo "$SR_UV_HOME/bin/uv"
+}
+
+sr_install_requirements() {
+  # Install REQS into .venv with uv, or with pip when uv cannot be had (step 2's command).
+  local reqs="$1" uv base
+  base="$(awk -F' = ' '$1 == "executable" { print $2 }' "$SR_VENV/pyvenv.cfg")"
+  if [[ "${SWARM_ROUTE_INSTALLER:-uv}" != pip ]] && uv="$(sr_find_uv "${base:-python3}")"; then
+    echo "installing with $uv ($("$uv" --version))"
+    "$uv" pip install --python "$SR_VENV/bin/python" --no-progress -r "$reqs"
+    return
+  fi
+  echo "installing with pip (SWARM_ROUTE_INSTALLER=${SWARM_ROUTE_INSTALLER:-uv}, or no uv)"
+  if ! "$SR_VENV/bin/python" -m pip --version >/dev/null 2>&1; then
+    "$SR_VENV/bin/python" -m ensurepip --default-pip
+  fi
+  # --no-compile: Python compiles a module when it is first imported; compiling all of the
+  # 6400 modules of .venv up front took a third of pip's time and ~100 MB (docs/setup.md).
+  "$SR_VENV/bin/python" -m pip install --disable-pip-version-check --progress-bar off \
+    --no-compile -r "$reqs"
 }
 
 sr_pip_install() {
@@ -192,14 +241,12 @@ sr_pip_install() {
     awk '/^# === /{ keep = ($3 == "project:") } keep && !/^numpy==/' \
       "$SR_ROOT/requirements.txt" >"$reqs"
   fi
-  # --no-compile: Python compiles a module when it is first imported; compiling all of the
-  # 6400 modules of .venv up front took a third of pip's time and ~100 MB (docs/setup.md).
-  if ! sr_run_step 2 "installing Python packages into .venv (pip)" "$SR_LOG/pip.log" '' \
-      "$SR_VENV/bin/python" -m pip install --disable-pip-version-check --progress-bar off \
-      --no-compile -r "$reqs"; then
+  if ! sr_run_step 2 "installing Python packages into .venv (uv, else pip)" \
+      "$SR_LOG/pip.log" '' sr_install_requirements "$reqs"; then
     grep -E '^(ERROR|error):' "$SR_LOG/pip.log" | head -5 >&2 || true
-    sr_fail "pip install -r $reqs failed; full output in $SR_LOG/pip.log" \
-      "If a download failed, check the connection to PyPI and run ./swarm-route bootstrap again."
+    sr_fail "installing $reqs failed; full output in $SR_LOG/pip.log" \
+      "If a download failed, check the connection to PyPI and run ./swarm-route bootstrap again." \
+      "SWARM_ROUTE_INSTALLER=pip ./swarm-route bootstrap uses pip instead of uv."
   fi
 }
 
@@ -278,6 +325,104 @@ sr_activate() {
   set -u
 }
 
+# sr_activate costs 0.2 to 0.7 s a command (colcon's setup.bash runs Python and sources every
+# package's hooks); its outcome is cached in .venv/swarm-route.env: the variables it sets and
+# unsets, under a key of everything it reads. The files: the stamp, this script, colcon's
+# setup scripts, each installed package's hooks, a system ROS's setup.bash. The incoming
+# values: of SR_ENV_INPUTS and of every variable the last activation changed. Any of them
+# different, and the cache is computed again.
+SR_ENV_CACHE="$SR_VENV/swarm-route.env"
+SR_ENV_INPUTS=(PATH PYTHONPATH PYTHONHOME LD_LIBRARY_PATH AMENT_PREFIX_PATH CMAKE_PREFIX_PATH
+  COLCON_PREFIX_PATH PKG_CONFIG_PATH VIRTUAL_ENV ROS_DISTRO ROS_VERSION ROS_PYTHON_VERSION
+  RMW_IMPLEMENTATION _ROS_WHEELS_BOOTSTRAP_COMPLETE SWARM_ROUTE_ROS SWARM_ROUTE_PYTHON
+  COLCON_TRACE COLCON_PYTHON_EXECUTABLE AMENT_TRACE_SETUP_FILES AMENT_PYTHON_EXECUTABLE)
+
+sr_env_key() {
+  # The cache's key for the current shell; NAMES... are the variables the cache changes.
+  # Usage: sr_env_key VALUES_OF EXPORTED NAMES... (VALUES_OF: the name of an associative
+  # array of the incoming values, '' for the current shell's, not "sr_values"; EXPORTED: the
+  # incoming shell's exported names, "compgen -e", '' for the current shell's). The exported
+  # names count too: a variable the activation unsets changes nothing while it is not set.
+  local values_of="${1:-sr_no_values}" exported="$2" name
+  shift 2
+  local -A sr_no_values=()
+  local -n sr_values="$values_of"
+  printf 'exported\n'
+  if [[ -z "$exported" ]]; then compgen -e || true; else printf '%s\n' "$exported"; fi
+  stat -L -c '%n %i %s %.9Y' "$SR_STAMP" "$SR_ROOT/tools/bootstrap.sh" "$SR_SYSTEM_ROS_SETUP" \
+    "$SR_ROOT"/install/{setup.bash,local_setup.bash,_local_setup_util_sh.py} \
+    "$SR_ROOT"/install/*/share/*/{package.dsv,hook/*} 2>/dev/null || true
+  for name in "${SR_ENV_INPUTS[@]}" "$@"; do
+    if [[ "$values_of" != sr_no_values ]]; then
+      if [[ -v "sr_values[$name]" ]]; then
+        printf '%s=%q\n' "$name" "${sr_values[$name]}"
+      else
+        printf '%s unset\n' "$name"
+      fi
+    elif [[ -v "$name" ]]; then
+      printf '%s=%q\n' "$name" "${!name}"
+    else
+      printf '%s unset\n' "$name"
+    fi
+  done
+}
+
+sr_activate_cached() {
+  # sr_activate, from the cache when its key is the current one (see SR_ENV_CACHE). The
+  # cache is one file read at once (a writer replaces it whole): its first line names the
+  # variables it changes, then comes its key, a line '--', and the lines that change them.
+  # (Read as lines: bash's ${x#*pattern} on its 10 kB took 0.4 s.)
+  local lines=() i key body
+  if [[ -f "$SR_ENV_CACHE" ]] && mapfile -t lines <"$SR_ENV_CACHE" && ((${#lines[@]} > 1)); then
+    for ((i = 1; i < ${#lines[@]}; i++)); do
+      if [[ "${lines[i]}" == -- ]]; then break; fi
+    done
+    if ((i < ${#lines[@]})); then
+      printf -v key '%s\n' "${lines[@]:1:i-1}"
+      # shellcheck disable=SC2086  # the names are words
+      if [[ "${key%$'\n'}" == "$(sr_env_key '' '' ${lines[0]})" ]]; then
+        printf -v body '%s\n' "${lines[@]:i+1}"
+        set +u
+        eval "$body"
+        set -u
+        return
+      fi
+    fi
+  fi
+  sr_write_env_cache
+}
+
+sr_write_env_cache() {
+  # Activate the slow way and write what it changed, with the key, to SR_ENV_CACHE.
+  local -A before=() after=()
+  local entry name changed=() lines=() exported
+  exported="$(compgen -e)"
+  while IFS= read -r -d '' entry; do before["${entry%%=*}"]="${entry#*=}"; done < <(env -0)
+  sr_activate
+  while IFS= read -r -d '' entry; do after["${entry%%=*}"]="${entry#*=}"; done < <(env -0)
+  for name in "${!after[@]}"; do
+    case "$name" in _|PWD|OLDPWD|SHLVL|*[!A-Za-z0-9_]*) continue ;; esac
+    if [[ ! -v "before[$name]" || "${before[$name]}" != "${after[$name]}" ]]; then
+      changed+=("$name")
+      lines+=("export $name=$(printf '%q' "${after[$name]}")")
+    fi
+  done
+  for name in "${!before[@]}"; do
+    case "$name" in _|PWD|OLDPWD|SHLVL|*[!A-Za-z0-9_]*) continue ;; esac
+    if [[ ! -v "after[$name]" ]]; then
+      changed+=("$name")
+      lines+=("unset $name")
+    fi
+  done
+  local tmp="$SR_ENV_CACHE.$$"
+  {
+    printf '%s\n' "${changed[*]}"
+    sr_env_key before "$exported" "${changed[@]}"
+    printf -- '--\n'
+    printf '%s\n' "${lines[@]}"
+  } >"$tmp" 2>/dev/null && mv -f "$tmp" "$SR_ENV_CACHE" 2>/dev/null || rm -f "$tmp"
+}
+
 sr_colcon_build() {
   # A fresh environment: only the ROS prefix, none of a previous install/ overlay.
   # MAKEFLAGS: make's jobs without colcon's load limit (-l CPUs), under which a busy
@@ -287,7 +432,8 @@ sr_colcon_build() {
     tail -n 20 "$SR_LOG/colcon.log" >&2
     sr_fail "colcon build failed." \
       "Summary: $SR_LOG/colcon.log" \
-      "Per-package logs: $SR_ROOT/log/latest_build/<package>/stdout_stderr.log"
+      "Per-package logs: $SR_ROOT/log/latest_build/swarm_route_msgs/stdout_stderr.log," \
+      "  $SR_ROOT/log/python/latest_build/<package>/stdout_stderr.log (the Python packages)"
   fi
 }
 
@@ -300,10 +446,25 @@ sr_colcon_in_env() {
     eval "$(sr_env_lines "$(sr_mode)" | grep -v 'install/setup.bash')"
     set -u
     cd "$SR_ROOT"
-    colcon --log-base log build --symlink-install \
-      --base-paths src --build-base build --install-base install \
-      --event-handlers console_direct- console_cohesion- console_start_end+ summary+ \
-      --cmake-args -DPython3_EXECUTABLE="$SR_VENV/bin/python3" -DBUILD_TESTING=OFF
+    local cmake_args=(-DPython3_EXECUTABLE="$SR_VENV/bin/python3" -DBUILD_TESTING=OFF)
+    # ccache, where the machine has it, makes a rebuild of the message package (a new build/)
+    # compile nothing it compiled before.
+    if command -v ccache >/dev/null 2>&1; then
+      cmake_args+=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+    fi
+    local common=(--symlink-install --base-paths src --build-base build --install-base install
+      --event-handlers console_direct- console_cohesion- console_start_end+ summary+)
+    # Two colcons at once: the message package, and the Python packages beside it. colcon
+    # would build these after it (they run with its messages), but none needs it to build:
+    # --packages-ignore makes it unknown to the second colcon. Under load they took 90 s after
+    # the message package (docs/setup.md).
+    colcon --log-base log build "${common[@]}" --packages-select swarm_route_msgs \
+      --cmake-args "${cmake_args[@]}" &
+    local msgs=$! status=0
+    colcon --log-base log/python build "${common[@]}" --packages-ignore swarm_route_msgs \
+      || status=$?
+    wait "$msgs" || status=$?
+    exit "$status"
   )
 }
 
