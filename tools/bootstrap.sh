@@ -447,6 +447,11 @@ sr_colcon_in_env() {
     set -u
     cd "$SR_ROOT"
     local cmake_args=(-DPython3_EXECUTABLE="$SR_VENV/bin/python3" -DBUILD_TESTING=OFF)
+    # The ROS wheels have no rosbag2 and no C++ node to serve: the C type supports the Python
+    # messages use are enough. A system ROS keeps the C++ ones (ros2 bag loads them).
+    if [[ "$(sr_mode)" == venv ]]; then
+      cmake_args+=(-DSWARM_ROUTE_MSGS_CPP=OFF)
+    fi
     # ccache, where the machine has it, makes a rebuild of the message package (a new build/)
     # compile nothing it compiled before.
     if command -v ccache >/dev/null 2>&1; then

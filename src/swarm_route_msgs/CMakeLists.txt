@@ -30,11 +30,13 @@ set(action_files
   "action/NavigateSwarm.action"
 )
 
-# Only the C type supports by default: the Python messages use the C ones (the dispatch, Fast
-# DDS's and introspection); the four C++ generators (C++ headers, their dispatch, Fast DDS and
-# introspection) serve C++ nodes only, of which swarm_route has none, and were 60 % of the
-# build's CPU time (docs/setup.md). -DSWARM_ROUTE_MSGS_CPP=ON generates them as well.
-option(SWARM_ROUTE_MSGS_CPP "Also generate the C++ messages and type supports" OFF)
+# Every type support by default, as any ROS 2 message package: C++ nodes and ros2 bag (its
+# generic subscriptions load the C++ type supports) need the C++ ones. The Python messages
+# use only the C ones (the dispatch, Fast DDS's and introspection), and the four C++
+# generators were 60 % of the build's CPU time (docs/setup.md), so ./swarm-route bootstrap
+# builds with -DSWARM_ROUTE_MSGS_CPP=OFF where ROS comes from the wheels (no rosbag2, no C++
+# node to serve).
+option(SWARM_ROUTE_MSGS_CPP "Also generate the C++ messages and type supports" ON)
 if(NOT SWARM_ROUTE_MSGS_CPP)
   list(FILTER AMENT_EXTENSIONS_rosidl_generate_idl_interfaces EXCLUDE REGEX
     "^rosidl_(generator|typesupport|typesupport_fastrtps|typesupport_introspection)_cpp:")
