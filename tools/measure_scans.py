@@ -16,15 +16,19 @@
 Measure robots that see (issue 28) headless: scans against corners, and their price.
 
 Run in the project's environment: ``eval "$(./swarm-route env)"; python3
-tools/measure_scans.py [--seeds 1-20] [--hard-seeds 1-5] [--jobs 2] [--unseen N]``.
-Prints three Markdown tables (docs/sensing.md shows them):
+tools/measure_scans.py [--seeds 1-20] [--hard-seeds 1-5] [--jobs 2] [--unseen N]
+[--moving-seeds 1-10] [--only-moving]``. Prints Markdown tables (docs/sensing.md shows them):
 
 1. the paper scenario, 9 robots, the safe profile: corners, scans without noise, and scans
    with range noise sigma 0.02 and 5 % dropouts;
 2. every static world of ``scenarios/hard/``, the safe profile, corners and scans;
 3. the paper's profile (its method exactly) with corners and with scans;
 4. with ``--unseen N``, the first N unseen worlds of each kind of ``measure_unseen.py``
-   (seed 2, 9 robots, safe profile) with scans, without and with noise and dropouts.
+   (seed 2, 9 robots, safe profile) with scans, without and with noise and dropouts;
+5. with ``--moving-seeds``, every world of ``scenarios/hard/`` with moving obstacles, the
+   safe profile, corners and scans (without and with noise and dropouts), with the steps
+   that met a true moving obstacle on the way (``violations.moving_contacts``) besides;
+   ``--only-moving`` prints this table alone.
 
 Each row: runs complete, the median iterations (and its ratio to corners' median on the
 same seeds), positions inside a true obstacle, route segments through one, and the closest
@@ -44,6 +48,7 @@ from swarm_route_core.simulator import simulate
 PAPER = 'scenarios/paper.yaml'
 # The static hard worlds (scans do not track moving obstacles: hard/moving.yaml is refused).
 HARD = ('clutter', 'corridor', 'long_wall', 'thin_walls', 'u_trap')
+MOVING = ('moving', 'moving_bars', 'moving_fast', 'moving_lanes')
 NOISY = {'sensor_noise_sigma': 0.02, 'sensor_dropout': 0.05}
 
 
@@ -67,15 +72,16 @@ def run(job):
     result = result_dict(simulate(resolve(scenario)))
     v = result['violations']
     return (result['complete'], result['iterations'], v['inside_obstacle'],
-            v['segment_crossings'], v['min_robot_distance'])
+            v['segment_crossings'], v['min_robot_distance'], v.get('moving_contacts', 0))
 
 
-def row(name, runs, reference=None):
+def row(name, runs, reference=None, contacts=False):
     """Return one Markdown row of ``runs`` (and the median's ratio to ``reference``'s)."""
     median = statistics.median(r[1] for r in runs)
     ratio = f'{median / statistics.median(r[1] for r in reference):.2f}' if reference else '-'
+    met = f' {sum(r[5] for r in runs)} |' if contacts else ''
     return (f'| {name} | {sum(r[0] for r in runs)}/{len(runs)} | {median:g} | {ratio} | '
-            f'{sum(r[2] for r in runs)} | {sum(r[3] for r in runs)} | '
+            f'{sum(r[2] for r in runs)} | {sum(r[3] for r in runs)} |{met} '
             f'{min(r[4] for r in runs):.3f} |')
 
 
@@ -90,7 +96,12 @@ def main():
     parser.add_argument('--hard-seeds', type=seed_range, default=seed_range('1-5'))
     parser.add_argument('--jobs', type=int, default=2)
     parser.add_argument('--unseen', type=int, default=0, metavar='N')
+    parser.add_argument('--moving-seeds', type=seed_range, default=None)
+    parser.add_argument('--only-moving', action='store_true')
     args = parser.parse_args()
+    if args.only_moving:
+        moving_table(args)
+        return
     groups = {}
     for name, sensing, changes in (('corners', 'corners', {}), ('scan', 'scan', {}),
                                    ('scan, noise 0.02, 5 % dropouts', 'scan', NOISY)):
@@ -130,6 +141,34 @@ def main():
         for kind in HARD:
             for name in ('scan', 'scan, noise 0.02, 5 % dropouts'):
                 print(row(f'{kind}, {name}', runs[('unseen', kind, name)]))
+    if args.moving_seeds:
+        print()
+        moving_table(args)
+
+
+MOVING_HEADER = ('| runs | complete | median iterations | x corners | positions inside | '
+                 'crossings | moving contacts | closest pair |\n'
+                 '| --- | --- | --- | --- | --- | --- | --- | --- |')
+
+
+def moving_table(args):
+    """Run and print the worlds with moving obstacles: corners, scans, noisy scans."""
+    seeds = args.moving_seeds or seed_range('1-10')
+    kinds = (('corners', 'corners', {}), ('scan', 'scan', {}),
+             ('scan, noise 0.02, 5 % dropouts', 'scan', NOISY))
+    groups = {(world, name): [(f'scenarios/hard/{world}.yaml', s, 'safe', sensing, changes)
+                              for s in seeds]
+              for world in MOVING for name, sensing, changes in kinds}
+    jobs = [job for group in groups.values() for job in group]
+    with Pool(args.jobs) as pool:
+        results = iter(pool.map(run, jobs))
+    runs = {key: [next(results) for _ in group] for key, group in groups.items()}
+    print(f'Worlds with moving obstacles, 9 robots, safe profile, seeds {seeds.start}-'
+          f'{seeds.stop - 1}\n\n{MOVING_HEADER}')
+    for world in MOVING:
+        for name, _, _ in kinds:
+            print(row(f'{world}, {name}', runs[(world, name)], runs[(world, 'corners')],
+                      contacts=True))
 
 
 if __name__ == '__main__':

@@ -31,7 +31,7 @@ from .method.particle import ParticleState
 from .scenario import ResolvedScenario, SCAN
 from .sense.obstacle_map import ObstacleMap
 from .sense.perception import uncovered
-from .sense.scan_belief import ScanBelief
+from .sense.scan_belief import ScanBelief, StepKnowledge, Tracking
 from .world.geometry import Point, Rectangle
 from .world.moving import Sighting
 from .world.raycast import Pose as ScanPose
@@ -70,6 +70,12 @@ class Corners:
         """Return the moving obstacles' sightings the steps keep clear of (all know them)."""
         return self.known.motions(self.resolved.scenario.predict_motion)
 
+    def robots_planning(self, iteration: int) -> List[StepKnowledge]:
+        """Return what each robot plans step ``iteration`` with (all know the same)."""
+        obstacles, ahead, shared = self.planning(iteration)
+        sightings = self.motions()
+        return [(known, ahead, shared, sightings) for known in obstacles]
+
 
 class Scans:
     """
@@ -87,9 +93,13 @@ class Scans:
         self.sensors = SwarmSensors(scenario.sensor, scenario.robots, scenario.seed,
                                     scenario.robot_radius)
         self.headings = IdealHeadings()
-        self.beliefs = [ScanBelief(i, scenario.sensor.noise_sigma, scenario.robot_radius)
-                        for i in range(scenario.robots)]
+        # With moving obstacles every robot tracks what moves (scan_belief.Tracking).
+        tracking = (Tracking(scenario.world, scenario.v_max) if scenario.moving_obstacles
+                    else None)
+        self.beliefs = [ScanBelief(i, scenario.sensor.noise_sigma, scenario.robot_radius,
+                                   tracking) for i in range(scenario.robots)]
         self.made: List[List[Rectangle]] = [[] for _ in self.beliefs]   # of the last scans
+        self.made_sightings: List[List[Sighting]] = [[] for _ in self.beliefs]
         self.swarm = ObstacleMap()    # every estimate any robot made
         self.common: List[Rectangle] = []   # what every robot knows alike: the scans up to k - 1
         self._rest: Optional[Tuple[int, Dict[int, ScanPose]]] = None
@@ -120,22 +130,31 @@ class Scans:
         return [belief.belief for belief in self.beliefs], [], self.common
 
     def motions(self) -> Tuple[Sighting, ...]:
-        """Return no sightings: scans see no motion."""
+        """Return no sightings: what each robot tracks is its own (:meth:`robots_planning`)."""
         return ()
+
+    def robots_planning(self, iteration: int) -> List[StepKnowledge]:
+        """Return what each robot plans step ``iteration`` with: its own belief's."""
+        self.planning(iteration)
+        return [belief.planning(iteration) for belief in self.beliefs]
 
     def _perceive(self, iteration: int, at: Dict[int, ScanPose]) -> None:
         self.perceive(self.sensors.scans(iteration, at, self.resolved.obstacles_at(iteration)),
-                      at)
+                      at, iteration)
 
-    def perceive(self, scans: Sequence, at: Dict[int, ScanPose]) -> None:
+    def perceive(self, scans: Sequence, at: Dict[int, ScanPose], iteration: int = 0) -> None:
         """Perceive every robot's scan taken at ``at``, each hearing its peers' last first."""
         self.common = uncovered(self.swarm.known)   # what every robot perceives against
         heard, self.made = self.made, []
+        sighted, self.made_sightings = self.made_sightings, []
         for robot, belief in enumerate(self.beliefs):
             belief.hear([rect for other, made in enumerate(heard) if other != robot
-                         for rect in made])
+                         for rect in made],
+                        [s for other, made in enumerate(sighted) if other != robot
+                         for s in made])
             peers = [(x, y) for other, (x, y, _) in sorted(at.items()) if other != robot]
-            self.made.append(belief.perceive(scans[robot], at[robot], peers))
+            self.made.append(belief.perceive(scans[robot], at[robot], peers, iteration))
+            self.made_sightings.append(belief.made_sightings)
         self.swarm.add(rect for made in self.made for rect in made)
 
     @property

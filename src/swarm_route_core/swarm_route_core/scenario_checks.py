@@ -145,9 +145,6 @@ def _check_sensing(s: Any) -> None:
         sensor_of(s)
     except ValueError as error:
         raise ScenarioError(f'{s.source}: {error}') from None
-    if s.sensing == SCAN and s.moving_obstacles:
-        _fail(s, 'sensing', 'scans do not track moving obstacles yet (docs/sensing.md); use '
-              'sensing: corners with moving_obstacles', s.sensing)
 
 
 def sensor_of(s: Any) -> Sensor:

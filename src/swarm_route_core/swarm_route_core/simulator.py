@@ -132,14 +132,13 @@ def simulate_goals(resolved: ResolvedScenario, goals: Sequence[Tuple[Point, int]
             best, value, _ = global_best(states)
             if math.isinf(value):
                 best = None   # no personal best yet (reading first_personal_best: first_step)
-            obstacles, ahead, shared = known.planning(iteration)
-            sightings = known.motions()
+            planning = known.robots_planning(iteration)
             # Every robot steps from the iteration k-1 positions of its peers (lock-step).
             positions = [state.position for state in states]
             stepped = [hold(state) if holding and state.fitness <= radius
-                       else step(state, best, obstacles[i], params, generators[i],
-                                 peers=positions[:i] + positions[i + 1:], ahead=ahead,
-                                 shared=shared, sightings=sightings)[0]
+                       else step(state, best, planning[i][0], params, generators[i],
+                                 peers=positions[:i] + positions[i + 1:], ahead=planning[i][1],
+                                 shared=planning[i][2], sightings=planning[i][3])[0]
                        for i, state in enumerate(states)]
             if driven is not None:
                 reached = driven.step(iteration, [s.position for s in stepped])

@@ -189,6 +189,15 @@ def _box(points: np.ndarray, grow: np.ndarray) -> Tuple[float, float, float, flo
     return float(low[0]), float(low[1]), float(high[0]), float(high[1])
 
 
+@dataclass(frozen=True)
+class Seen:
+    """What one scan saw: its hits, its boxes with their hits' indices, and what it saw free."""
+
+    hits: Hits
+    boxes: List[Tuple[Tuple[float, float, float, float], np.ndarray]]
+    view: '_View'
+
+
 class Perception:
     """
     One robot's perception: its scans made into estimates with ids of its own.
@@ -212,12 +221,16 @@ class Perception:
         self.link = link
         self.made = 0
 
-    def _new(self, bounds: Tuple[float, float, float, float]) -> Rectangle:
+    def new_id(self) -> int:
+        """Return a new id of this robot's making (an estimate's or a track's)."""
         if self.made >= ESTIMATE_ID_BLOCK:
             raise ValueError(f'perception: robot {self.robot_id} made {self.made} estimates, '
                              f'the most its id block holds')
         self.made += 1
-        return Rectangle(self.robot_id * ESTIMATE_ID_BLOCK + self.made - 1, *bounds)
+        return self.robot_id * ESTIMATE_ID_BLOCK + self.made - 1
+
+    def _new(self, bounds: Tuple[float, float, float, float]) -> Rectangle:
+        return Rectangle(self.new_id(), *bounds)
 
     def perceive(self, scan: Scan, pose: Pose, peers: Sequence[Point] = (),
                  peer_radius: float = 0.0,
@@ -230,18 +243,35 @@ class Perception:
         (:func:`uncovered` of every estimate heard of). The estimates come in the order
         made (their ids ascending).
         """
+        seen = self.observe(scan, pose, peers, peer_radius)
+        return self.estimates([box for box, _ in seen.boxes], belief, seen.view)
+
+    def observe(self, scan: Scan, pose: Pose, peers: Sequence[Point] = (),
+                peer_radius: float = 0.0) -> 'Seen':
+        """
+        Return what ``scan`` at ``pose`` saw: its boxes (steps 1 to 4), each with its hits.
+
+        The boxes come in beam order, each with the indices of its hits in ``Seen.hits``;
+        nothing is merged and no estimate is made (:meth:`estimates` does that).
+        """
         check_scan(scan)
         frame = _Frame(scan, pose)
         hits = off_peers(frame.hits, peers, peer_radius, self.noise_sigma)
-        if not len(hits):
-            return []
         view = _View(scan, frame, pose, [(pose[0], pose[1])] + list(peers), self.noise_sigma,
                      peer_radius)
+        if not len(hits):
+            return Seen(hits, [], view)
         full = scan.angle_increment * len(scan.ranges) >= 2.0 * math.pi - 1e-6
         grow = _growth(hits.ranges, scan.angle_increment)
-        boxes: List[Tuple[float, float, float, float]] = []
+        boxes: List[Tuple[Tuple[float, float, float, float], np.ndarray]] = []
         for piece in segments(hits, self.link, full):
-            boxes.extend(_boxes(hits.points[piece], hits.ranges[piece], grow[piece], view))
+            boxes.extend((box, piece[part]) for box, part in _boxes(
+                hits.points[piece], hits.ranges[piece], grow[piece], view))
+        return Seen(hits, boxes, view)
+
+    def estimates(self, boxes: Sequence[Tuple[float, float, float, float]],
+                  belief: Sequence[Rectangle], view: '_View') -> List[Rectangle]:
+        """Return the new estimates of ``boxes`` (step 5): merged with ``belief``, or news."""
         made: List[Tuple[float, float, float, float]] = []
         for box in boxes:
             made = self._merged(box, belief, made, view)
@@ -296,6 +326,23 @@ class _View:
         enter = rectangle_entries(self.origin, cos, sin, core)[0][:, 0]
         return not bool((enter < free).any())
 
+    def contradicted(self, bounds: np.ndarray) -> np.ndarray:
+        """
+        Return which boxes a beam of this scan ran free through (free-space carving).
+
+        ``bounds`` is ``(R, 4)``: ``min_x, min_y, max_x, max_y``. Each box is shrunk as in
+        :meth:`allows` first, so a box built from hits of this scan's obstacles is never
+        contradicted by the beams that hit them; a box too thin to shrink is not.
+        """
+        if not len(bounds):
+            return np.zeros(0, dtype=bool)
+        s = self.shrink
+        core = bounds + np.array([s, s, -s, -s])
+        solid = (core[:, 2] > core[:, 0]) & (core[:, 3] > core[:, 1])
+        cos, sin, free = self.frame.rays
+        enter = rectangle_entries(self.origin, cos, sin, core)[0]
+        return solid & (enter < free[:, None]).any(axis=0)
+
     def clear_of_robots(self, box: Tuple[float, float, float, float]) -> bool:
         """Return True if every robot keeps the clearance (the robot radius) off ``box``."""
         return all(math.hypot(*_gaps(box, x, y)) >= self.clearance for x, y in self.robots)
@@ -324,11 +371,15 @@ class _View:
 
 
 def _boxes(points: np.ndarray, ranges: np.ndarray, grow: np.ndarray,
-           view: _View) -> List[Tuple[float, float, float, float]]:
-    """Return one segment's boxes: its own, or its pieces' if the scan contradicts it."""
+           view: _View) -> List[Tuple[Tuple[float, float, float, float], np.ndarray]]:
+    """
+    Return one segment's boxes: its own, or its pieces' if the scan contradicts it.
+
+    Each box comes with the indices (into the segment's hits) of the hits it holds.
+    """
     box = view.backed_off(_box(points, grow), _box(points, np.zeros(len(points))))
     if view.allows(box):
-        return [box]
+        return [(box, np.arange(len(points)))]
     if len(points) == 1:
         return []   # a lone hit's box holds a robot: nothing to learn from it
     # Split at the deepest hit (the concave corner of abutting walls), kept on both sides.
@@ -338,8 +389,9 @@ def _boxes(points: np.ndarray, ranges: np.ndarray, grow: np.ndarray,
     else:
         middle = len(points) // 2
         parts = ((0, middle), (middle, len(points)))
-    return [piece for first, last in parts
-            for piece in _boxes(points[first:last], ranges[first:last], grow[first:last], view)]
+    return [(piece, first + held) for first, last in parts
+            for piece, held in _boxes(points[first:last], ranges[first:last], grow[first:last],
+                                      view)]
 
 
 def uncovered(estimates: Iterable[Rectangle]) -> List[Rectangle]:
