@@ -24,6 +24,7 @@ fault naming the topic.
 
 import json
 import math
+import pathlib
 import re
 import subprocess
 import sys
@@ -99,6 +100,16 @@ def test_a_noisy_scan_run_through_the_nodes_equals_headless(ros_domain_id, tmp_p
 def test_stand_in_bases_with_scans_equal_headless_tick_for_tick(ros_domain_id, tmp_path):
     equal_runs(tmp_path, '--sensing', 'scan', '--base', 'unicycle', '--profile', 'safe',
                '--robots', '4', '--seed', '2', run=['--single-process'])
+
+
+def test_scans_among_moving_obstacles_through_the_nodes_equal_headless(ros_domain_id,
+                                                                     tmp_path):
+    # The robots track what moves: sightings of their own making, broadcast and relayed.
+    world = pathlib.Path(__file__).resolve().parents[2] / 'scenarios' / 'hard' / 'moving.yaml'
+    result = equal_runs(tmp_path, '--scenario', str(world), '--sensing', 'scan', '--profile',
+                        'safe', '--robots', '4', '--seed', '1')
+    v = result['violations']
+    assert v['inside_obstacle'] == v['segment_crossings'] == v['moving_contacts'] == 0
 
 
 class Swarm(Node):

@@ -49,8 +49,9 @@ from swarm_route_core.method.particle import (initial_state, load_solvers, Parti
                                               robot_generator, step)
 from swarm_route_core.scenario import ResolvedScenario, SCAN, UNICYCLE_BASE
 from swarm_route_core.sense.obstacle_map import ObstacleMap
-from swarm_route_core.sense.scan_belief import ScanBelief
+from swarm_route_core.sense.scan_belief import ScanBelief, Tracking
 from swarm_route_core.simulator import method_parameters
+from swarm_route_core.world.moving import Sighting
 from swarm_route_core.world.sensors import IdealHeadings, START_HEADING
 from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_msgs.srv import Sense
@@ -199,12 +200,15 @@ class RobotNode(Node):
     def _forget_scans(self):
         """Believe nothing yet; the ideal base faces its start heading."""
         radius = self.scan.peer_radius
+        # Among moving obstacles the robot tracks what moves (scan_belief.Tracking).
+        tracking = (Tracking(self.params.world, self.params.v_max) if self.scan.track_moving
+                    else None)
         self.belief = ScanBelief(self.robot_id, self.scan.noise_sigma, radius if radius >= 0
-                                 else self.get_parameter('robot_radius').value)
+                                 else self.get_parameter('robot_radius').value, tracking)
         self._headings = IdealHeadings()
         self._pose = (*self.state.position, START_HEADING)
         self._made = []              # estimates of the last scan, for the next broadcast
-        self._common = []            # the belief the last scan was perceived against
+        self._sighted = []           # and its moving sightings
         self._perceived = -1         # the iteration whose scan was perceived last
         self._scan_wait = None       # since when a step waits for its scan
 
@@ -328,7 +332,8 @@ class RobotNode(Node):
             self._pose = self._headings.poses({robot: self.state.position})[robot]
             self._position_stamp = self.get_clock().now().nanoseconds
         made, self._made = self._made, []
-        self._broadcast(made, [])
+        sighted, self._sighted = self._sighted, []
+        self._broadcast(made, sighted)
 
     def _broadcast(self, discovered, seen):
         """Broadcast this iteration's state with what it ``discovered``, then step if it may."""
@@ -423,7 +428,10 @@ class RobotNode(Node):
             if self._scans is None:
                 self.known.learn(*found)
             else:
-                self.belief.hear(found[0])   # the peers' estimates
+                # The peers' estimates and sightings, these from their scans of
+                # iteration - 2 (the broadcasts of iteration - 1 carry them).
+                self.belief.hear(found[0], [Sighting(s.rect, s.velocity, s.iteration - 1)
+                                            for s in found[1]])
         self._try_step()
 
     def _try_step(self):
@@ -452,7 +460,7 @@ class RobotNode(Node):
             obstacles = self.known.believed(status.iteration, world, self.predict_motion)
             ahead = self.known.ahead(status.iteration, world, self.predict_motion)
         else:
-            obstacles, ahead, shared = self.belief.belief, [], self._common
+            obstacles, ahead, shared, sightings = self.belief.planning(status.iteration)
         before = self.state
         self.state, _ = step(self.state, msg_to_point(status.global_best), obstacles,
                              self.params, self._rng, peers=peers, ahead=ahead, shared=shared,
@@ -473,8 +481,9 @@ class RobotNode(Node):
                 self._scan_wait = self.steady.now()
             return False
         self._scan_wait = None
-        self._common = self.belief.belief   # every robot perceives against the same
-        self._made = self.belief.perceive(scan, self._scans.laser_pose(self._pose), peers)
+        self._made = self.belief.perceive(scan, self._scans.laser_pose(self._pose), peers,
+                                          self.state.iteration)
+        self._sighted = self.belief.made_sightings
         self._perceived = self.state.iteration
         return True
 

@@ -57,6 +57,7 @@ class ScanSettings:
     qos: str                    # one of SCAN_QOS_NAMES
     timeout: float              # [s]
     peer_radius: float          # a peer's body as the laser sees it [units]; < 0: robot_radius
+    track_moving: bool = False  # track moving obstacles (scan_belief.Tracking)
 
 
 def declare_scan_settings(node: Node, robot_id: int) -> ScanSettings:
@@ -81,12 +82,14 @@ def declare_scan_settings(node: Node, robot_id: int) -> ScanSettings:
     peer_radius = declare(node, 'scan_peer_radius', -1.0,
                           "scan: a peer's body radius as the laser sees it (a simulator's discs "
                           'may be wider); -1: robot_radius [units]', -1.0)
+    track = declare(node, 'scan_track_moving', False,
+                    'scan: track moving obstacles (the world has some) [-]')
     require(len(offset) == 2 and all(math.isfinite(v) for v in offset), 'laser_offset',
             'must be [x, y], finite', list(offset))
     require(qos in SCAN_QOS_NAMES, 'scan_qos', f'must be one of {", ".join(SCAN_QOS_NAMES)}',
             qos)
     return ScanSettings(sensing, noise, frame, (float(offset[0]), float(offset[1])), qos,
-                        timeout, peer_radius)
+                        timeout, peer_radius, bool(track))
 
 
 class ScanReader:

@@ -330,18 +330,24 @@ class _View:
         """
         Return which boxes a beam of this scan ran free through (free-space carving).
 
-        ``bounds`` is ``(R, 4)``: ``min_x, min_y, max_x, max_y``. Each box is shrunk as in
-        :meth:`allows` first, so a box built from hits of this scan's obstacles is never
-        contradicted by the beams that hit them; a box too thin to shrink is not.
+        ``bounds`` is ``(R, 4)``: ``min_x, min_y, max_x, max_y``. A beam contradicts a box
+        if it runs free into the box shrunk as in :meth:`allows` (so the beams that hit an
+        obstacle never contradict a box built from its hits), or right through the box and
+        on by that much (a box too thin to shrink: one face seen).
         """
         if not len(bounds):
             return np.zeros(0, dtype=bool)
         s = self.shrink
+        cos, sin, free = self.frame.rays
+        enter, leave = rectangle_entries(self.origin, cos, sin, bounds)
+        through = ((enter < leave) & (leave + s < free[:, None])).any(axis=0)
         core = bounds + np.array([s, s, -s, -s])
         solid = (core[:, 2] > core[:, 0]) & (core[:, 3] > core[:, 1])
-        cos, sin, free = self.frame.rays
-        enter = rectangle_entries(self.origin, cos, sin, core)[0]
-        return solid & (enter < free[:, None]).any(axis=0)
+        if not solid.any():
+            return through
+        inner = rectangle_entries(self.origin, cos, sin, core[solid])[0]
+        through[solid] |= (inner < free[:, None]).any(axis=0)
+        return through
 
     def clear_of_robots(self, box: Tuple[float, float, float, float]) -> bool:
         """Return True if every robot keeps the clearance (the robot radius) off ``box``."""

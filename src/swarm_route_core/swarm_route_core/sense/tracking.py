@@ -21,9 +21,10 @@ scan, associates every new box with the track it most likely continues, determin
 
 1. :func:`observations`: each box with its hits' own bounding box (``bare``) and, per side,
    whether that side is the obstacle's own face or corner (*reliable*): a side the robot
-   faces (it is beyond it), or one whose extreme hit is neither near the range's end (a face
-   running out of range) nor beside a beam that stopped nearer or read nothing (a face hidden
-   by something in front, or a dropout);
+   faces (it is beyond it) where the hits make a face across that axis, or one whose extreme
+   hit ends its segment, is seen at no grazing angle and is neither near the range's end (a
+   face running out of range) nor beside a beam that stopped nearer or read nothing (a face
+   hidden by something in front, or a dropout);
 2. :meth:`Tracker.update`: a box goes on a track of the previous scan whose box lies within
    the speed bound of it (obstacles move no faster than the robots, as ``sweeps.unseen_reach``
    assumes), the nearest pairs first; along each axis the track's displacement is the mean
@@ -53,6 +54,9 @@ Motion = Tuple[Optional[float], Optional[float]]
 CUT_MARGIN = 0.1
 # A neighbouring beam that stopped this much [units] nearer hides what lies beyond the hit.
 OCCLUSION = 0.05
+# A face's end is seen at no grazing angle if its last two hits lie within this many beam
+# spacings (the arc between their beams at that range) of each other.
+GRAZING = 3.0
 # What a static box seen twice may seem to move [units] without noise: the beam spacing at
 # the range's end, on either scan.
 STATIC_SLACK = 0.08
@@ -92,6 +96,7 @@ def observations(seen: Seen, scan: Scan, pose: Pose, sigma: float) -> List[Obser
     full = scan.angle_increment * count >= 2.0 * math.pi - 1e-6
     hidden = OCCLUSION + 2.0 * NOISE_BOUND_SIGMAS * sigma
     cut = scan.range_max - CUT_MARGIN
+    flat = 1e-6 + 2.0 * NOISE_BOUND_SIGMAS * sigma
     out = []
     for box, held in seen.boxes:
         points = hits.points[held]
@@ -101,28 +106,46 @@ def observations(seen: Seen, scan: Scan, pose: Pose, sigma: float) -> List[Obser
         for side in range(4):
             axis, lower = side % 2, side < 2
             if (pose[axis] < bare[side]) if lower else (pose[axis] > bare[side]):
-                reliable.append(True)   # the face towards the robot
+                # The face towards the robot, if the hits there are one across this axis.
+                reliable.append(_face(points, axis, bare[side], flat))
                 continue
-            extreme = held[int(np.argmin(points[:, axis]) if lower
-                               else np.argmax(points[:, axis]))]
-            reliable.append(_corner(hits.beams[extreme], hits.ranges[extreme], raw, count,
-                                    full, cut, hidden))
+            at = int(np.argmin(points[:, axis]) if lower else np.argmax(points[:, axis]))
+            reliable.append(_corner(hits, held, at, raw, full, cut, hidden,
+                                    scan.angle_increment))
         out.append(Observation(box, bare, tuple(reliable)))
     return out
 
 
-def _corner(beam: int, reach: float, raw: np.ndarray, count: int, full: bool, cut: float,
-            hidden: float) -> bool:
-    # True if the hit on ``beam`` at ``reach`` is where its face ends (nothing hides beyond).
+def _face(points: np.ndarray, axis: int, side: float, flat: float) -> bool:
+    # True if the hits within ``flat`` of ``side`` (on ``axis``) are a face across it: two
+    # or more, spread wider along the face than across it (not a face seen edge-on).
+    near = points[np.abs(points[:, axis] - side) <= flat]
+    if len(near) < 2:
+        return False
+    return bool(np.ptp(near[:, 1 - axis]) > np.ptp(near[:, axis]))
+
+
+def _corner(hits, held: np.ndarray, at: int, raw: np.ndarray, full: bool, cut: float,
+            hidden: float, increment: float) -> bool:
+    # True if the box's extreme hit ``held[at]`` is where its face ends: the segment's first
+    # or last hit, not seen at a grazing angle (its neighbour within GRAZING beam spacings),
+    # with nothing hiding what lies beyond it (the next beam stopped no nearer, read).
+    if len(held) < 2 or at not in (0, len(held) - 1):
+        return False
+    hit, inner = held[at], held[1 if at == 0 else -2]
+    reach = hits.ranges[hit]
     if reach >= cut:
         return False
-    for other in (beam - 1, beam + 1):
-        if not full and not 0 <= other < count:
-            return False
-        value = raw[other % count]
-        if math.isnan(value) or value < reach - hidden:
-            return False
-    return True
+    step = float(np.hypot(*(hits.points[hit] - hits.points[inner])))
+    if step > GRAZING * reach * increment * abs(int(hits.beams[hit]) - int(hits.beams[inner])):
+        return False
+    count = len(raw)
+    beyond = int(hits.beams[hit]) + (int(hits.beams[hit]) - int(hits.beams[inner]) > 0
+                                     and 1 or -1)
+    if not full and not 0 <= beyond < count:
+        return False
+    value = raw[beyond % count]
+    return not (math.isnan(value) or value < reach - hidden)
 
 
 @dataclass(frozen=True)

@@ -178,6 +178,7 @@ def _robot_spec(resolved: ResolvedScenario, robot: int, rules: Dict[str, Any],
         # With scans: our simulated LiDARs publish reliably, once an iteration.
         'sensing': s.sensing, 'scan_noise_sigma': s.sensor.noise_sigma,
         'scan_qos': 'reliable', 'scan_timeout_s': 0.5 * deadlines.step_s,
+        'scan_track_moving': s.sensing == SCAN and bool(s.moving_obstacles),
         # IR-SIM's robots are discs of the planning radius, as its LiDAR sees them.
         'scan_peer_radius': s.planning_radius if driving.sim != STAND_IN else -1.0,
         # A robot that cannot sense gives up (and says why) before its step is late.
