@@ -130,4 +130,5 @@ def broadcast_check_for(resolved: ResolvedScenario) -> BroadcastCheck:
     return BroadcastCheck(s.robots, s.world, s.target, s.v_max, s.velocity_clamp,
                           s.drift_angle_deg, resolved.starts,
                           profile_moves_of(method_parameters(s)),
-                          s.drive_limits.goal_tolerance if s.is_driven else 0.0)
+                          s.drive_limits.goal_tolerance if s.is_driven else 0.0,
+                          resized_sightings=s.sensing == SCAN)

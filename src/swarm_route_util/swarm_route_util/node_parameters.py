@@ -153,6 +153,10 @@ def declare_swarm_check(node: Node, params: MethodParameters) -> BroadcastCheck:
                 f'must hold 2 x robot_count = {2 * robot_count} numbers', list(flat))
         starts = [(flat[2 * i], flat[2 * i + 1]) for i in range(robot_count)]
     _, limits = declare_base(node, params.v_max)
+    resized = declare(node, 'resized_sightings', False,
+                      "moving obstacles are the robots' estimates (scans): a sighting may "
+                      'change size under its id [-]')
     return BroadcastCheck(robot_count, params.world, params.target, params.v_max,
                           params.velocity_clamp, params.drift_angle_deg, starts,
-                          profile_moves_of(params), limits.goal_tolerance if limits else 0.0)
+                          profile_moves_of(params), limits.goal_tolerance if limits else 0.0,
+                          bool(resized))

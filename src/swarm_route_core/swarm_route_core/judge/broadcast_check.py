@@ -114,7 +114,7 @@ class BroadcastCheck:
     def __init__(self, robot_count: int, world: World, target: Point, v_max: float,
                  velocity_clamp: str, drift_angle_deg: float,
                  starts: Optional[Sequence[Point]] = None, profile_moves: str = PAPER_MOVES,
-                 drive_slack: float = 0.0):
+                 drive_slack: float = 0.0, resized_sightings: bool = False):
         """
         Set the rules: the swarm's size, the world, the method and (optionally) starts.
 
@@ -126,6 +126,8 @@ class BroadcastCheck:
         waypoint, not on it: a move, blocked step included, may then be up to ``v_max`` plus
         that slack long, and a paper drift (which may be longer) must end within the slack
         of a chord about a known corner; nothing more is asked of its shape.
+        ``resized_sightings``: the moving obstacles are robots' estimates (scans, tracked), so
+        a sighting under an id may be of another size than the last (seen from elsewhere).
         """
         self.robot_count = robot_count
         self.world = world
@@ -137,6 +139,7 @@ class BroadcastCheck:
                              f'{PAPER_MOVES}, {BOUNDED_MOVES}, {FREE_DRIFTS}')
         self.profile_moves = profile_moves
         self.drive_slack = drive_slack
+        self.resized_sightings = resized_sightings
         self.starts = list(starts) if starts else None
         self.obstacles: Dict[int, Rectangle] = {}       # moving ones: the latest sighting
         self._moving: Dict[int, List[Rectangle]] = {}  # every sighting of a moving one
@@ -225,7 +228,7 @@ class BroadcastCheck:
         if (rect.id in self._moving) != moving:
             return True   # a static obstacle that moves, or a moving one that stopped
         if moving:        # it may be elsewhere now, but not of another size
-            return not (self._close(rect.max_x - rect.min_x, known.max_x - known.min_x)
+            return not self.resized_sightings and not (self._close(rect.max_x - rect.min_x, known.max_x - known.min_x)
                         and self._close(rect.max_y - rect.min_y, known.max_y - known.min_y))
         return known != rect
 

@@ -154,7 +154,8 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
             **rules, 'max_iterations': s.max_iterations,
             'robot_starts': starts,
             'startup_timeout_s': deadlines.startup_s, 'step_deadline_s': deadlines.step_s,
-            'observers': observers, 'serve': serve, 'goals': goals}),
+            'observers': observers, 'serve': serve, 'goals': goals,
+            'resized_sightings': s.sensing == SCAN}),
     ]
     nodes += [_robot_spec(resolved, robot, rules, deadlines, driving)
               for robot in range(s.robots)]
