@@ -17,7 +17,7 @@ Measure robots that see (issue 28) headless: scans against corners, and their pr
 
 Run in the project's environment: ``eval "$(./swarm-route env)"; python3
 tools/measure_scans.py [--seeds 1-20] [--hard-seeds 1-5] [--jobs 2] [--unseen N]
-[--moving-seeds 1-10] [--only-moving]``. Prints Markdown tables (docs/sensing.md shows them):
+[--moving-seeds 1-10] [--only-moving] [--only-unseen]``. Prints Markdown tables (docs/sensing.md shows them):
 
 1. the paper scenario, 9 robots, the safe profile: corners, scans without noise, and scans
    with range noise sigma 0.02 and 5 % dropouts;
@@ -28,7 +28,7 @@ tools/measure_scans.py [--seeds 1-20] [--hard-seeds 1-5] [--jobs 2] [--unseen N]
 5. with ``--moving-seeds``, every world of ``scenarios/hard/`` with moving obstacles, the
    safe profile, corners and scans (without and with noise and dropouts), with the steps
    that met a true moving obstacle on the way (``violations.moving_contacts``) besides;
-   ``--only-moving`` prints this table alone.
+   ``--only-moving`` prints this table alone (``--only-unseen`` the unseen worlds' alone).
 
 Each row: runs complete, the median iterations (and its ratio to corners' median on the
 same seeds), positions inside a true obstacle, route segments through one, and the closest
@@ -98,9 +98,13 @@ def main():
     parser.add_argument('--unseen', type=int, default=0, metavar='N')
     parser.add_argument('--moving-seeds', type=seed_range, default=None)
     parser.add_argument('--only-moving', action='store_true')
+    parser.add_argument('--only-unseen', action='store_true')
     args = parser.parse_args()
     if args.only_moving:
         moving_table(args)
+        return
+    if args.only_unseen:
+        unseen_table(args)
         return
     groups = {}
     for name, sensing, changes in (('corners', 'corners', {}), ('scan', 'scan', {}),
@@ -144,6 +148,23 @@ def main():
     if args.moving_seeds:
         print()
         moving_table(args)
+
+
+def unseen_table(args):
+    """Run and print the unseen worlds' table alone (``--unseen N``, 20 unless told)."""
+    count = args.unseen or 20
+    groups = {(kind, name): [((kind, index), 2, 'safe', 'scan', changes)
+                             for index in range(count)]
+              for kind in HARD
+              for name, changes in (('scan', {}), ('scan, noise 0.02, 5 % dropouts', NOISY))}
+    jobs = [job for group in groups.values() for job in group]
+    with Pool(args.jobs) as pool:
+        results = iter(pool.map(run, jobs))
+    runs = {key: [next(results) for _ in group] for key, group in groups.items()}
+    print(f'Unseen worlds (tools/measure_unseen.py), {count} of each kind, seed 2, '
+          f'9 robots, safe profile\n\n{HEADER}')
+    for kind, name in groups:
+        print(row(f'{kind}, {name}', runs[(kind, name)]))
 
 
 MOVING_HEADER = ('| runs | complete | median iterations | x corners | positions inside | '
