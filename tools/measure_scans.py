@@ -17,7 +17,8 @@ Measure robots that see (issue 28) headless: scans against corners, and their pr
 
 Run in the project's environment: ``eval "$(./swarm-route env)"; python3
 tools/measure_scans.py [--seeds 1-20] [--hard-seeds 1-5] [--jobs 2] [--unseen N]
-[--moving-seeds 1-10] [--only-moving] [--only-unseen]``. Prints Markdown tables (docs/sensing.md shows them):
+[--moving-seeds 1-10] [--only-moving] [--only-unseen]``. Prints Markdown tables
+(docs/sensing.md shows them):
 
 1. the paper scenario, 9 robots, the safe profile: corners, scans without noise, and scans
    with range noise sigma 0.02 and 5 % dropouts;

@@ -65,10 +65,16 @@ def test_a_bad_sensing_value_is_refused_naming_its_key(text, key):
         parse_scenario(text, source='bad.yaml')
 
 
-def test_scans_of_moving_obstacles_are_refused():
-    moving = load_scenario('scenarios/hard/moving.yaml')
-    with pytest.raises(ScenarioError, match='sensing: scans do not track moving obstacles'):
-        moving.with_overrides(sensing='scan')
+def test_scans_among_moving_obstacles_track_them_and_static_worlds_do_not():
+    # Refused before the robots tracked what moves (issue 28); now each robot tracks.
+    from swarm_route_core.headless_sensing import knowledge
+    from swarm_route_core.scenario import resolve
+    moving = load_scenario('scenarios/hard/moving.yaml').with_overrides(sensing='scan')
+    beliefs = knowledge(resolve(moving)).beliefs
+    assert all(b.tracking is not None and b.tracking.speed_bound == moving.v_max
+               for b in beliefs)
+    static = load_scenario('scenarios/paper.yaml').with_overrides(sensing='scan')
+    assert all(b.tracking is None for b in knowledge(resolve(static)).beliefs)
 
 
 def test_every_command_that_runs_a_scenario_takes_the_option(tmp_path):

@@ -99,8 +99,8 @@ def _angles(scan):
 @settings(max_examples=40, deadline=None)
 @given(st.floats(4.0, 8.0), st.floats(4.0, 8.0), st.floats(0.3, 2.5), st.floats(0.3, 2.5),
        st.floats(-math.pi, math.pi), st.floats(0.0, 1.0), st.floats(-math.pi, math.pi))
-def test_a_static_obstacle_seen_from_a_moving_robot_is_never_a_track(x, y, width, height,
-                                                                    heading, step, course):
+def test_a_static_obstacle_seen_from_a_moving_robot_is_never_a_track(
+        x, y, width, height, heading, step, course):
     rect = Rectangle(3, 8.0, 8.0, 8.0 + width, 8.0 + height)
     belief = _belief()
     poses = [(x, y, heading), (x + step * math.cos(course), y + step * math.sin(course),

@@ -102,8 +102,8 @@ def test_stand_in_bases_with_scans_equal_headless_tick_for_tick(ros_domain_id, t
                '--robots', '4', '--seed', '2', run=['--single-process'])
 
 
-def test_scans_among_moving_obstacles_through_the_nodes_equal_headless(ros_domain_id,
-                                                                     tmp_path):
+def test_scans_among_moving_obstacles_through_the_nodes_equal_headless(
+        ros_domain_id, tmp_path):
     # The robots track what moves: sightings of their own making, broadcast and relayed.
     world = pathlib.Path(__file__).resolve().parents[2] / 'scenarios' / 'hard' / 'moving.yaml'
     result = equal_runs(tmp_path, '--scenario', str(world), '--sensing', 'scan', '--profile',

@@ -49,9 +49,8 @@ from swarm_route_core.method.particle import (initial_state, load_solvers, Parti
                                               robot_generator, step)
 from swarm_route_core.scenario import ResolvedScenario, SCAN, UNICYCLE_BASE
 from swarm_route_core.sense.obstacle_map import ObstacleMap
-from swarm_route_core.sense.scan_belief import ScanBelief, Tracking
+from swarm_route_core.sense.scan_belief import ScanBelief
 from swarm_route_core.simulator import method_parameters
-from swarm_route_core.world.moving import Sighting
 from swarm_route_core.world.sensors import IdealHeadings, START_HEADING
 from swarm_route_msgs.msg import Fault, RobotState, SwarmStatus
 from swarm_route_msgs.srv import Sense
@@ -71,7 +70,7 @@ from swarm_route_util.parameters import declare, require
 from swarm_route_util.presence import announce_presence
 from swarm_route_util.process_end import end_process
 
-from .scan_reader import declare_scan_settings, ScanReader
+from .scan_reader import declare_scan_settings, relayed, ScanReader
 
 EXIT_FAILED = 1
 SENSE_RETRIES = 2           # a lost answer is asked for again this many times
@@ -200,15 +199,12 @@ class RobotNode(Node):
     def _forget_scans(self):
         """Believe nothing yet; the ideal base faces its start heading."""
         radius = self.scan.peer_radius
-        # Among moving obstacles the robot tracks what moves (scan_belief.Tracking).
-        tracking = (Tracking(self.params.world, self.params.v_max) if self.scan.track_moving
-                    else None)
         self.belief = ScanBelief(self.robot_id, self.scan.noise_sigma, radius if radius >= 0
-                                 else self.get_parameter('robot_radius').value, tracking)
+                                 else self.get_parameter('robot_radius').value,
+                                 self.scan.tracking(self.params))
         self._headings = IdealHeadings()
         self._pose = (*self.state.position, START_HEADING)
         self._made = []              # estimates of the last scan, for the next broadcast
-        self._sighted = []           # and its moving sightings
         self._perceived = -1         # the iteration whose scan was perceived last
         self._scan_wait = None       # since when a step waits for its scan
 
@@ -332,8 +328,7 @@ class RobotNode(Node):
             self._pose = self._headings.poses({robot: self.state.position})[robot]
             self._position_stamp = self.get_clock().now().nanoseconds
         made, self._made = self._made, []
-        sighted, self._sighted = self._sighted, []
-        self._broadcast(made, sighted)
+        self._broadcast(made, self.belief.made_sightings)   # those of the same scan
 
     def _broadcast(self, discovered, seen):
         """Broadcast this iteration's state with what it ``discovered``, then step if it may."""
@@ -428,10 +423,7 @@ class RobotNode(Node):
             if self._scans is None:
                 self.known.learn(*found)
             else:
-                # The peers' estimates and sightings, these from their scans of
-                # iteration - 2 (the broadcasts of iteration - 1 carry them).
-                self.belief.hear(found[0], [Sighting(s.rect, s.velocity, s.iteration - 1)
-                                            for s in found[1]])
+                self.belief.hear(found[0], relayed(found[1]))   # the peers' estimates
         self._try_step()
 
     def _try_step(self):
@@ -483,7 +475,6 @@ class RobotNode(Node):
         self._scan_wait = None
         self._made = self.belief.perceive(scan, self._scans.laser_pose(self._pose), peers,
                                           self.state.iteration)
-        self._sighted = self.belief.made_sightings
         self._perceived = self.state.iteration
         return True
 

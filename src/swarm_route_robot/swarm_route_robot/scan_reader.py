@@ -29,12 +29,14 @@ scans are older than the pose: stale).
 from collections import deque
 from dataclasses import dataclass
 import math
-from typing import Callable, Deque, Optional, Tuple
+from typing import Callable, Deque, List, Optional, Sequence, Tuple
 
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import LaserScan
 from swarm_route_core.scenario import SENSING_MODES
+from swarm_route_core.sense.scan_belief import Tracking
+from swarm_route_core.world.moving import Sighting
 from swarm_route_core.world.raycast import Pose, Scan
 from swarm_route_util.drive_messages import stamp_ns
 from swarm_route_util.interfaces import BASE_FRAME, robot_namespace, SCAN_QOS
@@ -58,6 +60,20 @@ class ScanSettings:
     timeout: float              # [s]
     peer_radius: float          # a peer's body as the laser sees it [units]; < 0: robot_radius
     track_moving: bool = False  # track moving obstacles (scan_belief.Tracking)
+
+    def tracking(self, params) -> Optional[Tracking]:
+        """Return how the robot of method ``params`` tracks moving obstacles (None: not)."""
+        return Tracking(params.world, params.v_max) if self.track_moving else None
+
+
+def relayed(sightings: Sequence[Sighting]) -> List[Sighting]:
+    """
+    Return the peers' sightings of a status as their scans saw them.
+
+    A status of iteration ``k`` relays the broadcasts of ``k - 1``, which carry the sightings
+    of the scans of ``k - 2`` (``split_obstacles`` dates them ``k - 1``).
+    """
+    return [Sighting(s.rect, s.velocity, s.iteration - 1) for s in sightings]
 
 
 def declare_scan_settings(node: Node, robot_id: int) -> ScanSettings:

@@ -228,7 +228,9 @@ class BroadcastCheck:
         if (rect.id in self._moving) != moving:
             return True   # a static obstacle that moves, or a moving one that stopped
         if moving:        # it may be elsewhere now, but not of another size
-            return not self.resized_sightings and not (self._close(rect.max_x - rect.min_x, known.max_x - known.min_x)
+            if self.resized_sightings:
+                return False   # an estimate: seen from elsewhere, it may differ in size
+            return not (self._close(rect.max_x - rect.min_x, known.max_x - known.min_x)
                         and self._close(rect.max_y - rect.min_y, known.max_y - known.min_y))
         return known != rect
 
