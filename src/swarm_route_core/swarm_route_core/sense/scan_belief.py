@@ -154,19 +154,27 @@ class ScanBelief:
     def _carve(self, seen: Seen) -> None:
         # Free-space carving: drop the estimates this scan saw through, then try those
         # they covered.
+        own = (uncovered(r for r in self.estimates.known if r.id not in self._carved)
+               if self._carved else self._belief)
         for _ in range(_CARVE_ROUNDS):
-            own = uncovered(r for r in self.estimates.known if r.id not in self._carved)
             through = self._seen_through(own, seen)
             if not through.any():
-                self._own = own
-                return
+                break
             self._carved.update(r.id for r, out in zip(own, through) if out)
-        self._own = uncovered(r for r in self.estimates.known if r.id not in self._carved)
+            own = uncovered(r for r in self.estimates.known if r.id not in self._carved)
+        self._own = own
 
     @staticmethod
     def _seen_through(rects: Sequence[Rectangle], seen: Seen) -> np.ndarray:
-        bounds = np.array([(r.min_x, r.min_y, r.max_x, r.max_y) for r in rects]).reshape(-1, 4)
-        return seen.view.contradicted(bounds)
+        # Only a box within the beams' reach can be seen through: the others are not tried.
+        origin, reach = seen.view.origin, seen.view.frame.scan.range_max
+        through = np.zeros(len(rects), dtype=bool)
+        near = [i for i, r in enumerate(rects) if r.distance_to(origin) < reach]
+        if near:
+            bounds = np.array([(rects[i].min_x, rects[i].min_y, rects[i].max_x, rects[i].max_y)
+                               for i in near])
+            through[near] = seen.view.contradicted(bounds)
+        return through
 
     def _grown(self, box: Box, verdict: Verdict, margin: float, seen: Seen) -> Rectangle:
         # The box grown by ``margin``, and by the speed bound along an axis of unknown

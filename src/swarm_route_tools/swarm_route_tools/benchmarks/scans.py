@@ -45,7 +45,7 @@ def _replay(resolved, routes) -> Dict[str, float]:
         scans = knowledge.sensors.scans(k, at, resolved.obstacles_at(k))
         cast_s += time.perf_counter() - began
         began = time.perf_counter()
-        knowledge.perceive(scans, at)
+        knowledge.perceive(scans, at, k)
         perceive_s += time.perf_counter() - began
         steps += len(routes)
     # The CPU time of the whole replay (bookkeeping included): on a loaded machine the wall
