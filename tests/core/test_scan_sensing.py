@@ -14,6 +14,8 @@
 
 """Sensing by scans in a scenario and a headless run: keys, refusals, the run, its JSON."""
 
+from pathlib import Path
+
 import pytest
 from swarm_route_core.result import result_dict
 from swarm_route_core.scenario import (load_scenario, parse_scenario, resolve, Scenario,
@@ -65,10 +67,16 @@ def test_a_bad_sensing_value_is_refused_naming_its_key(text, key):
         parse_scenario(text, source='bad.yaml')
 
 
-def test_scans_of_moving_obstacles_are_refused():
-    moving = load_scenario('scenarios/hard/moving.yaml')
-    with pytest.raises(ScenarioError, match='sensing: scans do not track moving obstacles'):
-        moving.with_overrides(sensing='scan')
+def test_scans_among_moving_obstacles_track_them_and_static_worlds_do_not():
+    # Refused before the robots tracked what moves (issue 28); now each robot tracks.
+    from swarm_route_core.headless_sensing import knowledge
+    from swarm_route_core.scenario import resolve
+    moving = load_scenario('scenarios/hard/moving.yaml').with_overrides(sensing='scan')
+    beliefs = knowledge(resolve(moving)).beliefs
+    assert all(b.tracking is not None and b.tracking.speed_bound == moving.v_max
+               for b in beliefs)
+    static = load_scenario('scenarios/paper.yaml').with_overrides(sensing='scan')
+    assert all(b.tracking is None for b in knowledge(resolve(static)).beliefs)
 
 
 def test_every_command_that_runs_a_scenario_takes_the_option(tmp_path):
@@ -119,11 +127,19 @@ def test_a_reset_must_sense_the_way_the_swarm_does():
     assert episode_refusal(9, 'ideal', scans, sensing='scan') is None
     assert episode_refusal(9, 'ideal', corners, sensing='corners') is None
     assert episode_refusal(9, 'ideal', scans) is None      # a node that does not sense
-    # The world's sensors stay as they were started: the robots perceive with that noise.
+    # The world's sensors stay as they were started: the robots perceive with that noise,
+    # and track moving obstacles only if started in a world that has them.
     noisy = scans.with_overrides(sensor_noise_sigma=0.02)
-    assert episode_refusal(9, 'ideal', noisy, sensing='scan', sensor=scans.sensor) == (
+    assert episode_refusal(9, 'ideal', noisy, sensing='scan', sensors=scans) == (
         'the episode scans with sensor.noise_sigma 0.02 (ours 0): the sensors stay as the '
         'swarm was started; start another swarm for these')
     assert episode_refusal(9, 'ideal', noisy.with_overrides(seed=7), sensing='scan',
-                           sensor=noisy.sensor) is None
-    assert episode_refusal(9, 'ideal', corners, sensing='corners', sensor=scans.sensor) is None
+                           sensors=noisy) is None
+    assert episode_refusal(9, 'ideal', corners, sensing='corners', sensors=scans) is None
+    moving = load_scenario(str(Path(__file__).resolve().parents[2] / 'scenarios' / 'hard' / 'moving.yaml')).with_overrides(
+        robots=9, sensing='scan')
+    assert 'the episode has moving obstacles' in episode_refusal(9, 'ideal', moving,
+                                                                 sensors=scans)
+    assert 'the episode has no moving obstacles' in episode_refusal(9, 'ideal', scans,
+                                                                    sensors=moving)
+    assert episode_refusal(9, 'ideal', moving.with_overrides(seed=3), sensors=moving) is None

@@ -102,14 +102,13 @@ def episode_scenario(text: str, seed: int, options: str = '') -> ResolvedScenari
 def episode_refusal(robots: int, base: str, episode: Scenario,
                     limits: Optional[FollowerLimits] = None,
                     sensing: Optional[str] = None,
-                    sensor: Optional[Sensor] = None) -> Optional[str]:
+                    sensors: Optional[Scenario] = None) -> Optional[str]:
     """
     Return why a swarm of ``robots`` on ``base`` cannot begin ``episode`` (None: it can).
 
     With ``limits`` (the stand-in's bases), a driven episode must drive with those; with
-    ``sensing`` (the node's: corners or scan), the episode must sense that way, and with
-    ``sensor`` (the world's range sensors) an episode with scans must scan with it: the
-    robots perceive with the noise they were started with.
+    ``sensing`` (the node's: corners or scan), the episode must sense that way; with
+    ``sensors`` (the scenario the world started with) see :func:`sensors_refusal`.
     """
     if episode.robots != robots:
         return (f'the episode has {episode.robots} robots, the swarm {robots}: one swarm '
@@ -120,11 +119,9 @@ def episode_refusal(robots: int, base: str, episode: Scenario,
     if sensing is not None and episode.sensing != sensing:
         return (f'the episode senses by {episode.sensing}, the swarm by {sensing}: one swarm '
                 'senses one way; start another swarm for that')
-    difference = (sensor_difference(sensor, episode.sensor)
-                  if sensor is not None and episode.sensing == SCAN else None)
-    if difference:
-        return (f'the episode scans with {difference}: the sensors stay as the swarm was '
-                'started; start another swarm for these')
+    refusal = sensors_refusal(sensors, episode) if sensors is not None else None
+    if refusal:
+        return refusal
     if episode.base != base:
         return (f'the episode runs base {episode.base}, the swarm {base}: one swarm serves '
                 'one base')
@@ -133,6 +130,28 @@ def episode_refusal(robots: int, base: str, episode: Scenario,
     if difference:
         return (f'the episode drives with {difference}: the bases keep the limits they were '
                 'started with; start another swarm for these')
+    return None
+
+
+def sensors_refusal(started: Scenario, episode: Scenario) -> Optional[str]:
+    """
+    Return why a swarm started for ``started`` cannot scan ``episode`` (None: it can).
+
+    Its robots perceive with the noise, and track moving obstacles or not, as they were
+    started: an episode with scans must have the same ``sensor:`` section, and moving
+    obstacles if and only if ``started`` had them.
+    """
+    if episode.sensing != SCAN or started.sensing != SCAN:
+        return None
+    difference = sensor_difference(started.sensor, episode.sensor)
+    if difference:
+        return (f'the episode scans with {difference}: the sensors stay as the swarm was '
+                'started; start another swarm for these')
+    if bool(episode.moving_obstacles) != bool(started.moving_obstacles):
+        has = 'has' if episode.moving_obstacles else 'has no'
+        return (f'the episode {has} moving obstacles, unlike the scenario the swarm was '
+                'started with: its robots track moving obstacles in their scans only if '
+                'started so; start another swarm for it')
     return None
 
 
@@ -151,4 +170,5 @@ def broadcast_check_for(resolved: ResolvedScenario) -> BroadcastCheck:
     return BroadcastCheck(s.robots, s.world, s.target, s.v_max, s.velocity_clamp,
                           s.drift_angle_deg, resolved.starts,
                           profile_moves_of(method_parameters(s)),
-                          s.drive_limits.goal_tolerance if s.is_driven else 0.0)
+                          s.drive_limits.goal_tolerance if s.is_driven else 0.0,
+                          resized_sightings=s.sensing == SCAN)

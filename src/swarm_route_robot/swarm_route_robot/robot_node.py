@@ -70,7 +70,7 @@ from swarm_route_util.parameters import declare, require
 from swarm_route_util.presence import announce_presence
 from swarm_route_util.process_end import end_process
 
-from .scan_reader import declare_scan_settings, ScanReader
+from .scan_reader import declare_scan_settings, relayed, ScanReader
 
 EXIT_FAILED = 1
 SENSE_RETRIES = 2           # a lost answer is asked for again this many times
@@ -200,11 +200,11 @@ class RobotNode(Node):
         """Believe nothing yet; the ideal base faces its start heading."""
         radius = self.scan.peer_radius
         self.belief = ScanBelief(self.robot_id, self.scan.noise_sigma, radius if radius >= 0
-                                 else self.get_parameter('robot_radius').value)
+                                 else self.get_parameter('robot_radius').value,
+                                 self.scan.tracking(self.params))
         self._headings = IdealHeadings()
         self._pose = (*self.state.position, START_HEADING)
         self._made = []              # estimates of the last scan, for the next broadcast
-        self._common = []            # the belief the last scan was perceived against
         self._perceived = -1         # the iteration whose scan was perceived last
         self._scan_wait = None       # since when a step waits for its scan
 
@@ -328,7 +328,7 @@ class RobotNode(Node):
             self._pose = self._headings.poses({robot: self.state.position})[robot]
             self._position_stamp = self.get_clock().now().nanoseconds
         made, self._made = self._made, []
-        self._broadcast(made, [])
+        self._broadcast(made, self.belief.made_sightings)   # those of the same scan
 
     def _broadcast(self, discovered, seen):
         """Broadcast this iteration's state with what it ``discovered``, then step if it may."""
@@ -423,7 +423,7 @@ class RobotNode(Node):
             if self._scans is None:
                 self.known.learn(*found)
             else:
-                self.belief.hear(found[0])   # the peers' estimates
+                self.belief.hear(found[0], relayed(found[1]))   # the peers' estimates
         self._try_step()
 
     def _try_step(self):
@@ -452,7 +452,7 @@ class RobotNode(Node):
             obstacles = self.known.believed(status.iteration, world, self.predict_motion)
             ahead = self.known.ahead(status.iteration, world, self.predict_motion)
         else:
-            obstacles, ahead, shared = self.belief.belief, [], self._common
+            obstacles, ahead, shared, sightings = self.belief.planning(status.iteration)
         before = self.state
         self.state, _ = step(self.state, msg_to_point(status.global_best), obstacles,
                              self.params, self._rng, peers=peers, ahead=ahead, shared=shared,
@@ -473,8 +473,8 @@ class RobotNode(Node):
                 self._scan_wait = self.steady.now()
             return False
         self._scan_wait = None
-        self._common = self.belief.belief   # every robot perceives against the same
-        self._made = self.belief.perceive(scan, self._scans.laser_pose(self._pose), peers)
+        self._made = self.belief.perceive(scan, self._scans.laser_pose(self._pose), peers,
+                                          self.state.iteration)
         self._perceived = self.state.iteration
         return True
 

@@ -29,12 +29,14 @@ scans are older than the pose: stale).
 from collections import deque
 from dataclasses import dataclass
 import math
-from typing import Callable, Deque, Optional, Tuple
+from typing import Callable, Deque, List, Optional, Sequence, Tuple
 
 from rclpy.node import Node
 from rclpy.qos import qos_profile_sensor_data
 from sensor_msgs.msg import LaserScan
 from swarm_route_core.scenario import SENSING_MODES
+from swarm_route_core.sense.scan_belief import Tracking
+from swarm_route_core.world.moving import Sighting
 from swarm_route_core.world.raycast import Pose, Scan
 from swarm_route_util.drive_messages import stamp_ns
 from swarm_route_util.interfaces import BASE_FRAME, robot_namespace, SCAN_QOS
@@ -57,6 +59,21 @@ class ScanSettings:
     qos: str                    # one of SCAN_QOS_NAMES
     timeout: float              # [s]
     peer_radius: float          # a peer's body as the laser sees it [units]; < 0: robot_radius
+    track_moving: bool = False  # track moving obstacles (scan_belief.Tracking)
+
+    def tracking(self, params) -> Optional[Tracking]:
+        """Return how the robot of method ``params`` tracks moving obstacles (None: not)."""
+        return Tracking(params.world, params.v_max) if self.track_moving else None
+
+
+def relayed(sightings: Sequence[Sighting]) -> List[Sighting]:
+    """
+    Return the peers' sightings of a status as their scans saw them.
+
+    A status of iteration ``k`` relays the broadcasts of ``k - 1``, which carry the sightings
+    of the scans of ``k - 2`` (``split_obstacles`` dates them ``k - 1``).
+    """
+    return [Sighting(s.rect, s.velocity, s.iteration - 1) for s in sightings]
 
 
 def declare_scan_settings(node: Node, robot_id: int) -> ScanSettings:
@@ -81,12 +98,14 @@ def declare_scan_settings(node: Node, robot_id: int) -> ScanSettings:
     peer_radius = declare(node, 'scan_peer_radius', -1.0,
                           "scan: a peer's body radius as the laser sees it (a simulator's discs "
                           'may be wider); -1: robot_radius [units]', -1.0)
+    track = declare(node, 'scan_track_moving', False,
+                    'scan: track moving obstacles (the world has some) [-]')
     require(len(offset) == 2 and all(math.isfinite(v) for v in offset), 'laser_offset',
             'must be [x, y], finite', list(offset))
     require(qos in SCAN_QOS_NAMES, 'scan_qos', f'must be one of {", ".join(SCAN_QOS_NAMES)}',
             qos)
     return ScanSettings(sensing, noise, frame, (float(offset[0]), float(offset[1])), qos,
-                        timeout, peer_radius)
+                        timeout, peer_radius, bool(track))
 
 
 class ScanReader:
