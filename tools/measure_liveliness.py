@@ -40,7 +40,11 @@ from teardown_runs import node_pids, StatusWatch
 
 ROBOTS, SEED, VICTIM, AT = 4, 1, 1, 5
 WITHIN_S = 1.5
-OPTIONS = ['--robots', str(ROBOTS), '--seed', str(SEED), '--max-iterations', '150',
+# A run long enough (the paper's method pins these robots: it runs all 1000 iterations) that
+# the watch, a participant of its own, has discovered the swarm before the run ends: forked
+# nodes start in about 2 s, and 150 iterations at 13 ms each ended before a loaded host's
+# watch had heard one status.
+OPTIONS = ['--robots', str(ROBOTS), '--seed', str(SEED), '--max-iterations', '1000',
            '--step-deadline', '10', '--profile', 'paper']
 
 
