@@ -37,8 +37,8 @@ def run(noise: float, dropout: float, assumed: float, robots: int, seed: int,
     """Return one row: the run perceived with ``assumed`` instead of ``noise``."""
     made = scan_belief.ScanBelief.__init__
 
-    def perceive_with_assumed(self, robot_id, noise_sigma, robot_radius):
-        made(self, robot_id, assumed, robot_radius)
+    def perceive_with_assumed(self, robot_id, noise_sigma, *rest, **named):
+        made(self, robot_id, assumed, *rest, **named)
     scan_belief.ScanBelief.__init__ = perceive_with_assumed
     try:
         scenario = Scenario(robots=robots, seed=seed, sensing='scan', sensor_noise_sigma=noise,

@@ -231,6 +231,29 @@ def test_evasion_keeps_to_the_cell_when_a_way_out_ends_there():
     assert out[0] < 4.0 and out[1] == 4.6
 
 
+def test_evasion_never_crosses_the_body_of_an_obstacle_it_is_only_near():
+    # A thin estimate (y 5.0-5.2) grown by the robot radius 0.15; the robot at y 4.86 is in
+    # that margin, not in the estimate. Below, another grown obstacle closes its own side.
+    # The nearest way out, up across the estimate to y 5.35, leads through the obstacle
+    # (unseen-world corridor 5 with noisy scans did so, 44 positions inside): never taken.
+    world = World(20.0, 20.0)
+    thin = Rectangle(0, 0.0, 5.0, 10.0, 5.2).inflated(0.15)
+    below = Rectangle(1, 0.0, 4.3, 10.0, 4.7).inflated(0.15)
+    out = evasion((5.0, 4.86), [thin, below], world, 1.0, radius=0.15)
+    assert out is not None and out[1] == pytest.approx(4.86) and out[0] > 5.0
+    assert not Rectangle(0, 0.0, 5.0, 10.0, 5.2).crossed_by((5.0, 4.86), out)
+    # Without the radius the grown boxes are taken as the obstacles: up is the nearest.
+    assert evasion((5.0, 4.86), [thin, below], world, 1.0)[1] > 5.2
+    # Walled in on its side too, it still never crosses a body: at worst it stays in the
+    # margins, outside every obstacle.
+    bodies = [Rectangle(0, 0.0, 5.0, 10.0, 5.2), Rectangle(1, 0.0, 4.3, 10.0, 4.7),
+              Rectangle(2, 5.65, 4.15, 5.85, 4.85), Rectangle(3, 4.15, 4.15, 4.35, 4.85)]
+    out = evasion((5.0, 4.86), [body.inflated(0.15) for body in bodies], world, 1.0,
+                  radius=0.15)
+    assert out is None or not any(body.crossed_by((5.0, 4.86), out) or body.contains(out)
+                                  for body in bodies)
+
+
 def test_a_file_of_robots_in_an_obstacles_way_flees_from_its_front():
     # Three robots 0.3 apart in a file, an obstacle (grown) below y = 5.1 holding them all:
     # the front one steps out first, the others follow into the room it leaves. The plan

@@ -136,8 +136,8 @@ def test_a_reset_must_sense_the_way_the_swarm_does():
     assert episode_refusal(9, 'ideal', noisy.with_overrides(seed=7), sensing='scan',
                            sensors=noisy) is None
     assert episode_refusal(9, 'ideal', corners, sensing='corners', sensors=scans) is None
-    moving = load_scenario(str(Path(__file__).resolve().parents[2] / 'scenarios' / 'hard' / 'moving.yaml')).with_overrides(
-        robots=9, sensing='scan')
+    hard = Path(__file__).resolve().parents[2] / 'scenarios' / 'hard'
+    moving = load_scenario(str(hard / 'moving.yaml')).with_overrides(robots=9, sensing='scan')
     assert 'the episode has moving obstacles' in episode_refusal(9, 'ideal', moving,
                                                                  sensors=scans)
     assert 'the episode has no moving obstacles' in episode_refusal(9, 'ideal', scans,

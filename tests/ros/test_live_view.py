@@ -124,25 +124,35 @@ def test_a_client_sees_the_static_layer_late_and_the_goal_as_it_runs(ros_domain_
     assert found and not found & unseen and len(found | unseen) == len(resolved.obstacles)
 
 
-def test_a_client_during_a_run_sees_every_route(ros_domain_id, tmp_path):
+def watched_run(folder, options, read_s, host=''):
+    """
+    Run ``run OPTIONS --foxglove`` with a client on the scene until it ends.
+
+    Return the client, which read the scene for the whole run, and the result's robots.
+    """
     port = free_port()
-    result = tmp_path / 'result.json'
-    # Seed 5: three robots COMPLETE after 40 iterations.
-    run = subprocess.Popen(CLI + ['run', '--robots', '3', '--seed', '5', '--foxglove',
-                                  f'127.0.0.1:{port}', '--json', str(result)],
-                           cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           text=True)
+    result = folder / 'result.json'
+    run = subprocess.Popen(CLI + ['run', *options, '--foxglove', f'{host}{port}', '--json',
+                                  str(result)], cwd=folder, stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
     try:
         client = FoxgloveClient(port, timeout=60.0)
         assert client.read(lambda c: SCENE in c.channels, 10.0)
         client.subscribe(SCENE)
-        client.read(lambda c: False, 240.0)   # until the run ends and its server with it
+        client.read(lambda c: False, read_s)   # until the run ends and its server with it
         out, err = run.communicate(timeout=60.0)
     finally:
         if run.poll() is None:
             run.kill()
     assert run.returncode == 0, out + err
-    routes = [robot['route'] for robot in json.loads(result.read_text())['robots']]
+    return client, json.loads(result.read_text())['robots']
+
+
+def test_a_client_during_a_run_sees_every_route(ros_domain_id, tmp_path):
+    # Seed 5: three robots COMPLETE after 40 iterations.
+    client, robots = watched_run(tmp_path, ['--robots', '3', '--seed', '5'], 240.0,
+                                 host='127.0.0.1:')
+    routes = [robot['route'] for robot in robots]
     lines = last_routes(client)
     assert sorted(lines) == [0, 1, 2]
     for robot, route in lines.items():
@@ -176,23 +186,8 @@ def dedup(points):
 
 
 def test_a_client_sees_the_driven_trajectories_and_waypoints(ros_domain_id, tmp_path):
-    port = free_port()
-    result = tmp_path / 'result.json'
-    run = subprocess.Popen(CLI + ['run', '--base', 'unicycle', '--robots', '2', '--seed', '2',
-                                  '--foxglove', str(port), '--json', str(result)],
-                           cwd=tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                           text=True)
-    try:
-        client = FoxgloveClient(port, timeout=60.0)
-        assert client.read(lambda c: SCENE in c.channels, 10.0)
-        client.subscribe(SCENE)
-        client.read(lambda c: False, 300.0)   # until the run ends and its server with it
-        out, err = run.communicate(timeout=60.0)
-    finally:
-        if run.poll() is None:
-            run.kill()
-    assert run.returncode == 0, out + err
-    robots = json.loads(result.read_text())['robots']
+    client, robots = watched_run(tmp_path, ['--base', 'unicycle', '--robots', '2', '--seed',
+                                            '2'], 300.0)
     pieces = {}
     for entity in entities(client, SCENE):
         if entity['id'].startswith('trajectory_'):

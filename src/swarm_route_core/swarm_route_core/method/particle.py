@@ -380,7 +380,8 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
                                            unseen_reach(v_max, params.robot_radius))
             if first_containing(obstacles, new_position) is not None:
                 # A moving obstacle comes onto the robot: never stay put inside one.
-                escape = evasion(position, obstacles, world, v_max, planes)
+                escape = evasion(position, obstacles, world, v_max, planes,
+                                 params.robot_radius)
                 if escape is None:
                     avoidance, new_position = Avoidance.BLOCKED, position
                 else:

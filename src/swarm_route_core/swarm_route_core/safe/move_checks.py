@@ -100,7 +100,7 @@ def last_free_point(start: Point, end: Point, obstacles: Sequence[Rectangle]) ->
 
 
 def evasion(position: Point, obstacles: Sequence[Rectangle], world: World, v_max: float,
-            planes: Sequence[HalfPlane] = ()) -> Optional[Point]:
+            planes: Sequence[HalfPlane] = (), radius: float = 0.0) -> Optional[Point]:
     """
     Return where to step out of the obstacles ``position`` lies in, or None if it is free.
 
@@ -111,6 +111,12 @@ def evasion(position: Point, obstacles: Sequence[Rectangle], world: World, v_max
     bent into the cell, the shortest such is taken; otherwise the shortest way out, at most
     ``v_max`` of it (which the caller keeps to the cell as far as it goes), so a robot too
     deep inside gets as far out as one step goes.
+
+    The ``obstacles`` are grown by ``radius`` (the robot's). A way out never crosses the body
+    of an obstacle (the box without that margin) the robot is not in: a robot within the
+    margin of one but outside it (a peer's estimate of it a little larger than its own, under
+    noise) never leaves across it to its far side. With no such way out it stays put (None),
+    in the margin but outside the obstacle.
     """
     inside = [rect for rect in obstacles if rect.contains(position)]
     if not inside:
@@ -121,6 +127,12 @@ def evasion(position: Point, obstacles: Sequence[Rectangle], world: World, v_max
         margin = _EDGE_BACKOFF * max(1.0, rect.max_x - rect.min_x, rect.max_y - rect.min_y)
         exits += [(rect.min_x - margin, y), (rect.max_x + margin, y),
                   (x, rect.min_y - margin), (x, rect.max_y + margin)]
+    bodies = [rect.inflated(-radius) for rect in obstacles if radius > 0.0
+              and min(rect.max_x - rect.min_x, rect.max_y - rect.min_y) > 2.0 * radius]
+    bodies = [body for body in bodies if not body.contains(position)]
+    exits = [p for p in exits if not any(body.crossed_by(position, p) for body in bodies)]
+    if not exits:
+        return None
     others = [rect for rect in obstacles if not rect.contains(position)]
 
     def clear(point: Point) -> bool:
