@@ -48,17 +48,24 @@ RUN_TIMEOUT_S = 180.0
 
 
 def node_pids(domain_id: int, fragment: bytes):
-    """Return the pids of swarm node processes on ``domain_id`` whose command has ``fragment``."""
+    """
+    Return the pids of swarm node processes on ``domain_id`` whose command has ``fragment``.
+
+    Only those of this network namespace: another swarm in a namespace of its own may use
+    the same domain id.
+    """
     found = []
+    here = os.stat('/proc/self/ns/net').st_ino
     for entry in Path('/proc').iterdir():
         if not entry.name.isdigit():
             continue
         try:
             command = (entry / 'cmdline').read_bytes()
             environ = (entry / 'environ').read_bytes().split(b'\0')
+            elsewhere = (entry / 'ns' / 'net').stat().st_ino != here
         except OSError:
             continue
-        if (b'/lib/swarm_route_' in command and fragment in command
+        if (b'/lib/swarm_route_' in command and fragment in command and not elsewhere
                 and f'ROS_DOMAIN_ID={domain_id}'.encode() in environ):
             found.append(int(entry.name))
     return found

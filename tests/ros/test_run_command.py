@@ -33,19 +33,26 @@ RUN_TIMEOUT = 120.0   # [s]
 
 
 def swarm_processes(domain_id):
-    """Return the pids of node processes (ours, by executable path) on ``domain_id``."""
+    """
+    Return the pids of node processes (ours, by executable path) on ``domain_id``.
+
+    Only those of this network namespace: another suite in a namespace of its own (its DDS
+    apart, its domain ids the same) is not this test's swarm.
+    """
     found = []
+    here = os.stat('/proc/self/ns/net').st_ino
     for entry in Path('/proc').iterdir():
         if not entry.name.isdigit():
             continue
         try:
             command = (entry / 'cmdline').read_bytes().split(b'\0')
             environ = (entry / 'environ').read_bytes().split(b'\0')
+            elsewhere = (entry / 'ns' / 'net').stat().st_ino != here
         except OSError:
             continue
         ours = any(b'/lib/swarm_route_' in part or b'fast-discovery-server' in part
                    for part in command)
-        if ours and f'ROS_DOMAIN_ID={domain_id}'.encode() in environ:
+        if ours and not elsewhere and f'ROS_DOMAIN_ID={domain_id}'.encode() in environ:
             found.append(int(entry.name))
     return found
 

@@ -15,7 +15,6 @@
 """``./swarm-route serve`` and ``goto`` as a user runs them: separate processes, real DDS."""
 
 import contextlib
-import os
 import queue
 import signal
 import subprocess
@@ -26,6 +25,7 @@ import time
 import pytest
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate_goals
+from test_run_command import swarm_processes
 
 pytestmark = pytest.mark.ros
 
@@ -104,7 +104,7 @@ def test_serve_takes_goals_from_goto_until_ctrl_c(ros_domain_id, tmp_path, mode)
         assert 'try a larger --max-iterations' in limited.stdout
         lines.wait_for('IDLE at iteration', 10.0)
         assert serve.poll() is None   # still serving
-    assert not [pid for pid in os.listdir('/proc') if pid.isdigit() and _ours(pid, ros_domain_id)]
+    assert swarm_processes(ros_domain_id) == []
 
 
 def test_goto_without_a_swarm_says_so(ros_domain_id):
@@ -113,16 +113,6 @@ def test_goto_without_a_swarm_says_so(ros_domain_id):
     # It says what it waits for, and shows no bar of a goal it never sent (issue 33).
     assert 'waiting for a serving swarm on /swarm/navigate' in done.stderr
     assert 'robots arrived' not in done.stderr
-
-
-def _ours(pid, domain_id):
-    """Tell whether process ``pid`` is one of our nodes on ``domain_id``."""
-    try:
-        command = open(f'/proc/{pid}/cmdline', 'rb').read()
-        environ = open(f'/proc/{pid}/environ', 'rb').read().split(b'\0')
-    except OSError:
-        return False
-    return b'/lib/swarm_route_' in command and f'ROS_DOMAIN_ID={domain_id}'.encode() in environ
 
 
 def test_soak_runs_goals_in_a_row_as_headless_and_prints_the_growth(ros_domain_id, tmp_path):
