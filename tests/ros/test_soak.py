@@ -21,6 +21,7 @@ import resource
 import pytest
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate
+from swarm_route_tools.running import node_forks
 from swarm_route_tools.running.launcher import run_swarm
 
 pytestmark = pytest.mark.ros
@@ -50,6 +51,12 @@ def child_processes():
     return children
 
 
+def kept_fork_server():
+    """Return the pid of the fork server run_swarm keeps for this process's later runs."""
+    server = node_forks._fork_server   # one, started once and reused: not a leak
+    return {server.process.pid} if server is not None else set()
+
+
 def _outcome(record):
     return (record.complete, record.iterations, record.reason, record.routes,
             record.avoidance)
@@ -75,7 +82,7 @@ def test_fifty_runs_leak_nothing(ros_domain_id, tmp_path, monkeypatch):
             record = run_swarm(resolved, '', single_process=run % 10 != 4,
                                log_dir=str(tmp_path / f'run{run}'), domain_id=ros_domain_id)
         assert _outcome(record) == reference, f'run {run} ({robots} robots, seed {seed})'
-        left = set(child_processes()) - before
+        left = set(child_processes()) - before - kept_fork_server()
         assert not left, f'run {run} left processes behind: {sorted(left)}'
         if run == 0:
             fds_after_warmup = open_fds()
