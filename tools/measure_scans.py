@@ -118,14 +118,7 @@ def main():
         for sensing in ('corners', 'scan'):
             groups[(world, sensing)] = [(f'scenarios/hard/{world}.yaml', s, 'safe', sensing,
                                          {}) for s in args.hard_seeds]
-    for kind in HARD if args.unseen else ():
-        for name, changes in (('scan', {}), ('scan, noise 0.02, 5 % dropouts', NOISY)):
-            groups[('unseen', kind, name)] = [((kind, index), 2, 'safe', 'scan', changes)
-                                              for index in range(args.unseen)]
-    jobs = [job for group in groups.values() for job in group]
-    with Pool(args.jobs) as pool:
-        results = iter(pool.map(run, jobs))
-    runs = {key: [next(results) for _ in group] for key, group in groups.items()}
+    runs = run_groups(groups, args.jobs)
     print(f'Paper scenario, 9 robots, safe profile, seeds {args.seeds.start}-'
           f'{args.seeds.stop - 1}\n\n{HEADER}')
     for name in ('corners', 'scan', 'scan, noise 0.02, 5 % dropouts'):
@@ -141,14 +134,19 @@ def main():
     for name in ('corners', 'scan'):
         print(row(name, runs[('paper', name)], runs[('paper', 'corners')]))
     if args.unseen:
-        print(f'\nUnseen worlds (tools/measure_unseen.py), {args.unseen} of each kind, seed 2, '
-              f'9 robots, safe profile\n\n{HEADER}')
-        for kind in HARD:
-            for name in ('scan', 'scan, noise 0.02, 5 % dropouts'):
-                print(row(f'{kind}, {name}', runs[('unseen', kind, name)]))
+        print()
+        unseen_table(args)
     if args.moving_seeds:
         print()
         moving_table(args)
+
+
+def run_groups(groups, jobs: int):
+    """Run every group's jobs on a pool of ``jobs``; return each group's measures, by key."""
+    every = [job for group in groups.values() for job in group]
+    with Pool(jobs) as pool:
+        results = iter(pool.map(run, every))
+    return {key: [next(results) for _ in group] for key, group in groups.items()}
 
 
 def unseen_table(args):
@@ -158,10 +156,7 @@ def unseen_table(args):
                              for index in range(count)]
               for kind in HARD
               for name, changes in (('scan', {}), ('scan, noise 0.02, 5 % dropouts', NOISY))}
-    jobs = [job for group in groups.values() for job in group]
-    with Pool(args.jobs) as pool:
-        results = iter(pool.map(run, jobs))
-    runs = {key: [next(results) for _ in group] for key, group in groups.items()}
+    runs = run_groups(groups, args.jobs)
     print(f'Unseen worlds (tools/measure_unseen.py), {count} of each kind, seed 2, '
           f'9 robots, safe profile\n\n{HEADER}')
     for kind, name in groups:
@@ -181,10 +176,7 @@ def moving_table(args):
     groups = {(world, name): [(f'scenarios/hard/{world}.yaml', s, 'safe', sensing, changes)
                               for s in seeds]
               for world in MOVING for name, sensing, changes in kinds}
-    jobs = [job for group in groups.values() for job in group]
-    with Pool(args.jobs) as pool:
-        results = iter(pool.map(run, jobs))
-    runs = {key: [next(results) for _ in group] for key, group in groups.items()}
+    runs = run_groups(groups, args.jobs)
     print(f'Worlds with moving obstacles, 9 robots, safe profile, seeds {seeds.start}-'
           f'{seeds.stop - 1}\n\n{MOVING_HEADER}')
     for world in MOVING:
