@@ -140,7 +140,7 @@ MUTATIONS = (
              "the broadcast check refuses the component clamp's moves up to sqrt(2) v_max",
              _core('broadcast_check')),
     Mutation('run_check_no_drive_slack', 'episode.py',
-             's.drive_limits.goal_tolerance if s.is_driven else 0.0)', '0.0)',
+             's.drive_limits.goal_tolerance if s.is_driven else 0.0,', '0.0,',
              "a run's broadcast check gives driven bases no goal tolerance as slack",
              _core('broadcast_check')),
     Mutation('episode_limits_unchecked', 'episode.py',
