@@ -18,6 +18,7 @@ import math
 
 from hypothesis import example, given, settings, strategies as st
 import numpy as np
+from swarm_route_core.judge import metrics
 from swarm_route_core.judge.metrics import min_robot_distance
 from swarm_route_core.safe.cells import violated
 from swarm_route_core.safe.projection import project_into_cell
@@ -78,6 +79,21 @@ def _pairwise(routes):
 @example([[(0.0, 0.5), (0.0, 2.225073858507203e-309)], [(0.0, 0.0), (0.0, 0.0)],
           [(0.0, 1.0), (0.0, 0.0)]])
 def test_min_robot_distance_equals_the_pairwise_loop(routes):
+    expected = _pairwise(routes)
+    assert min_robot_distance(routes) == expected
+    # Both ways it measures: directly (small runs) and by a k-d tree (large ones).
+    table = metrics._positions(routes)
+    present = ~np.isnan(table[..., 0])
+    if present.sum(axis=0).max(initial=0) >= 2:
+        assert metrics._closest_directly(table) == expected
+        assert metrics._closest_by_tree(table, present) == expected
+
+
+def test_a_large_run_is_measured_by_the_tree_and_equals_the_pairwise_loop():
+    # 60 robots over 800 iterations: 1.4 million pairs, past the direct comparison's limit.
+    rng = np.random.default_rng(3)
+    routes = rng.uniform(0.0, 100.0, (60, 800, 2)).tolist()
+    assert 60 * 59 // 2 * 800 > metrics._DIRECT_PAIRS
     assert min_robot_distance(routes) == _pairwise(routes)
 
 

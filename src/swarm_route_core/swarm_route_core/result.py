@@ -34,6 +34,7 @@ from .safe.arrival import ARRIVAL_RULE
 from .scenario import ResolvedScenario
 from .sense.perception import ESTIMATE_ID_BLOCK
 from .world.geometry import Point, Rectangle, World
+from .world.visibility import sparse_graphs
 
 
 @dataclass
@@ -87,6 +88,16 @@ class RunRecord:
     # A simulator's own collision check (the IR-SIM bridge's): ``judge.contacts``'
     # ContactTally.as_dict() with the simulator's name under 'simulator'.
     simulator_contacts: Optional[Dict[str, Any]] = None
+
+
+def import_result_modules() -> None:
+    """
+    Import what :func:`result_dict` imports on first use: scipy's graphs, for the shortest routes.
+
+    Some 1 s of CPU (several seconds at load 8): a launcher calls it in the background while
+    its swarm runs, so that the result of a run that ends, or is interrupted, waits for none.
+    """
+    sparse_graphs()
 
 
 def result_dict(record: RunRecord) -> Dict[str, Any]:

@@ -244,6 +244,12 @@ def _places(routes, obstacles: Truth, first: int, hit: Callable) -> List[Place]:
 # Nearest pairs whose distance from the k-d tree is this close (relative) to the least are
 # measured again with math.hypot, so the result is exactly the pairwise loop's.
 _NEAREST_SLACK = 1e-9
+# Up to this many (pair of robots, iteration) the pairs are compared directly: no scipy to
+# import, whose 0.7 s of CPU (several seconds at load 8) delayed every small run's result,
+# an interrupted one's too. Past it, one k-d tree.
+_DIRECT_PAIRS = 1_000_000
+# Squared gaps this small may have underflowed: every one of them is measured again.
+_TINY_SQUARE = 1e-290
 
 
 def min_robot_distance(routes: Sequence[Sequence[Point]]) -> float:
@@ -257,6 +263,26 @@ def min_robot_distance(routes: Sequence[Sequence[Point]]) -> float:
     present = ~np.isnan(table[..., 0])
     if present.sum(axis=0).max(initial=0) < 2:
         return math.inf
+    robots, length = table.shape[:2]
+    if robots * (robots - 1) // 2 * length <= _DIRECT_PAIRS:
+        return _closest_directly(table)
+    return _closest_by_tree(table, present)
+
+
+def _closest_directly(table: np.ndarray) -> float:
+    # Every pair at every iteration by its squared gap; the least (and any within the slack
+    # of it, or small enough to have underflowed) measured again with math.hypot.
+    first, second = np.triu_indices(table.shape[0], 1)
+    gaps = table[first] - table[second]
+    squares = np.einsum('pki,pki->pk', gaps, gaps)
+    least = np.nanmin(squares)
+    pair, iteration = np.nonzero(squares <= max(least * (1.0 + 4 * _NEAREST_SLACK),
+                                                _TINY_SQUARE))
+    return min(distance(tuple(table[first[p], k]), tuple(table[second[p], k]))
+               for p, k in zip(pair.tolist(), iteration.tolist()))
+
+
+def _closest_by_tree(table: np.ndarray, present: np.ndarray) -> float:
     robot, iteration = np.nonzero(present)
     points = table[robot, iteration]
     # One k-d tree over (x, y, k * apart): iterations lie so far apart along the third axis

@@ -43,6 +43,7 @@ from .node_specs import create_nodes, Deadlines, Driving, IRSIM, NodeSpec, swarm
 from .processes import (Child, exit_text, prestart, start_discovery_server, start_processes,
                         stop_processes, use_discovery_profile)
 from .run_end import (await_final_drawing, await_own_exits, check_children, FINAL_GRACE_S,
+                      import_ahead,
                       interrupted_record, keep_failed_record, LaunchError, RunInterrupted)
 from .run_log import broadcast_check_for
 
@@ -76,6 +77,7 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     use_discovery_profile()
     if not single_process:
         prestart(nodes)   # its imports overlap this process's start below
+    import_ahead()   # and the result's too, done when it comes (after Ctrl-C as well)
     server = start_discovery_server(log_dir) if discovery_server else None
     began = time.monotonic()
     context = rclpy.Context()

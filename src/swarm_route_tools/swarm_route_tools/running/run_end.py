@@ -21,10 +21,11 @@ node process that dies, a goal refused, no end in time) or :class:`RunInterrupte
 the outcome, the recorder's last drawing and the nodes' own exits a bounded time to arrive.
 """
 
+import threading
 import time
 from typing import List, Optional
 
-from swarm_route_core.result import RunRecord
+from swarm_route_core.result import import_result_modules, RunRecord
 from swarm_route_core.scenario import ResolvedScenario
 from swarm_route_util.node_main import FLUSH_TIMEOUT_S
 from swarm_route_util.parameters import ParameterError
@@ -46,6 +47,17 @@ CLEAN_EXIT_GRACE_S = 15.0
 # (they hear the final status, then wait up to node_main.FLUSH_TIMEOUT_S for their last
 # messages to be acknowledged) before they are stopped like the world [s].
 OWN_EXIT_GRACE_S = FLUSH_TIMEOUT_S + 1.0
+
+
+def import_ahead() -> None:
+    """
+    Import the result's modules in a thread of their own while the swarm starts and runs.
+
+    The result of a run that ends, or is interrupted, is then written without some 1 s of
+    imports' CPU (several seconds at load 8, which pushed Ctrl-C's answer past 5 s). A run
+    that ends first waits for them in its own import, as it would have imported them anyway.
+    """
+    threading.Thread(target=import_result_modules, name='result-imports', daemon=True).start()
 
 
 class LaunchError(RuntimeError):
