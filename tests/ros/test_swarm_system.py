@@ -130,7 +130,9 @@ def test_moving_obstacles_through_the_nodes_equal_headless(ros_domain_id, profil
 
 def test_a_dropped_robot_is_named_and_the_run_goes_on(ros_context):
     resolved = resolve(Scenario(robots=3, seed=1))
-    specs = swarm_nodes(resolved, '', Deadlines(startup_s=30.0, step_s=0.5))
+    # A deadline the live robots keep at load 15 (at 0.5 s all three were dropped there): the
+    # silent one is dropped 2 s after its last broadcast, the others go on.
+    specs = swarm_nodes(resolved, '', Deadlines(startup_s=30.0, step_s=2.0))
     nodes = create_nodes(specs, ros_context)
     monitor = RunMonitor(3, context=ros_context)
     victim = nodes[-1]   # robot 2
@@ -148,7 +150,7 @@ def test_a_dropped_robot_is_named_and_the_run_goes_on(ros_context):
     assert 2 in monitor.lost
     lost_at, reason = monitor.lost[2]
     assert lost_at >= 3 and 'robots [2] dropped' in reason and 'step deadline' in reason
-    assert 2 not in monitor.final.active_robots
+    assert list(monitor.final.active_robots) == [0, 1]
     assert monitor.final.phase in (SwarmStatus.PHASE_COMPLETE, SwarmStatus.PHASE_FAILED)
 
 
