@@ -45,6 +45,7 @@ class NodeSpec:
     namespace: Optional[str] = None
     essential: bool = True   # the run cannot go on without it
     ends_with_run: bool = True   # exits by itself once the run is COMPLETE or FAILED
+    announces_outcome: bool = False   # publishes the run's outcome (the coordinator)
     stop_grace_s: float = 0.0    # time it needs after SIGTERM beyond the usual [s]
 
     def command(self) -> List[str]:
@@ -155,7 +156,7 @@ def swarm_nodes(resolved: ResolvedScenario, scenario_file: str,
             'robot_starts': starts,
             'startup_timeout_s': deadlines.startup_s, 'step_deadline_s': deadlines.step_s,
             'observers': observers, 'serve': serve, 'goals': goals,
-            'resized_sightings': s.sensing == SCAN}),
+            'resized_sightings': s.sensing == SCAN}, announces_outcome=True),
     ]
     nodes += [_robot_spec(resolved, robot, rules, deadlines, driving)
               for robot in range(s.robots)]

@@ -145,8 +145,13 @@ def check_children(children: List[Child], executor, monitor: RunMonitor) -> None
                               f'the first step; see {child.log_path}')
         if child.spec.essential:
             # The coordinator ends itself after the outcome; give its last status the time
-            # to arrive before calling the exit a crash.
-            deadline = time.monotonic() + (CLEAN_EXIT_GRACE_S if code == 0 else FINAL_GRACE_S)
+            # to arrive before calling the exit a crash. One killed by a signal announced
+            # none: its crash is the run's end at once. Another essential node's death is
+            # the coordinator's to announce (it notices within its liveliness lease).
+            grace = CLEAN_EXIT_GRACE_S if code == 0 else FINAL_GRACE_S
+            if code < 0 and child.spec.announces_outcome:
+                grace = 0.0
+            deadline = time.monotonic() + grace
             while monitor.final is None and time.monotonic() < deadline:
                 executor.spin_once(timeout_sec=0.05)
             if monitor.final is not None:
