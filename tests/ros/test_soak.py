@@ -53,8 +53,8 @@ def child_processes():
 
 def kept_fork_server():
     """Return the pid of the fork server run_swarm keeps for this process's later runs."""
-    server = node_forks._fork_server   # one, started once and reused: not a leak
-    return {server.process.pid} if server is not None else set()
+    pid = node_forks.kept_server_pid()   # one, started once and reused: not a leak
+    return {pid} if pid is not None else set()
 
 
 def _outcome(record):

@@ -103,6 +103,11 @@ def fork_server(entries: List[str], environment: Dict[str, str]) -> 'ForkServer'
     return server
 
 
+def kept_server_pid() -> Optional[int]:
+    """Return the pid of the fork server this process keeps for its next runs (None if none)."""
+    return _fork_server.process.pid if _fork_server is not None else None
+
+
 def prestart_fork_server(entries: List[str] = ()) -> None:
     """Start the fork server now (if node processes are forked): its imports take a while."""
     if spawn_kind() == 'fork':
