@@ -139,45 +139,43 @@ def test_sigterm_stops_every_process(ros_domain_id, tmp_path):
     wait_until(lambda: swarm_processes(ros_domain_id) == [], 5.0, 'no process left')
 
 
-def test_a_crashed_world_fails_the_run_and_cleans_up(ros_domain_id, tmp_path):
-    process = subprocess.Popen(CLI + ['run', '--robots', '2', '--seed', '4'], cwd=tmp_path,
+def kill_node_mid_run(domain_id, tmp_path, package, arguments, started):
+    """Start ``run`` with ``arguments``; once ``started()``, SIGKILL the ``package`` node."""
+    process = subprocess.Popen(CLI + ['run'] + arguments, cwd=tmp_path,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        wait_until(lambda: len(swarm_processes(ros_domain_id)) == 4, 60.0, 'the swarm')
-        world = [pid for pid in swarm_processes(ros_domain_id)
-                 if b'swarm_route_world' in Path(f'/proc/{pid}/cmdline').read_bytes()]
-        os.kill(world[0], signal.SIGKILL)
+        wait_until(started, 60.0, 'the swarm')
+        victim = [pid for pid in swarm_processes(domain_id)
+                  if package in Path(f'/proc/{pid}/cmdline').read_bytes()]
+        os.kill(victim[0], signal.SIGKILL)
         out, err = process.communicate(timeout=60.0)
     finally:
         if process.poll() is None:
             process.kill()
     assert process.returncode == 1, out + err
+    wait_until(lambda: swarm_processes(domain_id) == [], 5.0, 'no process left')
+    return err
+
+
+def test_a_crashed_world_fails_the_run_and_cleans_up(ros_domain_id, tmp_path):
+    err = kill_node_mid_run(ros_domain_id, tmp_path, b'swarm_route_world',
+                            ['--robots', '2', '--seed', '4'],
+                            lambda: len(swarm_processes(ros_domain_id)) == 4)
     assert 'world exited with status -9' in err
-    wait_until(lambda: swarm_processes(ros_domain_id) == [], 5.0, 'no process left')
 
 
 def test_a_killed_coordinator_fails_the_run_naming_it(ros_domain_id, tmp_path):
     # Mid-run (its log has the goal), where no one else announces the outcome: the run ends
     # FAILED by the crash itself, without waiting for an outcome that cannot come.
     partial = tmp_path / 'failed.json'
-    process = subprocess.Popen(CLI + ['run', '--robots', '2', '--seed', '4', '--max-iterations',
-                                      '100000', '--json', str(partial)], cwd=tmp_path,
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    try:
-        wait_until(lambda: any('goal 1 to' in log.read_text() for log in
-                               tmp_path.glob('log/run/*/coordinator.log')), 60.0, 'the goal')
-        coordinator = [pid for pid in swarm_processes(ros_domain_id) if b'swarm_route_coordinator'
-                       in Path(f'/proc/{pid}/cmdline').read_bytes()]
-        os.kill(coordinator[0], signal.SIGKILL)
-        out, err = process.communicate(timeout=60.0)
-    finally:
-        if process.poll() is None:
-            process.kill()
-    assert process.returncode == 1, out + err
+    err = kill_node_mid_run(
+        ros_domain_id, tmp_path, b'swarm_route_coordinator',
+        ['--robots', '2', '--seed', '4', '--max-iterations', '100000', '--json', str(partial)],
+        lambda: any('goal 1 to' in log.read_text()
+                    for log in tmp_path.glob('log/run/*/coordinator.log')))
     assert 'coordinator exited with status -9 (SIGKILL) before the run ended' in err
     result = json.loads(partial.read_text())
     assert not result['complete'] and 'coordinator exited with status -9' in result['reason']
-    wait_until(lambda: swarm_processes(ros_domain_id) == [], 5.0, 'no process left')
 
 
 def test_demo_writes_the_picture_and_the_result(ros_domain_id, tmp_path):
