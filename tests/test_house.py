@@ -245,9 +245,10 @@ def test_node_packages_hold_only_their_node_and_its_drawings():
         # The robot node, and its LiDAR's scans as it reads them (scan_reader).
         'swarm_route_robot': ['__init__.py', 'robot_node.py', 'scan_reader.py'],
         # The coordinator node and the parts mixed into it or kept by it: its goals (the
-        # NavigateSwarm action), its episodes, the history of accepted broadcasts it serves.
+        # NavigateSwarm action), its episodes, the history of accepted broadcasts it serves,
+        # its watch of the swarm's liveliness.
         'swarm_route_coordinator': ['__init__.py', 'coordinator_node.py', 'episodes.py',
-                                    'goals.py', 'history.py'],
+                                    'goals.py', 'history.py', 'presence_serving.py'],
     }
 
 

@@ -20,6 +20,7 @@ kill can only come from the liveliness lease (1 s). The time is measured from th
 stamp of the coordinator's status that says so.
 """
 
+import signal
 import time
 
 import pytest
@@ -28,6 +29,7 @@ from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_msgs.msg import SwarmStatus
 from swarm_route_tools.running.launcher import Deadlines
 from swarm_route_tools.running.monitor import RunMonitor
+from swarm_route_util.interfaces import PRESENCE_TOPIC, robot_topic
 
 pytestmark = pytest.mark.ros
 
@@ -104,3 +106,40 @@ def test_killed_stand_in_bases_fail_the_run_within_1_5_s_naming_them(swarm):
     assert final.phase == SwarmStatus.PHASE_FAILED
     assert final.reason.startswith('the stand-in bases lost: its liveliness was lost')
     assert stamp - killed < NOTICED_WITHIN_S
+
+
+def _lapse_before_the_start(s, sig):
+    # robot_2 is held back, so the swarm cannot gather; robot_1's lease lapses meanwhile.
+    s.start('world', 'coordinator', 'robot_0', 'robot_1')
+    topic = robot_topic(1, PRESENCE_TOPIC)
+    s.spin_until(lambda: s.monitor.get_publishers_info_by_topic(topic)
+                 and s.monitor.get_subscriptions_info_by_topic(topic), 60.0,
+                 "robot 1's presence and the coordinator's watch of it")
+    began = time.monotonic()
+    s.spin_until(lambda: time.monotonic() - began > 1.0, 5.0, 'the match')
+    s.kill('robot_1', sig)
+    s.spin_until(lambda: 'robot 1: its liveliness was lost' in s.log('coordinator'), 10.0,
+                 'the lapse of robot 1')
+    assert 'waiting for it until the start' in s.log('coordinator')
+
+
+def test_a_robot_stalled_before_the_start_is_waited_for(swarm):
+    # A process starved of CPU while a large swarm starts misses its lease and asserts
+    # again: the start goes on with it (SIGSTOP, then SIGCONT, stands in for the starving).
+    s = swarm(Scenario(robots=3, seed=1, max_iterations=60))
+    _lapse_before_the_start(s, signal.SIGSTOP)
+    s.kill('robot_1', signal.SIGCONT)
+    s.start('robot_2')
+    s.spin_until(lambda: s.monitor.finished, 60.0, 'the end of the run')
+    assert s.monitor.lost == {}
+    assert s.monitor.final.active_robots.tolist() == [0, 1, 2]
+
+
+@pytest.mark.node_log_errors(r'FAILED at iteration 0: robot 1 lost before the start')
+def test_a_robot_dead_before_the_start_fails_it_once_the_others_are_in(swarm):
+    s = swarm(Scenario(robots=3, seed=1, max_iterations=60))
+    _lapse_before_the_start(s, signal.SIGKILL)
+    s.start('robot_2')
+    s.spin_until(lambda: s.monitor.final is not None, 30.0, 'the outcome')
+    assert s.monitor.final.phase == SwarmStatus.PHASE_FAILED
+    assert s.monitor.final.reason.startswith('robot 1 lost before the start: its liveliness')

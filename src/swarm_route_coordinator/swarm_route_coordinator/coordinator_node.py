@@ -42,7 +42,6 @@ from swarm_route_core.drive.follower import driven_step_deadline
 from swarm_route_core.judge.whereabouts import method_whereabouts
 from swarm_route_core.method.particle import ParticleState, retarget
 from swarm_route_core.method.swarm import global_best, has_reached, is_complete
-from swarm_route_core.scenario import UNICYCLE_BASE
 from swarm_route_core.sense.obstacle_map import ObstacleMap
 from swarm_route_core.simulator import completion_reason
 from swarm_route_core.world.geometry import Point
@@ -51,22 +50,19 @@ from swarm_route_msgs.msg import Fault, Obstacle, RobotState, SwarmStatus
 from swarm_route_util.broadcast_judge import BroadcastJudge
 from swarm_route_util.conversions import obstacles_to_msgs, point_to_msg, split_obstacles
 from swarm_route_util.episode_reset import EpisodeReset
-from swarm_route_util.interfaces import (BASES_NODE, BASES_PRESENCE_TOPIC, BROADCAST_QOS,
-                                         BROADCAST_TOPIC, COORDINATOR_NODE, FAULT_QOS,
-                                         FAULT_TOPIC, FRAME_ID, LATCHED_QOS, LIVELINESS_LEASE_S,
-                                         NAVIGATE_ACTION, PRESENCE_TOPIC, robot_topic,
-                                         STALL_S, STATUS_TOPIC, WORLD_NODE,
-                                         WORLD_PRESENCE_TOPIC)
+from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, COORDINATOR_NODE,
+                                         FAULT_QOS, FAULT_TOPIC, FRAME_ID, LATCHED_QOS,
+                                         NAVIGATE_ACTION, STALL_S, STATUS_TOPIC, WORLD_NODE)
 from swarm_route_util.node_main import run_node
 from swarm_route_util.node_parameters import (declare_base, declare_method,
                                               declare_scenario_digest, declare_swarm_check)
 from swarm_route_util.parameters import declare
-from swarm_route_util.presence import PresenceWatch
 from swarm_route_util.process_end import end_process
 
 from .episodes import EpisodeServing
 from .goals import Goal, GoalServing
 from .history import BroadcastHistory
+from .presence_serving import PresenceServing
 
 EXIT_FAILED = 1
 Result = NavigateSwarm.Result
@@ -78,7 +74,7 @@ GATHER_QUIET_S = 0.5
 DEADLINE_CHECK_S = 0.1
 
 
-class CoordinatorNode(GoalServing, EpisodeServing, Node):
+class CoordinatorNode(GoalServing, EpisodeServing, PresenceServing, Node):
     """Drives the swarm's iterations, publishes the latched status, serves the goals."""
 
     def __init__(self, **kwargs):
@@ -143,7 +139,7 @@ class CoordinatorNode(GoalServing, EpisodeServing, Node):
             'after the outcome, serve the history until 1 s after a reader asked, or this '
             'long [s]', 0.0))
         self._serve()
-        self.presence = PresenceWatch(self, self._watched(), self.presence_lost)
+        self.watch_presence()
         self._publish('waiting for the initial states')
         self.get_logger().info(
             f'coordinator ready: waiting for {self.robot_count} robots, at most '
@@ -162,14 +158,6 @@ class CoordinatorNode(GoalServing, EpisodeServing, Node):
             self._reset = EpisodeReset(
                 self, self.robot_count, self.step_deadline, self._episode_refusal,
                 self.begin_episode, self.release_episode, base=self.get_parameter('base').value)
-
-    def _watched(self):
-        """Return the (name, presence topic) of every node the swarm needs: see presence."""
-        watched = [(str(r), robot_topic(r, PRESENCE_TOPIC)) for r in range(self.robot_count)]
-        watched.append((WORLD_NODE, WORLD_PRESENCE_TOPIC))
-        if self.get_parameter('base').value == UNICYCLE_BASE:
-            watched.append((BASES_NODE, BASES_PRESENCE_TOPIC))
-        return watched
 
     def lingers(self) -> bool:
         """Tell whether the finished coordinator still serves its history (node_main)."""
@@ -224,40 +212,6 @@ class CoordinatorNode(GoalServing, EpisodeServing, Node):
             # waiting out the startup timeout would only risk losing the reason.
             self._finish(SwarmStatus.PHASE_FAILED, f'robot {msg.robot_id} gave up before the '
                                                    f'start: {msg.reason}')
-
-    def presence_lost(self, name: str):
-        """Drop a robot whose process is gone; FAILED when the world's or the bases' is."""
-        if self.finished:
-            return
-        gone = (f'its liveliness was lost (no sign of its process within the '
-                f'{LIVELINESS_LEASE_S:g} s lease)')
-        if name in (WORLD_NODE, BASES_NODE):
-            what = 'the world (sensing)' if name == WORLD_NODE else 'the stand-in bases'
-            self._lose_essential(f'{what} lost: {gone}')
-            return
-        robot = int(name)
-        if robot not in self.active:
-            return
-        self.get_logger().warning(f'robot {robot}: {gone}')
-        if self.phase == SwarmStatus.PHASE_RUNNING:
-            self._drop([robot], f'robot {robot} dropped at iteration {self.iteration}: {gone}')
-        elif self.phase == SwarmStatus.PHASE_IDLE:
-            self.active = [r for r in self.active if r != robot]
-            self._publish(f'robot {robot} left while idle: {gone}')
-        elif self.phase == SwarmStatus.PHASE_WAITING:
-            self._finish(SwarmStatus.PHASE_FAILED, f'robot {robot} lost before the start: '
-                                                   f'{gone}')
-
-    def _lose_essential(self, reason: str):
-        """End the swarm FAILED with ``reason``: a node it cannot do without is gone."""
-        self.serving = False
-        if self._next is not None:
-            self._next.done.set_result(Result(outcome=Result.OUTCOME_FAILED, reason=reason))
-            self._next = None
-        if self.goal is not None:
-            self._end(Result.OUTCOME_FAILED, reason)
-        else:
-            self._finish(SwarmStatus.PHASE_FAILED, reason)
 
     def deadline_callback(self):
         """Fail a swarm that never gathers; drop robots that miss the step deadline."""
@@ -337,6 +291,8 @@ class CoordinatorNode(GoalServing, EpisodeServing, Node):
             quiet = (self.get_clock().now() - self._last_broadcast).nanoseconds * 1e-9
             if self._episode is not None or (quiet < GATHER_QUIET_S and not self._fresh):
                 return   # the deadline timer (or the episode's release) checks again
+            if self.lost_at_start():
+                return
             # WAITING once more before leaving it, live to every listener (all matched now):
             # its latched copy (depth 1) reaches a reader matched last only if the next
             # status has not replaced it yet, and a recorder lost it so on a loaded host.
