@@ -36,10 +36,10 @@ def test_a_step_says_what_it_does_how_long_and_its_last_line(tmp_path):
         capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stderr
     lines = done.stderr.splitlines()
-    assert lines[0] == f'swarm-route: [2/3] testing a step (log: {tmp_path}/step.log)'
+    assert lines[0] == f'swarm-route: [2/4] testing a step (log: {tmp_path}/step.log)'
     # Not a terminal: a line every SR_PROGRESS_EVERY seconds with the log's last line.
     assert any(line.endswith('s  collecting numpy') for line in lines[1:-1]), lines
-    assert lines[-1].startswith('swarm-route: [2/3] done in ')
+    assert lines[-1].startswith('swarm-route: [2/4] done in ')
     assert (tmp_path / 'step.log').read_text() == 'collecting numpy\ninstalling\n'
 
 

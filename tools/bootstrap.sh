@@ -33,7 +33,7 @@ SR_SYSTEM_ROS_SETUP=/opt/ros/jazzy/setup.bash
 sr_say() { printf 'swarm-route: %s\n' "$*" >&2; }
 
 # Every step, in order; a step says "[k/3]" so a newcomer sees how far along it is.
-SR_STEPS=3
+SR_STEPS=4
 # On a terminal the status line is redrawn every second; elsewhere (CI logs) a line is
 # printed every SR_PROGRESS_EVERY seconds.
 SR_PROGRESS_EVERY="${SR_PROGRESS_EVERY:-20}"
@@ -473,6 +473,21 @@ sr_colcon_in_env() {
   )
 }
 
+sr_warm_bytecode() {
+  # Step 4 (swarm_route_tools/running/bytecode.py): every command and node runs under -O and
+  # reads .opt-1.pyc; where PYTHONDONTWRITEBYTECODE is set Python never writes them, and each
+  # process compiled all it imports again (a node's imports: 1.0 s of CPU, 0.45 s with them).
+  (
+    set +u
+    eval "$(sr_env_lines "$(sr_mode)")"
+    set -u
+    unset PYTHONDONTWRITEBYTECODE
+    cd "$SR_ROOT"
+    python3 -O -m swarm_route_tools.running.bytecode
+    python3 -m swarm_route_tools.running.bytecode
+  )
+}
+
 sr_bootstrap() {
   # Bring .venv and install/ up to date with requirements.txt and src/; idempotent.
   local mode force="${1:-}" want
@@ -481,16 +496,24 @@ sr_bootstrap() {
   if [[ "$force" == --force ]]; then rm -f "$SR_STAMP"; fi
   local t0=$SECONDS
   sr_create_venv "$mode"
+  local built=''
   if [[ "$(sr_stamp_value mode)" != "$mode" \
       || "$(sr_stamp_value requirements)" != "$(sr_requirements_hash)" ]]; then
     rm -f "$SR_STAMP"
     sr_pip_install "$mode"
     if [[ "$mode" == venv ]]; then sr_fix_wheel_cmake_paths; fi
+    built=1
   fi
   if [[ -z "$(sr_stamp_value sources)" \
       || "$(sr_stamp_value sources)" != "$(sr_sources_hash)" \
       || ! -f "$SR_ROOT/install/setup.bash" ]]; then
     sr_colcon_build
+    built=1
+  fi
+  if [[ -n "$built" ]] && ! sr_run_step 4 "writing the bytecode the commands and nodes import" \
+      "$SR_LOG/bytecode.log" '' sr_warm_bytecode; then
+    # Only speed is lost: each process then compiles what it imports.
+    sr_say "warning: the bytecode was not written; see $SR_LOG/bytecode.log"
   fi
   want="$(sr_stamp_line)"
   printf '%s\n' "$want" >"$SR_STAMP"
