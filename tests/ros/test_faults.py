@@ -15,10 +15,15 @@
 """Faults with real processes and real signals: each ends clearly, and nothing is left."""
 
 import pytest
+from rclpy.node import Node
+from rclpy.task import Future
 from swarm_harness import STEP_DEADLINE_S, SwarmProcesses
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_msgs.msg import SwarmStatus
+from swarm_route_msgs.srv import Sense
+from swarm_route_robot.robot_node import SENSE_RETRIES
 from swarm_route_tools.running.node_specs import Deadlines
+from swarm_route_util.interfaces import robot_sense_service
 
 pytestmark = pytest.mark.ros
 
@@ -37,6 +42,30 @@ def swarm(ros_context, tmp_path):
     for swarm in made:
         swarm.close()
         assert all(c.process.poll() is not None for c in swarm.children.values())
+
+
+def test_a_robot_asks_a_slow_world_until_the_startup_timeout_before_the_start(swarm,
+                                                                              ros_context):
+    # A world that holds its answers (as one answering 48 robots' first calls while 50
+    # participants discover each other did for over 3 x 7.5 s): before the start the robot
+    # asks on, where it once gave up after three asks (sensing failed, the start FAILED).
+    s = swarm(robot_parameters={'sense_timeout_s': 0.2})
+    world = Node('slow_world', context=ros_context)
+    held = Future()
+
+    async def never_answered(request, response):
+        await held
+        return response
+    world.create_service(Sense, robot_sense_service(0), never_answered)
+    s.executor.add_node(world)
+    try:
+        s.start('robot_0')
+        s.spin_until(lambda: s.log('robot_0').count('asking again') > SENSE_RETRIES + 2, 30.0,
+                     'more asks than a running robot makes')
+        assert not s.exited('robot_0') and 'sensing failed' not in s.log('robot_0')
+    finally:
+        s.executor.remove_node(world)
+        world.destroy_node()
 
 
 def test_killed_robot_is_dropped_and_the_rest_finish(swarm):

@@ -148,8 +148,8 @@ class RobotNode(Node):
         self.startup_timeout = declare(
             self, 'startup_timeout_s', 60.0,
             'give up if /robot_<id>/sense is not there, or no run started, by then [s]', 0.1)
-        self.sense_timeout = declare(self, 'sense_timeout_s', 1.0,
-                                     'ask /robot_<id>/sense again after this, twice [s]', 0.01)
+        self.sense_timeout = declare(self, 'sense_timeout_s', 1.0, 'ask /robot_<id>/sense again '
+                                     'after this, twice; before the start, on [s]', 0.01)
         self.coordinator_timeout = declare(
             self, 'coordinator_timeout_s', 15.0,
             'give up when a running swarm hears no new status for this long [s]', 0.1)
@@ -244,11 +244,11 @@ class RobotNode(Node):
             if self._seconds_since(self._sense_started) > self.sense_timeout:
                 self._sense_client.remove_pending_request(self._sense_future)
                 self._sense_future = None
-                if self._sense_attempts > SENSE_RETRIES:
+                if self._sense_attempts > SENSE_RETRIES and (
+                        self._joined or self._seconds_since(self._began) > self.startup_timeout):
                     self._fail(f'sensing failed: {self._sense_service} did not answer '
-                               f'{self._sense_attempts} requests within '
-                               f'{self.sense_timeout:g} s each at iteration '
-                               f'{self.state.iteration}')
+                               f'{self._sense_attempts} requests within {self.sense_timeout:g} '
+                               f's each at iteration {self.state.iteration}')
                     return
                 self.get_logger().warning(
                     f'{self._sense_service} did not answer within {self.sense_timeout:g} s at '
