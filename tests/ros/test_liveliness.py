@@ -99,7 +99,9 @@ def test_a_killed_world_fails_the_run_within_1_5_s_naming_it(swarm):
 @pytest.mark.node_log_errors(r'FAILED at iteration \d+: the stand-in bases lost',
                              r'no odometry', r'odometry')
 def test_killed_stand_in_bases_fail_the_run_within_1_5_s_naming_them(swarm):
-    s = swarm(Scenario(robots=3, seed=4, base='unicycle'))
+    # Seed 3, the paper's method: not complete within 500 iterations on unicycles (seed 4,
+    # or the safe profile, driven bases' default, completes in some 30, about 1 s).
+    s = swarm(Scenario(robots=3, seed=3, base='unicycle').with_profile('paper'))
     killed = _kill_at(s, 'bases', 3)
     s.spin_until(lambda: s.monitor.final is not None, 30.0, 'the outcome')
     stamp, final = s.monitor.stamped[-1]
