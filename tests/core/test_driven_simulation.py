@@ -20,13 +20,17 @@ import math
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from swarm_route_core.drive.follower import planning_margin, Pose
+from swarm_route_core.drive.lockstep import settle
 from swarm_route_core.judge.metrics import min_robot_distance
+from swarm_route_core.method.particle import Avoidance, ParticleState, step
 from swarm_route_core.result import DriveTrace, result_dict, RunRecord
 from swarm_route_core.scenario import (load_scenario, parse_scenario, resolve,
                                        ResolvedScenario, Scenario, ScenarioError)
-from swarm_route_core.simulator import simulate, simulate_per_robot
+from swarm_route_core.simulator import method_parameters, simulate, simulate_per_robot
+from swarm_route_core.world.geometry import Rectangle
 
 SAFE_UNICYCLE = Scenario().with_profile('safe').with_overrides(base='unicycle')
 
@@ -130,6 +134,51 @@ def test_the_safe_profile_drives_the_paper_scenario_without_violations(seed):
 def test_the_safe_profile_drives_hard_worlds_without_violations(path):
     scenario = load_scenario(path).with_profile('safe').with_overrides(base='unicycle')
     _check_driven(result_dict(simulate(resolve(scenario))), scenario)
+
+
+def short_of(position, waypoint, tolerance):
+    """Return where a base that stops ``tolerance`` short of ``waypoint`` ends its step."""
+    gap = math.dist(position, waypoint)
+    if gap <= tolerance:
+        return position   # near enough already: the follower does not drive
+    t = 1.0 - tolerance / gap
+    return (position[0] + t * (waypoint[0] - position[0]),
+            position[1] + t * (waypoint[1] - position[1]))
+
+
+def test_a_base_that_ends_a_hair_inside_the_margin_is_led_out_and_goes_on():
+    # Captured from an external base (slipping, goal tolerance 0.1) whose robot 2 had ended a
+    # step 0.007 inside the obstacle's planning margin: every step since told it the same
+    # 0.007 way out, which its follower, already within tolerance, never drove; the swarm
+    # ran to max_iterations (a "hung" 240 s test). The way out now reaches past the edge
+    # by twice the tolerance, so even a base that ends each step the tolerance short of its
+    # waypoint drives out and on.
+    scenario = parse_scenario(
+        'world: {width: 8.0, height: 8.0}\ntarget: [6.5, 6.5]\nrobots: 3\n'
+        'start_region: {min: [0.5, 0.5], max: [2.0, 2.0]}\n'
+        'obstacles: [{min: [3.5, 2.5], max: [4.5, 4.0]}]\nbase: external\n'
+        'drive: {rate_hz: 20.0, max_linear_speed: 1.5, max_angular_speed: 6.0, '
+        'goal_tolerance: 0.1, step_timeout_s: 4.0}\n').with_profile('safe')
+    params = method_parameters(scenario)
+    assert params.drive_tolerance == 0.1 and params.static_cells
+    obstacles = [Rectangle(0, 3.5, 2.5, 4.5, 4.0)]
+    grown = obstacles[0].inflated(params.robot_radius)
+    start = (3.313509544906401, 3.7034369682049917)
+    assert grown.contains(start) and not obstacles[0].contains(start)
+    fitness = math.dist(start, scenario.target)
+    state = ParticleState(2, 270, start, (0.0, 0.0), start, fitness, fitness, Avoidance.DRIFT)
+    rng = np.random.default_rng(1)
+    peers = [(6.75, 6.53), (6.23, 6.79)]
+    first, _ = step(state, (6.55, 6.37), obstacles, params, rng, peers=peers)
+    assert math.dist(start, first.position) > 2.0 * params.drive_tolerance - 1e-9
+    for _ in range(3):
+        stepped, _ = step(state, (6.55, 6.37), obstacles, params, rng, peers=peers)
+        reached = short_of(state.position, stepped.position, params.drive_tolerance)
+        state = settle(state, stepped, reached, scenario.target, scenario.world)
+    assert not grown.contains(state.position) and math.dist(start, state.position) > 0.5
+    # The ideal base ends on its waypoint: its way out is the edge itself, as before.
+    ideal = method_parameters(scenario.with_overrides(base='ideal'))
+    assert ideal.drive_tolerance == 0.0 and not ideal.static_cells
 
 
 def test_a_driven_run_uses_the_positions_reached_and_records_every_tick():

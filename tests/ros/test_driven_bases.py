@@ -175,9 +175,12 @@ def external_run(tmp_path, **base_options):
     starts = resolve(load_scenario(str(path))).starts
     bases = Spinning(lambda **kw: SlippyBases(starts, **base_options, **kw))
     try:
+        # 14 iterations home, about a second each: a swarm that stops making progress (a
+        # robot stuck a hair inside a margin once ran out 500 iterations, past TIMEOUT)
+        # ends MAX_ITERATIONS with its whereabouts well within the test's time.
         done = cli('run', '--scenario', str(path), '--profile', 'safe', '--cmd-vel-twist',
-                   '--startup-timeout', '30', '--json', str(tmp_path / 'out.json'),
-                   cwd=tmp_path)
+                   '--startup-timeout', '30', '--max-iterations', '80',
+                   '--json', str(tmp_path / 'out.json'), cwd=tmp_path)
     finally:
         bases.close()
     return done, bases.node, json.loads((tmp_path / 'out.json').read_text())

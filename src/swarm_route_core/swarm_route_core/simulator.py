@@ -67,7 +67,7 @@ def method_parameters(scenario: Scenario) -> MethodParameters:
         drift_fallback=scenario.drift_fallback, robot_radius=scenario.planning_radius,
         convergence=scenario.convergence, stagnation_escape=scenario.stagnation_escape,
         target_attraction=scenario.target_attraction, swarm_size=scenario.robots,
-        static_cells=scenario.is_driven,
+        drive_tolerance=scenario.goal_tolerance if scenario.is_driven else 0.0,
         **{name: getattr(scenario, name) for name in STEP_READINGS})
 
 

@@ -84,7 +84,7 @@ def declare_method(node: Node) -> MethodParameters:
     safe['robot_radius'] = planning_radius(safe['robot_radius'], safe['swept_check'], limits)
     return MethodParameters(target=(float(target[0]), float(target[1])), world=world,
                             v_max=0.5 * sensor_range, inertia=inertia,
-                            static_cells=limits is not None,
+                            drive_tolerance=0.0 if limits is None else limits.goal_tolerance,
                             correction_factor=correction, velocity_clamp=clamp,
                             drift_enabled=drift, drift_angle_deg=angle,
                             swarm_size=declare_robot_count(node), **safe)

@@ -71,9 +71,11 @@ class MethodParameters:
     The method's knobs for one robot; lengths in units, angle in degrees.
 
     The fields from ``swept_check`` on are the safe profile's options; their defaults are
-    the paper's method (see :func:`step`). ``static_cells`` is set for driven bases, whose
-    robots move at their own pace within a step: the cells among peers then never shift, so
-    each robot's whole chord stays in its own cell, not only the step's end.
+    the paper's method (see :func:`step`). ``drive_tolerance`` [units] is how far from its
+    waypoint a driven base may end a step (the follower's goal tolerance; 0 for the ideal
+    base, which ends on it). Driven robots move at their own pace within a step, so their
+    cells among peers never shift (:attr:`static_cells`), and a way out of an obstacle
+    reaches far enough past its edge to be driven (:func:`move_checks.evasion`).
     """
 
     target: Point
@@ -91,7 +93,7 @@ class MethodParameters:
     stagnation_escape: bool = False
     target_attraction: bool = False
     swarm_size: int = 1
-    static_cells: bool = False
+    drive_tolerance: float = 0.0
     # The paper's open choices of one robot's step (:mod:`choices`); defaults: today's.
     random_coefficients: str = SCALAR
     initial_velocity: str = RANDOM
@@ -108,6 +110,9 @@ class MethodParameters:
                              f'(got {self.drift_angle_deg!r})')
         if not (self.robot_radius >= 0 and math.isfinite(self.robot_radius)):
             raise ValueError(f'robot radius must be a number >= 0 (got {self.robot_radius!r})')
+        if not (self.drive_tolerance >= 0 and math.isfinite(self.drive_tolerance)):
+            raise ValueError('drive tolerance must be a number >= 0 '
+                             f'(got {self.drive_tolerance!r})')
         if not (isinstance(self.swarm_size, int) and self.swarm_size >= 1):
             raise ValueError(f'swarm size must be an integer >= 1 (got {self.swarm_size!r})')
         for name in STEP_READINGS:
@@ -125,6 +130,11 @@ class MethodParameters:
         return not (self.swept_check or self.drift_fallback or self.robot_radius > 0
                     or self.convergence != CONVERGENCE_NONE or self.stagnation_escape
                     or self.target_attraction)
+
+    @property
+    def static_cells(self) -> bool:
+        """Return True for a driven base: each robot's whole chord keeps to its own cell."""
+        return self.drive_tolerance > 0
 
     @property
     def completion_radius(self) -> float:
@@ -381,7 +391,7 @@ def _safe_step(state: ParticleState, global_best: Point, known_obstacles: Sequen
             if first_containing(obstacles, new_position) is not None:
                 # A moving obstacle comes onto the robot: never stay put inside one.
                 escape = evasion(position, obstacles, world, v_max, planes,
-                                 params.robot_radius)
+                                 params.robot_radius, params.drive_tolerance)
                 if escape is None:
                     avoidance, new_position = Avoidance.BLOCKED, position
                 else:

@@ -100,7 +100,8 @@ def last_free_point(start: Point, end: Point, obstacles: Sequence[Rectangle]) ->
 
 
 def evasion(position: Point, obstacles: Sequence[Rectangle], world: World, v_max: float,
-            planes: Sequence[HalfPlane] = (), radius: float = 0.0) -> Optional[Point]:
+            planes: Sequence[HalfPlane] = (), radius: float = 0.0,
+            tolerance: float = 0.0) -> Optional[Point]:
     """
     Return where to step out of the obstacles ``position`` lies in, or None if it is free.
 
@@ -117,6 +118,12 @@ def evasion(position: Point, obstacles: Sequence[Rectangle], world: World, v_max
     margin of one but outside it (a peer's estimate of it a little larger than its own, under
     noise) never leaves across it to its far side. With no such way out it stays put (None),
     in the margin but outside the obstacle.
+
+    A driven base ends a step anywhere within ``tolerance`` [units] of its waypoint, and
+    does not move at all for a waypoint that near. So a way out ends ``2 * tolerance`` past
+    the edge: the base drives it and ends at least ``tolerance`` outside. Ending at the
+    edge, a base that stopped ``tolerance`` short of it (a hair inside, as a slipping base
+    does) was told the same hair of a step out every step, and never moved again.
     """
     inside = [rect for rect in obstacles if rect.contains(position)]
     if not inside:
@@ -125,6 +132,7 @@ def evasion(position: Point, obstacles: Sequence[Rectangle], world: World, v_max
     exits = []
     for rect in inside:
         margin = _EDGE_BACKOFF * max(1.0, rect.max_x - rect.min_x, rect.max_y - rect.min_y)
+        margin += 2.0 * tolerance
         exits += [(rect.min_x - margin, y), (rect.max_x + margin, y),
                   (x, rect.min_y - margin), (x, rect.max_y + margin)]
     bodies = [rect.inflated(-radius) for rect in obstacles if radius > 0.0
