@@ -20,6 +20,7 @@ import subprocess
 import sys
 import time
 
+from action_msgs.msg import GoalStatus
 import pytest
 from swarm_route_core.scenario import resolve, Scenario
 from swarm_route_core.simulator import simulate, simulate_goals
@@ -55,7 +56,7 @@ def test_without_a_swarm_it_says_so_and_bad_input_is_refused_at_once(ros_domain_
         assert swarm.get_result() is None and swarm.get_feedback() is None
 
 
-def test_goals_feedback_refusal_cancel_and_reset(ros_domain_id, tmp_path):
+def test_goals_feedback_refusal_and_reset(ros_domain_id, tmp_path):
     # serve runs the safe profile unless told otherwise (issue 33); a reset to a scenario
     # runs that scenario's own profile (the paper's here).
     resolved = resolve(Scenario(robots=6, seed=2).with_profile('safe'))
@@ -75,17 +76,7 @@ def test_goals_feedback_refusal_cancel_and_reset(ros_domain_id, tmp_path):
         with pytest.raises(GoalRefused, match='lies outside the world') as refused:
             swarm.go_to(25.0, 3.0)
         assert outcome_name(refused.value.result) == 'REJECTED'
-        # A cancel sent after the goal's first step ends it CANCELED; on a loaded host this
-        # process may be held up until a short goal has completed (15 steps), so the goal is
-        # sent again the other way until a cancel arrives in time (every try ends either way).
-        outcomes = []
-        for x, y in ((3.0, 17.0), (17.0, 3.0)) * 3:
-            swarm.go_to(x, y)
-            outcomes.append(outcome_name(swarm.cancel()))
-            assert swarm.is_task_complete() and outcomes[-1] in ('CANCELED', 'COMPLETE')
-            if outcomes[-1] == 'CANCELED':
-                break
-        assert outcomes[-1] == 'CANCELED', outcomes
+        # (A cancel: test_a_cancel_ends_the_goal_after_the_step_in_progress.)
         with pytest.raises(ResetRefused, match='one swarm serves one robot count'):
             swarm.reset(seed=4, scenario=Scenario(robots=7))
         # A new episode: the same run as a swarm started for seed 5.
@@ -96,6 +87,30 @@ def test_goals_feedback_refusal_cancel_and_reset(ros_domain_id, tmp_path):
             pass
         assert swarm.get_result().iterations == fresh.iterations
         lines.wait_for('IDLE at iteration', 10.0)
+
+
+def test_a_cancel_ends_the_goal_after_the_step_in_progress(ros_domain_id, tmp_path):
+    # The cancel goes out right after the first feedback, which can come in before the
+    # answer that accepted the goal: the client then sends it once that answer is in (it
+    # was dropped, and every try ran on to COMPLETE). On the stand-in's bases at real time
+    # a step takes seconds (0.3 units/s, steps of up to 1 unit), so the cancel reaches the
+    # swarm within the goal's first steps however loaded the machine; an ideal swarm's
+    # 15-step goal is over in 0.3 s.
+    with serving('--robots', '3', '--seed', '2', '--base', 'unicycle',
+                 '--real-time-factor', '1', cwd=tmp_path), \
+            SwarmNavigator(ros_domain_id) as swarm:
+        swarm.wait_until_ready(SERVE_TIMEOUT)
+        swarm.go_to(18.0, 18.0)
+        result = swarm.cancel()
+        assert outcome_name(result) == 'CANCELED', result
+        assert swarm.goal_status == GoalStatus.STATUS_CANCELED
+        assert 'canceled by the client after' in result.reason and result.iterations < 10
+        # The swarm is IDLE again and takes the next goal.
+        swarm.go_to(4.0, 4.0, max_iterations=1)
+        while not swarm.is_task_complete():
+            pass
+        after = swarm.get_result()
+        assert outcome_name(after) in ('COMPLETE', 'MAX_ITERATIONS') and after.iterations <= 1
 
 
 def test_the_examples_run_against_a_served_swarm(ros_domain_id, tmp_path):

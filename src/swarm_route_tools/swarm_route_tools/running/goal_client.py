@@ -51,6 +51,7 @@ class GoalClient:
         self._client = ActionClient(node, NavigateSwarm, NAVIGATE_ACTION)
         self._feedback = feedback
         self.handle = None
+        self._cancel = False                    # a cancel asked for before the acceptance
         self.result: Optional[Result] = None    # the last goal's result, once it ended
         self.status = GoalStatus.STATUS_UNKNOWN  # the last goal's final action status
 
@@ -60,15 +61,25 @@ class GoalClient:
 
     def send(self, target, max_iterations: int = 0) -> None:
         """Send a goal to ``target`` ``(x, y)`` [units]; the result comes in ``result``."""
-        self.handle, self.result = None, None
+        self.handle, self.result, self._cancel = None, None, False
         goal = NavigateSwarm.Goal(target=Point(x=float(target[0]), y=float(target[1])),
                                   max_iterations=int(max_iterations))
         future = self._client.send_goal_async(goal, feedback_callback=self.feedback_callback)
         future.add_done_callback(self.sent_callback)
 
     def cancel(self) -> None:
-        """Ask the server to cancel the goal (its result still comes in ``result``)."""
-        if self.handle is not None and self.result is None:
+        """
+        Ask the server to cancel the goal (its result still comes in ``result``).
+
+        A goal's first feedback can come in before the server's answer that accepted it (a
+        topic and a service do not keep each other's order): a cancel asked for meanwhile
+        is sent once the answer is in. It was dropped, and the goal ran on to its end.
+        """
+        if self.result is not None:
+            return
+        if self.handle is None:
+            self._cancel = True
+        else:
             self.handle.cancel_goal_async()
 
     @property
@@ -90,6 +101,8 @@ class GoalClient:
             return
         self.handle = handle
         handle.get_result_async().add_done_callback(self.result_callback)
+        if self._cancel:
+            handle.cancel_goal_async()
 
     def result_callback(self, future) -> None:
         """Keep the result and the final status."""
