@@ -67,3 +67,17 @@ def test_inspect_finds_the_bag_of_a_demo_folder(tmp_path, capsys):
         _bag_folder(str(tmp_path))
     with pytest.raises(UsageError, match='no such bag folder'):
         _bag_folder(str(tmp_path / 'nowhere'))
+
+
+@pytest.mark.parametrize('value', ['-1', 'two', '1.5'])
+def test_run_refuses_a_bad_observer_count_naming_the_option(value, capsys):
+    with pytest.raises(SystemExit) as stop:
+        build_parser().parse_args(['run', '--observers', value])
+    assert stop.value.code == 2
+    error = capsys.readouterr().err.strip().splitlines()[-1]
+    assert error.startswith('swarm-route run: error: argument --observers: must be an integer')
+
+
+def test_run_waits_for_the_observers_it_is_told_of():
+    assert build_parser().parse_args(['run']).observers == 0
+    assert build_parser().parse_args(['run', '--observers', '2']).observers == 2

@@ -155,3 +155,59 @@ def test_end_process_keeps_the_output_and_skips_the_interpreters_teardown(
                           timeout=60)
     assert (done.returncode, done.stdout, done.stderr.strip()) == (
         code, 'buffered, not flushed', stderr)
+
+
+def test_a_finished_node_waits_for_the_readers_the_graph_shows_and_only_those(ros_context):
+    # A watch found by discovery a moment before a short run ended had not yet matched two
+    # robots' broadcast writers: they exited, their kept states went with them, and the
+    # watch never drew their last positions. A finished node now waits (FLUSH_TIMEOUT_S)
+    # for every reader the graph shows for its topics to match and acknowledge; a reader
+    # whose QoS can never match is not waited for. (This checks the rule; the moment the
+    # graph shows a reader not yet matched cannot be made on purpose: test_watch beside a
+    # run at load 8 is where the loss showed.)
+    import time
+
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+    import rclpy
+    from ros_support import spin_until
+    from swarm_route_msgs.msg import RobotState
+    from swarm_route_util.interfaces import BROADCAST_QOS, BROADCAST_TOPIC
+    from swarm_route_util.node_main import flush, FLUSH_TIMEOUT_S, unmatched_readers
+    from swarm_route_util.signals import DeferredInterrupt
+
+    watch_context = rclpy.Context()
+    rclpy.init(context=watch_context, domain_id=ros_context.get_domain_id())
+    robot = Node('robot', context=ros_context)
+    watch = Node('watch', context=watch_context)
+    executor = SingleThreadedExecutor(context=watch_context)
+    executor.add_node(watch)
+    try:
+        states = robot.create_publisher(RobotState, BROADCAST_TOPIC, BROADCAST_QOS)
+        volatile = robot.create_publisher(RobotState, '/volatile_states', QoSProfile(
+            depth=10, reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.VOLATILE))
+        for k in range(5):
+            states.publish(RobotState(robot_id=1, iteration=k))
+        heard = []
+        watch.create_subscription(RobotState, BROADCAST_TOPIC, heard.append, BROADCAST_QOS)
+        # Transient-local readers never match a volatile writer: not waited for.
+        watch.create_subscription(RobotState, '/volatile_states', lambda _: None, QoSProfile(
+            depth=10, reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        spin_until(executor, lambda: len(robot.get_subscriptions_info_by_topic(
+            '/volatile_states')) == 1 and robot.get_subscriptions_info_by_topic(
+            BROADCAST_TOPIC), what='both readers in the graph')
+        assert unmatched_readers(robot, volatile) == 0
+        began = time.monotonic()
+        flush(robot, DeferredInterrupt())
+        assert time.monotonic() - began < FLUSH_TIMEOUT_S
+        assert unmatched_readers(robot, states) == 0
+        robot.destroy_node()   # the process exits: what its writer kept is gone
+        spin_until(executor, lambda: len(heard) == 5, what='every state kept')
+        assert [m.iteration for m in heard] == list(range(5))
+    finally:
+        executor.shutdown()
+        watch.destroy_node()
+        rclpy.try_shutdown(context=watch_context)

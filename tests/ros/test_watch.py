@@ -34,6 +34,14 @@ def complete_seen(client):
                  if s['phase'] == 'COMPLETE'), None)
 
 
+def last_seen(client):
+    """Return each robot's last iteration whose position the client got."""
+    last = {}
+    for robot, iteration in positions_seen(client):
+        last[robot] = max(iteration, last.get(robot, -1))
+    return last
+
+
 def test_watch_beside_a_run_serves_its_routes_drifts_and_waypoints(ros_domain_id, tmp_path):
     port = free_port()
     watch = subprocess.Popen(CLI + ['watch', str(port)], cwd=tmp_path, stdout=subprocess.PIPE,
@@ -45,13 +53,16 @@ def test_watch_beside_a_run_serves_its_routes_drifts_and_waypoints(ros_domain_id
         client.subscribe(SCENE, '/swarm/status_json')
         lines.wait_for('serving the live scene to Foxglove', 30.0)
         # Seed 5: three robots COMPLETE after 40 iterations, with drifts. The client reads
-        # while the run goes on, as the app does.
-        run = subprocess.Popen(CLI + ['run', '--robots', '3', '--seed', '5', '--json',
-                                      'result.json'], cwd=tmp_path, stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True)
+        # while the run goes on, as the app does. The run waits for the watch (--observers
+        # 1): over in 0.13 s once gathered, at load 8 it had ended before the watch had
+        # discovered its nodes, and the watch served nothing of it.
+        run = subprocess.Popen(CLI + ['run', '--robots', '3', '--seed', '5', '--observers', '1',
+                                      '--json', 'result.json'], cwd=tmp_path,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         try:
             assert client.read(lambda c: complete_seen(c) is not None and all(
-                (r, complete_seen(c)) in positions_seen(c) for r in range(3)), RUN_TIMEOUT)
+                (r, complete_seen(c)) in positions_seen(c) for r in range(3)), RUN_TIMEOUT), (
+                    complete_seen(client), last_seen(client), run.poll(), lines.seen)
             out, err = run.communicate(timeout=60.0)
         finally:
             if run.poll() is None:

@@ -39,7 +39,8 @@ from .benchmarks.bench import add_bench_parser
 from .running.hosts import add_host_parsers
 from .running.log_folder import new_log_folder
 from .running.options import (add_discovery_server_option, add_drive_options,
-                              add_foxglove_option, add_ros_arguments, driving_from, sim_problem)
+                              add_foxglove_option, add_observers_option, add_ros_arguments,
+                              driving_from, sim_problem)
 from .running.soak import add_soak_parser
 from .running.watch import add_watch_parser
 from .studies.experiments_cli import add_experiments_parser
@@ -155,7 +156,8 @@ def run_command(args: argparse.Namespace) -> int:
                            Deadlines(args.startup_timeout, args.step_deadline),
                            record_dir=args.record,
                            discovery_server=getattr(args, 'discovery_server', False),
-                           driving=driving_from(args), foxglove=args.foxglove)
+                           driving=driving_from(args), foxglove=args.foxglove,
+                           observers=getattr(args, 'observers', 0))
     except (ParameterError, FoxgloveAddressError) as error:
         raise UsageError(str(error)) from None
     except LaunchError as error:
@@ -315,6 +317,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help='record every swarm topic into a new rosbag2 bag (MCAP) in DIR')
     add_discovery_server_option(run)
     add_foxglove_option(run)
+    add_observers_option(run, 'wait for N more /swarm/status subscribers than its own (a '
+                              '`./swarm-route watch`, a recorder of yours) before the first '
+                              'step, so they see the run from its start (default 0)')
     run.set_defaults(handler=run_command)
     serve = commands.add_parser(
         'serve', help='start the swarm and keep it up, serving goals on /swarm/navigate, '

@@ -38,6 +38,7 @@ from rclpy.duration import Duration
 from rclpy.executors import Executor, ExternalShutdownException, SingleThreadedExecutor
 from rclpy.logging import get_logger
 from rclpy.node import Node
+from rclpy.qos import qos_check_compatible, QoSCompatibility
 from rclpy.signals import SignalHandlerOptions
 
 from .parameters import ParameterError
@@ -173,7 +174,22 @@ def flush(node: Node, interrupt: DeferredInterrupt) -> None:
         unheard = [p for p in unheard if p.get_subscription_count() == 0]
         if unheard:
             time.sleep(FLUSH_POLL.nanoseconds * 1e-9)
+    # A reader the graph already shows (a `watch` started beside a short run, found by
+    # discovery a moment ago) may not have matched the writer yet: a writer gone before it
+    # did took its kept history with it, and the watch lost the robots' last states.
     deadline = time.monotonic() + FLUSH_TIMEOUT_S
     pending = list(node.publishers)
     while pending and interrupt.signal is None and time.monotonic() < deadline:
-        pending = [p for p in pending if not p.wait_for_all_acked(FLUSH_POLL)]
+        unmatched = [p for p in pending if unmatched_readers(node, p)]
+        pending = unmatched + [p for p in pending if p not in unmatched
+                               and not p.wait_for_all_acked(FLUSH_POLL)]
+        if pending and len(unmatched) == len(pending):
+            time.sleep(FLUSH_POLL.nanoseconds * 1e-9)
+
+
+def unmatched_readers(node: Node, publisher) -> int:
+    """Return how many readers of the publisher's topic in the graph it has not matched."""
+    qos = publisher.qos_profile
+    readers = sum(qos_check_compatible(qos, info.qos_profile)[0] != QoSCompatibility.ERROR
+                  for info in node.get_subscriptions_info_by_topic(publisher.topic_name))
+    return max(0, readers - publisher.get_subscription_count())

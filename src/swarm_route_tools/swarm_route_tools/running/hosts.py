@@ -32,7 +32,8 @@ from swarm_route_core.cli import (add_base_option, add_scenario_options, EXIT_BA
                                   scenario_from_arguments)
 from swarm_route_core.scenario import resolve, ScenarioError, UNICYCLE_BASE
 
-from .options import add_deadline_options, add_drive_options, driving_from, sim_problem
+from .options import (add_deadline_options, add_drive_options, add_observers_option,
+                      driving_from, sim_problem)
 
 
 def add_host_parsers(commands) -> None:
@@ -57,10 +58,8 @@ def add_host_parsers(commands) -> None:
     world.set_defaults(handler=host_command, node='world')
     coordinator = commands.add_parser('coordinator', help='start the coordinator node alone')
     common(coordinator)
-    coordinator.add_argument('--observers', metavar='N', default=0,
-                             type=ranged(int, 0, what='an integer'),
-                             help='monitors (status subscribers besides the robots) to wait '
-                                  'for before the first step (default 0)')
+    add_observers_option(coordinator, 'monitors (status subscribers besides the robots) to '
+                                      'wait for before the first step (default 0)')
     coordinator.add_argument('--serve', action='store_true',
                              help='keep the swarm up and serve /swarm/navigate (goals from '
                                   '`./swarm-route goto`) instead of running the target once')

@@ -52,7 +52,7 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
               log_dir: str, deadlines: Optional[Deadlines] = None,
               domain_id: Optional[int] = None, record_dir: Optional[str] = None,
               discovery_server: bool = False, driving: Optional[Driving] = None,
-              foxglove: Optional[Tuple[str, int]] = None) -> RunRecord:
+              foxglove: Optional[Tuple[str, int]] = None, observers: int = 0) -> RunRecord:
     """
     Run the swarm until COMPLETE or FAILED and return what the monitor recorded.
 
@@ -67,11 +67,11 @@ def run_swarm(resolved: ResolvedScenario, scenario_file: str, single_process: bo
     interruption too. With ``foxglove`` ``(host, port)``, a :class:`LiveView` serves the run
     to the Foxglove app. Raises LaunchError if an essential node (world, coordinator) exits
     before the end, ParameterError if a node refuses its parameters, FoxgloveAddressError if
-    the live view cannot listen on ``foxglove``.
+    the live view cannot listen on ``foxglove``. The coordinator waits for ``observers``
+    more /swarm/status subscribers (a ``watch``) before the first step.
     """
     deadlines = deadlines or Deadlines()
-    # The coordinator waits for these /swarm/status subscribers: the monitor (and recorder).
-    observers = 1 + (record_dir is not None)
+    observers += 1 + (record_dir is not None)   # and the monitor (and recorder)
     nodes = swarm_nodes(resolved, scenario_file, deadlines, observers=observers, serve=True,
                         goals=1, driving=driving)
     use_discovery_profile()

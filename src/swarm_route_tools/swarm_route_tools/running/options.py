@@ -65,6 +65,12 @@ def add_foxglove_option(parser: argparse.ArgumentParser) -> None:
                              'docs/watching.md')
 
 
+def add_observers_option(parser: argparse.ArgumentParser, help_text: str) -> None:
+    """Add ``--observers N``: more /swarm/status subscribers to wait for (run, coordinator)."""
+    parser.add_argument('--observers', metavar='N', default=0,
+                        type=ranged(int, 0, what='an integer'), help=help_text)
+
+
 def add_drive_options(parser: argparse.ArgumentParser) -> None:
     """Add how driven bases are commanded (run, demo, serve; docs/driving.md)."""
     parser.add_argument('--drive-mode', choices=('velocity', 'goal'), default='velocity',
