@@ -17,6 +17,7 @@
 import json
 import socket
 import subprocess
+import time
 
 from foxglove_client import FoxgloveClient, SUBPROTOCOL
 import pytest
@@ -208,3 +209,50 @@ def test_a_client_sees_the_driven_trajectories_and_waypoints(ros_domain_id, tmp_
         steps = {int(e['metadata'][0]['value']) for e in entities(client, SCENE)
                  if e['id'] == f"waypoint_{robot['id']}"}
         assert set(range(1, len(robot['route']))) <= steps, sorted(steps)
+
+
+def test_a_view_that_heard_no_broadcast_of_a_robot_draws_it_from_the_history(ros_context):
+    # At load 8 a watch beside a 1.3 s run never matched robot 0's broadcast writer before
+    # it exited; at the run's end the view asks the coordinator's history for every state
+    # after the last it drew (here none were heard at all) and draws them in order.
+    from geometry_msgs.msg import Point
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.node import Node
+    from swarm_route_msgs.msg import RobotState, SwarmStatus
+    from swarm_route_msgs.srv import History
+    from swarm_route_tools.running.live_view import LiveView
+    from swarm_route_util.interfaces import HISTORY_SERVICE, LATCHED_QOS, STATUS_TOPIC
+
+    port = free_port()
+    view = LiveView(('127.0.0.1', port), 0.15, 1.0, context=ros_context)
+    coordinator = Node('coordinator', context=ros_context)
+    kept = {(r, k): RobotState(robot_id=r, iteration=k, position=Point(x=1.0 + k, y=2.0 * r))
+            for r in (0, 1) for k in range(4)}
+
+    def answer(request, response):
+        response.states = [kept[pair] for pair in zip(request.robot_ids, request.iterations)
+                           if pair in kept]
+        return response
+    coordinator.create_service(History, HISTORY_SERVICE, answer)
+    status = coordinator.create_publisher(SwarmStatus, STATUS_TOPIC, LATCHED_QOS)
+    executor = SingleThreadedExecutor(context=ros_context)
+    executor.add_node(view)
+    executor.add_node(coordinator)
+    try:
+        client = FoxgloveClient(port, timeout=60.0)
+        assert client.read(lambda c: SCENE in c.channels, 10.0)
+        client.subscribe(SCENE)
+        deadline = time.monotonic() + 30.0
+        while not view._history.service_is_ready() and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+        status.publish(SwarmStatus(iteration=3, phase=SwarmStatus.PHASE_COMPLETE,
+                                   active_robots=[0, 1]))
+        while len(positions_seen(client)) < len(kept) and time.monotonic() < deadline:
+            executor.spin_once(timeout_sec=0.05)
+            client.read(lambda c: False, 0.05)
+        assert positions_seen(client) == {(r, k): (1.0 + k, 2.0 * r) for r, k in kept}
+        client.close()
+    finally:
+        executor.shutdown()
+        view.destroy_node()
+        coordinator.destroy_node()

@@ -35,10 +35,11 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from swarm_route_msgs.msg import ObstacleArray, RobotState, SwarmStatus
+from swarm_route_msgs.srv import History
 from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, DRIVE_QOS,
-                                         every_message, LATCHED_QOS, OBSTACLES_TOPIC,
-                                         ODOM_TOPIC, robot_topic, STATUS_TOPIC,
-                                         WAYPOINT_TOPIC)
+                                         every_message, HISTORY_SERVICE, LATCHED_QOS,
+                                         OBSTACLES_TOPIC, ODOM_TOPIC, robot_topic,
+                                         STATUS_TOPIC, WAYPOINT_TOPIC)
 
 from .scene_feed import SceneFeed
 
@@ -100,8 +101,9 @@ class LiveView(Node):
                                  LATCHED_QOS)
         self.create_subscription(RobotState, BROADCAST_TOPIC, self.broadcast_callback,
                                  every_message(BROADCAST_QOS))
-        self.create_subscription(SwarmStatus, STATUS_TOPIC, self.feed.status,
+        self.create_subscription(SwarmStatus, STATUS_TOPIC, self.status_callback,
                                  every_message(LATCHED_QOS))
+        self._history = self.create_client(History, HISTORY_SERVICE)
         self.create_timer(RESEND_POLL_S, self.resend_callback)
         self.get_logger().info(f'serving the live scene to Foxglove on ws://{host}:{self.port}')
 
@@ -117,6 +119,29 @@ class LiveView(Node):
                 Odometry, robot_topic(robot, ODOM_TOPIC),
                 lambda m, r=robot: self.feed.odometry(r, m), DRIVE_QOS)
         self.feed.broadcast(msg)
+
+    def status_callback(self, msg: SwarmStatus) -> None:
+        """Show the status; at a goal's end, fetch the robots' last states not heard."""
+        self.feed.status(msg)
+        if msg.phase not in (SwarmStatus.PHASE_COMPLETE, SwarmStatus.PHASE_FAILED):
+            return
+        # A watch found late by a short run's robots may never have matched one's writer
+        # (it exited, its kept states with it): the coordinator's history has them all.
+        pairs = [(robot, k) for robot in msg.active_robots
+                 for k in range(self.scene.iterations.get(robot, -1) + 1, msg.iteration + 1)]
+        if pairs:
+            self._history.call_async(History.Request(
+                robot_ids=[r for r, _ in pairs], iterations=[k for _, k in pairs])
+            ).add_done_callback(self.recovered_callback)
+
+    def recovered_callback(self, future) -> None:
+        """Show the recovered states that still come after what was shown, in order."""
+        response = future.result()
+        if response is None or response.error_code != History.Response.ERROR_NONE:
+            return
+        for msg in sorted(response.states, key=lambda m: (m.robot_id, m.iteration)):
+            if int(msg.iteration) > self.scene.iterations.get(int(msg.robot_id), -1):
+                self.broadcast_callback(msg)
 
     def resend_callback(self) -> None:
         """Re-send the static layer, or the moving layer, to a client that subscribed since."""
