@@ -161,6 +161,8 @@ def flush(node: Node, interrupt: DeferredInterrupt) -> None:
     """
     Wait until every reader acknowledged the node's messages, a timeout, or a signal.
 
+    Every reader the graph shows (with a QoS that can match) counts, matched or not yet.
+
     A robot's last state may have reached the coordinator but not yet a monitor or a
     recorder: the writer must outlive the delivery (a reliable sample lost on the way is
     sent again only by a writer that is still there).
