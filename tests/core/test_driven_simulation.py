@@ -14,6 +14,7 @@
 
 """simulate --base unicycle: the scenario's base and limits, the driven run and its JSON."""
 
+from dataclasses import replace
 import itertools
 import json
 import math
@@ -179,6 +180,9 @@ def test_a_base_that_ends_a_hair_inside_the_margin_is_led_out_and_goes_on():
     # The ideal base ends on its waypoint: its way out is the edge itself, as before.
     ideal = method_parameters(scenario.with_overrides(base='ideal'))
     assert ideal.drive_tolerance == 0.0 and not ideal.static_cells
+    for bad in (-0.1, math.nan, math.inf):
+        with pytest.raises(ValueError, match='drive tolerance must be a number >= 0'):
+            replace(params, drive_tolerance=bad)
 
 
 def test_a_driven_run_uses_the_positions_reached_and_records_every_tick():
