@@ -256,3 +256,40 @@ def test_a_view_that_heard_no_broadcast_of_a_robot_draws_it_from_the_history(ros
         executor.shutdown()
         view.destroy_node()
         coordinator.destroy_node()
+
+
+def test_a_waypoint_taken_after_the_next_broadcast_keeps_its_step():
+    # Under load the view took robot 1's broadcast of step k + 1 before its waypoint of step
+    # k + 1 (both waiting), and drew the waypoint as step k + 2 (steps 16 and 21 of a run
+    # had none). A driven base's waypoint carries the stamp of the pose it set out from,
+    # the stamp of the broadcast before it: that says its step.
+    import foxglove
+    from builtin_interfaces.msg import Time
+    from geometry_msgs.msg import PoseStamped
+    from swarm_route_msgs.msg import RobotState
+    from swarm_route_tools.running.scene_feed import SceneFeed
+    from std_msgs.msg import Header
+
+    feed = SceneFeed(foxglove.Context(), 0.15, 1.0)
+    steps = []
+    place = feed.scene.set_waypoint
+
+    def set_waypoint(robot, iteration, *rest):
+        steps.append(iteration)
+        return place(robot, iteration, *rest)
+    feed.scene.set_waypoint = set_waypoint
+
+    def step_of_waypoint():
+        return str(steps[-1])
+    for k in range(3):
+        feed.broadcast(RobotState(robot_id=1, iteration=k, header=Header(stamp=Time(sec=10 + k))))
+    feed.waypoint(1, PoseStamped(header=Header(stamp=Time(sec=12))))   # in order: step 3
+    assert step_of_waypoint() == '3'
+    feed.broadcast(RobotState(robot_id=1, iteration=3, header=Header(stamp=Time(sec=13))))
+    feed.broadcast(RobotState(robot_id=1, iteration=4, header=Header(stamp=Time(sec=14))))
+    feed.waypoint(1, PoseStamped(header=Header(stamp=Time(sec=13))))   # late: still step 4
+    assert step_of_waypoint() == '4'
+    # A new episode starts the robot's stamps afresh.
+    feed.broadcast(RobotState(robot_id=1, iteration=0, header=Header(stamp=Time(sec=30))))
+    feed.waypoint(1, PoseStamped(header=Header(stamp=Time(sec=30))))
+    assert step_of_waypoint() == '1'

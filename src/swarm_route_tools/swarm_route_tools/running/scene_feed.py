@@ -25,8 +25,9 @@ and a bag's (``rosbags``) feed it alike: the context's sink is a WebSocket serve
 listens, nothing is drawn (the scene only keeps what it hears).
 """
 
+from collections import deque
 import json
-from typing import Optional, Set
+from typing import Deque, Dict, Optional, Set, Tuple
 
 import foxglove
 from foxglove.channels import SceneUpdateChannel
@@ -40,6 +41,7 @@ SCENE_TOPIC = '/swarm/scene'
 STATIC_TOPIC = '/swarm/scene/static'
 STATUS_JSON_TOPIC = '/swarm/status_json'
 TOPICS = (SCENE_TOPIC, STATIC_TOPIC, STATUS_JSON_TOPIC)
+STAMPS_KEPT = 64          # broadcasts a robot's waypoints are placed among [-]
 MIN_DRAWN_RADIUS = 0.25   # point robots (robot_radius 0) are drawn this big [units]
 _POINT = {'type': 'object', 'properties': {'x': {'type': 'number'}, 'y': {'type': 'number'}}}
 STATUS_SCHEMA = {
@@ -51,6 +53,11 @@ STATUS_SCHEMA = {
         'robots_active': {'type': 'integer'}, 'global_best_fitness': {'type': 'number'},
         'global_best_robot': {'type': 'integer'}, 'global_best': _POINT, 'target': _POINT,
         'reason': {'type': 'string'}, 'scenario_digest': {'type': 'string'}}}
+
+
+def _nanoseconds(stamp) -> int:
+    """Return a ``builtin_interfaces/Time`` (rclpy's or a bag's) in nanoseconds."""
+    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
 
 
 def _rectangles(obstacles) -> list:
@@ -74,6 +81,8 @@ class SceneFeed:
                                    data=json.dumps(STATUS_SCHEMA).encode()))
         self._digest: Optional[str] = None
         self._waypoints_heard: Set[int] = set()   # robots whose waypoints have a topic
+        # Each robot's latest broadcasts heard: (stamp [ns], iteration), in the order they came.
+        self._stamps: Dict[int, Deque[Tuple[int, int]]] = {}
 
     def _log(self, channel, update, log_time: Optional[int]) -> None:
         if update is not None:
@@ -90,6 +99,10 @@ class SceneFeed:
             self._log(self.static_channel,
                       self.scene.discover(_rectangles(msg.discovered_obstacles)), log_time)
         robot, iteration = int(msg.robot_id), int(msg.iteration)
+        heard = self._stamps.setdefault(robot, deque(maxlen=STAMPS_KEPT))
+        if heard and iteration < heard[-1][1]:
+            heard.clear()   # a new episode
+        heard.append((_nanoseconds(msg.header.stamp), iteration))
         position = (msg.position.x, msg.position.y)
         # Until its waypoint topic speaks (a driven base), a step's waypoint is where it ended.
         self._log(self.scene_channel, self.scene.robot_moved(
@@ -101,7 +114,13 @@ class SceneFeed:
     def waypoint(self, robot: int, msg, log_time: Optional[int] = None) -> None:
         """Show a driven robot's waypoint, a PoseStamped from ``robot_<i>/waypoint``."""
         self._waypoints_heard.add(robot)
-        step = self.scene.iterations.get(robot, 0) + 1
+        # Its step: the one after the broadcast of the pose it set out from (a driven
+        # base's broadcast is stamped with that odometry, the waypoint with the odometry
+        # the leg began at). Not the step after the latest broadcast heard: a view held up
+        # a whole step took the next broadcast first and put the waypoint a step late.
+        stamp = _nanoseconds(msg.header.stamp)
+        before = [k for s, k in self._stamps.get(robot, ()) if s <= stamp]
+        step = (max(before) if before else self.scene.iterations.get(robot, 0)) + 1
         self._log(self.scene_channel, self.scene.set_waypoint(
             robot, step, (msg.pose.position.x, msg.pose.position.y),
             self.scene_channel.has_sinks()), log_time)
