@@ -41,6 +41,7 @@ from swarm_route_util.interfaces import (BROADCAST_QOS, BROADCAST_TOPIC, DRIVE_Q
                                          OBSTACLES_TOPIC, ODOM_TOPIC, robot_topic,
                                          STATUS_TOPIC, WAYPOINT_TOPIC)
 
+from .monitor import ask_history
 from .scene_feed import SceneFeed
 
 RESEND_POLL_S = 0.02   # how often the node looks for late subscribers to re-send to [s]
@@ -130,18 +131,12 @@ class LiveView(Node):
         pairs = [(robot, k) for robot in msg.active_robots
                  for k in range(self.scene.iterations.get(robot, -1) + 1, msg.iteration + 1)]
         if pairs:
-            self._history.call_async(History.Request(
-                robot_ids=[r for r, _ in pairs], iterations=[k for _, k in pairs])
-            ).add_done_callback(self.recovered_callback)
+            ask_history(self._history, pairs, self.take_recovered)
 
-    def recovered_callback(self, future) -> None:
-        """Show the recovered states that still come after what was shown, in order."""
-        response = future.result()
-        if response is None or response.error_code != History.Response.ERROR_NONE:
-            return
-        for msg in sorted(response.states, key=lambda m: (m.robot_id, m.iteration)):
-            if int(msg.iteration) > self.scene.iterations.get(int(msg.robot_id), -1):
-                self.broadcast_callback(msg)
+    def take_recovered(self, msg: RobotState) -> None:
+        """Show a recovered state that still comes after what was shown."""
+        if int(msg.iteration) > self.scene.iterations.get(int(msg.robot_id), -1):
+            self.broadcast_callback(msg)
 
     def resend_callback(self) -> None:
         """Re-send the static layer, or the moving layer, to a client that subscribed since."""

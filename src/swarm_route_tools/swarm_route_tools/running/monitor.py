@@ -66,6 +66,25 @@ def when_matched(node: Node, subscription, publishers: int, then: Callable[[], N
     timer = node.create_timer(MATCH_POLL_S, check_callback)
 
 
+def ask_history(client, pairs: Sequence[Tuple[int, int]],
+                take: Callable[[RobotState], None]) -> None:
+    """
+    Ask the coordinator's history (``client``) for ``(robot, iteration)`` ``pairs``.
+
+    Each state it answers with goes to ``take``, in robot then iteration order; an answer
+    with an error (or none) is dropped.
+    """
+    def answered(future) -> None:
+        response = future.result()
+        if response is None or response.error_code != History.Response.ERROR_NONE:
+            return
+        for msg in sorted(response.states, key=lambda m: (m.robot_id, m.iteration)):
+            take(msg)
+    client.call_async(History.Request(robot_ids=[robot for robot, _ in pairs],
+                                      iterations=[k for _, k in pairs])
+                      ).add_done_callback(answered)
+
+
 class RunMonitor(RunLog, Node):
     """Gathers every robot's route and the coordinator's statuses as they arrive."""
 
@@ -142,19 +161,13 @@ class RunMonitor(RunLog, Node):
         if not pairs and not also_asked:
             return
         self._asked.update(pairs)
-        future = self._history.call_async(History.Request(
-            robot_ids=[robot for robot, _ in pairs], iterations=[k for _, k in pairs]))
-        future.add_done_callback(self.recovered_callback)
+        ask_history(self._history, pairs, self.take_recovered)
 
-    def recovered_callback(self, future) -> None:
-        """Take the recovered states, in order."""
-        response = future.result()
-        if response is None or response.error_code != History.Response.ERROR_NONE:
-            return
-        for msg in sorted(response.states, key=lambda m: (m.robot_id, m.iteration)):
-            robot = int(msg.robot_id)
-            if robot < self.robot_count and int(msg.iteration) not in self.positions[robot]:
-                self.add_broadcast(msg, recovered=True)
+    def take_recovered(self, msg: RobotState) -> None:
+        """Take a recovered state the record still lacks."""
+        robot = int(msg.robot_id)
+        if robot < self.robot_count and int(msg.iteration) not in self.positions[robot]:
+            self.add_broadcast(msg, recovered=True)
 
     def contacts_callback(self, msg: SimulatorContacts):
         """Keep the simulator's latest count of its own contacts (it only grows)."""

@@ -33,6 +33,7 @@ import foxglove
 from foxglove.channels import SceneUpdateChannel
 from swarm_route_core.world.rectangles import rectangle_from_corners
 from swarm_route_msgs.msg import RobotState, SwarmStatus
+from swarm_route_util.drive_messages import stamp_ns
 
 from .monitor import PHASE_NAMES
 from .scene import LiveScene
@@ -53,11 +54,6 @@ STATUS_SCHEMA = {
         'robots_active': {'type': 'integer'}, 'global_best_fitness': {'type': 'number'},
         'global_best_robot': {'type': 'integer'}, 'global_best': _POINT, 'target': _POINT,
         'reason': {'type': 'string'}, 'scenario_digest': {'type': 'string'}}}
-
-
-def _nanoseconds(stamp) -> int:
-    """Return a ``builtin_interfaces/Time`` (rclpy's or a bag's) in nanoseconds."""
-    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
 
 
 def _rectangles(obstacles) -> list:
@@ -102,7 +98,7 @@ class SceneFeed:
         heard = self._stamps.setdefault(robot, deque(maxlen=STAMPS_KEPT))
         if heard and iteration < heard[-1][1]:
             heard.clear()   # a new episode
-        heard.append((_nanoseconds(msg.header.stamp), iteration))
+        heard.append((stamp_ns(msg.header.stamp), iteration))
         position = (msg.position.x, msg.position.y)
         # Until its waypoint topic speaks (a driven base), a step's waypoint is where it ended.
         self._log(self.scene_channel, self.scene.robot_moved(
@@ -118,7 +114,7 @@ class SceneFeed:
         # base's broadcast is stamped with that odometry, the waypoint with the odometry
         # the leg began at). Not the step after the latest broadcast heard: a view held up
         # a whole step took the next broadcast first and put the waypoint a step late.
-        stamp = _nanoseconds(msg.header.stamp)
+        stamp = stamp_ns(msg.header.stamp)
         before = [k for s, k in self._stamps.get(robot, ()) if s <= stamp]
         step = (max(before) if before else self.scene.iterations.get(robot, 0)) + 1
         self._log(self.scene_channel, self.scene.set_waypoint(
